@@ -1,0 +1,76 @@
+cmake_minimum_required(VERSION 3.25)
+project(wristcompass VERSION 0.1.0 LANGUAGES C CXX)
+
+# One library, libwristcompass, built from one static component per concern
+# (src/<concern>/). Each folder's CMakeLists.txt calls wc_component() for its
+# sources and wc_test() for the GoogleTest file(s) beside them. Tests link only
+# the components they need, so a change to geometry never recompiles libtorch
+# users. Front ends (tools/, bench/, python/) link the shared library.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+option(WC_NATIVE "Tune for this CPU (-march=native)" ON)
+if(WC_NATIVE)
+  add_compile_options(-march=native)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
+enable_testing()
+include(GoogleTest)
+
+set_property(GLOBAL PROPERTY WC_COMPONENTS "")
+
+# wc_component(NAME SOURCES a.cc b.cc DEPS other_component lib...)
+function(wc_component name)
+  cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(wc_${name} STATIC ${A_SOURCES})
+  target_include_directories(wc_${name}
+    PUBLIC ${PROJECT_SOURCE_DIR}/include
+    PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(wc_${name} PUBLIC Eigen3::Eigen ${A_DEPS})
+  set_property(GLOBAL APPEND PROPERTY WC_COMPONENTS wc_${name})
+endfunction()
+
+# wc_test(NAME SOURCES x_test.cc DEPS wc_component...)
+function(wc_test name)
+  cmake_parse_arguments(A "" "" "SOURCES;DEPS;PROPERTIES" ${ARGN})
+  add_executable(${name} ${A_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    WC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    WC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${A_PROPERTIES})
+endfunction()
+
+wc_component(version SOURCES src/version.cc)
+target_compile_definitions(wc_version PRIVATE WC_VERSION="${PROJECT_VERSION}")
+
+# Concerns, in dependency order. A folder that does not exist yet is skipped.
+foreach(concern geometry data features sim model eval formats vision report)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/${concern}/CMakeLists.txt)
+    add_subdirectory(src/${concern})
+  endif()
+endforeach()
+
+get_property(_components GLOBAL PROPERTY WC_COMPONENTS)
+file(WRITE ${CMAKE_BINARY_DIR}/wc_empty.cc "// libwristcompass is the union of its components.\n")
+add_library(wristcompass SHARED ${CMAKE_BINARY_DIR}/wc_empty.cc)
+target_include_directories(wristcompass PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(wristcompass PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,${_components}>")
+
+foreach(front tools/wristcompass bench python)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${front}/CMakeLists.txt)
+    add_subdirectory(${front})
+  endif()
+endforeach()

@@ -1,0 +1,107 @@
+// The one type every stage speaks: a Dataset of video Sequences, each a list of
+// Frames holding both hands' 21 joints in the camera frame and, optionally, the
+// ground-truth camera orientation world_R_cam. Read and written as the
+// WristCompass sequence CSV (shared/spec/wristcompass-csv.md).
+//
+// Error handling, project-wide: a function that can fail on user input returns
+// bool and fills `std::string* error` with one line naming the file, line and
+// column (or frame) and what was wrong. It never aborts or throws to the caller.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "wristcompass/geometry.h"
+
+namespace wc {
+
+constexpr int kJointsPerHand = 21;  // MediaPipe / OpenPose order, 0 = wrist
+
+// One hand in one frame, camera frame, metres. Invariant: when `present` is
+// false the joints are meaningless (readers fill NaN).
+struct Hand {
+  bool present = false;
+  std::array<Vec3, kJointsPerHand> joints;
+  const Vec3& wrist() const { return joints[0]; }
+};
+
+struct Frame {
+  int64_t index = 0;   // frame index in the source video (strictly increasing)
+  double time = 0.0;   // seconds from the video's start
+  Hand right, left;
+  std::optional<Mat3> world_R_cam;  // ground truth or prediction
+  // Columns the reader did not recognise, kept verbatim (aligned with
+  // Dataset::extra_columns) so that tools pass user data through.
+  std::vector<std::string> extras;
+};
+
+struct Sequence {
+  std::string video;     // unique within a Dataset
+  std::string subject;   // may be empty
+  std::string activity;  // may be empty
+  std::vector<Frame> frames;
+};
+
+struct Dataset {
+  std::vector<Sequence> sequences;
+  // True when only the wrists (joint 0) are known: the CSV then carries only
+  // r0_* and l0_*, and 126-D features are unavailable.
+  bool wrists_only = false;
+  std::vector<std::string> extra_columns;
+
+  size_t NumFrames() const;
+  // Index of the sequence with this video id, or -1.
+  int Find(const std::string& video) const;
+  // Checks the invariants the readers enforce (unique videos, non-empty,
+  // strictly increasing frame indices, finite values, rotations orthonormal).
+  bool IsValid(std::string* error) const;
+};
+
+// Reads a WristCompass sequence CSV. Columns may be in any order; rows of one
+// video need not be contiguous (videos keep the order of first appearance).
+bool ReadSequenceCsv(const std::string& path, Dataset* out, std::string* error);
+
+struct CsvWriteOptions {
+  bool write_ground_truth = true;  // the qw,qx,qy,qz columns
+  bool write_extras = true;        // Dataset::extra_columns
+  // Extra numeric columns appended after everything else, one value per frame
+  // in dataset order (NaN writes an empty field), e.g. "spread_deg".
+  std::vector<std::pair<std::string, std::vector<double>>> appended;
+};
+// Writes atomically (temporary file, then rename): a failure never leaves a
+// half-written `path`.
+bool WriteSequenceCsv(const std::string& path, const Dataset& data,
+                      const CsvWriteOptions& options, std::string* error);
+inline bool WriteSequenceCsv(const std::string& path, const Dataset& data,
+                             std::string* error) {
+  return WriteSequenceCsv(path, data, CsvWriteOptions(), error);
+}
+
+// ---- Splits ---------------------------------------------------------------
+// A reference to one frame: sequence index and frame index within it.
+struct FrameRef {
+  int sequence = 0;
+  int frame = 0;
+};
+
+// The paper's frame-level split: within each subject, a random `fraction` of
+// the frames goes to validation (so windows of one video fall on both sides).
+// Frames are the given candidates (e.g. frames with both wrists). Deterministic
+// for a seed.
+void FrameLevelSplit(const std::vector<FrameRef>& candidates,
+                     const Dataset& data, double fraction, uint64_t seed,
+                     std::vector<FrameRef>* train, std::vector<FrameRef>* val);
+
+// Subject-level k-fold: subjects are shuffled with the seed and dealt into k
+// folds; returns, per fold, the sequence indices whose subject is held out.
+// Sequences with an empty subject are treated as their own subject (video id).
+std::vector<std::vector<int>> SubjectFolds(const Dataset& data, int k,
+                                           uint64_t seed);
+
+// The sub-dataset with the given sequence indices (copies).
+Dataset Subset(const Dataset& data, const std::vector<int>& sequences);
+
+}  // namespace wc

@@ -1,0 +1,65 @@
+// A physically grounded simulator of a standing person manipulating at a table:
+// per-subject anthropometry, torso sway and turns, two arms reaching wrist
+// targets produced by named activity primitives, a head that follows a gaze
+// target (per-subject gain and lag, decoupling glances), a helmet- or
+// chest-mounted camera, 21 joints per hand, and the errors of a monocular hand
+// keypoint estimator. Output: a Dataset in the camera frame with ground-truth
+// world_R_cam. Deterministic for (params, seed).
+//
+// World frame of the simulator: x right of the table's front edge, y away from
+// the person (across the table), z up; metres. (Only relative rotations within
+// a video matter downstream.)
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "wristcompass/sequence.h"
+
+namespace wc {
+
+enum class CameraMount { kHelmet, kChest };
+
+struct SimParams {
+  int subjects = 17;
+  // Activity names (see SimActivityNames()). Each subject performs each
+  // activity once unless `videos` > 0, in which case `videos` videos are
+  // drawn, each with a random subject and activity (every subject gets one).
+  std::vector<std::string> activities;
+  int videos = 0;
+  double min_seconds = 3.0, max_seconds = 3.0;  // video duration range
+  double fps = 30.0;
+  CameraMount mount = CameraMount::kHelmet;
+  // Keypoint estimator: probability a hand is detected when in view, mean
+  // length of a drop-out burst (frames), image-plane noise (pixels at
+  // focal_px), relative depth noise, outlier and left/right swap rates.
+  double detect_prob = 0.98;
+  double dropout_burst_frames = 4.0;
+  double pixel_sigma = 3.0;
+  double depth_sigma_rel = 0.04;
+  double outlier_rate = 0.005;
+  double swap_rate = 0.001;
+  double focal_px = 600.0;               // intrinsics used for the noise model
+  double image_width = 1280, image_height = 720;
+  // Head motion scale (1 = the preset's calibrated amount).
+  double head_motion_scale = 1.0;
+  bool wrists_only = false;
+  std::string subject_prefix = "S";
+  std::string video_prefix = "";
+};
+
+// Presets: "taco" (17 subjects x 15 activities, helmet, near-complete
+// detection) and "epic" (36 participants, 62 videos of 20-60 s, chest camera,
+// about 50% bimanual detection). False for an unknown name.
+bool SimPreset(const std::string& name, SimParams* params);
+std::vector<std::string> SimPresetNames();
+// All activity primitives the simulator knows (at least 12), and whether each
+// is cyclic, discrete or decoupled (head turns while wrists stay still).
+std::vector<std::string> SimActivityNames();
+std::string SimActivityKind(const std::string& activity);
+
+bool Simulate(const SimParams& params, uint64_t seed, Dataset* out,
+              std::string* error);
+
+}  // namespace wc

@@ -1,0 +1,1 @@
+wc_component(data SOURCES atomic_file.cc DEPS wc_geometry)

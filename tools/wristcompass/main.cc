@@ -1,0 +1,61 @@
+// wristcompass: command-line front end. Every subcommand lives in its own
+// cmd_<name>.cc and calls into libwristcompass.
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <map>
+
+#include "command.h"
+#include "wristcompass/version.h"
+
+namespace wc::cli {
+
+std::vector<Command>& Commands() {
+  static std::vector<Command> commands;
+  return commands;
+}
+
+Registrar::Registrar(Command c) { Commands().push_back(std::move(c)); }
+
+int Fail(const std::string& cmd, const std::string& message) {
+  std::fprintf(stderr, "wristcompass %s: error: %s\n", cmd.c_str(),
+               message.c_str());
+  return 1;
+}
+
+}  // namespace wc::cli
+
+int main(int argc, char** argv) {
+  using namespace wc::cli;
+  CLI::App app{"WristCompass: egocentric camera orientation from wrist motion"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(wc::Version()));
+  auto commands = Commands();
+  std::stable_sort(commands.begin(), commands.end(),
+                   [](const Command& a, const Command& b) { return a.order < b.order; });
+  std::map<CLI::App*, std::function<int()>> runs;
+  std::vector<std::pair<CLI::App*, std::function<std::function<int()>(CLI::App*)>>> subs;
+  for (const auto& c : commands) {
+    CLI::App* sub = app.add_subcommand(c.name, "");
+    runs[sub] = c.setup(sub);
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0; a usage error prints one line and exits 2.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::string sub = "";
+    for (auto* s : app.get_subcommands()) sub = s->get_name();
+    std::fprintf(stderr, "wristcompass%s%s: error: %s (see --help)\n",
+                 sub.empty() ? "" : " ", sub.c_str(), e.what());
+    return 2;
+  }
+  for (auto* s : app.get_subcommands()) {
+    try {
+      return runs[s]();
+    } catch (const std::exception& e) {
+      return Fail(s->get_name(), std::string("internal error: ") + e.what());
+    }
+  }
+  return 2;
+}

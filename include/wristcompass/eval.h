@@ -1,0 +1,76 @@
+// Evaluation: Procrustes-aligned geodesic errors per video, their summaries
+// (pooled median, median of video medians, per activity / subject / axis),
+// the constant-rotation baseline on the same frames, the blended evaluation of
+// supplement C, and the ablation protocols of Table 1 and supplement A.
+//
+// Per video: the frames that have both ground truth and a prediction are
+// aligned by ONE rotation (ProcrustesAlign, L1); each gets a geodesic error.
+// The constant baseline on the same frames is the error of the video's
+// geodesic median ground-truth rotation (the best single rotation).
+// Blended (supplement C): every frame with ground truth is scored; frames
+// without a prediction get the chordal mean of that video's predictions, and
+// the alignment is refit over all frames.
+// Per axis: the error rotation cam_gt_R_cam_pred decomposed into yaw, pitch,
+// roll about the camera's axes (geometry.h), absolute values.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "wristcompass/sequence.h"
+
+namespace wc {
+
+struct VideoEval {
+  std::string video, subject, activity;
+  int frames = 0;              // frames with gt and a prediction
+  int gt_frames = 0;           // frames with gt
+  double median_deg = 0;       // WristCompass, aligned
+  double constant_median_deg = 0;
+  double blended_median_deg = 0;
+  std::vector<int> frame_index;    // Frame::index of each evaluated frame
+  std::vector<double> error_deg;   // aligned error of each evaluated frame
+  std::vector<double> constant_error_deg;
+  std::vector<double> yaw_deg, pitch_deg, roll_deg;  // per-axis |error|
+  Mat3 gtworld_R_predworld = Mat3::Identity();
+};
+
+struct GroupEval {
+  int frames = 0, videos = 0;
+  double median_deg = 0, constant_median_deg = 0;
+};
+
+struct EvalReport {
+  int frames = 0, videos = 0, gt_frames = 0;
+  double median_deg = 0;           // pooled over frames
+  double video_median_deg = 0;     // median of per-video medians
+  double constant_median_deg = 0;  // pooled, same frames
+  double constant_video_median_deg = 0;
+  double blended_median_deg = 0;   // pooled over all gt frames
+  double blended_video_median_deg = 0;
+  double coverage = 0;             // frames / gt_frames
+  double yaw_median_deg = 0, pitch_median_deg = 0, roll_median_deg = 0;
+  std::vector<VideoEval> per_video;
+  std::map<std::string, GroupEval> per_activity, per_subject;
+};
+
+// `truth` holds ground truth, `pred` predictions (world_R_cam per frame);
+// frames are matched by (video, frame index). Fails when no video of `pred`
+// matches or no frame has both.
+bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report,
+              std::string* error);
+
+// The JSON document written by `wristcompass eval --json` (stable keys:
+// median_deg, video_median_deg, constant_median_deg, frames, per_video,
+// per_activity, per_subject, per_axis, blended, ...). `per_frame` adds each
+// video's frame errors.
+std::string EvalReportJson(const EvalReport& report, bool per_frame = true);
+// The human-readable table printed by `wristcompass eval`.
+std::string EvalReportText(const EvalReport& report);
+
+double Median(std::vector<double> values);  // NaN for an empty vector
+double MeanOf(const std::vector<double>& v);
+double StdOf(const std::vector<double>& v);  // sample std (n-1); 0 if n<2
+
+}  // namespace wc

@@ -1,0 +1,126 @@
+// Orientation models: the WristCompass GRU and the paper's baselines, their
+// training, the model file, and prediction.
+//
+//  * gru:      2-layer GRU (hidden 128) over windows of W valid frames, linear
+//              head to 6D, Gram-Schmidt to SO(3) (paper Sec. 3).
+//  * mlp:      per-frame MLP (2 hidden layers of 256, ReLU) -> 6D.
+//  * nn:       nearest-neighbour retrieval on per-frame normalised features.
+//  * constant: one rotation for every frame (the training targets' median).
+// Targets: `absolute` trains against world_R_cam as the paper does;
+// `relative` trains against mean_R_cam = (video's chordal mean)^T world_R_cam,
+// the target's counterpart of the per-video feature centring. Predictions are
+// returned as world_R_cam in the model's frame: evaluation aligns each video
+// with one Procrustes rotation, so the unknown global rotation cancels.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "wristcompass/features.h"
+#include "wristcompass/geometry.h"
+#include "wristcompass/sequence.h"
+
+namespace wc {
+
+enum class Arch { kGru, kMlp, kNearestNeighbour, kConstant };
+enum class TargetMode { kAbsolute, kRelative };
+const char* ArchName(Arch a);  // "gru", "mlp", "nn", "constant"
+bool ParseArch(const std::string& s, Arch* a);
+const char* TargetModeName(TargetMode t);  // "absolute", "relative"
+bool ParseTargetMode(const std::string& s, TargetMode* t);
+
+struct ModelConfig {
+  Arch arch = Arch::kGru;
+  FeatureOptions features;     // 4D by default; smoothing off
+  int window = 12;             // W (gru only; mlp/nn/constant use 1)
+  int hidden = 128;
+  int layers = 2;
+  TargetMode target = TargetMode::kRelative;
+  bool IsValid(std::string* error) const;
+};
+ModelConfig DefaultModelConfig();
+
+struct TrainParams {
+  double learning_rate = 5e-4;  // Adam
+  int batch_size = 64;
+  int max_epochs = 40;
+  int patience = 6;             // early stopping: epochs without val gain
+  double val_fraction = 0.2;    // frame-level, stratified by subject
+  uint64_t seed = 0;
+  int ensemble = 1;             // K members trained with seeds seed..seed+K-1
+  int threads = 0;              // intra-op threads; 0 = all cores
+  bool progress = true;         // one line per epoch on stderr
+};
+TrainParams DefaultTrainParams();
+
+struct TrainSummary {
+  size_t train_windows = 0, val_windows = 0;
+  size_t parameters = 0;
+  int epochs_run = 0, best_epoch = 0;
+  double best_val_deg = 0;      // median geodesic error on validation windows
+  double seconds = 0, seconds_per_epoch = 0;
+  std::vector<double> train_loss_deg, val_deg;  // per epoch (member 0)
+};
+
+// A trained model: configuration, normalisation statistics and weights.
+// Invariant: a Model obtained from Train() or Load() is complete and usable.
+class Model {
+ public:
+  Model();
+  ~Model();
+  Model(Model&&) noexcept;
+  Model& operator=(Model&&) noexcept;
+
+  const ModelConfig& config() const;
+  const FeatureStats& stats() const;
+  int ensemble_size() const;
+  size_t NumParameters() const;  // of one member
+
+  // The model file: a versioned binary with a JSON header (configuration,
+  // statistics, tensor table) and a checksum. Load() rejects truncated,
+  // corrupt and foreign files with a clear message. See docs in README.
+  bool Save(const std::string& path, std::string* error) const;
+  static bool Load(const std::string& path, Model* model, std::string* error);
+
+  // world_R_cam for every frame of `seq` that is valid for the features;
+  // nullopt elsewhere. With an ensemble, the chordal mean of the members and,
+  // if `spread_deg` is given, the median geodesic distance of the members from
+  // it (NaN where no prediction).
+  std::vector<std::optional<Mat3>> Predict(
+      const Sequence& seq, std::vector<double>* spread_deg = nullptr) const;
+
+  struct Impl;
+  Impl* impl() const { return impl_.get(); }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+  friend bool Train(const Dataset&, const ModelConfig&, const TrainParams&,
+                    Model*, TrainSummary*, std::string*);
+  friend bool TrainOnSplit(const Dataset&, const std::vector<FrameRef>&,
+                           const std::vector<FrameRef>&, const ModelConfig&,
+                           const TrainParams&, Model*, TrainSummary*,
+                           std::string*);
+};
+
+// Trains on `data` (frames with ground truth), holding out a frame-level
+// `val_fraction` stratified by subject for early stopping only.
+bool Train(const Dataset& data, const ModelConfig& config,
+           const TrainParams& params, Model* model, TrainSummary* summary,
+           std::string* error);
+// As Train(), with the training and validation frames given explicitly
+// (the paper's protocol evaluates on the same frame-level split).
+bool TrainOnSplit(const Dataset& data, const std::vector<FrameRef>& train,
+                  const std::vector<FrameRef>& val, const ModelConfig& config,
+                  const TrainParams& params, Model* model,
+                  TrainSummary* summary, std::string* error);
+
+// Fills world_R_cam of every frame of a copy of `data` with the prediction
+// (cleared where none). `spread_deg`, if given, gets one value per frame in
+// dataset order.
+Dataset PredictDataset(const Model& model, const Dataset& data,
+                       std::vector<double>* spread_deg = nullptr);
+
+}  // namespace wc

@@ -1,0 +1,17 @@
+# vision: RGB frames -> both hands' 21 joints in the camera frame, on the
+# MediaPipe Hands models (tflite reader, XNNPACK executor, pipeline, lifting).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
+find_package(FlatBuffers REQUIRED CONFIG)
+find_path(XNNPACK_INCLUDE_DIR xnnpack.h REQUIRED)
+find_library(XNNPACK_LIBRARY NAMES XNNPACK REQUIRED)
+find_library(PTHREADPOOL_LIBRARY NAMES pthreadpool REQUIRED)
+
+wc_component(vision
+  SOURCES model_files.cc tflite_model.cc xnn_executor.cc
+  DEPS ${XNNPACK_LIBRARY} ${PTHREADPOOL_LIBRARY} Threads::Threads)
+target_include_directories(wc_vision PRIVATE ${XNNPACK_INCLUDE_DIR})
+# flatbuffers is header-only here (the low-level Table API).
+target_include_directories(wc_vision PRIVATE
+  $<TARGET_PROPERTY:flatbuffers::flatbuffers,INTERFACE_INCLUDE_DIRECTORIES>)
+
+wc_test(vision_tflite_test SOURCES tflite_model_test.cc DEPS wc_vision)

@@ -1,0 +1,16 @@
+// Where the cached MediaPipe models and test photographs live: the folder
+// that scripts/fetch_models and scripts/fetch_test_images fill.
+#pragma once
+
+#include <string>
+
+namespace wc::vision {
+
+// $WRISTCOMPASS_CACHE, else ${XDG_CACHE_HOME:-$HOME/.cache}/wristcompass.
+std::string CacheDir();
+// <cache>/models/<name>.tflite, e.g. name "palm_detection_full".
+std::string ModelFilePath(const std::string& name);
+// <cache>/images/<file>, e.g. "messi5.jpg".
+std::string TestImagePath(const std::string& file);
+
+}  // namespace wc::vision

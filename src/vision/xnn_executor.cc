@@ -1,0 +1,334 @@
+// The XNNPACK executor: one xnn runtime per run of ops between
+// concatenations, external buffers for the tensors that cross them.
+#include <pthreadpool.h>
+#include <xnnpack.h>
+
+#include <algorithm>
+#include <cstring>
+#include <deque>
+#include <map>
+#include <mutex>
+
+#include "vision/executor.h"
+
+namespace wc::vision {
+
+ThreadPool::ThreadPool(int threads) : threads_(threads < 1 ? 1 : threads) {
+  if (threads_ > 1) pool_ = pthreadpool_create(static_cast<size_t>(threads_));
+}
+
+ThreadPool::~ThreadPool() {
+  if (pool_) pthreadpool_destroy(pool_);
+}
+
+namespace {
+
+bool InitXnnpack(std::string* error) {
+  static std::once_flag once;
+  static xnn_status status = xnn_status_success;
+  std::call_once(once, [] { status = xnn_initialize(nullptr); });
+  if (status != xnn_status_success) {
+    *error = "XNNPACK initialisation failed (status " + std::to_string(status) + ")";
+    return false;
+  }
+  return true;
+}
+
+class XnnExecutor : public Executor {
+ public:
+  explicit XnnExecutor(std::shared_ptr<const Model> model) : Executor(std::move(model)) {}
+  ~XnnExecutor() override {
+    for (auto& step : steps_)
+      if (step.runtime) xnn_delete_runtime(step.runtime);
+  }
+
+  bool Build(const ThreadPool* pool, std::string* error);
+  float* input(int i) override { return buffers_.at(model_->inputs.at(i)).data(); }
+  const float* output(int i) const override {
+    return buffers_.at(model_->outputs.at(i)).data();
+  }
+  bool Invoke(std::string* error) override;
+
+ private:
+  // A step runs either an XNNPACK runtime or a concatenation by copies.
+  struct Step {
+    xnn_runtime_t runtime = nullptr;
+    const Op* concat = nullptr;
+  };
+  bool BuildSegment(const std::vector<const Op*>& ops, int segment, const ThreadPool* pool,
+                    std::string* error);
+  std::vector<size_t> XnnDims(int tensor) const;
+
+  std::vector<Step> steps_;
+  std::map<int, std::vector<float>> buffers_;  // external tensors
+  std::vector<int> producer_segment_;          // per tensor; -1 none, -2 concat
+  std::vector<std::vector<int>> consumer_segments_;
+  std::deque<std::vector<float>> zero_biases_;
+};
+
+// The dims XNNPACK sees for a tensor: its shape, except where the XNNPACK node
+// that writes it defines another layout of the same memory.
+std::vector<size_t> XnnExecutor::XnnDims(int tensor) const {
+  const Tensor& t = model_->tensors[tensor];
+  for (const Op& op : model_->ops) {
+    if (op.outputs[0] != tensor) continue;
+    if (op.type == OpType::kMean)
+      return {static_cast<size_t>(t.shape[0]), 1, 1, static_cast<size_t>(t.shape.back())};
+    if (op.type == OpType::kFullyConnected) {
+      const size_t outputs = static_cast<size_t>(model_->tensors[op.inputs[1]].shape[0]);
+      return {t.NumElements() / outputs, outputs};
+    }
+  }
+  return std::vector<size_t>(t.shape.begin(), t.shape.end());
+}
+
+bool XnnExecutor::Build(const ThreadPool* pool, std::string* error) {
+  if (!InitXnnpack(error)) return false;
+  const size_t num_tensors = model_->tensors.size();
+  producer_segment_.assign(num_tensors, -1);
+  consumer_segments_.assign(num_tensors, {});
+  // Segments: maximal runs of non-concatenation ops.
+  std::vector<std::vector<const Op*>> segments;
+  std::vector<int> op_segment;
+  bool open = false;
+  for (const Op& op : model_->ops) {
+    if (op.type == OpType::kConcatenation) {
+      open = false;
+      op_segment.push_back(-2);
+      continue;
+    }
+    if (!open) segments.emplace_back();
+    open = true;
+    segments.back().push_back(&op);
+    op_segment.push_back(static_cast<int>(segments.size()) - 1);
+  }
+  for (size_t i = 0; i < model_->ops.size(); ++i) {
+    const Op& op = model_->ops[i];
+    producer_segment_[op.outputs[0]] = op_segment[i];
+    for (int t : op.inputs)
+      if (t >= 0 && !model_->tensors[t].is_constant) consumer_segments_[t].push_back(op_segment[i]);
+  }
+  // External buffers: graph inputs and outputs, and tensors that leave or
+  // enter a segment.
+  auto external = [&](int t) {
+    bool ext = producer_segment_[t] < 0;
+    for (int s : consumer_segments_[t]) ext = ext || s != producer_segment_[t];
+    return ext;
+  };
+  for (size_t t = 0; t < num_tensors; ++t) {
+    const bool is_output = std::find(model_->outputs.begin(), model_->outputs.end(),
+                                     static_cast<int>(t)) != model_->outputs.end();
+    if (model_->tensors[t].is_constant) continue;
+    if (is_output || external(static_cast<int>(t)))
+      buffers_[static_cast<int>(t)].assign(
+          model_->tensors[t].NumElements() + XNN_EXTRA_BYTES / sizeof(float), 0.0f);
+  }
+  size_t segment = 0;
+  for (size_t i = 0; i < model_->ops.size(); ++i) {
+    if (op_segment[i] == -2) {
+      Step step;
+      step.concat = &model_->ops[i];
+      steps_.push_back(step);
+    } else if (static_cast<size_t>(op_segment[i]) == segment) {
+      if (!BuildSegment(segments[segment], static_cast<int>(segment), pool, error)) return false;
+      ++segment;
+    }
+  }
+  return true;
+}
+
+bool XnnExecutor::BuildSegment(const std::vector<const Op*>& ops, int segment,
+                               const ThreadPool* pool, std::string* error) {
+  xnn_subgraph_t subgraph = nullptr;
+  const uint32_t num_tensors = static_cast<uint32_t>(model_->tensors.size());
+  if (xnn_create_subgraph(num_tensors, 0, &subgraph) != xnn_status_success) {
+    *error = model_->source + ": xnn_create_subgraph failed";
+    return false;
+  }
+  std::map<int, uint32_t> ids;
+  std::vector<xnn_external_value> externals;
+  std::string failure;
+  auto value = [&](int t) -> uint32_t {
+    auto it = ids.find(t);
+    if (it != ids.end()) return it->second;
+    const Tensor& tensor = model_->tensors[t];
+    const std::vector<size_t> dims = XnnDims(t);
+    uint32_t id = XNN_INVALID_VALUE_ID;
+    uint32_t flags = 0;
+    uint32_t external_id = XNN_INVALID_VALUE_ID;
+    const void* data = nullptr;
+    if (tensor.is_constant) {
+      data = tensor.data.data();
+    } else if (buffers_.count(t)) {
+      external_id = static_cast<uint32_t>(t);
+      flags = producer_segment_[t] == segment ? XNN_VALUE_FLAG_EXTERNAL_OUTPUT
+                                              : XNN_VALUE_FLAG_EXTERNAL_INPUT;
+      externals.push_back({external_id, buffers_[t].data()});
+    }
+    if (xnn_define_tensor_value(subgraph, xnn_datatype_fp32, dims.size(), dims.data(), data,
+                                external_id, flags, &id) != xnn_status_success) {
+      failure = "cannot define tensor '" + tensor.name + "'";
+      return XNN_INVALID_VALUE_ID;
+    }
+    ids[t] = id;
+    return id;
+  };
+  auto static_1d = [&](const std::vector<float>& values) {
+    uint32_t id = XNN_INVALID_VALUE_ID;
+    const size_t dims[1] = {values.size()};
+    xnn_define_tensor_value(subgraph, xnn_datatype_fp32, 1, dims, values.data(),
+                            XNN_INVALID_VALUE_ID, 0, &id);
+    return id;
+  };
+  for (const Op* op : ops) {
+    xnn_status status = xnn_status_success;
+    const uint32_t y = value(op->outputs[0]);
+    const float lo = op->clamp.min, hi = op->clamp.max;
+    switch (op->type) {
+      case OpType::kConv2D:
+      case OpType::kDepthwiseConv2D: {
+        const Tensor& w = model_->tensors[op->inputs[1]];
+        const int channels_out = op->type == OpType::kConv2D ? w.shape[0] : w.shape[3];
+        uint32_t bias;
+        if (op->inputs[2] >= 0) {
+          bias = value(op->inputs[2]);
+        } else {
+          zero_biases_.emplace_back(static_cast<size_t>(channels_out), 0.0f);
+          bias = static_1d(zero_biases_.back());
+        }
+        const uint32_t x = value(op->inputs[0]), f = value(op->inputs[1]);
+        const int channels_in = model_->tensors[op->inputs[0]].shape[3];
+        if (op->type == OpType::kConv2D) {
+          status = xnn_define_convolution_2d(
+              subgraph, op->pad_top, op->pad_right, op->pad_bottom, op->pad_left, op->kernel_h,
+              op->kernel_w, op->stride_h, op->stride_w, op->dilation_h, op->dilation_w, 1,
+              channels_in, channels_out, lo, hi, x, f, bias, y, 0);
+        } else {
+          status = xnn_define_depthwise_convolution_2d(
+              subgraph, op->pad_top, op->pad_right, op->pad_bottom, op->pad_left, op->kernel_h,
+              op->kernel_w, op->stride_h, op->stride_w, op->dilation_h, op->dilation_w,
+              op->depth_multiplier, channels_in, lo, hi, x, f, bias, y, 0);
+        }
+        break;
+      }
+      case OpType::kFullyConnected: {
+        const uint32_t x = value(op->inputs[0]), f = value(op->inputs[1]);
+        const uint32_t b = op->inputs[2] >= 0 ? value(op->inputs[2]) : XNN_INVALID_VALUE_ID;
+        status = xnn_define_fully_connected(subgraph, lo, hi, x, f, b, y,
+                                            XNN_FLAG_TENSORFLOW_RESHAPE_2D);
+        break;
+      }
+      case OpType::kAdd:
+        status = xnn_define_add2(subgraph, lo, hi, value(op->inputs[0]), value(op->inputs[1]), y,
+                                 0);
+        break;
+      case OpType::kPRelu: {
+        const Tensor& alpha = model_->tensors[op->inputs[1]];
+        const uint32_t x = value(op->inputs[0]);
+        status = xnn_define_prelu(subgraph, x, static_1d(alpha.data), y, 0);
+        break;
+      }
+      case OpType::kMaxPool2D:
+        status = xnn_define_max_pooling_2d(subgraph, op->pad_top, op->pad_right, op->pad_bottom,
+                                           op->pad_left, op->kernel_h, op->kernel_w, op->stride_h,
+                                           op->stride_w, 1, 1, lo, hi, value(op->inputs[0]), y, 0);
+        break;
+      case OpType::kReshape: {
+        const std::vector<size_t> dims = XnnDims(op->outputs[0]);
+        status = xnn_define_static_reshape(subgraph, dims.size(), dims.data(),
+                                           value(op->inputs[0]), y, 0);
+        break;
+      }
+      case OpType::kPad: {
+        std::vector<size_t> before(op->pad_before.begin(), op->pad_before.end());
+        std::vector<size_t> after(op->pad_after.begin(), op->pad_after.end());
+        status = xnn_define_static_constant_pad(subgraph, before.data(), after.data(), 0.0f,
+                                                value(op->inputs[0]), y, 0);
+        break;
+      }
+      case OpType::kResizeBilinear: {
+        const Tensor& out = model_->tensors[op->outputs[0]];
+        uint32_t flags = 0;
+        if (op->align_corners) flags = XNN_FLAG_ALIGN_CORNERS;
+        else if (!op->half_pixel_centers) flags = XNN_FLAG_TENSORFLOW_LEGACY_MODE;
+        status = xnn_define_static_resize_bilinear_2d(subgraph, out.shape[1], out.shape[2],
+                                                      value(op->inputs[0]), y, flags);
+        break;
+      }
+      case OpType::kLogistic:
+        status = xnn_define_sigmoid(subgraph, value(op->inputs[0]), y, 0);
+        break;
+      case OpType::kMean:
+        status = xnn_define_global_average_pooling_2d(
+            subgraph, -std::numeric_limits<float>::infinity(),
+            std::numeric_limits<float>::infinity(), value(op->inputs[0]), y, 0);
+        break;
+      case OpType::kConcatenation:
+        status = xnn_status_invalid_parameter;
+        break;
+    }
+    if (!failure.empty() || status != xnn_status_success) {
+      *error = model_->source + ": XNNPACK rejected " + OpTypeName(op->type) + " writing '" +
+               model_->tensors[op->outputs[0]].name + "'" +
+               (failure.empty() ? "" : ": " + failure);
+      xnn_delete_subgraph(subgraph);
+      return false;
+    }
+  }
+  Step step;
+  const xnn_status created =
+      xnn_create_runtime_v2(subgraph, pool ? pool->get() : nullptr, 0, &step.runtime);
+  xnn_delete_subgraph(subgraph);
+  if (created != xnn_status_success) {
+    *error = model_->source + ": xnn_create_runtime failed (status " + std::to_string(created) +
+             ")";
+    return false;
+  }
+  steps_.push_back(step);
+  if (xnn_setup_runtime(step.runtime, externals.size(), externals.data()) != xnn_status_success) {
+    *error = model_->source + ": xnn_setup_runtime failed";
+    return false;
+  }
+  return true;
+}
+
+bool XnnExecutor::Invoke(std::string* error) {
+  for (const Step& step : steps_) {
+    if (step.runtime) {
+      if (xnn_invoke_runtime(step.runtime) != xnn_status_success) {
+        *error = model_->source + ": xnn_invoke_runtime failed";
+        return false;
+      }
+      continue;
+    }
+    // Concatenation: rows of prod(shape[:axis]) outer blocks.
+    const Op& op = *step.concat;
+    const Tensor& out = model_->tensors[op.outputs[0]];
+    size_t outer = 1;
+    for (int d = 0; d < op.axis; ++d) outer *= static_cast<size_t>(out.shape[d]);
+    const size_t out_row = out.NumElements() / outer;
+    float* dst = buffers_.at(op.outputs[0]).data();
+    size_t offset = 0;
+    for (int t : op.inputs) {
+      const size_t row = model_->tensors[t].NumElements() / outer;
+      const float* src = model_->tensors[t].is_constant ? model_->tensors[t].data.data()
+                                                        : buffers_.at(t).data();
+      for (size_t o = 0; o < outer; ++o)
+        std::memcpy(dst + o * out_row + offset, src + o * row, row * sizeof(float));
+      offset += row;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool CreateXnnExecutor(std::shared_ptr<const Model> model, const ThreadPool* pool,
+                       std::unique_ptr<Executor>* out, std::string* error) {
+  auto executor = std::make_unique<XnnExecutor>(std::move(model));
+  if (!executor->Build(pool, error)) return false;
+  *out = std::move(executor);
+  return true;
+}
+
+}  // namespace wc::vision

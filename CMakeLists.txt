@@ -10,6 +10,8 @@ project(wristcompass VERSION 0.1.0 LANGUAGES C CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Imported targets found in a concern's folder must be visible to the shared library.
+set(CMAKE_FIND_PACKAGE_TARGETS_GLOBAL ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
@@ -18,7 +20,7 @@ option(WC_NATIVE "Tune for this CPU (-march=native)" ON)
 if(WC_NATIVE)
   add_compile_options(-march=native)
 endif()
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
@@ -67,7 +69,16 @@ get_property(_components GLOBAL PROPERTY WC_COMPONENTS)
 file(WRITE ${CMAKE_BINARY_DIR}/wc_empty.cc "// libwristcompass is the union of its components.\n")
 add_library(wristcompass SHARED ${CMAKE_BINARY_DIR}/wc_empty.cc)
 target_include_directories(wristcompass PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(wristcompass PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,${_components}>")
+# Every object of every component goes into the shared library (whole-archive);
+# listing the components again afterwards brings their own dependencies.
+set(_whole "")
+foreach(c ${_components})
+  list(APPEND _whole "$<TARGET_FILE:${c}>")
+endforeach()
+target_link_libraries(wristcompass
+  PRIVATE -Wl,--whole-archive ${_whole} -Wl,--no-whole-archive
+  PUBLIC ${_components})
+add_dependencies(wristcompass ${_components})
 
 foreach(front tools/wristcompass bench python)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${front}/CMakeLists.txt)

@@ -15,3 +15,10 @@ target_include_directories(wc_vision PRIVATE
   $<TARGET_PROPERTY:flatbuffers::flatbuffers,INTERFACE_INCLUDE_DIRECTORIES>)
 
 wc_test(vision_tflite_test SOURCES tflite_model_test.cc DEPS wc_vision)
+
+# The ATen oracle is for tests only: it stays out of libwristcompass.
+find_package(Torch REQUIRED)
+add_library(wc_vision_oracle STATIC aten_executor.cc)
+target_include_directories(wc_vision_oracle PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(wc_vision_oracle PUBLIC wc_vision ${TORCH_LIBRARIES})
+wc_test(vision_agreement_test SOURCES executor_agreement_test.cc DEPS wc_vision_oracle)

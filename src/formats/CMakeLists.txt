@@ -1,0 +1,6 @@
+# Outside formats: one file per family, a shared parsing layer, the registry.
+wc_component(formats
+  SOURCES io_util.cc hand_model.cc hot3d.cc aria_mps.cc epic_fields.cc taco.cc
+          hand_demos.cc trajectories.cc registry.cc
+  DEPS wc_data wc_geometry nlohmann_json::nlohmann_json)
+wc_test(hot3d_test SOURCES hot3d_test.cc DEPS wc_formats)

@@ -34,7 +34,6 @@ int main(int argc, char** argv) {
   std::stable_sort(commands.begin(), commands.end(),
                    [](const Command& a, const Command& b) { return a.order < b.order; });
   std::map<CLI::App*, std::function<int()>> runs;
-  std::vector<std::pair<CLI::App*, std::function<std::function<int()>(CLI::App*)>>> subs;
   for (const auto& c : commands) {
     CLI::App* sub = app.add_subcommand(c.name, "");
     runs[sub] = c.setup(sub);

@@ -1,0 +1,69 @@
+// Evaluation protocols and the paper's ablation (Table 1, supplement A).
+//
+// Protocols:
+//  * held-out subjects (the lead figure): subjects are dealt into k folds; for
+//    each fold a model is trained on the other subjects (with a frame-level
+//    80/20 split of THOSE subjects for early stopping) and predicts the fold's
+//    videos; all folds' predictions are evaluated together.
+//  * zero-shot test: train on all of TRAIN, evaluate on a separate TEST file.
+//  * paper (frame-level 80/20, stratified by subject): train on 80% of the
+//    frames, early-stop and evaluate on the other 20%, so windows of one video
+//    fall on both sides. Optimistic; reported beside the others for honesty.
+// Every neural row is trained with `seeds` seeds; rows report mean and sample
+// standard deviation of the pooled median over seeds.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "wristcompass/model.h"
+
+namespace wc {
+
+struct AblationParams {
+  int folds = 5;
+  int seeds = 5;
+  uint64_t seed = 0;            // first seed; folds are dealt with this seed
+  TrainParams train;            // epochs, patience, batch size ...
+  std::vector<int> windows = {32, 16, 12};
+  bool paper_protocol = true;   // also run the frame-level protocol
+  int jobs = 0;                 // trainings in parallel (0 = cores), 1 thread each
+  bool progress = true;
+};
+AblationParams DefaultAblationParams();
+
+struct AblationRow {
+  std::string method;    // e.g. "GRU W=12 (4D)"
+  std::string protocol;  // "held-out subjects", "zero-shot test", "paper frame-level 80/20"
+  ModelConfig config;
+  std::vector<double> seed_median_deg;        // pooled median, one per seed
+  std::vector<double> seed_video_median_deg;  // median of video medians
+  double mean_deg = 0, std_deg = 0;
+  double video_mean_deg = 0;
+  double constant_deg = 0;  // the constant baseline on the same frames
+  int frames = 0;
+};
+
+// Supplement A: the same GRU on 4D and on 126D, per held-out-subject fold.
+struct FoldRow {
+  int fold = 0;
+  int subjects = 0, frames = 0;
+  double gru4d_deg = 0, gru126d_deg = 0, delta_deg = 0;  // mean over seeds
+};
+
+struct AblationReport {
+  std::vector<AblationRow> rows;
+  std::vector<FoldRow> folds;
+  std::vector<std::string> notes;  // e.g. rows skipped for wrists-only data
+  double seconds = 0;
+  int trainings = 0;
+};
+
+// `test` may be null (no zero-shot rows).
+bool RunAblation(const Dataset& train, const Dataset* test,
+                 const AblationParams& params, AblationReport* report,
+                 std::string* error);
+std::string AblationText(const AblationReport& report);
+std::string AblationJson(const AblationReport& report);
+
+}  // namespace wc

@@ -1,0 +1,389 @@
+// The ablation: every method of Table 1 under the held-out-subject, zero-shot
+// and paper protocols, trained in parallel jobs (one thread each).
+#include "wristcompass/ablate.h"
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "wristcompass/eval.h"
+
+namespace wc {
+
+AblationParams DefaultAblationParams() { return AblationParams(); }
+
+namespace {
+
+const char* kHeldOut = "held-out subjects";
+const char* kZeroShot = "zero-shot test";
+const char* kPaper = "paper frame-level 80/20";
+
+struct Method {
+  std::string name;
+  ModelConfig config;
+  bool neural = true;
+  bool fold_4d = false, fold_126d = false;  // rows of supplement A
+};
+
+std::vector<Method> Methods(const AblationParams& p, bool wrists_only,
+                            std::vector<std::string>* notes) {
+  std::vector<Method> m;
+  ModelConfig c;
+  c.window = 1;
+  c.arch = Arch::kConstant;
+  m.push_back({"Constant-R baseline", c, false});
+  c.arch = Arch::kNearestNeighbour;
+  m.push_back({"NN retrieval (4D, static)", c, false});
+  if (!wrists_only) {
+    c.arch = Arch::kMlp;
+    c.features.kind = FeatureKind::k126D;
+    m.push_back({"MLP, 42 joints (126D)", c, true});
+  }
+  for (int w : p.windows) {
+    ModelConfig g;
+    g.window = w;
+    Method row{"GRU W=" + std::to_string(w) + " (4D)", g, true};
+    row.fold_4d = (w == 12);
+    m.push_back(row);
+  }
+  ModelConfig abs;
+  abs.target = TargetMode::kAbsolute;
+  m.push_back({"GRU W=12 (4D), absolute targets", abs, true});
+  if (!wrists_only) {
+    ModelConfig g;
+    g.features.kind = FeatureKind::k126D;
+    Method row{"GRU W=12 (126D)", g, true};
+    row.fold_126d = true;
+    m.push_back(row);
+  } else {
+    notes->push_back("wrists-only data: the 126D rows (MLP, GRU 126D, supplement A) were skipped");
+  }
+  return m;
+}
+
+// One training and its predictions on the evaluation sequences.
+struct Job {
+  int method = 0, seed = 0, fold = -1;
+  std::string protocol;
+  const Dataset* eval_data = nullptr;     // the dataset the predictions index
+  std::vector<int> eval_sequences;        // indices into *eval_data
+  // Training input: sequences of the training file (Train), or explicit
+  // frame refs (TrainOnSplit). Subsets are made in the worker, not up front.
+  std::vector<int> train_sequences;
+  bool train_all = false;
+  std::vector<FrameRef> train_refs, val_refs;
+  bool use_refs = false;
+  // Output: per eval sequence, per frame.
+  std::vector<std::vector<std::optional<Mat3>>> pred;
+  std::string error;
+  double seconds = 0, val_deg = 0;
+};
+
+Dataset WithPredictions(const Dataset& ref, const std::vector<const Job*>& jobs,
+                        const std::vector<FrameRef>* only) {
+  Dataset d = ref;
+  for (auto& s : d.sequences)
+    for (auto& f : s.frames) f.world_R_cam.reset();
+  for (const Job* j : jobs)
+    for (size_t k = 0; k < j->eval_sequences.size(); ++k) {
+      auto& frames = d.sequences[j->eval_sequences[k]].frames;
+      for (size_t i = 0; i < frames.size(); ++i) frames[i].world_R_cam = j->pred[k][i];
+    }
+  if (only) {  // keep predictions on the listed frames only
+    Dataset masked = d;
+    for (auto& s : masked.sequences)
+      for (auto& f : s.frames) f.world_R_cam.reset();
+    for (const FrameRef& r : *only)
+      masked.sequences[r.sequence].frames[r.frame].world_R_cam =
+          d.sequences[r.sequence].frames[r.frame].world_R_cam;
+    return masked;
+  }
+  return d;
+}
+
+}  // namespace
+
+bool RunAblation(const Dataset& data, const Dataset* test,
+                 const AblationParams& params, AblationReport* report,
+                 std::string* error) {
+  *report = AblationReport();
+  const auto t0 = std::chrono::steady_clock::now();
+  if (params.seeds < 1) {
+    *error = "--seeds must be at least 1";
+    return false;
+  }
+  const bool wrists_only = data.wrists_only || (test && test->wrists_only);
+  const std::vector<Method> methods = Methods(params, wrists_only, &report->notes);
+  std::vector<std::vector<int>> folds;
+  if (params.folds >= 2) {
+    folds = SubjectFolds(data, params.folds, params.seed);
+    if (static_cast<int>(folds.size()) < params.folds) {
+      *error = "cannot make " + std::to_string(params.folds) + " subject folds: the data has fewer subjects";
+      return false;
+    }
+  }
+  // Paper protocol split (shared by every method and seed).
+  std::vector<FrameRef> cand, paper_train, paper_val;
+  for (int s = 0; s < static_cast<int>(data.sequences.size()); ++s)
+    for (int f = 0; f < static_cast<int>(data.sequences[s].frames.size()); ++f)
+      if (data.sequences[s].frames[f].world_R_cam) cand.push_back({s, f});
+  FrameLevelSplit(cand, data, 0.2, params.seed, &paper_train, &paper_val);
+
+  std::vector<Job> jobs;
+  std::vector<int> all_seq(data.sequences.size());
+  for (size_t i = 0; i < all_seq.size(); ++i) all_seq[i] = static_cast<int>(i);
+  for (int mi = 0; mi < static_cast<int>(methods.size()); ++mi) {
+    const Method& m = methods[mi];
+    const int seeds = m.neural ? params.seeds : 1;
+    for (int s = 0; s < seeds; ++s) {
+      for (int f = 0; f < static_cast<int>(folds.size()); ++f) {
+        Job j;
+        j.method = mi;
+        j.seed = s;
+        j.fold = f;
+        j.protocol = kHeldOut;
+        j.eval_data = &data;
+        j.eval_sequences = folds[f];
+        std::vector<int> rest;
+        std::vector<bool> held(data.sequences.size(), false);
+        for (int i : folds[f]) held[i] = true;
+        for (int i : all_seq)
+          if (!held[i]) rest.push_back(i);
+        j.train_sequences = std::move(rest);
+        jobs.push_back(std::move(j));
+      }
+      if (test) {
+        Job j;
+        j.method = mi;
+        j.seed = s;
+        j.protocol = kZeroShot;
+        j.eval_data = test;
+        j.eval_sequences.resize(test->sequences.size());
+        for (size_t i = 0; i < test->sequences.size(); ++i) j.eval_sequences[i] = static_cast<int>(i);
+        j.train_all = true;
+        jobs.push_back(std::move(j));
+      }
+      const bool paper_row = m.config.arch == Arch::kConstant ||
+                             (m.config.arch == Arch::kGru && m.config.window == 12 &&
+                              m.config.features.kind == FeatureKind::k4D &&
+                              m.config.target == TargetMode::kRelative);
+      if (params.paper_protocol && paper_row) {
+        Job j;
+        j.method = mi;
+        j.seed = s;
+        j.protocol = kPaper;
+        j.eval_data = &data;
+        j.eval_sequences = all_seq;
+        j.use_refs = true;
+        j.train_refs = paper_train;
+        j.val_refs = paper_val;
+        jobs.push_back(std::move(j));
+      }
+    }
+  }
+  if (jobs.empty()) {
+    *error = "nothing to run: give --folds >= 2 or --test";
+    return false;
+  }
+
+  const int workers = std::max(1, std::min<int>(params.jobs > 0 ? params.jobs
+                                                : std::max(1u, std::thread::hardware_concurrency()),
+                                                static_cast<int>(jobs.size())));
+  std::atomic<size_t> next{0}, done{0};
+  std::mutex log_mutex;
+  auto work = [&]() {
+    for (size_t k; (k = next++) < jobs.size();) {
+      Job& j = jobs[k];
+      const Method& m = methods[j.method];
+      TrainParams tp = params.train;
+      tp.seed = params.seed + 1000 * j.seed;
+      tp.threads = 1;
+      tp.progress = false;
+      tp.ensemble = 1;
+      Model model;
+      TrainSummary summary;
+      bool ok;
+      if (j.use_refs) {
+        ok = TrainOnSplit(data, j.train_refs, j.val_refs, m.config, tp, &model, &summary, &j.error);
+      } else if (j.train_all) {
+        ok = Train(data, m.config, tp, &model, &summary, &j.error);
+      } else {
+        ok = Train(Subset(data, j.train_sequences), m.config, tp, &model, &summary, &j.error);
+      }
+      if (ok) {
+        for (int si : j.eval_sequences) j.pred.push_back(model.Predict(j.eval_data->sequences[si]));
+      }
+      j.seconds = summary.seconds;
+      j.val_deg = summary.best_val_deg;
+      const size_t n = ++done;
+      if (params.progress) {
+        std::lock_guard<std::mutex> lock(log_mutex);
+        std::fprintf(stderr, "ablate: [%zu/%zu] %-34s %-24s seed %d%s: %s, %.1f s\n", n, jobs.size(),
+                     m.name.c_str(), j.protocol.c_str(), j.seed,
+                     j.fold >= 0 ? (" fold " + std::to_string(j.fold + 1)).c_str() : "",
+                     ok ? ("val " + std::to_string(j.val_deg).substr(0, 5) + " deg").c_str()
+                        : j.error.c_str(),
+                     j.seconds);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  for (const Job& j : jobs)
+    if (!j.error.empty()) {
+      *error = methods[j.method].name + ": " + j.error;
+      return false;
+    }
+  report->trainings = static_cast<int>(jobs.size());
+
+  // Aggregate rows: per method and protocol, per seed, one evaluation.
+  for (const char* protocol : {kHeldOut, kZeroShot, kPaper}) {
+    for (int mi = 0; mi < static_cast<int>(methods.size()); ++mi) {
+      AblationRow row;
+      row.method = methods[mi].name;
+      row.protocol = protocol;
+      row.config = methods[mi].config;
+      for (int s = 0; s < params.seeds; ++s) {
+        std::vector<const Job*> js;
+        for (const Job& j : jobs)
+          if (j.method == mi && j.seed == s && j.protocol == protocol) js.push_back(&j);
+        if (js.empty()) continue;
+        const Dataset& ref = *js[0]->eval_data;
+        const bool paper = std::string(protocol) == kPaper;
+        Dataset pred = WithPredictions(ref, js, paper ? &paper_val : nullptr);
+        EvalReport r;
+        if (!Evaluate(ref, pred, &r, error)) return false;
+        row.seed_median_deg.push_back(r.median_deg);
+        row.seed_video_median_deg.push_back(r.video_median_deg);
+        row.constant_deg = r.constant_median_deg;
+        row.frames = r.frames;
+      }
+      if (row.seed_median_deg.empty()) continue;
+      row.mean_deg = MeanOf(row.seed_median_deg);
+      row.std_deg = StdOf(row.seed_median_deg);
+      row.video_mean_deg = MeanOf(row.seed_video_median_deg);
+      report->rows.push_back(row);
+    }
+  }
+  // Supplement A: per fold, GRU 4D vs GRU 126D on that fold's videos.
+  int m4 = -1, m126 = -1;
+  for (int mi = 0; mi < static_cast<int>(methods.size()); ++mi) {
+    if (methods[mi].fold_4d) m4 = mi;
+    if (methods[mi].fold_126d) m126 = mi;
+  }
+  if (m4 >= 0 && m126 >= 0) {
+    for (int f = 0; f < static_cast<int>(folds.size()); ++f) {
+      FoldRow fr;
+      fr.fold = f;
+      std::vector<double> a, b;
+      for (int s = 0; s < params.seeds; ++s) {
+        for (int mi : {m4, m126}) {
+          for (const Job& j : jobs) {
+            if (j.method != mi || j.seed != s || j.fold != f || j.protocol != kHeldOut) continue;
+            Dataset pred = WithPredictions(data, {&j}, nullptr);
+            EvalReport r;
+            if (!Evaluate(Subset(data, folds[f]), pred, &r, error)) return false;
+            (mi == m4 ? a : b).push_back(r.median_deg);
+            fr.frames = r.frames;
+          }
+        }
+      }
+      std::vector<std::string> subjects;
+      for (int i : folds[f]) subjects.push_back(data.sequences[i].subject);
+      std::sort(subjects.begin(), subjects.end());
+      fr.subjects = static_cast<int>(std::unique(subjects.begin(), subjects.end()) - subjects.begin());
+      fr.gru4d_deg = MeanOf(a);
+      fr.gru126d_deg = MeanOf(b);
+      fr.delta_deg = fr.gru4d_deg - fr.gru126d_deg;
+      report->folds.push_back(fr);
+    }
+  }
+  report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return true;
+}
+
+std::string AblationText(const AblationReport& r) {
+  std::ostringstream o;
+  char buf[256];
+  std::string protocol;
+  for (const AblationRow& row : r.rows) {
+    if (row.protocol != protocol) {
+      protocol = row.protocol;
+      std::snprintf(buf, sizeof buf, "\n%s (%d frames)\n  %-36s %18s %10s %9s\n", protocol.c_str(),
+                    row.frames, "method", "geodesic (deg)", "video med", "seeds");
+      o << buf;
+    }
+    char val[64];
+    if (row.seed_median_deg.size() > 1)
+      std::snprintf(val, sizeof val, "%.2f +- %.2f", row.mean_deg, row.std_deg);
+    else
+      std::snprintf(val, sizeof val, "%.2f", row.mean_deg);
+    std::snprintf(buf, sizeof buf, "  %-36s %18s %10.2f %9zu\n", row.method.c_str(), val,
+                  row.video_mean_deg, row.seed_median_deg.size());
+    o << buf;
+  }
+  if (!r.folds.empty()) {
+    o << "\nSupplement A: GRU W=12, 4D vs 126D, per held-out-subject fold (mean over seeds)\n";
+    std::snprintf(buf, sizeof buf, "  %-6s %9s %8s %10s %10s %8s\n", "fold", "subjects", "frames", "4D (deg)",
+                  "126D (deg)", "delta");
+    o << buf;
+    int wins = 0;
+    std::vector<double> a, b;
+    for (const FoldRow& f : r.folds) {
+      std::snprintf(buf, sizeof buf, "  %-6d %9d %8d %10.2f %10.2f %+8.2f\n", f.fold, f.subjects, f.frames,
+                    f.gru4d_deg, f.gru126d_deg, f.delta_deg);
+      o << buf;
+      wins += f.delta_deg < 0;
+      a.push_back(f.gru4d_deg);
+      b.push_back(f.gru126d_deg);
+    }
+    std::snprintf(buf, sizeof buf, "  %-6s %9s %8s %10.2f %10.2f %+8.2f   (4D wins %d of %zu folds)\n",
+                  "mean", "", "", MeanOf(a), MeanOf(b), MeanOf(a) - MeanOf(b), wins, r.folds.size());
+    o << buf;
+  }
+  for (const auto& n : r.notes) o << "note: " << n << "\n";
+  std::snprintf(buf, sizeof buf, "(%d trainings, %.0f s)\n", r.trainings, r.seconds);
+  o << buf;
+  return o.str();
+}
+
+std::string AblationJson(const AblationReport& r) {
+  nlohmann::json j;
+  nlohmann::json rows = nlohmann::json::array();
+  for (const AblationRow& row : r.rows)
+    rows.push_back({{"method", row.method},
+                    {"protocol", row.protocol},
+                    {"arch", ArchName(row.config.arch)},
+                    {"features", FeatureName(row.config.features.kind)},
+                    {"window", row.config.window},
+                    {"target", TargetModeName(row.config.target)},
+                    {"seed_median_deg", row.seed_median_deg},
+                    {"seed_video_median_deg", row.seed_video_median_deg},
+                    {"mean_deg", row.mean_deg},
+                    {"std_deg", row.std_deg},
+                    {"video_mean_deg", row.video_mean_deg},
+                    {"constant_deg", row.constant_deg},
+                    {"frames", row.frames}});
+  j["rows"] = rows;
+  nlohmann::json folds = nlohmann::json::array();
+  for (const FoldRow& f : r.folds)
+    folds.push_back({{"fold", f.fold},
+                     {"subjects", f.subjects},
+                     {"frames", f.frames},
+                     {"gru4d_deg", f.gru4d_deg},
+                     {"gru126d_deg", f.gru126d_deg},
+                     {"delta_deg", f.delta_deg}});
+  j["folds"] = folds;
+  j["notes"] = r.notes;
+  j["trainings"] = r.trainings;
+  j["seconds"] = r.seconds;
+  return j.dump(1) + "\n";
+}
+
+}  // namespace wc

@@ -1,0 +1,276 @@
+// Procrustes-aligned evaluation of predicted camera rotations (see eval.h).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <sstream>
+
+#include "wristcompass/eval.h"
+#include "wristcompass/geometry.h"
+
+namespace wc {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const size_t n = v.size();
+  std::nth_element(v.begin(), v.begin() + n / 2, v.end());
+  const double hi = v[n / 2];
+  if (n % 2) return hi;
+  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + n / 2));
+}
+
+double MeanOf(const std::vector<double>& v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  return std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+}
+
+double StdOf(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  const double m = MeanOf(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / (v.size() - 1));
+}
+
+namespace {
+
+struct Pooled {
+  std::vector<double> err, constant;
+  int videos = 0;
+};
+
+// Errors of a set of predictions against ground truth after one alignment.
+std::vector<double> AlignedErrors(const std::vector<Mat3>& pred,
+                                  const std::vector<Mat3>& gt, Mat3* G) {
+  *G = ProcrustesAlign(pred, gt);
+  std::vector<double> e(pred.size());
+  for (size_t i = 0; i < pred.size(); ++i)
+    e[i] = GeodesicDistanceDeg(*G * pred[i], gt[i]);
+  return e;
+}
+
+}  // namespace
+
+bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report,
+              std::string* error) {
+  *report = EvalReport();
+  Pooled all;
+  std::vector<double> blended_all, yaw_all, pitch_all, roll_all;
+  std::map<std::string, Pooled> by_activity, by_subject;
+  int matched_videos = 0;
+  for (const Sequence& ts : truth.sequences) {
+    const int p = pred.Find(ts.video);
+    if (p < 0) continue;
+    ++matched_videos;
+    const Sequence& ps = pred.sequences[p];
+    std::map<int64_t, const Frame*> pred_by_index;
+    for (const Frame& f : ps.frames)
+      if (f.world_R_cam) pred_by_index[f.index] = &f;
+    VideoEval v;
+    v.video = ts.video;
+    v.subject = ts.subject;
+    v.activity = ts.activity;
+    std::vector<Mat3> P, T, T_all;
+    std::vector<const Mat3*> P_all;  // nullptr where no prediction
+    for (const Frame& f : ts.frames) {
+      if (!f.world_R_cam) continue;
+      T_all.push_back(*f.world_R_cam);
+      auto it = pred_by_index.find(f.index);
+      P_all.push_back(it == pred_by_index.end() ? nullptr : &*it->second->world_R_cam);
+      if (it == pred_by_index.end()) continue;
+      P.push_back(*it->second->world_R_cam);
+      T.push_back(*f.world_R_cam);
+      v.frame_index.push_back(static_cast<int>(f.index));
+    }
+    v.gt_frames = static_cast<int>(T_all.size());
+    report->gt_frames += v.gt_frames;
+    v.frames = static_cast<int>(P.size());
+    if (v.frames > 0) {
+      v.error_deg = AlignedErrors(P, T, &v.gtworld_R_predworld);
+      // Constant baseline: the best single rotation for these frames.
+      const Mat3 C = GeodesicMedian(T);
+      for (const Mat3& t : T) v.constant_error_deg.push_back(GeodesicDistanceDeg(C, t));
+      for (size_t i = 0; i < P.size(); ++i) {
+        // Error rotation in the gt camera frame: cam_gt_R_cam_pred.
+        const Mat3 E = T[i].transpose() * v.gtworld_R_predworld * P[i];
+        const YawPitchRoll ypr = ToYawPitchRoll(E);
+        v.yaw_deg.push_back(std::abs(RadToDeg(ypr.yaw)));
+        v.pitch_deg.push_back(std::abs(RadToDeg(ypr.pitch)));
+        v.roll_deg.push_back(std::abs(RadToDeg(ypr.roll)));
+      }
+      v.median_deg = Median(v.error_deg);
+      v.constant_median_deg = Median(v.constant_error_deg);
+      // Blended: frames without a prediction take the mean prediction.
+      const Mat3 fill = ChordalMean(P);
+      std::vector<Mat3> B(T_all.size());
+      for (size_t i = 0; i < T_all.size(); ++i) B[i] = P_all[i] ? *P_all[i] : fill;
+      Mat3 Gb;
+      const std::vector<double> be = AlignedErrors(B, T_all, &Gb);
+      v.blended_median_deg = Median(be);
+      blended_all.insert(blended_all.end(), be.begin(), be.end());
+      for (Pooled* g : {&all, &by_activity[ts.activity], &by_subject[ts.subject]}) {
+        g->err.insert(g->err.end(), v.error_deg.begin(), v.error_deg.end());
+        g->constant.insert(g->constant.end(), v.constant_error_deg.begin(),
+                           v.constant_error_deg.end());
+        ++g->videos;
+      }
+      yaw_all.insert(yaw_all.end(), v.yaw_deg.begin(), v.yaw_deg.end());
+      pitch_all.insert(pitch_all.end(), v.pitch_deg.begin(), v.pitch_deg.end());
+      roll_all.insert(roll_all.end(), v.roll_deg.begin(), v.roll_deg.end());
+    }
+    report->per_video.push_back(std::move(v));
+  }
+  if (matched_videos == 0) {
+    *error = "no video of the predictions matches a video of the ground truth";
+    return false;
+  }
+  if (all.err.empty()) {
+    *error = "no frame has both ground truth and a prediction";
+    return false;
+  }
+  report->frames = static_cast<int>(all.err.size());
+  report->median_deg = Median(all.err);
+  report->constant_median_deg = Median(all.constant);
+  std::vector<double> vmed, vconst, vblend;
+  for (const VideoEval& v : report->per_video) {
+    if (v.frames == 0) continue;
+    ++report->videos;
+    vmed.push_back(v.median_deg);
+    vconst.push_back(v.constant_median_deg);
+    vblend.push_back(v.blended_median_deg);
+  }
+  report->video_median_deg = Median(vmed);
+  report->constant_video_median_deg = Median(vconst);
+  report->blended_median_deg = Median(blended_all);
+  report->blended_video_median_deg = Median(vblend);
+  report->coverage = report->gt_frames ? double(report->frames) / report->gt_frames : 0;
+  report->yaw_median_deg = Median(yaw_all);
+  report->pitch_median_deg = Median(pitch_all);
+  report->roll_median_deg = Median(roll_all);
+  auto fill_groups = [](const std::map<std::string, Pooled>& in,
+                        std::map<std::string, GroupEval>* out) {
+    for (const auto& [name, g] : in) {
+      GroupEval e;
+      e.frames = static_cast<int>(g.err.size());
+      e.videos = g.videos;
+      e.median_deg = Median(g.err);
+      e.constant_median_deg = Median(g.constant);
+      (*out)[name] = e;
+    }
+  };
+  fill_groups(by_activity, &report->per_activity);
+  fill_groups(by_subject, &report->per_subject);
+  return true;
+}
+
+namespace {
+
+// JSON has no NaN: an undefined figure is written as null.
+nlohmann::json Num(double x) {
+  if (!std::isfinite(x)) return nullptr;
+  return std::round(x * 1e4) / 1e4;
+}
+
+nlohmann::json NumVec(const std::vector<double>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double x : v) a.push_back(Num(x));
+  return a;
+}
+
+nlohmann::json Groups(const std::map<std::string, GroupEval>& g) {
+  nlohmann::json o = nlohmann::json::object();
+  for (const auto& [name, e] : g)
+    o[name] = {{"frames", e.frames},
+               {"videos", e.videos},
+               {"median_deg", Num(e.median_deg)},
+               {"constant_median_deg", Num(e.constant_median_deg)}};
+  return o;
+}
+
+}  // namespace
+
+std::string EvalReportJson(const EvalReport& r, bool per_frame) {
+  nlohmann::json j;
+  j["median_deg"] = Num(r.median_deg);
+  j["video_median_deg"] = Num(r.video_median_deg);
+  j["constant_median_deg"] = Num(r.constant_median_deg);
+  j["constant_video_median_deg"] = Num(r.constant_video_median_deg);
+  j["frames"] = r.frames;
+  j["videos"] = r.videos;
+  j["gt_frames"] = r.gt_frames;
+  j["coverage"] = Num(r.coverage);
+  j["blended"] = {{"median_deg", Num(r.blended_median_deg)},
+                  {"video_median_deg", Num(r.blended_video_median_deg)}};
+  j["per_axis"] = {{"yaw_median_deg", Num(r.yaw_median_deg)},
+                   {"pitch_median_deg", Num(r.pitch_median_deg)},
+                   {"roll_median_deg", Num(r.roll_median_deg)}};
+  j["per_activity"] = Groups(r.per_activity);
+  j["per_subject"] = Groups(r.per_subject);
+  nlohmann::json vids = nlohmann::json::array();
+  for (const VideoEval& v : r.per_video) {
+    nlohmann::json o = {{"video", v.video},
+                        {"subject", v.subject},
+                        {"activity", v.activity},
+                        {"frames", v.frames},
+                        {"gt_frames", v.gt_frames},
+                        {"median_deg", Num(v.frames ? v.median_deg : NAN)},
+                        {"constant_median_deg", Num(v.frames ? v.constant_median_deg : NAN)},
+                        {"blended_median_deg", Num(v.frames ? v.blended_median_deg : NAN)}};
+    const QuatWxyz q = MatrixToQuat(v.gtworld_R_predworld);
+    o["gtworld_R_predworld_wxyz"] = {q.w, q.x, q.y, q.z};
+    if (per_frame) {
+      o["frame"] = v.frame_index;
+      o["error_deg"] = NumVec(v.error_deg);
+      o["constant_error_deg"] = NumVec(v.constant_error_deg);
+      o["yaw_error_deg"] = NumVec(v.yaw_deg);
+      o["pitch_error_deg"] = NumVec(v.pitch_deg);
+      o["roll_error_deg"] = NumVec(v.roll_deg);
+    }
+    vids.push_back(o);
+  }
+  j["per_video"] = vids;
+  return j.dump(1) + "\n";
+}
+
+std::string EvalReportText(const EvalReport& r) {
+  std::ostringstream o;
+  char buf[256];
+  auto line = [&](const char* name, double a, double b) {
+    std::snprintf(buf, sizeof buf, "  %-34s %9.2f %12.2f\n", name, a, b);
+    o << buf;
+  };
+  std::snprintf(buf, sizeof buf,
+                "WristCompass evaluation: %d videos, %d frames evaluated of %d with ground truth (%.0f%%)\n",
+                r.videos, r.frames, r.gt_frames, 100.0 * r.coverage);
+  o << buf;
+  std::snprintf(buf, sizeof buf, "  %-34s %9s %12s\n", "geodesic error (deg)", "model", "constant-R");
+  o << buf;
+  line("median over frames", r.median_deg, r.constant_median_deg);
+  line("median of per-video medians", r.video_median_deg, r.constant_video_median_deg);
+  std::snprintf(buf, sizeof buf, "  %-34s %9.2f\n", "blended, all gt frames (supp. C)", r.blended_median_deg);
+  o << buf;
+  std::snprintf(buf, sizeof buf, "  per axis (median |error|): yaw %.2f  pitch %.2f  roll %.2f\n",
+                r.yaw_median_deg, r.pitch_median_deg, r.roll_median_deg);
+  o << buf;
+  auto groups = [&](const char* title, const std::map<std::string, GroupEval>& g) {
+    if (g.size() <= 1) return;
+    int beats = 0;
+    for (const auto& kv : g) beats += kv.second.median_deg < kv.second.constant_median_deg;
+    std::snprintf(buf, sizeof buf, "  per %s (model beats constant on %d of %zu):\n", title, beats, g.size());
+    o << buf;
+    for (const auto& [name, e] : g) {
+      std::snprintf(buf, sizeof buf, "    %-24s %6d frames %9.2f %12.2f\n",
+                    name.empty() ? "(none)" : name.c_str(), e.frames, e.median_deg,
+                    e.constant_median_deg);
+      o << buf;
+    }
+  };
+  groups("activity", r.per_activity);
+  groups("subject", r.per_subject);
+  return o.str();
+}
+
+}  // namespace wc

@@ -1,0 +1,127 @@
+// Tests of the evaluation: alignment invariance, the constant baseline,
+// blended scoring, per-axis decomposition and group summaries.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "wristcompass/eval.h"
+
+namespace wc {
+namespace {
+
+Mat3 Rot(double yaw, double pitch, double roll) {
+  return FromYawPitchRoll({DegToRad(yaw), DegToRad(pitch), DegToRad(roll)});
+}
+
+// One video whose gt yaw sweeps +-30 degrees.
+Dataset SweepVideo(const std::string& name, const std::string& subject,
+                   const std::string& activity, int n) {
+  Dataset d;
+  Sequence s;
+  s.video = name;
+  s.subject = subject;
+  s.activity = activity;
+  for (int i = 0; i < n; ++i) {
+    Frame f;
+    f.index = i;
+    f.time = i / 30.0;
+    f.world_R_cam = Rot(30.0 * std::sin(i * 0.1), 5.0 * std::cos(i * 0.07), 0);
+    s.frames.push_back(f);
+  }
+  d.sequences.push_back(s);
+  return d;
+}
+
+TEST(Median, OddEvenEmpty) {
+  EXPECT_DOUBLE_EQ(Median({3, 1, 2}), 2);
+  EXPECT_DOUBLE_EQ(Median({4, 1, 3, 2}), 2.5);
+  EXPECT_TRUE(std::isnan(Median({})));
+  EXPECT_NEAR(StdOf({1, 2, 3}), 1.0, 1e-12);
+}
+
+TEST(Evaluate, PerfectUpToGlobalRotationScoresZero) {
+  Dataset gt = SweepVideo("v", "s1", "stir", 200);
+  Dataset pred = gt;
+  const Mat3 G = Rot(70, -20, 40);  // prediction world differs by one rotation
+  for (auto& f : pred.sequences[0].frames) f.world_R_cam = G * *f.world_R_cam;
+  EvalReport r;
+  std::string err;
+  ASSERT_TRUE(Evaluate(gt, pred, &r, &err)) << err;
+  EXPECT_EQ(r.frames, 200);
+  EXPECT_LT(r.median_deg, 1e-6);
+  EXPECT_GT(r.constant_median_deg, 5.0);  // the sweep is far from constant
+  EXPECT_LT(r.yaw_median_deg, 1e-6);
+}
+
+TEST(Evaluate, ConstantPredictionEqualsConstantBaseline) {
+  Dataset gt = SweepVideo("v", "s1", "stir", 150);
+  Dataset pred = gt;
+  for (auto& f : pred.sequences[0].frames) f.world_R_cam = Rot(10, 0, 0);
+  EvalReport r;
+  std::string err;
+  ASSERT_TRUE(Evaluate(gt, pred, &r, &err)) << err;
+  EXPECT_NEAR(r.median_deg, r.constant_median_deg, 0.05);
+}
+
+TEST(Evaluate, YawOnlyErrorShowsOnYawAxis) {
+  Dataset gt = SweepVideo("v", "s1", "stir", 100);
+  Dataset pred = gt;
+  auto& frames = pred.sequences[0].frames;
+  for (size_t i = 0; i < frames.size(); ++i)  // alternating +-4 deg yaw error
+    frames[i].world_R_cam = *frames[i].world_R_cam * Rot(i % 2 ? 4 : -4, 0, 0);
+  EvalReport r;
+  std::string err;
+  ASSERT_TRUE(Evaluate(gt, pred, &r, &err)) << err;
+  EXPECT_NEAR(r.median_deg, 4.0, 0.3);
+  EXPECT_NEAR(r.yaw_median_deg, 4.0, 0.3);
+  EXPECT_LT(r.pitch_median_deg, 0.3);
+  EXPECT_LT(r.roll_median_deg, 0.3);
+}
+
+TEST(Evaluate, MissingPredictionsAreBlendedAndCoverageCounted) {
+  Dataset gt = SweepVideo("v", "s1", "stir", 100);
+  Dataset pred = gt;
+  for (int i = 0; i < 50; ++i) pred.sequences[0].frames[i].world_R_cam.reset();
+  EvalReport r;
+  std::string err;
+  ASSERT_TRUE(Evaluate(gt, pred, &r, &err)) << err;
+  EXPECT_EQ(r.frames, 50);
+  EXPECT_EQ(r.gt_frames, 100);
+  EXPECT_NEAR(r.coverage, 0.5, 1e-12);
+  EXPECT_LT(r.median_deg, 1e-6);
+  // Half the frames get one constant rotation: the blended error is positive.
+  EXPECT_GT(r.blended_median_deg, 0.5);
+}
+
+TEST(Evaluate, GroupsAndJsonKeys) {
+  Dataset gt = SweepVideo("a", "s1", "stir", 60);
+  Dataset b = SweepVideo("b", "s2", "brush", 60);
+  gt.sequences.push_back(b.sequences[0]);
+  Dataset pred = gt;
+  EvalReport r;
+  std::string err;
+  ASSERT_TRUE(Evaluate(gt, pred, &r, &err)) << err;
+  EXPECT_EQ(r.videos, 2);
+  ASSERT_EQ(r.per_activity.size(), 2u);
+  EXPECT_EQ(r.per_activity.at("brush").frames, 60);
+  const auto j = nlohmann::json::parse(EvalReportJson(r));
+  for (const char* k : {"median_deg", "video_median_deg", "constant_median_deg", "frames",
+                        "per_video", "per_activity", "per_subject", "per_axis", "blended"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["per_video"].size(), 2u);
+  EXPECT_EQ(j["per_video"][0]["error_deg"].size(), 60u);
+  EXPECT_NE(EvalReportText(r).find("per activity"), std::string::npos);
+}
+
+TEST(Evaluate, NoMatchingVideoIsAnError) {
+  Dataset gt = SweepVideo("a", "s1", "stir", 10);
+  Dataset pred = SweepVideo("zzz", "s1", "stir", 10);
+  EvalReport r;
+  std::string err;
+  EXPECT_FALSE(Evaluate(gt, pred, &r, &err));
+  EXPECT_NE(err.find("no video"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace wc

@@ -1,0 +1,32 @@
+// The inside of a wc::Model, shared by training, the model file and
+// prediction: configuration, feature statistics and the members' weights.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "model/weights.h"
+#include "wristcompass/model.h"
+
+namespace wc {
+
+struct Model::Impl {
+  ModelConfig config;
+  FeatureStats stats;
+  std::vector<Member> members;
+  // Built from `members` by Prepare(): ready-to-run networks.
+  std::vector<FusedGru> grus;
+  std::vector<FusedMlp> mlps;
+
+  // Builds the fused networks; false when the weights do not fit the config.
+  bool Prepare(std::string* error);
+  // Rotations (row-major 3x3, one row of 9 per window/frame) of member `m`
+  // for the normalised feature matrix of one video.
+  void RunMember(int m, const Eigen::MatrixXf& normalised,
+                 std::vector<Mat3>* rotations) const;
+};
+
+// Number of scalar parameters of one member of `config` (for reports).
+size_t CountParameters(const Member& member);
+
+}  // namespace wc

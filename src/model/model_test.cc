@@ -1,0 +1,298 @@
+// Tests of the models: the fused inference path against libtorch, the model
+// file (round trip and every kind of damage), training that learns, and the
+// baselines.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "model/model_impl.h"
+#include "model/torch_nets.h"
+#include "wristcompass/model.h"
+
+namespace wc {
+namespace {
+
+// Videos whose camera yaws and pitches while both wrists stay fixed in the
+// world, with small jitter: the camera-frame inter-wrist vector d_cam =
+// cam_R_world * d_world then carries the rotation, so a model must learn it.
+Dataset RotatingCameraData(int videos, int frames, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.003);
+  Dataset d;
+  for (int v = 0; v < videos; ++v) {
+    Sequence s;
+    s.video = "v" + std::to_string(v);
+    s.subject = "s" + std::to_string(v % 4);
+    s.activity = "synthetic";
+    const double phase = v * 0.7, amp = 15 + 2 * (v % 5);
+    for (int i = 0; i < frames; ++i) {
+      Frame f;
+      f.index = i;
+      f.time = i / 30.0;
+      const Mat3 world_R_cam = FromYawPitchRoll(
+          {DegToRad(amp * std::sin(0.08 * i + phase)), DegToRad(8 * std::cos(0.05 * i)), 0.0});
+      const Vec3 right_w(-0.2, 0.1, 0.45), left_w(0.2, 0.1, 0.45);
+      f.right.present = f.left.present = true;
+      for (int j = 0; j < kJointsPerHand; ++j) {
+        const Vec3 off(0.01 * j, 0.005 * j, 0);
+        f.right.joints[j] = world_R_cam.transpose() * (right_w + off) +
+                            Vec3(noise(rng), noise(rng), noise(rng));
+        f.left.joints[j] = world_R_cam.transpose() * (left_w - off) +
+                           Vec3(noise(rng), noise(rng), noise(rng));
+      }
+      f.world_R_cam = world_R_cam;
+      s.frames.push_back(f);
+    }
+    d.sequences.push_back(s);
+  }
+  return d;
+}
+
+TEST(FusedGru, MatchesLibtorch) {
+  torch::manual_seed(3);
+  GruNet net(4, 128, 2);
+  net->eval();
+  Member m = ExportMember(*net);
+  FusedGru fused;
+  std::string err;
+  ASSERT_TRUE(fused.Init(m, 4, 128, 2, &err)) << err;
+  auto x = torch::randn({5, 12, 4});
+  auto ref = net->forward(x);
+  RowMatrixXf windows(5, 48), out;
+  std::memcpy(windows.data(), x.contiguous().data_ptr<float>(), 5 * 48 * sizeof(float));
+  fused.Forward(windows, 12, &out);
+  ASSERT_EQ(out.rows(), 5);
+  for (int b = 0; b < 5; ++b)
+    for (int k = 0; k < 6; ++k) EXPECT_NEAR(out(b, k), ref[b][k].item<float>(), 2e-5);
+}
+
+TEST(FusedMlp, MatchesLibtorch) {
+  torch::manual_seed(4);
+  MlpNet net(126, 256);
+  Member m = ExportMember(*net);
+  FusedMlp fused;
+  std::string err;
+  ASSERT_TRUE(fused.Init(m, 126, &err)) << err;
+  auto x = torch::randn({3, 1, 126});
+  auto ref = net->forward(x);
+  RowMatrixXf in(3, 126), out;
+  std::memcpy(in.data(), x.contiguous().data_ptr<float>(), 3 * 126 * sizeof(float));
+  fused.Forward(in, &out);
+  for (int b = 0; b < 3; ++b)
+    for (int k = 0; k < 6; ++k) EXPECT_NEAR(out(b, k), ref[b][k].item<float>(), 2e-5);
+}
+
+TEST(TorchGeometry, GramSchmidtAndGeodesicMatchTheLibrary) {
+  torch::manual_seed(5);
+  auto six = torch::randn({4, 6}, torch::kFloat64).to(torch::kFloat32);
+  auto R = RotationFrom6DTorch(six);
+  for (int b = 0; b < 4; ++b) {
+    double s[6];
+    for (int k = 0; k < 6; ++k) s[k] = six[b][k].item<double>();
+    const Mat3 Rl = RotationFrom6D(s);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) EXPECT_NEAR(R[b][i][j].item<double>(), Rl(i, j), 1e-5);
+  }
+  auto ang = GeodesicTorch(R, R.flip({0}));  // pairs (0,3), (1,2), ...
+  for (int b = 0; b < 2; ++b) {
+    Mat3 A, B;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        A(i, j) = R[b][i][j].item<double>();
+        B(i, j) = R[3 - b][i][j].item<double>();
+      }
+    EXPECT_NEAR(ang[b].item<double>(), GeodesicDistance(A, B), 1e-3);
+  }
+}
+
+class TrainedModel : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    data_ = new Dataset(RotatingCameraData(12, 120, 1));
+    ModelConfig c;
+    TrainParams p;
+    p.max_epochs = 12;
+    p.progress = false;
+    p.seed = 7;
+    model_ = new Model();
+    std::string err;
+    ASSERT_TRUE(Train(*data_, c, p, model_, &summary_, &err)) << err;
+  }
+  static void TearDownTestSuite() {
+    delete model_;
+    delete data_;
+  }
+  static Dataset* data_;
+  static Model* model_;
+  static TrainSummary summary_;
+};
+Dataset* TrainedModel::data_ = nullptr;
+Model* TrainedModel::model_ = nullptr;
+TrainSummary TrainedModel::summary_;
+
+TEST_F(TrainedModel, LearnsRotationFromWrists) {
+  EXPECT_GT(summary_.train_windows, 800u);
+  EXPECT_GT(summary_.val_windows, 200u);
+  EXPECT_GT(summary_.parameters, 150000u);  // the paper's ~200K GRU
+  EXPECT_LT(summary_.parameters, 250000u);
+  // The constant baseline of this data is ~10 deg; the GRU must do far better.
+  EXPECT_LT(summary_.best_val_deg, 4.0);
+  // Held-out videos from another seed.
+  Dataset test = RotatingCameraData(3, 120, 99);
+  Dataset pred = PredictDataset(*model_, test);
+  double worst = 0;
+  for (size_t s = 0; s < test.sequences.size(); ++s) {
+    std::vector<Mat3> P, T;
+    for (size_t i = 0; i < test.sequences[s].frames.size(); ++i) {
+      ASSERT_TRUE(pred.sequences[s].frames[i].world_R_cam.has_value());
+      P.push_back(*pred.sequences[s].frames[i].world_R_cam);
+      T.push_back(*test.sequences[s].frames[i].world_R_cam);
+    }
+    const Mat3 G = ProcrustesAlign(P, T);
+    std::vector<double> e;
+    for (size_t i = 0; i < P.size(); ++i) e.push_back(GeodesicDistanceDeg(G * P[i], T[i]));
+    std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+    worst = std::max(worst, e[e.size() / 2]);
+  }
+  EXPECT_LT(worst, 5.0);
+}
+
+TEST_F(TrainedModel, MissingWristGivesNoPrediction) {
+  Sequence s = data_->sequences[0];
+  s.frames[5].left.present = false;
+  const auto pred = model_->Predict(s);
+  EXPECT_FALSE(pred[5].has_value());
+  EXPECT_TRUE(pred[6].has_value());
+}
+
+TEST_F(TrainedModel, SaveLoadRoundTripGivesIdenticalPredictions) {
+  const std::string path = ::testing::TempDir() + "/wc_model_roundtrip.wcm";
+  std::string err;
+  ASSERT_TRUE(model_->Save(path, &err)) << err;
+  Model loaded;
+  ASSERT_TRUE(Model::Load(path, &loaded, &err)) << err;
+  EXPECT_EQ(loaded.config().window, 12);
+  EXPECT_EQ(loaded.NumParameters(), model_->NumParameters());
+  const auto a = model_->Predict(data_->sequences[1]);
+  const auto b = loaded.Predict(data_->sequences[1]);
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_LT(GeodesicDistance(*a[i], *b[i]), 1e-9);
+}
+
+std::string ReadAll(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void WriteAll(const std::string& p, const std::string& s) {
+  std::ofstream out(p, std::ios::binary);
+  out << s;
+}
+
+TEST_F(TrainedModel, DamagedFilesAreRejectedWithAReason) {
+  const std::string path = ::testing::TempDir() + "/wc_model_damage.wcm";
+  std::string err;
+  ASSERT_TRUE(model_->Save(path, &err)) << err;
+  const std::string good = ReadAll(path);
+  Model m;
+  const std::string bad = path + ".bad";
+  WriteAll(bad, good.substr(0, good.size() / 2));
+  EXPECT_FALSE(Model::Load(bad, &m, &err));
+  EXPECT_NE(err.find("truncated"), std::string::npos) << err;
+  std::string flipped = good;
+  flipped[good.size() - 100] ^= 0x55;
+  WriteAll(bad, flipped);
+  EXPECT_FALSE(Model::Load(bad, &m, &err));
+  EXPECT_NE(err.find("checksum"), std::string::npos) << err;
+  std::string version = good;
+  version[8] = 9;
+  WriteAll(bad, version);
+  EXPECT_FALSE(Model::Load(bad, &m, &err));
+  EXPECT_NE(err.find("version 9"), std::string::npos) << err;
+  WriteAll(bad, "video,frame,time\n");
+  EXPECT_FALSE(Model::Load(bad, &m, &err));
+  EXPECT_NE(err.find("not a WristCompass model"), std::string::npos) << err;
+  EXPECT_FALSE(Model::Load(path + ".does-not-exist", &m, &err));
+  EXPECT_NE(err.find("cannot open"), std::string::npos) << err;
+}
+
+TEST(Baselines, NearestNeighbourReturnsTrainingRotation) {
+  Dataset d = RotatingCameraData(2, 60, 3);
+  ModelConfig c;
+  c.arch = Arch::kNearestNeighbour;
+  c.window = 1;
+  c.target = TargetMode::kAbsolute;
+  TrainParams p;
+  p.progress = false;
+  Model m;
+  std::string err;
+  ASSERT_TRUE(Train(d, c, p, &m, nullptr, &err)) << err;
+  const auto pred = m.Predict(d.sequences[0]);
+  // Querying with a training frame retrieves (a frame with) that frame's feature:
+  // the rotation must be close to the truth since features pin the rotation.
+  std::vector<double> e;
+  for (size_t i = 0; i < pred.size(); ++i)
+    e.push_back(GeodesicDistanceDeg(*pred[i], *d.sequences[0].frames[i].world_R_cam));
+  std::sort(e.begin(), e.end());
+  EXPECT_LT(e[e.size() / 2], 1e-3);
+}
+
+TEST(Baselines, ConstantPredictsOneRotation) {
+  Dataset d = RotatingCameraData(2, 30, 3);
+  ModelConfig c;
+  c.arch = Arch::kConstant;
+  c.window = 1;
+  Model m;
+  std::string err;
+  TrainParams p;
+  p.progress = false;
+  ASSERT_TRUE(Train(d, c, p, &m, nullptr, &err)) << err;
+  const auto pred = m.Predict(d.sequences[1]);
+  for (const auto& r : pred) EXPECT_LT(GeodesicDistance(*r, *pred[0]), 1e-12);
+}
+
+TEST(Ensemble, MeanAndSpread) {
+  Dataset d = RotatingCameraData(4, 60, 5);
+  ModelConfig c;
+  TrainParams p;
+  p.max_epochs = 2;
+  p.ensemble = 3;
+  p.progress = false;
+  Model m;
+  std::string err;
+  ASSERT_TRUE(Train(d, c, p, &m, nullptr, &err)) << err;
+  EXPECT_EQ(m.ensemble_size(), 3);
+  std::vector<double> spread;
+  const auto pred = m.Predict(d.sequences[0], &spread);
+  ASSERT_EQ(spread.size(), pred.size());
+  for (double s : spread) {
+    EXPECT_TRUE(std::isfinite(s));
+    EXPECT_GT(s, 0.0);  // members trained from different seeds disagree
+  }
+}
+
+TEST(Train, RejectsBadConfigurations) {
+  Dataset d = RotatingCameraData(1, 20, 1);
+  d.wrists_only = true;
+  ModelConfig c;
+  c.features.kind = FeatureKind::k126D;
+  Model m;
+  std::string err;
+  TrainParams p;
+  p.progress = false;
+  EXPECT_FALSE(Train(d, c, p, &m, nullptr, &err));
+  EXPECT_NE(err.find("wrists only"), std::string::npos) << err;
+  c = ModelConfig();
+  c.window = 0;
+  EXPECT_FALSE(Train(d, c, p, &m, nullptr, &err));
+  for (auto& f : d.sequences[0].frames) f.world_R_cam.reset();
+  EXPECT_FALSE(Train(d, ModelConfig(), p, &m, nullptr, &err));
+  EXPECT_NE(err.find("ground truth"), std::string::npos) << err;
+}
+
+}  // namespace
+}  // namespace wc

@@ -1,0 +1,38 @@
+// Internal: minibatch Adam on windows for one network, shared by Train() and
+// the benchmark so that both time the same code path.
+#pragma once
+
+#include <memory>
+#include <random>
+
+#include "model/weights.h"
+#include "wristcompass/model.h"
+
+namespace wc {
+
+// OpenBLAS gets one thread and libtorch `threads` intra-op threads (0 = all
+// cores): libtorch owns the parallelism.
+void SetTrainingThreads(int threads);
+
+class WindowTrainer {
+ public:
+  // Builds the network of `config` (gru or mlp) with weights drawn from
+  // `seed` (PyTorch's default init distributions, our own RNG) and Adam.
+  WindowTrainer(const ModelConfig& config, const TrainParams& params,
+                uint64_t seed);
+  ~WindowTrainer();
+  // One epoch over n windows (x: n*W*D, y: n*9 row-major), shuffled with the
+  // trainer's RNG. Returns the mean geodesic loss (radians).
+  double Epoch(const float* x, const float* y, size_t n);
+  // Geodesic errors (radians) of the current weights on n windows.
+  std::vector<double> Errors(const float* x, const float* y, size_t n);
+  Member Export() const;
+  // True when the hand-written GRU gradient is used (false: libtorch autograd).
+  bool fast_path() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace wc

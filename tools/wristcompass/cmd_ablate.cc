@@ -1,0 +1,58 @@
+// wristcompass ablate: Table 1 and supplement A on a training file.
+#include <cstdio>
+
+#include "command.h"
+#include "data/atomic_file.h"
+#include "wristcompass/ablate.h"
+
+namespace wc::cli {
+namespace {
+
+struct Opts {
+  std::string data, test, json;
+  int seeds = 5, folds = 5, epochs = -1, patience = -1, jobs = 0;
+  uint64_t seed = 0;
+  std::vector<int> windows = {32, 16, 12};
+  bool no_paper = false;
+};
+
+std::function<int()> Setup(CLI::App* app) {
+  auto o = std::make_shared<Opts>();
+  app->description("Reproduce the paper's ablation (Table 1, supplement A) on a dataset");
+  app->add_option("data", o->data, "training sequence CSV")->required();
+  app->add_option("--test", o->test, "also evaluate zero-shot on this sequence CSV");
+  app->add_option("--seeds", o->seeds, "seeds per neural row")->capture_default_str();
+  app->add_option("--folds", o->folds, "held-out-subject folds (0 = none)")->capture_default_str();
+  app->add_option("--windows", o->windows, "GRU windows to compare")->capture_default_str();
+  app->add_option("--epochs", o->epochs, "maximum epochs per training");
+  app->add_option("--patience", o->patience, "early-stopping patience");
+  app->add_option("--jobs", o->jobs, "trainings in parallel (0 = cores)")->capture_default_str();
+  app->add_option("--seed", o->seed, "first seed (also deals the folds)")->capture_default_str();
+  app->add_flag("--no-paper-protocol", o->no_paper, "skip the frame-level 80/20 protocol");
+  app->add_option("--json", o->json, "write the tables as JSON");
+  return [o]() {
+    std::string err;
+    Dataset data, test;
+    if (!ReadSequenceCsv(o->data, &data, &err)) return Fail("ablate", err);
+    if (!o->test.empty() && !ReadSequenceCsv(o->test, &test, &err)) return Fail("ablate", err);
+    AblationParams p = DefaultAblationParams();
+    p.seeds = o->seeds;
+    p.folds = o->folds;
+    p.windows = o->windows;
+    p.jobs = o->jobs;
+    p.seed = o->seed;
+    p.paper_protocol = !o->no_paper;
+    if (o->epochs > 0) p.train.max_epochs = o->epochs;
+    if (o->patience > 0) p.train.patience = o->patience;
+    AblationReport r;
+    if (!RunAblation(data, o->test.empty() ? nullptr : &test, p, &r, &err)) return Fail("ablate", err);
+    std::fputs(AblationText(r).c_str(), stdout);
+    if (!o->json.empty() && !WriteFileAtomic(o->json, AblationJson(r), &err)) return Fail("ablate", err);
+    return 0;
+  };
+}
+
+Registrar reg{{"ablate", Setup, 50}};
+
+}  // namespace
+}  // namespace wc::cli

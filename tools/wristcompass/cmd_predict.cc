@@ -1,0 +1,50 @@
+// wristcompass predict: run a model over a sequence CSV.
+#include <cstdio>
+
+#include "command.h"
+#include "wristcompass/model.h"
+
+namespace wc::cli {
+namespace {
+
+struct Opts {
+  std::string model, data, out, format = "csv";
+};
+
+std::function<int()> Setup(CLI::App* app) {
+  auto o = std::make_shared<Opts>();
+  app->description("Predict world_R_cam for every frame with both wrists");
+  app->add_option("model", o->model, "model file from `wristcompass train`")->required();
+  app->add_option("data", o->data, "sequence CSV (wrist tracks)")->required();
+  app->add_option("-o,--output", o->out, "output file")->required();
+  app->add_option("--format", o->format, "csv (the input's columns, qw..qz replaced) | tum")
+      ->capture_default_str();
+  return [o]() {
+    std::string err;
+    if (o->format != "csv" && o->format != "tum")
+      return Fail("predict", "unknown --format '" + o->format + "'");
+    Model model;
+    if (!Model::Load(o->model, &model, &err)) return Fail("predict", err);
+    Dataset data;
+    if (!ReadSequenceCsv(o->data, &data, &err)) return Fail("predict", err);
+    if (model.config().features.kind == FeatureKind::k126D && data.wrists_only)
+      return Fail("predict", o->data + ": the model reads 126d features but the file holds wrists only");
+    std::vector<double> spread;
+    const bool ens = model.ensemble_size() > 1;
+    Dataset pred = PredictDataset(model, data, ens ? &spread : nullptr);
+    size_t n = 0;
+    for (const auto& s : pred.sequences)
+      for (const auto& f : s.frames) n += f.world_R_cam.has_value();
+    CsvWriteOptions w;
+    if (ens) w.appended.push_back({"spread_deg", spread});
+    if (!WriteSequenceCsv(o->out, pred, w, &err)) return Fail("predict", err);
+    std::fprintf(stderr, "predict: %zu of %zu frames predicted -> %s\n", n, pred.NumFrames(),
+                 o->out.c_str());
+    return 0;
+  };
+}
+
+Registrar reg{{"predict", Setup, 30}};
+
+}  // namespace
+}  // namespace wc::cli

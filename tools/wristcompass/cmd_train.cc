@@ -1,0 +1,74 @@
+// wristcompass train: fit a model (GRU by default) on a sequence CSV.
+#include <cstdio>
+
+#include "command.h"
+#include "wristcompass/model.h"
+
+namespace wc::cli {
+namespace {
+
+struct Opts {
+  std::string data, out, arch = "gru", features = "4d", target = "relative";
+  int window = 12, epochs = -1, ensemble = 1, threads = 0, patience = -1, batch = -1;
+  uint64_t seed = 0;
+  double lr = -1;
+  bool smooth = false;
+};
+
+std::function<int()> Setup(CLI::App* app) {
+  auto o = std::make_shared<Opts>();
+  const TrainParams d = DefaultTrainParams();
+  app->description("Train an orientation model on a sequence CSV with ground truth");
+  app->add_option("data", o->data, "training sequence CSV")->required();
+  app->add_option("-o,--output", o->out, "output model file")->required();
+  app->add_option("--arch", o->arch, "gru | mlp | nn | constant")->capture_default_str();
+  app->add_option("--features", o->features, "4d | 126d")->capture_default_str();
+  app->add_option("--target", o->target, "relative (to each video's mean) | absolute (the paper's)")
+      ->capture_default_str();
+  app->add_option("--window", o->window, "GRU window W (valid frames)")->capture_default_str();
+  app->add_option("--epochs", o->epochs, "maximum epochs (default " + std::to_string(d.max_epochs) + ")");
+  app->add_option("--patience", o->patience, "early-stopping patience (default " + std::to_string(d.patience) + ")");
+  app->add_option("--batch", o->batch, "batch size (default " + std::to_string(d.batch_size) + ")");
+  app->add_option("--lr", o->lr, "Adam learning rate (default 5e-4)");
+  app->add_option("--seed", o->seed, "random seed")->capture_default_str();
+  app->add_option("--ensemble", o->ensemble, "train K members (seeds seed..seed+K-1)")->capture_default_str();
+  app->add_option("--threads", o->threads, "threads (0 = all cores)")->capture_default_str();
+  app->add_flag("--smooth", o->smooth, "Kalman-RTS smoothing of the keypoints before features");
+  return [o]() {
+    ModelConfig c = DefaultModelConfig();
+    TrainParams p = DefaultTrainParams();
+    if (!ParseArch(o->arch, &c.arch)) return Fail("train", "unknown --arch '" + o->arch + "'");
+    if (!ParseFeatureKind(o->features, &c.features.kind))
+      return Fail("train", "unknown --features '" + o->features + "'");
+    if (!ParseTargetMode(o->target, &c.target))
+      return Fail("train", "unknown --target '" + o->target + "'");
+    c.window = c.arch == Arch::kGru ? o->window : 1;
+    c.features.smooth = o->smooth;
+    if (o->epochs > 0) p.max_epochs = o->epochs;
+    if (o->patience > 0) p.patience = o->patience;
+    if (o->batch > 0) p.batch_size = o->batch;
+    if (o->lr > 0) p.learning_rate = o->lr;
+    p.seed = o->seed;
+    p.ensemble = o->ensemble;
+    p.threads = o->threads;
+    std::string err;
+    Dataset data;
+    if (!ReadSequenceCsv(o->data, &data, &err)) return Fail("train", err);
+    Model model;
+    TrainSummary s;
+    if (!Train(data, c, p, &model, &s, &err)) return Fail("train", o->data + ": " + err);
+    if (!model.Save(o->out, &err)) return Fail("train", err);
+    std::fprintf(stderr,
+                 "train: %s %s W=%d, %zu parameters, %zu train / %zu val windows, best val median %.2f deg "
+                 "at epoch %d of %d, %.1f s (%.2f s/epoch) -> %s\n",
+                 ArchName(c.arch), FeatureName(c.features.kind), c.window, s.parameters,
+                 s.train_windows, s.val_windows, s.best_val_deg, s.best_epoch, s.epochs_run,
+                 s.seconds, s.seconds_per_epoch, o->out.c_str());
+    return 0;
+  };
+}
+
+Registrar reg{{"train", Setup, 20}};
+
+}  // namespace
+}  // namespace wc::cli

@@ -114,7 +114,8 @@ struct FormatOptions {
   std::string camera;       // HOT3D / Aria label; "" = camera-rgb / slam-left
   std::string stream;       // HOT3D stream id; "" = 214-1 (Aria) / 1201-1
   std::string hot3d_hands = "umetrack";  // or "mano" (needs mano_j0_*)
-  // MANO root joint J0(betas) in the hand model frame, metres. NaN = unknown.
+  // MANO root joint J0(betas) of the rest template, metres, NaN = unknown; it
+  // is added unrotated (smplx turns the hand about J0): wrist = transl + J0.
   std::array<double, 3> mano_j0_left{{kUnset, kUnset, kUnset}};
   std::array<double, 3> mano_j0_right{{kUnset, kUnset, kUnset}};
   double max_join_gap_s = 0.005;          // Aria MPS hands <-> trajectory

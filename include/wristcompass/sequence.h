@@ -62,6 +62,9 @@ struct Dataset {
 
 // Reads a WristCompass sequence CSV. Columns may be in any order; rows of one
 // video need not be contiguous (videos keep the order of first appearance).
+// Without a `video` column the file is one video named after the file (its
+// name without directory and extension). Errors read
+// "<path>:<line>: column '<name>': <what>". On failure `out` is untouched.
 bool ReadSequenceCsv(const std::string& path, Dataset* out, std::string* error);
 
 struct CsvWriteOptions {

@@ -1,7 +1,10 @@
+// Atomic output files (see atomic_file.h): a temporary beside the target,
+// renamed over it on Commit(), removed otherwise.
 #include "data/atomic_file.h"
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -9,9 +12,13 @@
 namespace wc {
 
 AtomicFile::AtomicFile(const std::string& path) : path_(path) {
-  tmp_ = path + ".tmp." + std::to_string(::getpid());
+  // pid plus a counter: two writers in one process never share a temporary.
+  static std::atomic<unsigned> counter{0};
+  tmp_ = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  errno = 0;
   out_.open(tmp_, std::ios::binary | std::ios::trunc);
   ok_ = static_cast<bool>(out_);
+  if (!ok_) open_errno_ = errno;
 }
 
 AtomicFile::~AtomicFile() {
@@ -22,8 +29,13 @@ AtomicFile::~AtomicFile() {
 }
 
 bool AtomicFile::Commit(std::string* error) {
+  if (committed_) {
+    *error = path_ + ": already committed";
+    return false;
+  }
   if (!ok_) {
-    *error = path_ + ": cannot create output file (" + std::strerror(errno) + ")";
+    *error = path_ + ": cannot create output file (" +
+             (open_errno_ ? std::strerror(open_errno_) : "unknown error") + ")";
     return false;
   }
   out_.flush();

@@ -27,6 +27,7 @@ class AtomicFile {
   std::string path_, tmp_;
   std::ofstream out_;
   bool ok_ = false, committed_ = false;
+  int open_errno_ = 0;  // why the temporary file could not be created
 };
 
 bool WriteFileAtomic(const std::string& path, const std::string& content,

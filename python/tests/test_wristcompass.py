@@ -1,0 +1,172 @@
+"""Tests of the `wristcompass` Python module (run with python3 -m unittest)."""
+import os
+import subprocess
+import tempfile
+import unittest
+
+import numpy as np
+
+import wristcompass as wc
+
+SHARED = os.environ.get("WC_SHARED_DIR", os.path.join(os.path.dirname(__file__), "../../../shared"))
+HOT3D_ARIA = os.path.join(SHARED, "data/hot3d_sample/Aria/P0003_c701bd11")
+
+
+def rot_x(deg):
+    a = np.radians(deg)
+    return np.array([[1, 0, 0], [0, np.cos(a), -np.sin(a)], [0, np.sin(a), np.cos(a)]])
+
+
+def rot_y(deg):
+    a = np.radians(deg)
+    return np.array([[np.cos(a), 0, np.sin(a)], [0, 1, 0], [-np.sin(a), 0, np.cos(a)]])
+
+
+def make_arrays(n=40, videos=("a", "b")):
+    """Two videos of n frames; the left hand is missing on every 5th frame."""
+    rng = np.random.default_rng(0)
+    rows = n * len(videos)
+    video = np.repeat(np.array(videos), n)
+    frame = np.tile(np.arange(n, dtype=np.int64) * 2, len(videos))
+    right = np.tile(np.array([0.2, 0.3, 0.4]), (rows, 21, 1)) + 0.01 * rng.standard_normal((rows, 21, 3))
+    left = np.tile(np.array([-0.2, 0.3, 0.4]), (rows, 21, 1)) + 0.01 * rng.standard_normal((rows, 21, 3))
+    left[::5] = np.nan
+    world_R_cam = np.stack([rot_y(3.0 * i) @ rot_x(1.0 * i) for i in range(rows)])
+    world_R_cam[7] = np.nan
+    return {
+        "video": video,
+        "frame": frame,
+        "time": frame / 30.0,
+        "subject": np.repeat(np.array(["s1", "s2"][: len(videos)]), n),
+        "activity": np.repeat(np.array(["cut, stir", "pour"][: len(videos)]), n),
+        "right": right,
+        "left": left,
+        "world_R_cam": world_R_cam,
+    }
+
+
+def geodesic_deg(A, B):
+    c = (np.trace(A.T @ B) - 1) / 2
+    return np.degrees(np.arccos(np.clip(c, -1, 1)))
+
+
+class CsvTest(unittest.TestCase):
+    def test_round_trip_keeps_values_and_missing_entries(self):
+        arrays = make_arrays()
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "data.csv")
+            wc.write_csv(path, arrays)
+            back = wc.read_csv(path)
+        self.assertEqual(back["right"].shape, (80, 21, 3))
+        self.assertEqual(list(back["video"][:2]), ["a", "a"])
+        self.assertEqual(back["activity"][0], "cut, stir")
+        np.testing.assert_array_equal(back["frame"], arrays["frame"])
+        np.testing.assert_allclose(back["right"], arrays["right"], atol=1e-9)
+        self.assertTrue(np.isnan(back["left"][5]).all())
+        self.assertTrue(np.isnan(back["world_R_cam"][7]).all())
+        np.testing.assert_allclose(back["world_R_cam"][8], arrays["world_R_cam"][8], atol=1e-9)
+        self.assertFalse(back["wrists_only"])
+
+    def test_bad_input_raises_value_error_with_the_place(self):
+        arrays = make_arrays()
+        arrays["frame"][3] = arrays["frame"][2]
+        with tempfile.TemporaryDirectory() as d:
+            with self.assertRaisesRegex(ValueError, "increase"):
+                wc.write_csv(os.path.join(d, "x.csv"), arrays)
+            bad = os.path.join(d, "bad.csv")
+            with open(bad, "w") as f:
+                f.write("video,frame,time,r0_x,r0_y,r0_z,l0_x,l0_y,l0_z\nv,0,0,1,2,zz,1,2,3\n")
+            with self.assertRaisesRegex(ValueError, "bad.csv:2"):
+                wc.read_csv(bad)
+        del arrays["right"]
+        with self.assertRaisesRegex(ValueError, "right"):
+            wc.features(arrays)
+
+
+class FeaturesTest(unittest.TestCase):
+    def test_4d_is_distance_and_direction_of_left_minus_right(self):
+        arrays = make_arrays()
+        f = wc.features(arrays, "4d")
+        self.assertEqual(f.shape, (80, 4))
+        d = arrays["left"][:, 0] - arrays["right"][:, 0]
+        norm = np.linalg.norm(d, axis=1)
+        ok = ~np.isnan(norm)
+        np.testing.assert_allclose(f[ok, 0], norm[ok], rtol=1e-12)
+        np.testing.assert_allclose(f[ok, 1:], d[ok] / norm[ok, None], rtol=1e-12)
+        self.assertTrue(np.isnan(f[::5]).all())
+        f126 = wc.features(arrays, "126d")
+        np.testing.assert_allclose(f126[1, :63], arrays["right"][1].ravel())
+        np.testing.assert_allclose(f126[1, 63:], arrays["left"][1].ravel())
+        with self.assertRaisesRegex(ValueError, "kind"):
+            wc.features(arrays, "5d")
+
+
+class EvaluateTest(unittest.TestCase):
+    def test_one_rotation_per_video_is_aligned_away(self):
+        truth = make_arrays()
+        pred = dict(truth)
+        G = rot_y(40) @ rot_x(-25)
+        pred["world_R_cam"] = np.einsum("ij,njk->nik", G, truth["world_R_cam"])
+        report = wc.evaluate(truth, pred)
+        self.assertLess(report["median_deg"], 1e-6)
+        self.assertEqual(report["videos"], 2)
+        # A per-frame perturbation is not: 5 degrees about x on every frame
+        # alternately +/- leaves a 5 degree error after alignment.
+        signs = np.where(np.arange(80) % 2 == 0, 5.0, -5.0)
+        noisy = dict(truth)
+        noisy["world_R_cam"] = np.stack([R @ rot_x(s) for R, s in zip(truth["world_R_cam"], signs)])
+        self.assertGreater(wc.evaluate(truth, noisy)["median_deg"], 3.0)
+
+
+class PredictTest(unittest.TestCase):
+    def test_bad_model_file_raises(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "model.wcm")
+            with open(path, "wb") as f:
+                f.write(b"not a model")
+            with self.assertRaisesRegex(ValueError, "model.wcm"):
+                wc.predict(path, make_arrays())
+
+    @unittest.skipUnless(os.environ.get("WC_CLI"), "WC_CLI (the wristcompass binary) not set")
+    def test_constant_model_predicts_one_rotation_on_valid_frames(self):
+        arrays = make_arrays()
+        with tempfile.TemporaryDirectory() as d:
+            data = os.path.join(d, "train.csv")
+            model = os.path.join(d, "constant.wcm")
+            wc.write_csv(data, arrays)
+            subprocess.run([os.environ["WC_CLI"], "train", data, "-o", model, "--arch", "constant"],
+                           check=True, capture_output=True)
+            pred = wc.predict(model, arrays)
+        self.assertEqual(pred.shape, (80, 3, 3))
+        valid = ~np.isnan(arrays["left"][:, 0, 0])
+        self.assertTrue(np.isnan(pred[~valid]).all())
+        first = pred[valid][0]
+        np.testing.assert_allclose(first.T @ first, np.eye(3), atol=1e-6)
+        for R in pred[valid]:
+            self.assertLess(geodesic_deg(R, first), 1e-6)
+
+
+class FormatsTest(unittest.TestCase):
+    def test_tum_round_trip(self):
+        arrays = make_arrays(videos=("a",))
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "a.txt")
+            wc.write_format("tum", path, arrays)
+            back = wc.read_format("tum", [path])
+        keep = ~np.isnan(arrays["world_R_cam"][:, 0, 0])
+        np.testing.assert_allclose(back["world_R_cam"], arrays["world_R_cam"][keep], atol=1e-9)
+        np.testing.assert_array_equal(back["frame"], arrays["frame"][keep])
+
+    def test_hot3d_aria_sample(self):
+        if not os.path.isdir(HOT3D_ARIA):
+            self.skipTest("HOT3D sample absent: " + HOT3D_ARIA)
+        a = wc.read_format("hot3d", [HOT3D_ARIA])
+        self.assertEqual(len(a["frame"]), 34)
+        z = np.concatenate([a["left"][:, 0, 2], a["right"][:, 0, 2]])
+        self.assertTrue(((z > 0.1) & (z < 0.6)).all())
+        dist = np.linalg.norm(a["left"][:, 0] - a["right"][:, 0], axis=1)
+        self.assertTrue(((dist > 0.3) & (dist < 0.5)).all())
+
+
+if __name__ == "__main__":
+    unittest.main()

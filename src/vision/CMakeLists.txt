@@ -7,14 +7,16 @@ find_library(XNNPACK_LIBRARY NAMES XNNPACK REQUIRED)
 find_library(PTHREADPOOL_LIBRARY NAMES pthreadpool REQUIRED)
 
 wc_component(vision
-  SOURCES model_files.cc tflite_model.cc xnn_executor.cc
-  DEPS ${XNNPACK_LIBRARY} ${PTHREADPOOL_LIBRARY} Threads::Threads)
+  SOURCES model_files.cc tflite_model.cc xnn_executor.cc roi.cc palm_detector.cc
+          hand_landmarker.cc lifting.cc hand_tracker.cc
+  DEPS wc_geometry ${OpenCV_LIBS} ${XNNPACK_LIBRARY} ${PTHREADPOOL_LIBRARY} Threads::Threads)
 target_include_directories(wc_vision PRIVATE ${XNNPACK_INCLUDE_DIR})
 # flatbuffers is header-only here (the low-level Table API).
 target_include_directories(wc_vision PRIVATE
   $<TARGET_PROPERTY:flatbuffers::flatbuffers,INTERFACE_INCLUDE_DIRECTORIES>)
 
 wc_test(vision_tflite_test SOURCES tflite_model_test.cc DEPS wc_vision)
+wc_test(vision_pipeline_test SOURCES pipeline_test.cc DEPS wc_vision)
 
 # The ATen oracle is for tests only: it stays out of libwristcompass.
 find_package(Torch REQUIRED)

@@ -1,0 +1,216 @@
+// The HandTracker of vision.h: MediaPipe's hand tracking graph (palm detection
+// while hands are missing, landmark ROIs carried from frame to frame),
+// handedness for non-mirrored video, and lifting to the camera frame.
+#include <opencv2/core.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+
+#include "vision/hand_landmarker.h"
+#include "vision/model_files.h"
+#include "vision/palm_detector.h"
+#include "wristcompass/vision.h"
+
+namespace wc {
+namespace {
+
+using vision::HandLandmarks;
+using vision::RotatedRect;
+
+// Palm ROIs this similar to a tracked hand's ROI are the same hand
+// (AssociationNormRectCalculator's min_similarity_threshold).
+constexpr double kSameHandIou = 0.5;
+
+double Ms(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
+      .count();
+}
+
+// Axis-aligned bounds of a rotated rect.
+vision::Box Bounds(const RotatedRect& r) {
+  const double c = std::fabs(std::cos(r.rotation)), s = std::fabs(std::sin(r.rotation));
+  const double hw = 0.5 * (r.width * c + r.height * s), hh = 0.5 * (r.width * s + r.height * c);
+  return {r.cx - hw, r.cy - hh, r.cx + hw, r.cy + hh};
+}
+
+struct Track {
+  RotatedRect roi;          // where to look in the next frame
+  HandLandmarks landmarks;  // from the current frame
+  double right_sum = 0;     // sum of P(right) over the track's frames
+  int frames = 0;
+  double right_score() const { return frames ? right_sum / frames : 0.5; }
+};
+
+class HandTrackerImpl : public HandTracker {
+ public:
+  bool Init(const HandTrackerOptions& options, std::string* error);
+  bool Process(const ImageView& image, const Intrinsics& intrinsics, Frame* frame,
+               std::string* error) override;
+  const std::vector<HandObservation>& observations() const override { return observations_; }
+  const StageTimes& times() const override { return times_; }
+  void Reset() override { tracks_.clear(); }
+
+ private:
+  // Runs the landmark model on `roi`; false on an executor error.
+  bool Landmarks(const cv::Mat& bgr, const RotatedRect& roi, HandLandmarks* out,
+                 std::string* error);
+  void AddObservation(const Track& track, bool right, const Intrinsics& intrinsics,
+                      Hand* hand);
+
+  HandTrackerOptions options_;
+  std::unique_ptr<vision::ThreadPool> pool_;
+  std::unique_ptr<vision::PalmDetector> palm_;
+  std::unique_ptr<vision::HandLandmarker> landmarker_;
+  std::vector<Track> tracks_;
+  std::vector<HandObservation> observations_;
+  StageTimes times_;
+};
+
+bool HandTrackerImpl::Init(const HandTrackerOptions& options, std::string* error) {
+  options_ = options;
+  const std::string dir =
+      options.model_dir.empty() ? vision::CacheDir() + "/models" : options.model_dir;
+  const std::string variant = options.lite ? "lite" : "full";
+  pool_ = std::make_unique<vision::ThreadPool>(options.threads);
+  auto load = [&](const std::string& name, std::shared_ptr<vision::Model>* model) {
+    const std::string path = dir + "/" + name + "_" + variant + ".tflite";
+    if (!std::ifstream(path)) {
+      *error = path + ": model file missing (run scripts/fetch_models)";
+      return false;
+    }
+    *model = std::make_shared<vision::Model>();
+    return vision::LoadTfliteModel(path, model->get(), error);
+  };
+  std::shared_ptr<vision::Model> palm, landmark;
+  return load("palm_detection", &palm) && load("hand_landmark", &landmark) &&
+         vision::PalmDetector::Create(palm, pool_.get(), &palm_, error) &&
+         vision::HandLandmarker::Create(landmark, pool_.get(), &landmarker_, error);
+}
+
+bool HandTrackerImpl::Landmarks(const cv::Mat& bgr, const RotatedRect& roi, HandLandmarks* out,
+                                std::string* error) {
+  const auto start = std::chrono::steady_clock::now();
+  const bool ok = landmarker_->Run(bgr, roi, out, error);
+  times_.landmark_ms += Ms(start);
+  return ok;
+}
+
+void HandTrackerImpl::AddObservation(const Track& track, bool right,
+                                     const Intrinsics& intrinsics, Hand* hand) {
+  HandObservation o;
+  o.right = right;
+  o.right_score = track.right_score();
+  o.presence = track.landmarks.presence;
+  o.image = track.landmarks.image;
+  o.world = track.landmarks.world;
+  const auto start = std::chrono::steady_clock::now();
+  o.reprojection_rms = LiftHand(o.world, o.image, intrinsics, &o.camera);
+  times_.lift_ms += Ms(start);
+  if (o.reprojection_rms >= 0) {
+    hand->present = true;
+    hand->joints = o.camera;
+  }
+  observations_.push_back(o);
+}
+
+bool HandTrackerImpl::Process(const ImageView& image, const Intrinsics& intrinsics,
+                              Frame* frame, std::string* error) {
+  times_ = StageTimes();
+  observations_.clear();
+  frame->right = Hand();
+  frame->left = Hand();
+  if (!image.data || image.width < 1 || image.height < 1 || image.stride < 3u * image.width) {
+    *error = "empty or malformed image";
+    return false;
+  }
+  const cv::Mat bgr(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.data),
+                    image.stride);
+  if (!options_.tracking) tracks_.clear();
+
+  // 1. Follow the tracked hands into this frame; drop those that are lost.
+  std::vector<Track> kept;
+  for (Track& t : tracks_) {
+    if (!Landmarks(bgr, t.roi, &t.landmarks, error)) return false;
+    if (t.landmarks.presence >= options_.min_tracking_confidence) kept.push_back(t);
+  }
+  tracks_ = std::move(kept);
+
+  // 2. Detect palms while fewer than max_hands are tracked.
+  if (static_cast<int>(tracks_.size()) < options_.max_hands) {
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<vision::PalmDetection> palms;
+    const bool ok = palm_->Detect(bgr, options_.min_detection_confidence, &palms, error);
+    times_.palm_ms += Ms(start);
+    if (!ok) return false;
+    for (const auto& palm : palms) {
+      if (static_cast<int>(tracks_.size()) >= options_.max_hands) break;
+      const RotatedRect roi = vision::PalmToRoi(palm);
+      bool known = false;
+      for (const Track& t : tracks_)
+        known = known || vision::BoxIou(Bounds(roi), Bounds(vision::LandmarksToRoi(
+                                                         t.landmarks.image))) > kSameHandIou;
+      if (known) continue;
+      // A palm's ROI is coarse: once a hand is confirmed in it, run the
+      // landmarks again in the ROI of those landmarks (what the next frame
+      // of MediaPipe's graph would see), so that a new hand starts well.
+      Track t;
+      if (!Landmarks(bgr, roi, &t.landmarks, error)) return false;
+      if (t.landmarks.presence < options_.min_tracking_confidence) continue;
+      HandLandmarks refined;
+      if (!Landmarks(bgr, vision::LandmarksToRoi(t.landmarks.image), &refined, error))
+        return false;
+      if (refined.presence >= options_.min_tracking_confidence) t.landmarks = refined;
+      tracks_.push_back(t);
+    }
+  }
+
+  // 3. One track per hand: the more present of two overlapping ones wins.
+  std::stable_sort(tracks_.begin(), tracks_.end(), [](const Track& a, const Track& b) {
+    return a.landmarks.presence > b.landmarks.presence;
+  });
+  kept.clear();
+  for (Track& t : tracks_) {
+    t.roi = vision::LandmarksToRoi(t.landmarks.image);
+    bool duplicate = false;
+    for (const Track& k : kept)
+      duplicate = duplicate || vision::BoxIou(Bounds(t.roi), Bounds(k.roi)) > kSameHandIou;
+    if (duplicate) continue;
+    // The model's score is P(right) for a non-mirrored image.
+    const double p_right =
+        options_.mirrored ? 1.0 - t.landmarks.right_unmirrored : t.landmarks.right_unmirrored;
+    t.right_sum += p_right;
+    ++t.frames;
+    kept.push_back(t);
+  }
+  tracks_ = std::move(kept);
+
+  // 4. Sides: each hand its most likely side; when both claim one side, the
+  // less confident one takes the other.
+  std::vector<bool> right(tracks_.size());
+  for (size_t i = 0; i < tracks_.size(); ++i) right[i] = tracks_[i].right_score() >= 0.5;
+  if (tracks_.size() == 2 && right[0] == right[1]) {
+    const double c0 = std::fabs(tracks_[0].right_score() - 0.5);
+    const double c1 = std::fabs(tracks_[1].right_score() - 0.5);
+    right[c0 >= c1 ? 1 : 0] = !right[0];
+  }
+  for (size_t i = 0; i < tracks_.size(); ++i)
+    AddObservation(tracks_[i], right[i], intrinsics, right[i] ? &frame->right : &frame->left);
+  return true;
+}
+
+}  // namespace
+
+std::unique_ptr<HandTracker> HandTracker::Create(const HandTrackerOptions& options,
+                                                 std::string* error) {
+  if (options.max_hands < 1 || options.max_hands > 2 || options.threads < 1) {
+    *error = "max_hands must be 1 or 2 and threads at least 1";
+    return nullptr;
+  }
+  auto tracker = std::make_unique<HandTrackerImpl>();
+  if (!tracker->Init(options, error)) return nullptr;
+  return tracker;
+}
+
+}  // namespace wc

@@ -195,6 +195,32 @@ TEST(Hot3dFixture, MalformedFilesNameFileLineAndField) {
   }
 }
 
+TEST(Hot3dFixture, ManoGivesWristsFromTranslationPlusRootJoint) {
+  ScratchDir d;
+  WriteFixture(d);
+  d.Write("seq/mano_hand_pose_trajectory.jsonl",
+          "{\"timestamp_ns\": 1000000000, \"hand_poses\": {\"0\": {\"wrist_xform\": "
+          "{\"t_xyz\": [1.1, 2.0, 3.3], \"q_wxyz\": [0.5, 0.5, 0.5, 0.5]}, \"pose\": []}}}\n");
+  FormatOptions options;
+  options.upright = false;
+  options.hot3d_hands = "mano";
+  options.mano_j0_left = {-0.09, 0.01, 0.02};
+  options.mano_j0_right = {0.09, 0.01, 0.02};
+  Dataset data;
+  std::string error;
+  ASSERT_TRUE(ReadHot3d(d.path() + "/seq", options, &data, &error)) << error;
+  ASSERT_TRUE(data.IsValid(&error)) << error;
+  EXPECT_TRUE(data.wrists_only);
+  const Frame& f = data.sequences[0].frames[0];
+  const Mat3 world_R_device = Hamilton(kQw, kQx, kQy, kQz);
+  const Mat3 world_R_cam = world_R_device * Hamilton(kPw, kPx, kPy, kPz);
+  const Vec3 t_world_cam = world_R_device * Vec3(0.1, 0, 0) + Vec3(1, 2, 3);
+  // J0 is added unrotated, whatever the wrist rotation.
+  const Vec3 expected = world_R_cam.transpose() * (Vec3(1.01, 2.01, 3.32) - t_world_cam);
+  EXPECT_LT((f.left.wrist() - expected).norm(), 1e-9);
+  EXPECT_FALSE(f.right.present);
+}
+
 // ---- Real samples -----------------------------------------------------------
 
 std::map<int64_t, Mat3> TrajectoryRotations(const std::string& path) {

@@ -53,7 +53,8 @@ struct FeatureStats {
 FeatureStats ComputeFeatureStats(const std::vector<VideoFeatures>& videos);
 
 // z-score with `stats`, then subtract this video's own mean: the matrix the
-// models read. Rows as in `video.frames`.
+// models read. Rows as in `video.frames`. An empty matrix when `stats` does
+// not have the feature's dimension.
 Eigen::MatrixXf NormaliseVideo(const VideoFeatures& video,
                                const FeatureStats& stats, bool centre = true);
 

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -87,6 +88,75 @@ class HandTracker {
   // Forgets the tracks (e.g. at a cut).
   virtual void Reset() = 0;
 };
+
+// ---- Video in, overlay out -------------------------------------------------
+
+// Frames of a video file (OpenCV videoio, FFmpeg) or of a folder of images
+// (sorted by name; .jpg .jpeg .png .bmp .tif .tiff .webp), decoded ahead on a
+// background thread. Frames that fail to decode are skipped and counted.
+class FrameReader {
+ public:
+  struct Info {
+    int width = 0, height = 0;   // of the first frame
+    double fps = 0;              // video rate, or the rate given for images
+    int64_t frame_count = -1;    // -1 when unknown
+    bool is_video = false;
+  };
+  // `image_fps` sets the times of an image folder's frames.
+  static std::unique_ptr<FrameReader> Open(const std::string& path, double image_fps,
+                                           std::string* error);
+  virtual ~FrameReader() = default;
+  virtual const Info& info() const = 0;
+  // The next good frame, its index in the source and its time (s); false at
+  // the end. `image` stays valid until the next call.
+  virtual bool Next(ImageView* image, int64_t* index, double* time) = 0;
+  virtual int64_t skipped() const = 0;           // undecodable frames so far
+  virtual std::string last_skip_reason() const = 0;
+  virtual double decode_ms() const = 0;          // total decoding time so far
+};
+
+// Draws the hands over frames for a person to check: a video (.mp4, .avi,
+// .mkv, .mov) or, for any other path, a folder of numbered JPEG files.
+class OverlayWriter {
+ public:
+  static std::unique_ptr<OverlayWriter> Open(const std::string& path, int width, int height,
+                                             double fps, std::string* error);
+  virtual ~OverlayWriter() = default;
+  virtual bool Write(const ImageView& frame, int64_t index,
+                     const std::vector<HandObservation>& hands, std::string* error) = 0;
+  // Finishes the file (a video is written under a temporary name until then).
+  virtual bool Close(std::string* error) = 0;
+};
+
+// ---- The whole front end ----------------------------------------------------
+
+struct ExtractOptions {
+  HandTrackerOptions tracker;
+  bool has_intrinsics = false;   // else IntrinsicsFromFov(fov_deg, ...)
+  Intrinsics intrinsics;
+  double fov_deg = kDefaultHorizontalFovDeg;
+  double image_fps = 30.0;       // for a folder of images
+  std::string overlay;           // empty: none
+};
+
+struct ExtractStats {
+  int64_t frames = 0, skipped = 0;
+  int64_t with_right = 0, with_left = 0, with_both = 0;
+  double seconds = 0;            // wall clock, end to end
+  double decode_ms = 0, palm_ms = 0, landmark_ms = 0, lift_ms = 0;  // totals
+  Intrinsics intrinsics;         // as used
+};
+
+// Called after each frame with the stats so far and the source's frame count.
+using ExtractProgress = std::function<void(const ExtractStats&, int64_t frame_count)>;
+
+// Video (or image folder) -> one Sequence with both hands' joints per frame
+// (absent hands not present), id = the input's base name. Bad frames are
+// skipped and counted; a video that cannot be opened or a missing model is
+// an error. Frames stream through: only the keypoints are kept.
+bool ExtractSequence(const std::string& input, const ExtractOptions& options,
+                     const ExtractProgress& progress, Sequence* out, ExtractStats* stats,
+                     std::string* error);
 
 // 3D lifting of one hand: the rigid pose (R, t) of the metric `world` hand
 // that best projects onto `image` with `intrinsics` (a linear solve for t with

@@ -277,7 +277,8 @@ bool XnnExecutor::BuildSegment(const std::vector<const Op*>& ops, int segment,
   }
   Step step;
   const xnn_status created =
-      xnn_create_runtime_v2(subgraph, pool ? pool->get() : nullptr, 0, &step.runtime);
+      xnn_create_runtime_v2(subgraph, pool ? pool->get() : nullptr, XNN_FLAG_YIELD_WORKERS,
+                            &step.runtime);
   xnn_delete_subgraph(subgraph);
   if (created != xnn_status_success) {
     *error = model_->source + ": xnn_create_runtime failed (status " + std::to_string(created) +

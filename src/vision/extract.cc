@@ -1,0 +1,72 @@
+// ExtractSequence: frames -> HandTracker -> one Sequence, with an optional
+// overlay; the loop behind `wristcompass extract` and `run`.
+#include <chrono>
+#include <filesystem>
+
+#include "wristcompass/vision.h"
+
+namespace wc {
+
+bool ExtractSequence(const std::string& input, const ExtractOptions& options,
+                     const ExtractProgress& progress, Sequence* out, ExtractStats* stats,
+                     std::string* error) {
+  const auto start = std::chrono::steady_clock::now();
+  *stats = ExtractStats();
+  auto tracker = HandTracker::Create(options.tracker, error);
+  if (!tracker) return false;
+  auto reader = FrameReader::Open(input, options.image_fps, error);
+  if (!reader) return false;
+  const FrameReader::Info& info = reader->info();
+  std::unique_ptr<OverlayWriter> overlay;
+  if (!options.overlay.empty()) {
+    overlay = OverlayWriter::Open(options.overlay, info.width, info.height, info.fps, error);
+    if (!overlay) return false;
+  }
+  Sequence seq;
+  const std::filesystem::path p(input);
+  seq.video = p.has_stem() ? p.stem().string() : p.parent_path().filename().string();
+  if (seq.video.empty()) seq.video = "video";
+  ImageView image;
+  int64_t index = 0;
+  double time = 0;
+  while (reader->Next(&image, &index, &time)) {
+    const Intrinsics k = options.has_intrinsics
+                             ? options.intrinsics
+                             : IntrinsicsFromFov(options.fov_deg, image.width, image.height);
+    stats->intrinsics = k;
+    Frame frame;
+    frame.index = index;
+    frame.time = time;
+    if (!tracker->Process(image, k, &frame, error)) {
+      *error = input + ": frame " + std::to_string(index) + ": " + *error;
+      return false;
+    }
+    const StageTimes& t = tracker->times();
+    stats->palm_ms += t.palm_ms;
+    stats->landmark_ms += t.landmark_ms;
+    stats->lift_ms += t.lift_ms;
+    ++stats->frames;
+    stats->with_right += frame.right.present;
+    stats->with_left += frame.left.present;
+    stats->with_both += frame.right.present && frame.left.present;
+    if (overlay && !overlay->Write(image, index, tracker->observations(), error)) return false;
+    seq.frames.push_back(std::move(frame));
+    stats->skipped = reader->skipped();
+    stats->decode_ms = reader->decode_ms();
+    stats->seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (progress) progress(*stats, info.frame_count);
+  }
+  stats->skipped = reader->skipped();
+  stats->decode_ms = reader->decode_ms();
+  if (overlay && !overlay->Close(error)) return false;
+  stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (seq.frames.empty()) {
+    *error = input + ": no frame could be decoded";
+    return false;
+  }
+  *out = std::move(seq);
+  return true;
+}
+
+}  // namespace wc

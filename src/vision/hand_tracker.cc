@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "vision/hand_landmarker.h"
+#include "vision/hand_sides.h"
 #include "vision/model_files.h"
 #include "vision/palm_detector.h"
 #include "wristcompass/vision.h"
@@ -186,15 +187,10 @@ bool HandTrackerImpl::Process(const ImageView& image, const Intrinsics& intrinsi
   }
   tracks_ = std::move(kept);
 
-  // 4. Sides: each hand its most likely side; when both claim one side, the
-  // less confident one takes the other.
-  std::vector<bool> right(tracks_.size());
-  for (size_t i = 0; i < tracks_.size(); ++i) right[i] = tracks_[i].right_score() >= 0.5;
-  if (tracks_.size() == 2 && right[0] == right[1]) {
-    const double c0 = std::fabs(tracks_[0].right_score() - 0.5);
-    const double c1 = std::fabs(tracks_[1].right_score() - 0.5);
-    right[c0 >= c1 ? 1 : 0] = !right[0];
-  }
+  // 4. Sides, then lifting.
+  std::vector<double> scores;
+  for (const Track& t : tracks_) scores.push_back(t.right_score());
+  const std::vector<bool> right = vision::AssignSides(scores);
   for (size_t i = 0; i < tracks_.size(); ++i)
     AddObservation(tracks_[i], right[i], intrinsics, right[i] ? &frame->right : &frame->left);
   return true;

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "vision/hand_landmarker.h"
+#include "vision/hand_sides.h"
 #include "vision/model_files.h"
 #include "vision/palm_detector.h"
 #include "wristcompass/vision.h"
@@ -84,6 +85,16 @@ TEST(Roi, LandmarksOfAnUprightHandGiveAnUprightSquare) {
   EXPECT_NEAR(turned.width, roi.width, 1e-9);
   EXPECT_NEAR(turned.cx, 300 - (roi.cy - 400), 1e-9);
   EXPECT_NEAR(turned.cy, 400 + (roi.cx - 300), 1e-9);
+}
+
+TEST(AssignSides, TwoHandsOnOneSideAreSplitByConfidence) {
+  using V = std::vector<bool>;
+  EXPECT_EQ(vision::AssignSides({0.9, 0.2}), (V{true, false}));
+  EXPECT_EQ(vision::AssignSides({0.9, 0.6}), (V{true, false}));   // both right: 0.6 is weaker
+  EXPECT_EQ(vision::AssignSides({0.55, 0.95}), (V{false, true}));
+  EXPECT_EQ(vision::AssignSides({0.1, 0.45}), (V{false, true}));  // both left
+  EXPECT_EQ(vision::AssignSides({0.3}), (V{false}));
+  EXPECT_EQ(vision::AssignSides({}), V{});
 }
 
 std::array<Vec3, kJointsPerHand> SyntheticHand() {

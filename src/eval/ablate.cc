@@ -121,7 +121,9 @@ bool RunAblation(const Dataset& data, const Dataset* test,
   std::vector<std::vector<int>> folds;
   if (params.folds >= 2) {
     folds = SubjectFolds(data, params.folds, params.seed);
-    if (static_cast<int>(folds.size()) < params.folds) {
+    bool empty_fold = static_cast<int>(folds.size()) < params.folds;
+    for (const auto& f : folds) empty_fold = empty_fold || f.empty();
+    if (empty_fold) {
       *error = "cannot make " + std::to_string(params.folds) + " subject folds: the data has fewer subjects";
       return false;
     }

@@ -3,7 +3,6 @@
 #include <dlfcn.h>
 
 #include <cmath>
-#include <thread>
 
 #include "model/torch_nets.h"
 
@@ -12,7 +11,11 @@ namespace wc {
 void SetTrainingThreads(int threads) {
   using SetFn = void (*)(int);
   if (auto fn = reinterpret_cast<SetFn>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) fn(1);
-  const int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // libtorch's intra-op threads do not pay for this small network: measured
+  // with wristcompass-bench on a busy 2-core machine, 2 threads made an epoch
+  // 14x slower than 1 (OpenMP spinning). Parallelism comes from the fused
+  // gradient's own pool and from parallel trainings in `ablate` instead.
+  const int n = threads > 0 ? threads : 1;
   if (torch::get_num_threads() != n) torch::set_num_threads(n);
 }
 

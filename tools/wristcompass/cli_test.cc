@@ -18,17 +18,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
+struct CliRun {
   int code = -1;
   std::string out, err;
 };
 
-Run Exec(const std::string& args) {
+CliRun Exec(const std::string& args) {
   static int n = 0;
   const std::string base = ::testing::TempDir() + "/wc_cli_" + std::to_string(getpid()) + "_" +
                            std::to_string(n++);
   const std::string cmd = std::string(WC_CLI) + " " + args + " >" + base + ".out 2>" + base + ".err </dev/null";
-  Run r;
+  CliRun r;
   const int status = std::system(cmd.c_str());
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   std::ifstream o(base + ".out"), e(base + ".err");
@@ -47,12 +47,12 @@ std::string Dir() {
 }
 
 TEST(Cli, HelpAndVersion) {
-  Run r = Exec("--help");
+  CliRun r = Exec("--help");
   EXPECT_EQ(r.code, 0);
   for (const char* c : {"simulate", "train", "predict", "eval", "ablate"})
     EXPECT_NE(r.out.find(c), std::string::npos) << c;
   for (const char* c : {"simulate", "train", "predict", "eval", "ablate"}) {
-    Run h = Exec(std::string(c) + " --help");
+    CliRun h = Exec(std::string(c) + " --help");
     EXPECT_EQ(h.code, 0) << c;
     EXPECT_NE(h.out.find("--"), std::string::npos) << c;
   }
@@ -61,16 +61,16 @@ TEST(Cli, HelpAndVersion) {
 
 TEST(Cli, SimulateTrainPredictEval) {
   const std::string d = Dir();
-  Run s = Exec("simulate --preset taco --seed 3 --subjects 6 --min-seconds 2 --max-seconds 2 -o " + d + "/train.csv");
+  CliRun s = Exec("simulate --preset taco --seed 3 --subjects 6 --min-seconds 2 --max-seconds 2 -o " + d + "/train.csv");
   ASSERT_EQ(s.code, 0) << s.err;
-  Run s2 = Exec("simulate --preset taco --seed 4 --subjects 2 --min-seconds 2 --max-seconds 2 -o " + d + "/test.csv");
+  CliRun s2 = Exec("simulate --preset taco --seed 4 --subjects 2 --min-seconds 2 --max-seconds 2 -o " + d + "/test.csv");
   ASSERT_EQ(s2.code, 0) << s2.err;
-  Run t = Exec("train " + d + "/train.csv -o " + d + "/m.wcm --epochs 3 --seed 1");
+  CliRun t = Exec("train " + d + "/train.csv -o " + d + "/m.wcm --epochs 3 --seed 1");
   ASSERT_EQ(t.code, 0) << t.err;
   EXPECT_NE(t.err.find("epoch"), std::string::npos) << "progress on stderr";
-  Run p = Exec("predict " + d + "/m.wcm " + d + "/test.csv -o " + d + "/pred.csv");
+  CliRun p = Exec("predict " + d + "/m.wcm " + d + "/test.csv -o " + d + "/pred.csv");
   ASSERT_EQ(p.code, 0) << p.err;
-  Run e = Exec("eval " + d + "/test.csv " + d + "/pred.csv --json " + d + "/eval.json");
+  CliRun e = Exec("eval " + d + "/test.csv " + d + "/pred.csv --json " + d + "/eval.json");
   ASSERT_EQ(e.code, 0) << e.err;
   EXPECT_NE(e.out.find("median over frames"), std::string::npos) << e.out;
   std::ifstream in(d + "/eval.json");
@@ -95,20 +95,20 @@ TEST(Cli, BadInputGivesOneLineErrorAndNoOutput) {
       << "v,0,0,0.1,0.2,0.4,-0.1,0.2,0.4,1,0,0,0\n"
       << "v,1,0.033,0.1,abc,0.4,-0.1,0.2,0.4,1,0,0,0\n";
   }
-  Run t = Exec("train " + d + "/bad.csv -o " + d + "/never.wcm --epochs 1");
+  CliRun t = Exec("train " + d + "/bad.csv -o " + d + "/never.wcm --epochs 1");
   EXPECT_NE(t.code, 0);
   EXPECT_NE(t.err.find("bad.csv:3"), std::string::npos) << t.err;
   EXPECT_NE(t.err.find("r0_y"), std::string::npos) << t.err;
   EXPECT_EQ(std::count(t.err.begin(), t.err.end(), '\n'), 1) << t.err;
   EXPECT_FALSE(fs::exists(d + "/never.wcm"));
-  Run p = Exec("predict " + d + "/missing.wcm " + d + "/bad.csv -o " + d + "/never.csv");
+  CliRun p = Exec("predict " + d + "/missing.wcm " + d + "/bad.csv -o " + d + "/never.csv");
   EXPECT_NE(p.code, 0);
   EXPECT_NE(p.err.find("missing.wcm"), std::string::npos) << p.err;
   EXPECT_FALSE(fs::exists(d + "/never.csv"));
-  Run u = Exec("simulate --preset nosuch -o " + d + "/x.csv");
+  CliRun u = Exec("simulate --preset nosuch -o " + d + "/x.csv");
   EXPECT_NE(u.code, 0);
   EXPECT_NE(u.err.find("nosuch"), std::string::npos);
-  Run w = Exec("train");
+  CliRun w = Exec("train");
   EXPECT_EQ(w.code, 2);
   EXPECT_NE(w.err.find("error"), std::string::npos);
   // Nothing temporary left behind.

@@ -77,7 +77,10 @@ void ExpectMatchesAutograd(GruNet& net, GruGradient& mine, const torch::Tensor& 
       max_diff = std::isnan(diff) ? INFINITY : std::max(max_diff, diff);
       max_ref = std::max(max_ref, std::abs(double(r[j])));
     }
-    ASSERT_GT(max_ref, 0.0) << names[i];
+    if (max_ref == 0) {  // e.g. weight_hh for W = 1: exactly zero in both
+      EXPECT_EQ(max_diff, 0.0) << names[i];
+      continue;
+    }
     EXPECT_LT(max_diff / max_ref, 1e-3) << names[i] << " max diff " << max_diff
                                          << " max value " << max_ref;
   }

@@ -1,0 +1,16 @@
+# The run report: the project's own SVG writer, SHA-256, the decoupling
+# detector, spread-vs-error statistics, and the self-contained HTML report.
+wc_component(report
+  SOURCES svg.cc sha256.cc inputs.cc series.cc figures.cc decoupling.cc uncertainty.cc held_out.cc report.cc
+  DEPS wc_eval wc_model wc_features wc_data wc_geometry wc_version nlohmann_json::nlohmann_json)
+wc_test(svg_test SOURCES svg_test.cc DEPS wc_report)
+wc_test(sha256_test SOURCES sha256_test.cc DEPS wc_report)
+wc_test(decoupling_test SOURCES decoupling_test.cc DEPS wc_report)
+wc_test(uncertainty_test SOURCES uncertainty_test.cc DEPS wc_report)
+wc_test(report_inputs_test SOURCES report_inputs_test.cc DEPS wc_report)
+# End to end: the real CLI from simulate to report, the HTML opened in headless
+# Chromium (skipped when chromium is not installed).
+wc_test(report_cli_test SOURCES report_cli_test.cc DEPS wc_data
+  PROPERTIES TIMEOUT 600 LABELS e2e)
+target_compile_definitions(report_cli_test PRIVATE WC_CLI="$<TARGET_FILE:wristcompass_cli>")
+add_dependencies(report_cli_test wristcompass_cli)

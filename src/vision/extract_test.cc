@@ -84,7 +84,6 @@ TEST(ExtractSequence, TracksBothHandsThroughAVideoAndDrawsThem) {
     for (int i = 0; i < 6; ++i) writer.write(photo);
   }
   ExtractOptions options;
-  options.tracker.threads = 2;
   options.fov_deg = 60;
   options.overlay = dir / "overlay";
   int calls = 0;

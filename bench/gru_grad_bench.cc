@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -21,22 +22,28 @@ double Median(std::vector<double> v) {
   return 0.5 * (v[(v.size() - 1) / 2] + v[v.size() / 2]);
 }
 
-// Seconds per epoch of each run after one warm-up epoch.
+struct Runs {
+  std::vector<double> wall, cpu;  // seconds per epoch; cpu: the process's, all threads
+};
+
+// Each run after one warm-up epoch.
 template <typename Epoch>
-std::vector<double> Time(int runs, Epoch epoch) {
+Runs Time(int runs, Epoch epoch) {
   epoch();
-  std::vector<double> s;
-  for (int r = 0; r < runs; ++r) {
+  Runs r;
+  for (int i = 0; i < runs; ++i) {
     const auto t0 = Clock::now();
+    const std::clock_t c0 = std::clock();
     epoch();
-    s.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    r.cpu.push_back(double(std::clock() - c0) / CLOCKS_PER_SEC);
+    r.wall.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
   }
-  return s;
+  return r;
 }
 
-void Print(const char* what, int threads, const std::vector<double>& s, double loss) {
-  std::printf("%-22s %7d %10.3f   (", what, threads, Median(s));
-  for (double v : s) std::printf(" %.3f", v);
+void Print(const char* what, int threads, const Runs& r, double loss) {
+  std::printf("%-22s %7d %10.3f %10.3f   (", what, threads, Median(r.wall), Median(r.cpu));
+  for (double v : r.wall) std::printf(" %.3f", v);
   std::printf(" )  loss %.6f\n", loss);
 }
 
@@ -71,9 +78,10 @@ int main(int argc, char** argv) {
   for (auto& g : grads) grad_ptrs.push_back(g.data());
 
   std::printf("GRU %d layers, hidden %d, W=%d, D=%d, %d windows, batch %d: seconds per epoch of\n"
-              "loss + gradient (no optimiser step), median of %d runs (the runs in brackets)\n",
+              "loss + gradient (no optimiser step), medians of %d runs (wall times in brackets);\n"
+              "cpu = the process's CPU time, all threads (libtorch's OpenMP threads spin)\n",
               L, H, W, D, n, B, runs);
-  std::printf("%-22s %7s %10s\n", "implementation", "threads", "epoch (s)");
+  std::printf("%-22s %7s %10s %10s\n", "implementation", "threads", "wall (s)", "cpu (s)");
   for (int threads : {1, 2}) {
     wc::GruGradient grad(D, H, L, threads);
     double loss = 0;

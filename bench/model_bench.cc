@@ -86,15 +86,24 @@ int main(int argc, char** argv) {
   std::printf("%-8s %-22s %12s %16s %16s\n", "threads", "implementation", "epoch (s)", "1 window (ms)",
               "windows/s (512)");
   for (int threads : {1, 2}) {
-    wc::SetTrainingThreads(threads);
+    wc::PinLibraryThreads();
     wc::ModelConfig cfg;
     wc::TrainParams tp;
+    tp.threads = threads;
     wc::WindowTrainer trainer(cfg, tp, 0);
-    std::vector<double> ep;
+    // libtorch autograd on the same data, with libtorch given the threads.
+    torch::set_num_threads(threads);
+    wc::WindowTrainer autograd(cfg, tp, 0, /*fused_gradient=*/false);
+    std::vector<double> ep, ep_autograd;
     for (int r = 0; r < repeats; ++r) {
-      const auto t0 = Clock::now();
+      auto t0 = Clock::now();
+      autograd.Epoch(x.data(), y.data(), n);
+      ep_autograd.push_back(Seconds(t0, Clock::now()));
+      wc::PinLibraryThreads();
+      t0 = Clock::now();
       trainer.Epoch(x.data(), y.data(), n);
       ep.push_back(Seconds(t0, Clock::now()));
+      torch::set_num_threads(threads);
     }
     // Inference: the fused path and libtorch on the same trained weights.
     wc::Member member = trainer.Export();
@@ -137,11 +146,11 @@ int main(int argc, char** argv) {
       wc::RotationFrom6DTorch(net->forward(t512));
       tt.push_back(Seconds(t0, Clock::now()));
     }
-    const char* train_kind = trainer.fast_path() ? "ours (fused grad)" : "ours (libtorch grad)";
+    const char* train_kind = trainer.fast_path() ? "ours (fused)" : "ours (libtorch grad)";
     std::printf("%-8d %-22s %12.3f %16.4f %16.0f\n", threads, train_kind, ours.epoch_s, ours.single_ms,
                 ours.windows_per_s);
-    std::printf("%-8d %-22s %12s %16.4f %16.0f\n", threads, "libtorch inference", "", 1e3 * MedianOf(tl),
-                512 / MedianOf(tt));
+    std::printf("%-8d %-22s %12.3f %16.4f %16.0f\n", threads, "libtorch (autograd)", MedianOf(ep_autograd),
+                1e3 * MedianOf(tl), 512 / MedianOf(tt));
     const std::string py = RunPython(tmpl, threads, repeats);
     if (py.empty()) {
       std::printf("%-8d %-22s  (could not run /usr/bin/python3 with torch)\n", threads, "PyTorch");

@@ -51,7 +51,7 @@ struct TrainParams {
   double val_fraction = 0.2;    // frame-level, stratified by subject
   uint64_t seed = 0;
   int ensemble = 1;             // K members trained with seeds seed..seed+K-1
-  int threads = 0;              // libtorch intra-op threads; 0 = auto (1)
+  int threads = 0;              // GRU gradient threads; 0 = all cores
   bool progress = true;         // one line per epoch on stderr
 };
 TrainParams DefaultTrainParams();

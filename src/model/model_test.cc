@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <random>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "model/model_impl.h"
@@ -218,6 +219,40 @@ TEST_F(TrainedModel, DamagedFilesAreRejectedWithAReason) {
   EXPECT_NE(err.find("not a WristCompass model"), std::string::npos) << err;
   EXPECT_FALSE(Model::Load(path + ".does-not-exist", &m, &err));
   EXPECT_NE(err.find("cannot open"), std::string::npos) << err;
+}
+
+// The documented way to load a model file from Python PyTorch
+// (bench/torch_reference.py) gives the same rotations as the C++ path.
+TEST_F(TrainedModel, PyTorchLoadsTheModelFile) {
+  if (std::system("/usr/bin/python3 -c 'import torch' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "/usr/bin/python3 cannot import torch (Debian's python3-torch)";
+  const std::string dir = ::testing::TempDir();
+  const std::string model = dir + "/wc_model_py.wcm", windows = dir + "/wc_model_py.f32",
+                    result = dir + "/wc_model_py.json";
+  std::string err;
+  ASSERT_TRUE(model_->Save(model, &err)) << err;
+  const Sequence& seq = data_->sequences[2];
+  const VideoFeatures vf = ExtractVideoFeatures(seq, model_->config().features);
+  const Eigen::MatrixXf x = NormaliseVideo(vf, model_->stats());
+  std::vector<float> buf(vf.frames.size() * 12 * 4);
+  for (size_t r = 0; r < vf.frames.size(); ++r) GatherWindow(x, static_cast<int>(r), 12, &buf[r * 48]);
+  {
+    std::ofstream out(windows, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(buf.data()), buf.size() * sizeof(float));
+  }
+  const std::string cmd = "/usr/bin/python3 " WC_SOURCE_DIR "/bench/torch_reference.py predict " + model +
+                          " " + windows + " --window 12 > " + result;
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream in(result);
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j.size(), vf.frames.size());
+  const auto pred = model_->Predict(seq);
+  for (size_t r = 0; r < vf.frames.size(); ++r) {
+    Mat3 R;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) R(a, b) = j[r][3 * a + b].get<double>();
+    EXPECT_LT(GeodesicDistanceDeg(R, *pred[vf.frames[r]]), 1e-3) << "row " << r;
+  }
 }
 
 TEST(Baselines, NearestNeighbourReturnsTrainingRotation) {

@@ -171,7 +171,7 @@ bool TrainOnSplit(const Dataset& data, const std::vector<FrameRef>& train,
     return false;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  SetTrainingThreads(params.threads);
+  PinLibraryThreads();
   Prepared p;
   if (!Prepare(data, config, &p, error)) return false;
   const int W = config.window;

@@ -3,20 +3,21 @@
 #include <dlfcn.h>
 
 #include <cmath>
+#include <thread>
 
+#include "model/gru_grad.h"
 #include "model/torch_nets.h"
 
 namespace wc {
 
-void SetTrainingThreads(int threads) {
+void PinLibraryThreads() {
   using SetFn = void (*)(int);
   if (auto fn = reinterpret_cast<SetFn>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) fn(1);
   // libtorch's intra-op threads do not pay for this small network: measured
   // with wristcompass-bench on a busy 2-core machine, 2 threads made an epoch
-  // 14x slower than 1 (OpenMP spinning). Parallelism comes from the fused
-  // gradient's own pool and from parallel trainings in `ablate` instead.
-  const int n = threads > 0 ? threads : 1;
-  if (torch::get_num_threads() != n) torch::set_num_threads(n);
+  // 14x slower than 1 (OpenMP spinning). The parallelism is the fused
+  // gradient's own pool, and parallel trainings in `ablate`.
+  if (torch::get_num_threads() != 1) torch::set_num_threads(1);
 }
 
 struct WindowTrainer::Impl {
@@ -28,6 +29,11 @@ struct WindowTrainer::Impl {
   torch::nn::Module* net = nullptr;
   std::unique_ptr<torch::optim::Adam> opt;
   int W = 1, D = 4;
+  // The hand-written GRU gradient (gru only) and its views of the parameters.
+  std::unique_ptr<GruGradient> fast;
+  std::vector<const float*> param_ptrs;
+  std::vector<float*> grad_ptrs;
+  std::vector<float> xb, yb;
 
   torch::Tensor Forward(const torch::Tensor& x) {
     return config.arch == Arch::kGru ? gru->forward(x) : mlp->forward(x);
@@ -64,7 +70,7 @@ void InitParameters(torch::nn::Module& net, int hidden, std::mt19937_64& rng) {
 }  // namespace
 
 WindowTrainer::WindowTrainer(const ModelConfig& config, const TrainParams& params,
-                             uint64_t seed)
+                             uint64_t seed, bool fused_gradient)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.config = config;
@@ -82,11 +88,33 @@ WindowTrainer::WindowTrainer(const ModelConfig& config, const TrainParams& param
   InitParameters(*m.net, config.hidden, m.rng);
   m.opt = std::make_unique<torch::optim::Adam>(
       m.net->parameters(), torch::optim::AdamOptions(params.learning_rate));
+  if (config.arch == Arch::kGru && fused_gradient) {
+    // The fused gradient expects PyTorch's parameter order; check it.
+    std::vector<std::string> expected;
+    for (int l = 0; l < config.layers; ++l)
+      for (const char* k : {"weight_ih", "weight_hh", "bias_ih", "bias_hh"})
+        expected.push_back(std::string("gru.") + k + "_l" + std::to_string(l));
+    expected.push_back("head.weight");
+    expected.push_back("head.bias");
+    auto named = m.net->named_parameters();
+    bool same = named.size() == expected.size();
+    for (size_t i = 0; same && i < expected.size(); ++i) same = named[i].key() == expected[i];
+    if (same) {
+      const int threads = params.threads > 0 ? params.threads
+                                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+      m.fast = std::make_unique<GruGradient>(m.D, config.hidden, config.layers, threads);
+      for (auto& p : m.net->parameters()) {
+        p.mutable_grad() = torch::zeros_like(p);
+        m.param_ptrs.push_back(p.data_ptr<float>());
+        m.grad_ptrs.push_back(p.mutable_grad().data_ptr<float>());
+      }
+    }
+  }
 }
 
 WindowTrainer::~WindowTrainer() = default;
 
-bool WindowTrainer::fast_path() const { return false; }
+bool WindowTrainer::fast_path() const { return impl_->fast != nullptr; }
 
 double WindowTrainer::Epoch(const float* x, const float* y, size_t n) {
   Impl& m = *impl_;
@@ -99,6 +127,24 @@ double WindowTrainer::Epoch(const float* x, const float* y, size_t n) {
   auto pt = torch::from_blob(perm.data(), {(int64_t)n}, torch::kLong);
   const int64_t B = m.params.batch_size;
   double loss_sum = 0;
+  if (m.fast) {
+    const size_t wd = static_cast<size_t>(m.W) * m.D;
+    m.xb.resize(B * wd);
+    m.yb.resize(B * 9);
+    for (size_t s = 0; s < n; s += B) {
+      const size_t b = std::min<size_t>(B, n - s);
+      for (size_t i = 0; i < b; ++i) {
+        const size_t k = static_cast<size_t>(perm[s + i]);
+        std::copy(x + k * wd, x + (k + 1) * wd, m.xb.begin() + i * wd);
+        std::copy(y + k * 9, y + (k + 1) * 9, m.yb.begin() + i * 9);
+      }
+      const double loss = m.fast->LossAndGradient(m.param_ptrs, m.xb.data(), m.yb.data(),
+                                                  static_cast<int>(b), m.W, m.grad_ptrs);
+      m.opt->step();
+      loss_sum += loss * b;
+    }
+    return loss_sum / std::max<size_t>(1, n);
+  }
   for (int64_t s = 0; s < (int64_t)n; s += B) {
     auto idx = pt.narrow(0, s, std::min<int64_t>(B, n - s));
     auto xb = xt.index_select(0, idx);

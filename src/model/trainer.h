@@ -10,16 +10,18 @@
 
 namespace wc {
 
-// OpenBLAS gets one thread and libtorch `threads` intra-op threads (0 = all
-// cores): libtorch owns the parallelism.
-void SetTrainingThreads(int threads);
+// OpenBLAS and libtorch get one thread each: the parallelism of training is
+// the fused GRU gradient's pool (TrainParams::threads).
+void PinLibraryThreads();
 
 class WindowTrainer {
  public:
   // Builds the network of `config` (gru or mlp) with weights drawn from
   // `seed` (PyTorch's default init distributions, our own RNG) and Adam.
+  // `fused_gradient` false forces libtorch autograd (the benchmark's and the
+  // tests' reference).
   WindowTrainer(const ModelConfig& config, const TrainParams& params,
-                uint64_t seed);
+                uint64_t seed, bool fused_gradient = true);
   ~WindowTrainer();
   // One epoch over n windows (x: n*W*D, y: n*9 row-major), shuffled with the
   // trainer's RNG. Returns the mean geodesic loss (radians).

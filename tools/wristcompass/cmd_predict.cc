@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "command.h"
+#include "wristcompass/formats.h"
 #include "wristcompass/model.h"
 
 namespace wc::cli {
@@ -17,7 +18,9 @@ std::function<int()> Setup(CLI::App* app) {
   app->add_option("model", o->model, "model file from `wristcompass train`")->required();
   app->add_option("data", o->data, "sequence CSV (wrist tracks)")->required();
   app->add_option("-o,--output", o->out, "output file")->required();
-  app->add_option("--format", o->format, "csv (the input's columns, qw..qz replaced) | tum")
+  app->add_option("--format", o->format,
+                  "csv (the input's columns, qw..qz replaced) | tum (one file per video: "
+                  "OUT, or OUT with _<video> before the extension when there are several)")
       ->capture_default_str();
   return [o]() {
     std::string err;
@@ -35,9 +38,22 @@ std::function<int()> Setup(CLI::App* app) {
     size_t n = 0;
     for (const auto& s : pred.sequences)
       for (const auto& f : s.frames) n += f.world_R_cam.has_value();
-    CsvWriteOptions w;
-    if (ens) w.appended.push_back({"spread_deg", spread});
-    if (!WriteSequenceCsv(o->out, pred, w, &err)) return Fail("predict", err);
+    if (o->format == "tum") {
+      for (const Sequence& seq : pred.sequences) {
+        std::string path = o->out;
+        if (pred.sequences.size() > 1) {
+          const size_t dot = path.find_last_of('.');
+          const size_t slash = path.find_last_of('/');
+          const bool ext = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+          path = ext ? path.substr(0, dot) + "_" + seq.video + path.substr(dot) : path + "_" + seq.video;
+        }
+        if (!WriteTum(path, seq, &err)) return Fail("predict", err);
+      }
+    } else {
+      CsvWriteOptions w;
+      if (ens) w.appended.push_back({"spread_deg", spread});
+      if (!WriteSequenceCsv(o->out, pred, w, &err)) return Fail("predict", err);
+    }
     std::fprintf(stderr, "predict: %zu of %zu frames predicted -> %s\n", n, pred.NumFrames(),
                  o->out.c_str());
     return 0;

@@ -1,0 +1,200 @@
+// wristcompass-vision-bench: milliseconds per frame of each stage of the hand
+// front end (decode, palm, landmark, PnP, GRU) on one and two threads, and the
+// end-to-end frames per second with tracking, on a 1080p video.
+//
+// Usage: wristcompass-vision-bench [VIDEO] [--model full|lite] [--repeats N]
+// Without VIDEO it uses <cache>/bench/hands_1080p.mp4, made once with ffmpeg
+// from the two cached test photographs (10 s, 30 fps, panning crops, a cut).
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "vision/hand_landmarker.h"
+#include "vision/model_files.h"
+#include "vision/palm_detector.h"
+#include "wristcompass/model.h"
+#include "wristcompass/simulate.h"
+#include "wristcompass/vision.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+bool MakeVideo(const std::string& path) {
+  const std::string a = wc::vision::TestImagePath("2009_004587.jpg");
+  const std::string b = wc::vision::TestImagePath("messi5.jpg");
+  if (!std::ifstream(a) || !std::ifstream(b)) {
+    std::fprintf(stderr, "vision-bench: photos missing: run scripts/fetch_test_images\n");
+    return false;
+  }
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  const std::string cmd =
+      "ffmpeg -loglevel error -y -loop 1 -t 5 -framerate 30 -i '" + a +
+      "' -loop 1 -t 5 -framerate 30 -i '" + b +
+      "' -filter_complex \"[0:v]scale=1440:1800,pad=2200:1800:380:0,"
+      "crop=1920:1080:x='140+140*sin(t*1.3)':y='650+50*sin(t*2.1)',setsar=1[a];"
+      "[1:v]scale=2160:1348,crop=1920:1080:x='120+100*sin(t)':y='134+60*sin(t*1.7)',"
+      "setsar=1[b];[a][b]concat=n=2:v=1[v]\" -map \"[v]\" -c:v libx264 -preset veryfast "
+      "-crf 20 -pix_fmt yuv420p '" + path + "'";
+  std::fprintf(stderr, "vision-bench: making %s with ffmpeg\n", path.c_str());
+  return std::system(cmd.c_str()) == 0;
+}
+
+struct Row {
+  double decode = 0, palm = 0, landmark = 0, pnp = 0, gru = 0, fps = 0, fps_gru = 0;
+  double hands_per_frame = 0, palm_frames = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string video, variant = "full";
+  int repeats = 30;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--model" && i + 1 < argc) variant = argv[++i];
+    else if (arg == "--repeats" && i + 1 < argc) repeats = std::atoi(argv[++i]);
+    else if (!arg.empty() && arg[0] != '-') video = arg;
+    else {
+      std::fprintf(stderr, "usage: %s [VIDEO] [--model full|lite] [--repeats N]\n", argv[0]);
+      return 2;
+    }
+  }
+  if (video.empty()) {
+    video = wc::vision::CacheDir() + "/bench/hands_1080p.mp4";
+    if (!std::ifstream(video) && !MakeVideo(video)) return 1;
+  }
+  std::string error;
+  auto load = [&](const std::string& name) {
+    auto m = std::make_shared<wc::vision::Model>();
+    if (!wc::vision::LoadTfliteModel(wc::vision::ModelFilePath(name + "_" + variant), m.get(),
+                                     &error)) {
+      std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
+      std::exit(1);
+    }
+    return m;
+  };
+  const auto palm_model = load("palm_detection");
+  const auto landmark_model = load("hand_landmark");
+
+  // A GRU to time: trained for one epoch on a small simulated set (its
+  // accuracy is irrelevant here, its cost per frame is what is measured).
+  wc::Dataset sim;
+  wc::SimParams sp;
+  wc::SimPreset("taco", &sp);
+  sp.subjects = 2;
+  sp.videos = 4;
+  if (!wc::Simulate(sp, 1, &sim, &error)) {
+    std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
+    return 1;
+  }
+  wc::Model gru;
+  wc::TrainParams tp = wc::DefaultTrainParams();
+  tp.max_epochs = 1;
+  tp.progress = false;
+  wc::TrainSummary summary;
+  if (!wc::Train(sim, wc::DefaultModelConfig(), tp, &gru, &summary, &error)) {
+    std::fprintf(stderr, "vision-bench: GRU: %s\n", error.c_str());
+    return 1;
+  }
+
+  cv::VideoCapture probe(video, cv::CAP_FFMPEG);
+  cv::Mat first;
+  if (!probe.isOpened() || !probe.read(first)) {
+    std::fprintf(stderr, "vision-bench: %s: cannot decode\n", video.c_str());
+    return 1;
+  }
+  const int frames_total = static_cast<int>(probe.get(cv::CAP_PROP_FRAME_COUNT));
+  std::printf("video %s: %dx%d, %d frames; models %s; %d repeats per stage\n", video.c_str(),
+              first.cols, first.rows, frames_total, variant.c_str(), repeats);
+
+  Row rows[2];
+  for (int threads : {1, 2}) {
+    Row& r = rows[threads - 1];
+    wc::vision::ThreadPool pool(threads);
+    // Decode alone (OpenCV's FFmpeg backend, its default threading).
+    {
+      cv::VideoCapture cap(video, cv::CAP_FFMPEG);
+      cv::Mat m;
+      int n = 0;
+      const auto t = Clock::now();
+      while (n < 150 && cap.read(m)) ++n;
+      r.decode = MsSince(t) / std::max(n, 1);
+    }
+    std::unique_ptr<wc::vision::PalmDetector> palm;
+    std::unique_ptr<wc::vision::HandLandmarker> landmarker;
+    if (!wc::vision::PalmDetector::Create(palm_model, &pool, &palm, &error) ||
+        !wc::vision::HandLandmarker::Create(landmark_model, &pool, &landmarker, &error)) {
+      std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
+      return 1;
+    }
+    std::vector<wc::vision::PalmDetection> palms;
+    palm->Detect(first, 0.5, &palms, &error);  // warm up
+    auto t = Clock::now();
+    for (int i = 0; i < repeats; ++i) palm->Detect(first, 0.5, &palms, &error);
+    r.palm = MsSince(t) / repeats;
+    if (palms.empty()) {
+      std::fprintf(stderr, "vision-bench: no palm in the first frame\n");
+      return 1;
+    }
+    wc::vision::HandLandmarks hand;
+    const wc::vision::RotatedRect roi = wc::vision::PalmToRoi(palms[0]);
+    landmarker->Run(first, roi, &hand, &error);
+    t = Clock::now();
+    for (int i = 0; i < repeats; ++i) landmarker->Run(first, roi, &hand, &error);
+    const double per_hand = MsSince(t) / repeats;
+    const wc::Intrinsics k = wc::IntrinsicsFromFov(wc::kDefaultHorizontalFovDeg, first.cols,
+                                                   first.rows);
+    std::array<wc::Vec3, wc::kJointsPerHand> camera;
+    t = Clock::now();
+    for (int i = 0; i < repeats * 10; ++i) wc::LiftHand(hand.world, hand.image, k, &camera);
+    const double pnp_per_hand = MsSince(t) / (repeats * 10);
+
+    // End to end with tracking: decode thread + tracker, as `extract` runs.
+    wc::ExtractOptions options;
+    options.tracker.threads = threads;
+    options.tracker.lite = variant == "lite";
+    wc::Sequence seq;
+    wc::ExtractStats stats;
+    if (!wc::ExtractSequence(video, options, nullptr, &seq, &stats, &error)) {
+      std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
+      return 1;
+    }
+    int64_t hands = 0;
+    for (const auto& f : seq.frames) hands += f.right.present + f.left.present;
+    r.hands_per_frame = static_cast<double>(hands) / stats.frames;
+    r.landmark = stats.landmark_ms / stats.frames;  // includes the refinement passes
+    r.palm_frames = stats.palm_ms / r.palm / stats.frames;
+    r.pnp = pnp_per_hand * r.hands_per_frame;
+    r.fps = stats.frames / stats.seconds;
+    t = Clock::now();
+    const auto predictions = gru.Predict(seq);
+    const double gru_ms = MsSince(t);
+    r.gru = gru_ms / stats.frames;
+    r.fps_gru = stats.frames / (stats.seconds + gru_ms / 1000);
+    std::printf("threads %d: landmark %.2f ms per hand (alone), %.2f hands per frame, "
+                "palm detection on %.0f%% of frames\n",
+                threads, per_hand, r.hands_per_frame, 100 * r.palm_frames);
+  }
+  std::printf("\n%-44s %10s %10s\n", "stage (ms per frame)", "1 thread", "2 threads");
+  auto line = [&](const char* name, double a, double b) {
+    std::printf("%-44s %10.2f %10.2f\n", name, a, b);
+  };
+  line("decode (OpenCV/FFmpeg, alone)", rows[0].decode, rows[1].decode);
+  line("palm detection (one call)", rows[0].palm, rows[1].palm);
+  line("hand landmarks (all hands, in the run)", rows[0].landmark, rows[1].landmark);
+  line("PnP lifting (all hands)", rows[0].pnp, rows[1].pnp);
+  line("GRU prediction (whole video, per frame)", rows[0].gru, rows[1].gru);
+  line("end to end with tracking, frames/s", rows[0].fps, rows[1].fps);
+  line("end to end with tracking + GRU, frames/s", rows[0].fps_gru, rows[1].fps_gru);
+  return 0;
+}

@@ -23,9 +23,10 @@ enum class CameraMount { kHelmet, kChest };
 
 struct SimParams {
   int subjects = 17;
-  // Activity names (see SimActivityNames()). Each subject performs each
-  // activity once unless `videos` > 0, in which case `videos` videos are
-  // drawn, each with a random subject and activity (every subject gets one).
+  // Activity names (see SimActivityNames()); empty means the taco preset's 15.
+  // Each subject performs each activity once unless `videos` > 0, in which
+  // case `videos` videos are drawn, each with a random subject and activity
+  // (every subject gets one when videos >= subjects).
   std::vector<std::string> activities;
   int videos = 0;
   double min_seconds = 3.0, max_seconds = 3.0;  // video duration range
@@ -44,14 +45,30 @@ struct SimParams {
   double image_width = 1280, image_height = 720;
   // Head motion scale (1 = the preset's calibrated amount).
   double head_motion_scale = 1.0;
+  // Work place: a table (false) or a kitchen counter with a sink (true).
+  bool kitchen = false;
+  // Whole-body, walking-like turns to another work place: mean number per
+  // minute and typical angle in degrees (0 = stay facing the table).
+  double body_turns_per_minute = 0;
+  double body_turn_deg = 0;
+  // Multiplies each subject's rate of decoupling glances.
+  double glance_scale = 1.0;
+  // Only joint 0 of each hand is output (joints 1..20 are NaN).
   bool wrists_only = false;
+  // Ids: subject = subject_prefix + two digits ("S01"); video =
+  // video_prefix + subject + "_" + two-digit count within the subject.
   std::string subject_prefix = "S";
   std::string video_prefix = "";
 };
 
 // Presets: "taco" (17 subjects x 15 activities, helmet, near-complete
-// detection) and "epic" (36 participants, 62 videos of 20-60 s, chest camera,
-// about 50% bimanual detection). False for an unknown name.
+// detection, about 3 s per video so that the demo is fast) and "epic" (36
+// participants, 62 videos of 20-60 s at 30 fps, chest camera, kitchen with
+// whole-body turns, about 50% bimanual detection; shorten it through
+// min/max_seconds). Both are calibrated so that the constant-rotation baseline
+// (median geodesic distance to each video's L1-median rotation, pooled over
+// frames) is near the real datasets': taco 21.2 deg, epic 18.5 deg.
+// False for an unknown name.
 bool SimPreset(const std::string& name, SimParams* params);
 std::vector<std::string> SimPresetNames();
 // All activity primitives the simulator knows (at least 12), and whether each
@@ -59,6 +76,8 @@ std::vector<std::string> SimPresetNames();
 std::vector<std::string> SimActivityNames();
 std::string SimActivityKind(const std::string& activity);
 
+// Fails (one-line message) on invalid parameters: unknown activity, no
+// subjects, non-positive fps, bad duration range, probabilities outside [0,1].
 bool Simulate(const SimParams& params, uint64_t seed, Dataset* out,
               std::string* error);
 

@@ -1,0 +1,229 @@
+// The public simulator: presets, parameter validation, the plan of videos, and
+// the road script -> body motion -> keypoint estimator -> Dataset.
+#include "wristcompass/simulate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "sim/detector.h"
+#include "sim/simulator.h"
+
+namespace wc {
+namespace {
+
+const std::vector<std::string>& TacoActivities() {
+  static const std::vector<std::string> a = {
+      "stir", "brush", "dust", "skim", "screw", "scrape", "scoop", "pour",
+      "empty", "cut", "stab", "hit", "put_in", "measure", "smear"};
+  return a;
+}
+
+const std::vector<std::string>& EpicActivities() {
+  static const std::vector<std::string> a = {
+      "cut", "stir", "pour", "pick_place", "wipe", "open_lid",
+      "wash", "peel", "reach_shelf", "whisk", "inspect", "read"};
+  return a;
+}
+
+std::string TwoDigits(int i) {
+  char buf[16];
+  std::snprintf(buf, sizeof(buf), "%02d", i);
+  return buf;
+}
+
+bool InUnit(double x) { return x >= 0.0 && x <= 1.0; }
+
+bool Validate(const SimParams& p, std::string* error) {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = "simulate: " + m;
+    return false;
+  };
+  if (p.subjects < 1) return fail("subjects must be >= 1");
+  if (p.videos < 0) return fail("videos must be >= 0");
+  for (const std::string& a : p.activities) {
+    if (!sim::FindActivity(a)) {
+      std::string known;
+      for (const std::string& n : SimActivityNames()) known += (known.empty() ? "" : ", ") + n;
+      return fail("unknown activity '" + a + "' (known: " + known + ")");
+    }
+  }
+  if (!(p.fps > 0 && p.fps <= 1000)) return fail("fps must be in (0, 1000]");
+  if (!(p.min_seconds > 0 && p.max_seconds >= p.min_seconds && p.max_seconds <= 3600)) {
+    return fail("need 0 < min_seconds <= max_seconds <= 3600");
+  }
+  if (!InUnit(p.detect_prob)) return fail("detect_prob must be in [0, 1]");
+  if (!(p.dropout_burst_frames >= 1)) return fail("dropout_burst_frames must be >= 1");
+  if (!(p.pixel_sigma >= 0) || !(p.depth_sigma_rel >= 0)) {
+    return fail("noise sigmas must be >= 0");
+  }
+  if (!InUnit(p.outlier_rate) || !InUnit(p.swap_rate)) {
+    return fail("outlier_rate and swap_rate must be in [0, 1]");
+  }
+  if (!(p.focal_px > 0) || !(p.image_width >= 1) || !(p.image_height >= 1)) {
+    return fail("focal_px and image size must be positive");
+  }
+  if (!(p.head_motion_scale >= 0) || !(p.glance_scale >= 0) ||
+      !(p.body_turns_per_minute >= 0) || !(p.body_turn_deg >= 0)) {
+    return fail("head_motion_scale, glance_scale and body turns must be >= 0");
+  }
+  return true;
+}
+
+}  // namespace
+
+std::vector<std::string> SimPresetNames() { return {"taco", "epic"}; }
+
+bool SimPreset(const std::string& name, SimParams* p) {
+  if (name == "taco") {
+    *p = SimParams();
+    p->subjects = 17;
+    p->activities = TacoActivities();
+    p->videos = 0;
+    p->min_seconds = 2.5;
+    p->max_seconds = 3.5;
+    p->fps = 30;
+    p->mount = CameraMount::kHelmet;
+    p->detect_prob = 0.997;
+    p->dropout_burst_frames = 3;
+    p->pixel_sigma = 3.0;
+    p->depth_sigma_rel = 0.04;
+    p->outlier_rate = 0.003;
+    p->swap_rate = 0.0005;
+    p->subject_prefix = "S";
+    return true;
+  }
+  if (name == "epic") {
+    *p = SimParams();
+    p->subjects = 36;
+    p->activities = EpicActivities();
+    p->videos = 62;
+    p->min_seconds = 20;
+    p->max_seconds = 60;
+    p->fps = 30;
+    p->mount = CameraMount::kChest;
+    p->kitchen = true;
+    p->body_turns_per_minute = 3;
+    p->body_turn_deg = 48;
+    p->detect_prob = 0.88;
+    p->dropout_burst_frames = 25;
+    p->pixel_sigma = 4.0;
+    p->depth_sigma_rel = 0.06;
+    p->outlier_rate = 0.01;
+    p->swap_rate = 0.003;
+    p->subject_prefix = "P";
+    return true;
+  }
+  return false;
+}
+
+std::vector<std::string> SimActivityNames() {
+  std::vector<std::string> names;
+  for (const sim::ActivityInfo& a : sim::ActivityTable()) names.push_back(a.name);
+  return names;
+}
+
+std::string SimActivityKind(const std::string& activity) {
+  const sim::ActivityInfo* a = sim::FindActivity(activity);
+  return a ? sim::ActivityKindName(a->kind) : "";
+}
+
+namespace sim {
+
+bool PlanSimulation(const SimParams& p, uint64_t seed, SimPlan* plan, std::string* error) {
+  if (!Validate(p, error)) return false;
+  const std::vector<std::string>& activities =
+      p.activities.empty() ? TacoActivities() : p.activities;
+  *plan = SimPlan();
+  for (int i = 0; i < p.subjects; ++i) {
+    Rng rng(MixSeed(seed, 0x10000 + i));
+    Subject s = SampleSubject(&rng);
+    Scene scene;
+    if (p.kitchen) {
+      scene.table_height = rng.Uniform(0.88, 0.94);
+      scene.stand_distance = rng.Uniform(0.15, 0.25);
+      scene.kitchen = true;
+      scene.sink_depth = 0.15;
+    } else {
+      scene.table_height = s.table_height;
+      scene.stand_distance = s.stand_distance;
+    }
+    s.table_height = scene.table_height;
+    s.stand_distance = scene.stand_distance;
+    plan->subjects.push_back(s);
+    plan->scenes.push_back(scene);
+  }
+  Rng rng(MixSeed(seed, 0));
+  std::vector<std::pair<int, std::string>> pairs;  // (subject, activity)
+  if (p.videos == 0) {
+    for (int i = 0; i < p.subjects; ++i) {
+      for (const std::string& a : activities) pairs.push_back({i, a});
+    }
+  } else {
+    std::vector<int> order(p.subjects);
+    for (int i = 0; i < p.subjects; ++i) order[i] = i;
+    for (int i = p.subjects - 1; i > 0; --i) std::swap(order[i], order[rng.Index(i + 1)]);
+    for (int v = 0; v < p.videos; ++v) {
+      const int subject = v < p.subjects ? order[v] : rng.Index(p.subjects);
+      pairs.push_back({subject, activities[rng.Index(static_cast<int>(activities.size()))]});
+    }
+  }
+  std::vector<int> count(p.subjects, 0);
+  for (size_t v = 0; v < pairs.size(); ++v) {
+    VideoPlan vp;
+    vp.subject_index = pairs[v].first;
+    vp.subject = p.subject_prefix + TwoDigits(vp.subject_index + 1);
+    vp.activity = pairs[v].second;
+    vp.video = p.video_prefix + vp.subject + "_" + TwoDigits(++count[vp.subject_index]);
+    const double seconds = rng.Uniform(p.min_seconds, p.max_seconds);
+    vp.frames = std::max(1, static_cast<int>(std::lround(seconds * p.fps)));
+    vp.seed = MixSeed(seed, 0x100000 + v);
+    plan->videos.push_back(vp);
+  }
+  return true;
+}
+
+std::vector<TruthFrame> SimulateTruth(const SimParams& p, const SimPlan& plan,
+                                      const VideoPlan& video, Script* script_out) {
+  const Subject& subject = plan.subjects[video.subject_index];
+  ComposeOptions co;
+  co.duration = video.frames / p.fps;
+  co.body_turns_per_minute = p.body_turns_per_minute;
+  co.body_turn_deg = p.body_turn_deg;
+  co.glance_scale = p.glance_scale;
+  Rng script_rng(MixSeed(video.seed, 1));
+  Script script = ComposeScript(*FindActivity(video.activity), subject,
+                                plan.scenes[video.subject_index], co, &script_rng);
+  MotionOptions mo;
+  mo.fps = p.fps;
+  mo.frames = video.frames;
+  mo.mount = p.mount;
+  mo.head_motion_scale = p.head_motion_scale;
+  std::vector<TruthFrame> truth = SimulateMotion(subject, script, mo, MixSeed(video.seed, 2),
+                                                 MixSeed(video.seed, 3));
+  if (script_out) *script_out = std::move(script);
+  return truth;
+}
+
+}  // namespace sim
+
+bool Simulate(const SimParams& params, uint64_t seed, Dataset* out, std::string* error) {
+  sim::SimPlan plan;
+  if (!sim::PlanSimulation(params, seed, &plan, error)) return false;
+  Dataset data;
+  data.wrists_only = params.wrists_only;
+  data.sequences.reserve(plan.videos.size());
+  for (const sim::VideoPlan& v : plan.videos) {
+    const std::vector<sim::TruthFrame> truth = sim::SimulateTruth(params, plan, v);
+    Sequence seq;
+    seq.video = v.video;
+    seq.subject = v.subject;
+    seq.activity = v.activity;
+    seq.frames = sim::ObserveVideo(truth, params, sim::MixSeed(v.seed, 4));
+    data.sequences.push_back(std::move(seq));
+  }
+  *out = std::move(data);
+  return true;
+}
+
+}  // namespace wc

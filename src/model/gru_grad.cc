@@ -126,9 +126,10 @@ double SampleLossAndGradient(const float* six, const float* y, double scale,
 }  // namespace
 
 struct GruGradient::Impl {
-  // One thread's batch slice and its buffers, grown on demand and reused.
-  // Sequences are time-major: row t * size + b is step t of sample b.
-  struct Slice {
+  // One thread's batch slice and its buffers, grown on demand and reused, on
+  // cache lines of its own. Sequences are time-major: row t * size + b is
+  // step t of sample b.
+  struct alignas(64) Slice {
     int size = 0, cap_rows = 0, cap_batch = 0;
     RowMat x0;                           // (W*bs) x D
     std::vector<RowMat> out, gates, hn;  // per layer: h_t, [r z n], W_hn h + b_hn

@@ -8,12 +8,15 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <time.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 
 #include "vision/hand_landmarker.h"
 #include "vision/model_files.h"
@@ -27,6 +30,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double MsSince(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+// CPU time in ms of this thread or of the whole process: unlike the wall
+// clock, it does not grow when other programs share the cores.
+double CpuMs(clockid_t clock) {
+  timespec ts;
+  clock_gettime(clock, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
 bool MakeVideo(const std::string& path) {
@@ -52,6 +62,9 @@ bool MakeVideo(const std::string& path) {
 struct Row {
   double decode = 0, palm = 0, landmark = 0, pnp = 0, gru = 0, fps = 0, fps_gru = 0;
   double hands_per_frame = 0, palm_frames = 0;
+  // CPU ms per frame: the tracking thread, and the whole process (decoding
+  // threads and XNNPACK workers included).
+  double cpu_main = 0, cpu_process = 0, cpu_palm = 0, cpu_landmark = 0;
 };
 
 }  // namespace
@@ -140,8 +153,10 @@ int main(int argc, char** argv) {
     std::vector<wc::vision::PalmDetection> palms;
     palm->Detect(first, 0.5, &palms, &error);  // warm up
     auto t = Clock::now();
+    double cpu = CpuMs(CLOCK_PROCESS_CPUTIME_ID);
     for (int i = 0; i < repeats; ++i) palm->Detect(first, 0.5, &palms, &error);
     r.palm = MsSince(t) / repeats;
+    r.cpu_palm = (CpuMs(CLOCK_PROCESS_CPUTIME_ID) - cpu) / repeats;
     if (palms.empty()) {
       std::fprintf(stderr, "vision-bench: no palm in the first frame\n");
       return 1;
@@ -150,8 +165,10 @@ int main(int argc, char** argv) {
     const wc::vision::RotatedRect roi = wc::vision::PalmToRoi(palms[0]);
     landmarker->Run(first, roi, &hand, &error);
     t = Clock::now();
+    cpu = CpuMs(CLOCK_PROCESS_CPUTIME_ID);
     for (int i = 0; i < repeats; ++i) landmarker->Run(first, roi, &hand, &error);
     const double per_hand = MsSince(t) / repeats;
+    r.cpu_landmark = (CpuMs(CLOCK_PROCESS_CPUTIME_ID) - cpu) / repeats;
     const wc::Intrinsics k = wc::IntrinsicsFromFov(wc::kDefaultHorizontalFovDeg, first.cols,
                                                    first.rows);
     std::array<wc::Vec3, wc::kJointsPerHand> camera;
@@ -165,7 +182,12 @@ int main(int argc, char** argv) {
     options.tracker.lite = variant == "lite";
     wc::Sequence seq;
     wc::ExtractStats stats;
-    if (!wc::ExtractSequence(video, options, nullptr, &seq, &stats, &error)) {
+    const double main0 = CpuMs(CLOCK_THREAD_CPUTIME_ID), process0 = CpuMs(CLOCK_PROCESS_CPUTIME_ID);
+    const bool extracted = wc::ExtractSequence(video, options, nullptr, &seq, &stats, &error);
+    r.cpu_main = (CpuMs(CLOCK_THREAD_CPUTIME_ID) - main0) / std::max<int64_t>(stats.frames, 1);
+    r.cpu_process =
+        (CpuMs(CLOCK_PROCESS_CPUTIME_ID) - process0) / std::max<int64_t>(stats.frames, 1);
+    if (!extracted) {
       std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
       return 1;
     }
@@ -173,7 +195,7 @@ int main(int argc, char** argv) {
     for (const auto& f : seq.frames) hands += f.right.present + f.left.present;
     r.hands_per_frame = static_cast<double>(hands) / stats.frames;
     r.landmark = stats.landmark_ms / stats.frames;  // includes the refinement passes
-    r.palm_frames = stats.palm_ms / r.palm / stats.frames;
+    r.palm_frames = static_cast<double>(stats.palm_frames) / stats.frames;
     r.pnp = pnp_per_hand * r.hands_per_frame;
     r.fps = stats.frames / stats.seconds;
     t = Clock::now();
@@ -184,6 +206,7 @@ int main(int argc, char** argv) {
     std::printf("threads %d: landmark %.2f ms per hand (alone), %.2f hands per frame, "
                 "palm detection on %.0f%% of frames\n",
                 threads, per_hand, r.hands_per_frame, 100 * r.palm_frames);
+    std::fflush(stdout);
   }
   std::printf("\n%-44s %10s %10s\n", "stage (ms per frame)", "1 thread", "2 threads");
   auto line = [&](const char* name, double a, double b) {
@@ -196,5 +219,22 @@ int main(int argc, char** argv) {
   line("GRU prediction (whole video, per frame)", rows[0].gru, rows[1].gru);
   line("end to end with tracking, frames/s", rows[0].fps, rows[1].fps);
   line("end to end with tracking + GRU, frames/s", rows[0].fps_gru, rows[1].fps_gru);
+  std::printf("\nCPU time, immune to other load on the machine (ms per frame)\n");
+  line("palm detection (one call, all threads)", rows[0].cpu_palm, rows[1].cpu_palm);
+  line("hand landmark (one hand, all threads)", rows[0].cpu_landmark, rows[1].cpu_landmark);
+  line("tracking thread, end to end", rows[0].cpu_main, rows[1].cpu_main);
+  line("whole process (decode threads too)", rows[0].cpu_process, rows[1].cpu_process);
+  // With the decoder on its own thread, two free cores would run at the rate
+  // of the busier of (tracking thread) and (everything else), and at most at
+  // 2 cores' worth of CPU time.
+  auto bound = [](const Row& r) {
+    const double rest = r.cpu_process - r.cpu_main;
+    return 1000.0 / std::max({r.cpu_main, rest, r.cpu_process / 2});
+  };
+  line("frames/s two idle cores could sustain", bound(rows[0]), bound(rows[1]));
+  double load_avg[1] = {0};
+  if (getloadavg(load_avg, 1) == 1)
+    std::printf("(load average at the end: %.2f on %d cores)\n", load_avg[0],
+                static_cast<int>(std::thread::hardware_concurrency()));
   return 0;
 }

@@ -142,6 +142,7 @@ struct ExtractOptions {
 struct ExtractStats {
   int64_t frames = 0, skipped = 0;
   int64_t with_right = 0, with_left = 0, with_both = 0;
+  int64_t palm_frames = 0;       // frames on which palm detection ran
   double seconds = 0;            // wall clock, end to end
   double decode_ms = 0, palm_ms = 0, landmark_ms = 0, lift_ms = 0;  // totals
   Intrinsics intrinsics;         // as used

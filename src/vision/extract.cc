@@ -43,6 +43,7 @@ bool ExtractSequence(const std::string& input, const ExtractOptions& options,
     }
     const StageTimes& t = tracker->times();
     stats->palm_ms += t.palm_ms;
+    stats->palm_frames += t.palm_ms > 0;
     stats->landmark_ms += t.landmark_ms;
     stats->lift_ms += t.lift_ms;
     ++stats->frames;

@@ -102,6 +102,7 @@ TEST(ExtractSequence, TracksBothHandsThroughAVideoAndDrawsThem) {
   EXPECT_EQ(seq.frames[5].index, 5);
   // Palm detection only until both hands are tracked.
   EXPECT_GT(stats.palm_ms, 0.0);
+  EXPECT_EQ(stats.palm_frames, 1);
   EXPECT_GT(stats.landmark_ms, 0.0);
   EXPECT_NEAR(stats.intrinsics.fx, IntrinsicsFromFov(60, photo.cols, photo.rows).fx, 1e-9);
   const cv::Mat drawn = cv::imread(dir / "overlay/frame_000003.jpg");

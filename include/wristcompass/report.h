@@ -18,27 +18,37 @@ namespace wc {
 
 // ---- Kinematic decoupling (supplement D) ----------------------------------
 // Per frame with ground truth: the head's angular speed, from world_R_cam, and
-// the wrists' speed in world axes. Only the rotation is known, so the wrist is
-// taken as p = world_R_cam * wrist_cam: its position relative to the camera
-// centre, in world axes. A head that ROTATES over still wrists leaves p still;
-// a head that TRANSLATES moves p (the files carry no camera translation), so
-// this speed is an upper bound on the wrists' true world speed. Both speeds
-// are differences across +-half_window_s of positions / rotations; positions
-// are first moving-medianed over the same half-width (keypoint outliers).
+// two measures of how fast the wrists move in the world. Only the camera's
+// rotation is known, not its translation:
+//  * wrist_speed_m_s: each wrist as p = world_R_cam * wrist_cam, i.e. relative
+//    to the camera CENTRE in world axes (the mean over the wrists seen). A
+//    head that rotates about the neck also translates a head-mounted camera
+//    (lever arm ~0.2 m), so a glance alone moves p by omega * lever arm.
+//  * interwrist_speed_m_s: the inter-wrist vector d = world_R_cam * (left -
+//    right), which no camera translation can change: zero whenever both
+//    wrists are still in the world (but also when they move in parallel).
+// Both are differences across +-half_window_s, positions first moving-
+// medianed over the same half-width (keypoint outliers).
 struct MotionSeries {
-  std::vector<int> frames;               // indices into Sequence::frames (with gt)
-  std::vector<double> time;              // s
-  std::vector<double> head_speed_deg_s;  // NaN where undefined
-  std::vector<double> wrist_speed_m_s;   // mean over wrists seen; NaN if none
+  std::vector<int> frames;                 // indices into Sequence::frames (with gt)
+  std::vector<double> time;                // s
+  std::vector<double> head_speed_deg_s;    // NaN where undefined
+  std::vector<double> wrist_speed_m_s;     // NaN if no wrist seen
+  std::vector<double> interwrist_speed_m_s;  // NaN unless both wrists seen
 };
 MotionSeries ComputeMotionSeries(const Sequence& seq, double half_window_s = 0.15);
 
+enum class WristMeasure { kInterWrist, kCameraCentre };
+const char* WristMeasureName(WristMeasure m);  // "inter-wrist", "camera-centre"
+bool ParseWristMeasure(const std::string& s, WristMeasure* m);
+
 // Thresholds come from the data: "the head turns" is a head speed above the
 // `head_quantile` of all head speeds of the dataset, "the wrists stay still" a
-// wrist speed below the `wrist_quantile` of all wrist speeds. A stretch is a
-// run of frames meeting both, gaps up to `max_gap_seconds` bridged, at least
-// `min_seconds` long.
+// wrist speed (of `measure`) below the `wrist_quantile` of all of them. A
+// stretch is a run of frames meeting both, gaps up to `max_gap_seconds`
+// bridged, at least `min_seconds` long.
 struct DecouplingParams {
+  WristMeasure measure = WristMeasure::kInterWrist;
   double head_quantile = 0.75;
   double wrist_quantile = 0.25;
   double min_seconds = 0.3;
@@ -48,6 +58,8 @@ struct DecouplingParams {
 struct DecouplingThresholds {
   double head_deg_s = NAN, wrist_m_s = NAN;
 };
+// The wrist series `params.measure` selects.
+const std::vector<double>& WristSeries(const MotionSeries& m, const DecouplingParams& params);
 DecouplingThresholds ThresholdsFromData(const std::vector<MotionSeries>& all,
                                         const DecouplingParams& params);
 

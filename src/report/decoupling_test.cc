@@ -30,7 +30,9 @@ Mat3 WorldRCam(double t) {
   return Eigen::AngleAxisd(DegToRad(YawDeg(t)), Vec3::UnitZ()).toRotationMatrix() * base;
 }
 
-Sequence TurnOverStillWrists(bool outlier = false) {
+// `lever_arm_m`: the camera sits this far in front of the neck pivot (along
+// its optical axis), so a head turn also translates it.
+Sequence TurnOverStillWrists(bool outlier = false, double lever_arm_m = 0) {
   Sequence s;
   s.video = "synthetic";
   for (int i = 0; i < 3 * kFps; ++i) {
@@ -45,8 +47,10 @@ Sequence TurnOverStillWrists(bool outlier = false) {
     f.right.present = f.left.present = true;
     f.right.joints.fill(Vec3::Zero());
     f.left.joints.fill(Vec3::Zero());
-    f.right.joints[0] = f.world_R_cam->transpose() * right;  // camera frame
-    f.left.joints[0] = f.world_R_cam->transpose() * left;
+    // The camera centre relative to the (still) neck pivot.
+    const Vec3 centre = *f.world_R_cam * Vec3(0, 0, lever_arm_m);
+    f.right.joints[0] = f.world_R_cam->transpose() * (right - centre);  // camera frame
+    f.left.joints[0] = f.world_R_cam->transpose() * (left - centre);
     if (outlier && i == 45) f.right.joints[0] += Vec3(0.4, -0.3, 0.2);  // a one-frame detector glitch
     if (i == 50) f.left.present = false;  // a missed detection
     s.frames.push_back(f);
@@ -76,12 +80,43 @@ TEST(Decoupling, SpeedsSeparateHeadRotationFromWristMotion) {
   EXPECT_GT(cam_speed, 0.3);
   EXPECT_GT(At(m, m.wrist_speed_m_s, 0.5), 0.2);
   EXPECT_GT(At(m, m.wrist_speed_m_s, 2.5), 0.2);
+  EXPECT_LT(At(m, m.interwrist_speed_m_s, 1.5), 1e-6);
+  EXPECT_GT(At(m, m.interwrist_speed_m_s, 0.5), 0.2);
+}
+
+TEST(Decoupling, InterWristSpeedIgnoresTheCameraLeverArm) {
+  // With the camera 0.2 m from the neck pivot, the turn (1.06 rad/s mean over
+  // the window) moves the camera centre by ~0.2 m/s, and with it the wrists
+  // seen relative to it; the inter-wrist vector does not move.
+  const MotionSeries m = ComputeMotionSeries(TurnOverStillWrists(false, 0.2), 0.15);
+  EXPECT_NEAR(At(m, m.wrist_speed_m_s, 1.5), 0.2 * DegToRad(60.5), 0.02);
+  EXPECT_LT(At(m, m.interwrist_speed_m_s, 1.5), 1e-6);
+  DecouplingParams p;
+  p.measure = WristMeasure::kInterWrist;
+  std::vector<Stretch> found = FindDecouplingStretches(m, ThresholdsFromData({m}, p), p);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_LE(found[0].t0, 1.4);
+  EXPECT_GE(found[0].t1, 1.6);
+  // The rotation-only camera-centre measure sees the glance as wrist motion.
+  p.measure = WristMeasure::kCameraCentre;
+  found = FindDecouplingStretches(m, ThresholdsFromData({m}, p), p);
+  double covered = 0;
+  for (const Stretch& s : found)
+    if (s.t0 < 1.6 && s.t1 > 1.4) covered += std::min(s.t1, 1.6) - std::max(s.t0, 1.4);
+  EXPECT_LT(covered, 0.1) << "the mid-turn is not found with the camera-centre measure";
+  WristMeasure w;
+  EXPECT_TRUE(ParseWristMeasure("camera-centre", &w));
+  EXPECT_EQ(w, WristMeasure::kCameraCentre);
+  EXPECT_STREQ(WristMeasureName(WristMeasure::kInterWrist), "inter-wrist");
+  EXPECT_FALSE(ParseWristMeasure("both", &w));
 }
 
 TEST(Decoupling, DataThresholdsFindTheTurnOnly) {
   for (bool outlier : {false, true}) {
     const MotionSeries m = ComputeMotionSeries(TurnOverStillWrists(outlier), 0.15);
+    for (WristMeasure measure : {WristMeasure::kInterWrist, WristMeasure::kCameraCentre}) {
     DecouplingParams p;
+    p.measure = measure;
     const DecouplingThresholds th = ThresholdsFromData({m}, p);
     EXPECT_GT(th.head_deg_s, 1.0);
     EXPECT_GT(th.wrist_m_s, 0.0);
@@ -94,6 +129,7 @@ TEST(Decoupling, DataThresholdsFindTheTurnOnly) {
     EXPECT_LE(found[0].t1, 2.05);
     EXPECT_DOUBLE_EQ(found[0].t0, m.time[found[0].begin]);
     EXPECT_DOUBLE_EQ(found[0].t1, m.time[found[0].end]);
+    }
   }
 }
 
@@ -112,6 +148,9 @@ TEST(Decoupling, NoStretchWhenHeadAndWristsMoveTogether) {
   th.head_deg_s = 20;
   th.wrist_m_s = 0.1;
   EXPECT_TRUE(FindDecouplingStretches(m, th, DecouplingParams()).empty());
+  DecouplingParams centre;
+  centre.measure = WristMeasure::kCameraCentre;
+  EXPECT_TRUE(FindDecouplingStretches(m, th, centre).empty());
 }
 
 TEST(Decoupling, RunsBridgeShortGapsAndDropShortStretches) {
@@ -126,11 +165,13 @@ TEST(Decoupling, RunsBridgeShortGapsAndDropShortStretches) {
                     (i >= 33 && i <= 40);
     m.head_speed_deg_s.push_back(on ? 50 : 5);
     m.wrist_speed_m_s.push_back(i == 24 ? NAN : 0.01);
+    m.interwrist_speed_m_s.push_back(m.wrist_speed_m_s.back());
   }
   DecouplingThresholds th;
   th.head_deg_s = 30;
   th.wrist_m_s = 0.05;
   DecouplingParams p;
+  p.measure = WristMeasure::kCameraCentre;
   p.min_seconds = 0.3;
   p.max_gap_seconds = 0.1;
   const std::vector<Stretch> s = FindDecouplingStretches(m, th, p);
@@ -144,6 +185,8 @@ TEST(Decoupling, RunsBridgeShortGapsAndDropShortStretches) {
   // The wrist condition matters: fast wrists everywhere -> nothing.
   for (double& w : m.wrist_speed_m_s) w = 0.2;
   EXPECT_TRUE(FindDecouplingStretches(m, th, p).empty());
+  p.measure = WristMeasure::kInterWrist;  // which series is read
+  EXPECT_EQ(FindDecouplingStretches(m, th, p).size(), 3u);
 }
 
 }  // namespace

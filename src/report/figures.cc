@@ -311,7 +311,7 @@ Figure ActivityFigure(const std::vector<ActivityBar>& in) {
 }
 
 Figure FailureFigure(const VideoSeries& v, const std::vector<Stretch>& stretches,
-                     const DecouplingThresholds& th) {
+                     const DecouplingThresholds& th, const DecouplingParams& params) {
   const double ph = 150, sh = 90, gap = 30;
   Figure f("fig-failure", kWidth, 24 + ph + gap + sh + gap + sh + 40,
            "Failure case: video " + v.video + " (" + v.activity + ", " + Deg(v.median_deg) +
@@ -349,13 +349,17 @@ Figure FailureFigure(const VideoSeries& v, const std::vector<Stretch>& stretches
   h->Polyline(v.motion.time, v.motion.head_speed_deg_s, LineStyle(kBlack, "", 1.5));
   h->HLine(th.head_deg_s, LineStyle(kVermillion, "5 3", 1.4));
   h->IncludeY(th.head_deg_s);
-  w->Polyline(v.motion.time, v.motion.wrist_speed_m_s, LineStyle(kBlue, "", 1.5));
+  const bool inter = params.measure == WristMeasure::kInterWrist;
+  const Style used = LineStyle(kBlue, "", 1.5), other = LineStyle(kGrey, "2 2", 1.3);
+  w->Polyline(v.motion.time, v.motion.wrist_speed_m_s, inter ? other : used);
+  w->Polyline(v.motion.time, v.motion.interwrist_speed_m_s, inter ? used : other);
   w->HLine(th.wrist_m_s, LineStyle(kVermillion, "5 3", 1.4));
   w->IncludeY(th.wrist_m_s);
   SeriesLegend(&f, v);
   f.AddLegend("decoupling stretch (found from the data)", span);
   f.AddLegend("head angular speed", LineStyle(kBlack, "", 1.5));
-  f.AddLegend("wrist speed in world axes", LineStyle(kBlue, "", 1.5));
+  f.AddLegend("inter-wrist vector speed, world axes", inter ? used : other);
+  f.AddLegend("wrists relative to the camera centre, world axes", inter ? other : used);
   f.AddLegend("thresholds", LineStyle(kVermillion, "5 3", 1.4));
   return f;
 }

@@ -41,9 +41,10 @@ struct ActivityBar {
 svg::Figure ActivityFigure(const std::vector<ActivityBar>& bars);
 
 // The worst video: yaw (gt, prediction) with the decoupling stretches shaded,
-// and the head and wrist speeds with their thresholds.
+// the head speed and both wrist speeds, with the thresholds of the measure
+// `params` selects.
 svg::Figure FailureFigure(const VideoSeries& v, const std::vector<Stretch>& stretches,
-                          const DecouplingThresholds& thresholds);
+                          const DecouplingThresholds& thresholds, const DecouplingParams& params);
 
 // Spread against aligned error per frame, and the median error per spread
 // quartile with inter-quartile bars.

@@ -421,22 +421,28 @@ bool WriteReport(const ReportInputs& in, const ReportOptions& opt, ReportSummary
   // Failure case.
   h << "<h2 id=\"failure\">Failure case: kinematic decoupling (supp. D)</h2>\n";
   if (worst) {
-    h << emit(FailureFigure(*worst, stretches, th), "failure.svg")
+    h << emit(FailureFigure(*worst, stretches, th, opt.decoupling), "failure.svg")
       << "<figcaption>The worst video, <b>" << Escape(worst->video) << "</b> (subject "
       << Escape(worst->subject) << ", " << Escape(worst->activity) << ", " << F(worst->median_deg)
       << "&#176; median, constant-R " << F(worst->constant_median_deg)
       << "&#176;). Grey: stretches found automatically where the head's angular speed (from the ground "
          "truth) is above "
       << F(th.head_deg_s, 1) << " deg/s, the " << F(100 * opt.decoupling.head_quantile, 0)
-      << "th percentile over all " << series.size() << " videos, while the wrists' speed is below "
-      << F(th.wrist_m_s, 3) << " m/s, their " << F(100 * opt.decoupling.wrist_quantile, 0)
+      << "th percentile over all " << series.size() << " videos, while the wrists' speed ("
+      << WristMeasureName(opt.decoupling.measure) << " measure) is below " << F(th.wrist_m_s, 3)
+      << " m/s, its " << F(100 * opt.decoupling.wrist_quantile, 0)
       << "th percentile; gaps up to " << F(opt.decoupling.max_gap_seconds, 2) << " s are bridged and "
       << "stretches shorter than " << F(opt.decoupling.min_seconds, 2) << " s dropped. Speeds are "
-      << "differences across &#177;" << F(opt.decoupling.half_window_s, 2) << " s (wrist positions "
-      << "moving-medianed first). The wrists' speed is in world AXES only: each camera-frame wrist is "
-         "rotated by the ground-truth world_R_cam, but the camera's translation is not in the files, so "
-         "it is the speed relative to the camera centre and a translating head counts as wrist motion."
-         "</figcaption></figure>\n";
+      << "differences across &#177;" << F(opt.decoupling.half_window_s, 2) << " s (positions "
+      << "moving-medianed first). Only the camera's rotation is known, not its translation. The grey "
+         "dotted and blue curves are two honest answers to that: the wrists relative to the camera "
+         "CENTRE in world axes (each camera-frame wrist rotated by the ground-truth world_R_cam), "
+         "which a head turn moves too, because a head-mounted camera sits a lever arm (about 0.2 m) "
+         "from the neck pivot; and the inter-wrist vector in world axes, which no camera translation "
+         "changes (still whenever both wrists are still, but also when they move in parallel). The "
+         "stretches use the "
+      << WristMeasureName(opt.decoupling.measure)
+      << " measure (<code>--wrist-measure</code>).</figcaption></figure>\n";
     Table t({"stretch", "from (s)", "to (s)", "length (s)", "gt yaw change (deg)", "predicted yaw change (deg)",
              "mean head speed (deg/s)", "mean wrist speed (m/s)"});
     for (size_t i = 0; i < stretches.size(); ++i) {
@@ -444,7 +450,7 @@ bool WriteReport(const ReportInputs& in, const ReportOptions& opt, ReportSummary
       double hs = 0, ws = 0;
       for (int r = s.begin; r <= s.end; ++r) {
         hs += worst->motion.head_speed_deg_s[r];
-        ws += worst->motion.wrist_speed_m_s[r];
+        ws += WristSeries(worst->motion, opt.decoupling)[r];
       }
       const int n = s.end - s.begin + 1;
       t.Row({std::to_string(i + 1), F(s.t0), F(s.t1), F(s.t1 - s.t0),
@@ -536,6 +542,7 @@ bool WriteReport(const ReportInputs& in, const ReportOptions& opt, ReportSummary
     } else {
       t.Row({"model", "not given (--model MODEL)"});
     }
+    t.Row({"decoupling: wrist measure", WristMeasureName(opt.decoupling.measure)});
     t.Row({"decoupling: head quantile, wrist quantile", F(opt.decoupling.head_quantile) + ", " +
                                                           F(opt.decoupling.wrist_quantile)});
     t.Row({"decoupling: thresholds", F(th.head_deg_s, 2) + " deg/s, " + F(th.wrist_m_s, 4) + " m/s"});

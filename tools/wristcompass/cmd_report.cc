@@ -12,6 +12,7 @@ struct Opts {
   std::string eval, out, ablation, svg_dir, model, title = "WristCompass report";
   std::vector<std::string> pairs, seeds;
   int max_videos = 0;
+  std::string wrist_measure = "inter-wrist";
   DecouplingParams decoupling;
 };
 
@@ -45,6 +46,9 @@ std::function<int()> Setup(CLI::App* app) {
       ->capture_default_str();
   app->add_option("--min-stretch", o->decoupling.min_seconds, "decoupling: shortest stretch (s)")
       ->capture_default_str();
+  app->add_option("--wrist-measure", o->wrist_measure,
+                  "decoupling: inter-wrist (translation-free) | camera-centre (rotation only)")
+      ->capture_default_str();
   return [o]() {
     if (o->pairs.size() % 2)
       return Fail("report", "PRED.csv and DATA.csv come in pairs; got " + std::to_string(o->pairs.size()) +
@@ -52,6 +56,8 @@ std::function<int()> Setup(CLI::App* app) {
     if (!(o->decoupling.head_quantile > 0 && o->decoupling.head_quantile < 1 &&
           o->decoupling.wrist_quantile > 0 && o->decoupling.wrist_quantile < 1))
       return Fail("report", "--head-quantile and --wrist-quantile must lie in (0, 1)");
+    if (!ParseWristMeasure(o->wrist_measure, &o->decoupling.measure))
+      return Fail("report", "unknown --wrist-measure '" + o->wrist_measure + "'");
     ReportInputs in;
     in.eval_json = o->eval;
     for (size_t i = 0; i < o->pairs.size(); i += 2) in.pred_data.push_back({o->pairs[i], o->pairs[i + 1]});
@@ -68,6 +74,11 @@ std::function<int()> Setup(CLI::App* app) {
     }
     if (!o->svg_dir.empty()) in.command_line += " --svg-dir " + Quote(o->svg_dir);
     if (!o->model.empty()) in.command_line += " --model " + Quote(o->model);
+    if (o->max_videos > 0) in.command_line += " --max-videos " + std::to_string(o->max_videos);
+    char params[160];
+    std::snprintf(params, sizeof params, " --head-quantile %g --wrist-quantile %g --min-stretch %g",
+                  o->decoupling.head_quantile, o->decoupling.wrist_quantile, o->decoupling.min_seconds);
+    in.command_line += params + std::string(" --wrist-measure ") + o->wrist_measure;
     ReportOptions opt;
     opt.html_path = o->out;
     opt.svg_dir = o->svg_dir;

@@ -43,7 +43,9 @@ struct SimParams {
   double swap_rate = 0.001;
   double focal_px = 600.0;               // intrinsics used for the noise model
   double image_width = 1280, image_height = 720;
-  // Head motion scale (1 = the preset's calibrated amount).
+  // Head motion scale (1 = the preset's calibrated amount): multiplies the
+  // head's share of every gaze shift (capped below 1, the eyes take the rest)
+  // and its posture wander. The trunk, hence a chest camera, is unaffected.
   double head_motion_scale = 1.0;
   // Work place: a table (false) or a kitchen counter with a sink (true).
   bool kitchen = false;

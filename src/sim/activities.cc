@@ -237,7 +237,8 @@ Vec3 NextSite(Author& a, const Spec& s, const Vec3* prev) {
   const int prev_zone = !prev ? 1 : (a.Dir(*prev).x() > 0.15 ? 2 : (a.Dir(*prev).x() < -0.15 ? 0 : 1));
   int zone = r->Index(3);
   if (zone == prev_zone && r->Bernoulli(0.8)) zone = (zone + 1 + r->Index(2)) % 3;
-  const double lo = s.lifted ? 0.15 : 0.20, hi = s.lifted ? 0.35 : 0.45;
+  const double w = a.scene().reach_scale;
+  const double lo = w * (s.lifted ? 0.15 : 0.20), hi = w * (s.lifted ? 0.35 : 0.45);
   const double x = zone == 1 ? r->Uniform(-0.12, 0.12) : (zone == 2 ? 1 : -1) * r->Uniform(lo, hi);
   if (s.lifted) return a.Table(x, r->Uniform(0.15, 0.32), r->Uniform(0.05, 0.30));
   return a.Table(x, r->Uniform(0.15, 0.50), 0.06);
@@ -287,8 +288,8 @@ double Fetch(Author& a, const Spec& s, const Vec3& site, double t) {
   const Vec3 tool = OnTable(a, site) + a.Dir(r->Uniform(0.15, 0.25), r->Uniform(-0.08, 0.05), 0);
   const double tD = a.Reach(D, t, r->Uniform(0.35, 0.5), tool);
   a.Grip(D, tD - 0.15, 0.2, s.grip_dom);
-  const double tS = a.Reach(S, t + r->Uniform(0.05, 0.2), r->Uniform(0.35, 0.5),
-                            SupportAt(a, s, object) - Vec3(0, 0, s.lifted ? -0.03 : 0));
+  const Vec3 grasp = s.lifted ? Vec3(object + a.Dir(-0.10, 0, 0)) : SupportAt(a, s, object);
+  const double tS = a.Reach(S, t + r->Uniform(0.05, 0.2), r->Uniform(0.35, 0.5), grasp);
   a.Grip(S, tS - 0.15, 0.2, s.grip_sup);
   return std::max(tD, tS);
 }
@@ -548,20 +549,29 @@ double Episode(Author& a, const Spec& s, double t, Vec3* site) {
   return std::max(tD, tS);
 }
 
-// A whole-body turn to another work place: hands to a carry pose, the eyes
-// lead towards the new place (world-fixed), then the feet turn.
+// A whole-body turn to another work place: the eyes lead towards the new place
+// (world-fixed), the hands reach round towards it ahead of the body, and the
+// feet follow; the hands end in front of the body at the new place.
 double BodyTurn(Author& a, Script* s, double t, double turn_rad, double* yaw) {
   Rng* r = a.rng();
-  a.Move(a.dom(), t, 0.45, a.Table(0.12, -0.02, -0.03));
-  a.Move(a.sup(), t, 0.45, a.Table(-0.12, -0.02, -0.03));
   double delta = r->Sign() * r->Uniform(0.5, 1.5) * turn_rad;
   if (std::abs(*yaw + delta) > 1.6 * turn_rad) delta = -delta;
-  const double t0 = t + 0.3;
+  const double t0 = t + 0.35;
   const double dur = r->Uniform(0.8, 1.1) + 0.5 * std::abs(delta);
   s->body_turns.push_back({t0, t0 + dur, *yaw, *yaw + delta});
   *yaw += delta;
   const Vec3 ahead = a.Table(0, 0.35, 0);
-  a.LookAtWorldPoint(t0 - 0.15, BaseOrigin(a.subject()) + WorldRBase(*yaw) * ahead);
+  a.LookAtWorldPoint(t0 - 0.25, BaseOrigin(a.subject()) + WorldRBase(*yaw) * ahead);
+  // Hand positions are in the base (feet) frame, which turns by delta over
+  // [t0, t0 + dur]: leading by a share of delta in that frame puts the hands
+  // ahead of the feet, returning to the front as the feet catch up.
+  const Mat3 lead = RotZ(r->Uniform(0.4, 0.7) * delta);
+  const Vec3 front[2] = {a.Table(0.12, 0.20, 0.06), a.Table(-0.12, 0.20, 0.06)};
+  const int hands[2] = {a.dom(), a.sup()};
+  for (int i = 0; i < 2; ++i) {
+    const double t1 = a.Move(hands[i], t, 0.35 + 0.1 * i, lead * front[i], 0.03);
+    a.Move(hands[i], t1, t0 + dur - t1, front[i]);
+  }
   return t0 + dur;
 }
 

@@ -16,6 +16,9 @@ namespace wc::sim {
 
 enum HandSide { kRight = 0, kLeft = 1 };
 
+// Adult mean hand length (m): what a monocular estimator assumes.
+constexpr double kMeanHandLength = 0.185;
+
 struct Subject {
   // Anthropometry (metres), standing.
   double height = 1.71;

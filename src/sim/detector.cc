@@ -9,7 +9,7 @@ namespace {
 
 constexpr double kJitterTau = 0.10;        // s, correlation time of the jitter
 constexpr double kJointSigma = 0.003;      // m, per-joint articulation error
-constexpr double kDepthBiasSigma = 0.05;   // log-sigma of the per-hand scale bias
+constexpr double kDepthBiasSigma = 0.04;   // log-sigma of the per-hand scale bias
 constexpr double kOutlierPixels = 40.0;
 constexpr double kOutlierDepthLog = 0.3;
 constexpr double kSwapBurstFrames = 5.0;
@@ -42,7 +42,8 @@ bool HandInView(const std::array<Vec3, 21>& cam, const SimParams& p) {
 }
 
 std::vector<Frame> ObserveVideo(const std::vector<TruthFrame>& truth,
-                                const SimParams& p, uint64_t seed) {
+                                const SimParams& p, double hand_size_ratio,
+                                uint64_t seed) {
   Rng rng(seed);
   const double rho = std::exp(-1.0 / (p.fps * kJitterTau));
   const double innov = std::sqrt(1.0 - rho * rho);
@@ -54,7 +55,7 @@ std::vector<Frame> ObserveVideo(const std::vector<TruthFrame>& truth,
       p.detect_prob >= 1.0 ? 0.0 : std::min(1.0, (1.0 - p.detect_prob) / (p.detect_prob * L));
   HandNoise noise[2];
   for (HandNoise& n : noise) {
-    n.bias = std::exp(kDepthBiasSigma * rng.Normal());
+    n.bias = hand_size_ratio * std::exp(kDepthBiasSigma * rng.Normal());
     n.dropped = rng.Bernoulli(1.0 - p.detect_prob);
     n.du = p.pixel_sigma * rng.Normal();
     n.dv = p.pixel_sigma * rng.Normal();

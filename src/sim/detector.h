@@ -17,8 +17,11 @@ namespace wc::sim {
 bool HandInView(const std::array<Vec3, 21>& cam_joints, const SimParams& params);
 
 // Frames of the sequence (index, time, hands, exact world_R_cam) observed from
-// the ground truth. Deterministic for the seed.
+// the ground truth. `hand_size_ratio` is the estimator's assumed hand length
+// over the subject's: monocular depth scales with it (a small hand looks far).
+// Deterministic for the seed.
 std::vector<Frame> ObserveVideo(const std::vector<TruthFrame>& truth,
-                                const SimParams& params, uint64_t seed);
+                                const SimParams& params, double hand_size_ratio,
+                                uint64_t seed);
 
 }  // namespace wc::sim

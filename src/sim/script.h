@@ -16,6 +16,7 @@ struct Scene {
   double table_height = 0.85;
   double stand_distance = 0.22;  // feet behind the front edge
   bool kitchen = false;          // a kitchen counter (glances go further afield)
+  double reach_scale = 1.0;      // lateral extent of the work sites (counters are long)
   double sink_depth = 0.0;       // kitchens: the sink sits this far below the counter
 };
 

@@ -103,8 +103,8 @@ bool SimPreset(const std::string& name, SimParams* p) {
     p->fps = 30;
     p->mount = CameraMount::kChest;
     p->kitchen = true;
-    p->body_turns_per_minute = 3;
-    p->body_turn_deg = 48;
+    p->body_turns_per_minute = 2;
+    p->body_turn_deg = 36;
     p->detect_prob = 0.88;
     p->dropout_burst_frames = 25;
     p->pixel_sigma = 4.0;
@@ -144,6 +144,8 @@ bool PlanSimulation(const SimParams& p, uint64_t seed, SimPlan* plan, std::strin
       scene.stand_distance = rng.Uniform(0.15, 0.25);
       scene.kitchen = true;
       scene.sink_depth = 0.15;
+      scene.reach_scale = 1.4;
+      s.trunk_follow = std::min(0.85, 1.8 * s.trunk_follow);
     } else {
       scene.table_height = s.table_height;
       scene.stand_distance = s.stand_distance;
@@ -219,7 +221,8 @@ bool Simulate(const SimParams& params, uint64_t seed, Dataset* out, std::string*
     seq.video = v.video;
     seq.subject = v.subject;
     seq.activity = v.activity;
-    seq.frames = sim::ObserveVideo(truth, params, sim::MixSeed(v.seed, 4));
+    const double size_ratio = sim::kMeanHandLength / plan.subjects[v.subject_index].hand_length;
+    seq.frames = sim::ObserveVideo(truth, params, size_ratio, sim::MixSeed(v.seed, 4));
     data.sequences.push_back(std::move(seq));
   }
   *out = std::move(data);

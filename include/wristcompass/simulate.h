@@ -7,8 +7,9 @@
 // world_R_cam. Deterministic for (params, seed).
 //
 // World frame of the simulator: x right of the table's front edge, y away from
-// the person (across the table), z up; metres. (Only relative rotations within
-// a video matter downstream.)
+// the person (across the table), z up; metres. In kitchens the person turns to
+// other work places; the world frame stays the one they faced at the start.
+// (Only relative rotations within a video matter downstream.)
 #pragma once
 
 #include <cstdint>

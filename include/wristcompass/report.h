@@ -43,13 +43,15 @@ const char* WristMeasureName(WristMeasure m);  // "inter-wrist", "camera-centre"
 bool ParseWristMeasure(const std::string& s, WristMeasure* m);
 
 // Thresholds come from the data: "the head turns" is a head speed above the
-// `head_quantile` of all head speeds of the dataset, "the wrists stay still" a
-// wrist speed (of `measure`) below the `wrist_quantile` of all of them. A
-// stretch is a run of frames meeting both, gaps up to `max_gap_seconds`
-// bridged, at least `min_seconds` long.
+// `head_quantile` of all head speeds of the dataset (by default its median:
+// faster than it turns half of the time), "the wrists stay still" a wrist
+// speed (of `measure`) below the `wrist_quantile` of all of them. A stretch is
+// a run of frames meeting both, gaps up to `max_gap_seconds` bridged, at
+// least `min_seconds` long. (On the simulator's taco preset these defaults
+// rank its two decoupled activities, measure and smear, first.)
 struct DecouplingParams {
   WristMeasure measure = WristMeasure::kInterWrist;
-  double head_quantile = 0.75;
+  double head_quantile = 0.5;
   double wrist_quantile = 0.25;
   double min_seconds = 0.3;
   double max_gap_seconds = 0.1;

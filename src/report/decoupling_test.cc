@@ -93,6 +93,7 @@ TEST(Decoupling, InterWristSpeedIgnoresTheCameraLeverArm) {
   EXPECT_LT(At(m, m.interwrist_speed_m_s, 1.5), 1e-6);
   DecouplingParams p;
   p.measure = WristMeasure::kInterWrist;
+  p.head_quantile = 0.75;
   std::vector<Stretch> found = FindDecouplingStretches(m, ThresholdsFromData({m}, p), p);
   ASSERT_EQ(found.size(), 1u);
   EXPECT_LE(found[0].t0, 1.4);
@@ -117,6 +118,7 @@ TEST(Decoupling, DataThresholdsFindTheTurnOnly) {
     for (WristMeasure measure : {WristMeasure::kInterWrist, WristMeasure::kCameraCentre}) {
     DecouplingParams p;
     p.measure = measure;
+    p.head_quantile = 0.75;  // the turn is a third of the video
     const DecouplingThresholds th = ThresholdsFromData({m}, p);
     EXPECT_GT(th.head_deg_s, 1.0);
     EXPECT_GT(th.wrist_m_s, 0.0);

@@ -48,6 +48,14 @@ void AnglePanel(Panel* p, const VideoSeries& v, int axis, double t0, double t1) 
   p->Polyline(v.t, v.pred_ypr[axis], PredStyle());
 }
 
+// The direction components avoid the blue and vermillion of ground truth
+// and prediction, and differ by dash as well as colour.
+Style DirectionStyle(int k) {
+  static const char* colour[3] = {kPurple, kOrange, kGreen};
+  static const char* dash[3] = {"", "8 3 2 3", "2 2"};
+  return LineStyle(colour[k], dash[k], k == 2 ? 1.8 : 1.6);
+}
+
 void FeaturePanels(Figure* f, const VideoSeries& v, double top, double t0, double t1,
                    const std::string& title) {
   Panel* d = f->AddPanel(kLeft, top, kPlotW, 70);
@@ -58,9 +66,7 @@ void FeaturePanels(Figure* f, const VideoSeries& v, double top, double t0, doubl
   Panel* u = f->AddPanel(kLeft, top + 70 + 28, kPlotW, 90);
   u->SetX(t0, t1, "time (s)");
   u->SetY(-1, 1, "d/|d|");
-  u->Polyline(v.feature_t, v.feature[1], LineStyle(kBlue, "", 1.6));
-  u->Polyline(v.feature_t, v.feature[2], LineStyle(kVermillion, "7 3", 1.6));
-  u->Polyline(v.feature_t, v.feature[3], LineStyle(kGreen, "2 2", 1.8));
+  for (int k = 0; k < 3; ++k) u->Polyline(v.feature_t, v.feature[k + 1], DirectionStyle(k));
 }
 
 void SeriesLegend(Figure* f, const VideoSeries& v) {
@@ -71,9 +77,7 @@ void SeriesLegend(Figure* f, const VideoSeries& v) {
 
 void FeatureLegend(Figure* f) {
   f->AddLegend("|d| inter-wrist distance", LineStyle(kBlack, "", 1.6));
-  f->AddLegend("d/|d| x", LineStyle(kBlue, "", 1.6));
-  f->AddLegend("d/|d| y", LineStyle(kVermillion, "7 3", 1.6));
-  f->AddLegend("d/|d| z", LineStyle(kGreen, "2 2", 1.8));
+  for (int k = 0; k < 3; ++k) f->AddLegend(std::string("d/|d| ") + "xyz"[k], DirectionStyle(k));
 }
 
 std::string Deg(double v) { return Fmt(v, 1) + " deg"; }

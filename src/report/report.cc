@@ -442,7 +442,9 @@ bool WriteReport(const ReportInputs& in, const ReportOptions& opt, ReportSummary
          "changes (still whenever both wrists are still, but also when they move in parallel). The "
          "stretches use the "
       << WristMeasureName(opt.decoupling.measure)
-      << " measure (<code>--wrist-measure</code>).</figcaption></figure>\n";
+      << " measure (<code>--wrist-measure</code>)."
+      << (stretches.empty() ? " None was found in this video; the table below counts those of every video." : "")
+      << "</figcaption></figure>\n";
     Table t({"stretch", "from (s)", "to (s)", "length (s)", "gt yaw change (deg)", "predicted yaw change (deg)",
              "mean head speed (deg/s)", "mean wrist speed (m/s)"});
     for (size_t i = 0; i < stretches.size(); ++i) {

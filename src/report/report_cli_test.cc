@@ -91,7 +91,7 @@ TEST(ReportCli, SmallRunToHtmlInHeadlessChromium) {
   ASSERT_EQ(r.code, 0) << r.err;
   r = Cli("eval " + data + " " + d + "/pred2.csv --json " + d + "/eval2.json", d);
   ASSERT_EQ(r.code, 0) << r.err;
-  r = Cli("ablate " + data + " --folds 2 --seeds 1 --epochs 1 --windows 12 --no-paper-protocol --jobs 2 --json " + d +
+  r = Cli("ablate " + data + " --folds 2 --seeds 1 --epochs 1 --windows 12 --no-paper-protocol --jobs 1 --json " + d +
               "/ablation.json",
           d);
   ASSERT_EQ(r.code, 0) << r.err;

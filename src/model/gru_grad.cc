@@ -225,12 +225,16 @@ struct GruGradient::Impl {
       auto G = s.gates[l].topRows(n);
       auto Hl = s.out[l].topRows(n);
       auto HN = s.hn[l].topRows(n);
-      G = Bih(l).replicate(n, 1);
-      G.noalias() += in.topRows(n) * Wih(l).transpose();  // all steps at once
+      G.noalias() = in.topRows(n) * Wih(l).transpose();  // all steps at once
+      G.rowwise() += Bih(l);
       auto gh = s.gh.topRows(bs);
       for (int t = 0; t < W; ++t) {
-        gh = Bhh(l).replicate(bs, 1);
-        if (t > 0) gh.noalias() += Hl.middleRows((t - 1) * bs, bs) * Whh(l).transpose();  // h_{-1} = 0
+        if (t > 0) {
+          gh.noalias() = Hl.middleRows((t - 1) * bs, bs) * Whh(l).transpose();
+          gh.rowwise() += Bhh(l);
+        } else {
+          gh = Bhh(l).replicate(bs, 1);  // h_{-1} = 0
+        }
         auto g = G.middleRows(t * bs, bs);
         auto r = g.leftCols(H);
         auto z = g.middleCols(H, H);

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "model/trainer.h"
 #include "wristcompass/eval.h"
 
 namespace wc {
@@ -195,6 +196,8 @@ bool RunAblation(const Dataset& data, const Dataset* test,
   const int workers = std::max(1, std::min<int>(params.jobs > 0 ? params.jobs
                                                 : std::max(1u, std::thread::hardware_concurrency()),
                                                 static_cast<int>(jobs.size())));
+  // One libtorch/OpenBLAS thread, set once here rather than racing in workers.
+  PinLibraryThreads();
   std::atomic<size_t> next{0}, done{0};
   std::mutex log_mutex;
   auto work = [&]() {

@@ -23,7 +23,9 @@ std::function<int()> Setup(CLI::App* app) {
   app->add_option("--test", o->test, "also evaluate zero-shot on this sequence CSV");
   app->add_option("--seeds", o->seeds, "seeds per neural row")->capture_default_str();
   app->add_option("--folds", o->folds, "held-out-subject folds (0 = none)")->capture_default_str();
-  app->add_option("--windows", o->windows, "GRU windows to compare")->capture_default_str();
+  app->add_option("--windows", o->windows, "GRU windows to compare, e.g. 32,16,12")
+      ->delimiter(',')
+      ->capture_default_str();
   app->add_option("--epochs", o->epochs, "maximum epochs per training");
   app->add_option("--patience", o->patience, "early-stopping patience");
   app->add_option("--jobs", o->jobs, "trainings in parallel (0 = cores)")->capture_default_str();

@@ -34,6 +34,16 @@ std::function<int()> Setup(CLI::App* app) {
       return Fail("predict", o->data + ": the model reads 126d features but the file holds wrists only");
     std::vector<double> spread;
     const bool ens = model.ensemble_size() > 1;
+    if (ens) {  // a spread_deg column of the input is replaced, not duplicated
+      auto& cols = data.extra_columns;
+      for (size_t c = cols.size(); c-- > 0;)
+        if (cols[c] == "spread_deg") {
+          cols.erase(cols.begin() + c);
+          for (auto& seq : data.sequences)
+            for (auto& f : seq.frames)
+              if (c < f.extras.size()) f.extras.erase(f.extras.begin() + c);
+        }
+    }
     Dataset pred = PredictDataset(model, data, ens ? &spread : nullptr);
     size_t n = 0;
     for (const auto& s : pred.sequences)

@@ -97,12 +97,6 @@ class Model {
 
  private:
   std::unique_ptr<Impl> impl_;
-  friend bool Train(const Dataset&, const ModelConfig&, const TrainParams&,
-                    Model*, TrainSummary*, std::string*);
-  friend bool TrainOnSplit(const Dataset&, const std::vector<FrameRef>&,
-                           const std::vector<FrameRef>&, const ModelConfig&,
-                           const TrainParams&, Model*, TrainSummary*,
-                           std::string*);
 };
 
 // Trains on `data` (frames with ground truth), holding out a frame-level

@@ -57,30 +57,18 @@ struct CalibrationSample {
 
 bool LoadCalibration(const std::string& path, const std::string& label,
                      std::vector<CalibrationSample>* out, std::string* error) {
-  std::string text;
-  if (!formats::ReadTextFile(path, &text, error)) return false;
-  std::istringstream in(text);
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::string where = path + ":" + std::to_string(number);
-    Json rec;
-    const Json* ts = nullptr;
-    CalibrationSample s;
-    if (!formats::ParseJsonText(line, where, &rec, error) ||
-        !formats::JsonChild(rec, "tracking_timestamp_us", where, &ts, error))
-      return false;
-    if (!ts->is_number_integer()) {
-      *error = where + ": tracking_timestamp_us: expected an integer";
-      return false;
-    }
-    s.us = ts->get<int64_t>();
-    if (!formats::AriaCameraFromCalibration(rec, label, where, &s.device_T_cam, error))
-      return false;
-    out->push_back(s);
-  }
+  const bool ok = formats::ForEachJsonLine(
+      path,
+      [&](const Json& rec, const std::string& where) {
+        CalibrationSample s;
+        if (!formats::JsonInteger(rec, "tracking_timestamp_us", where, &s.us, error) ||
+            !formats::AriaCameraFromCalibration(rec, label, where, &s.device_T_cam, error))
+          return false;
+        out->push_back(s);
+        return true;
+      },
+      error);
+  if (!ok) return false;
   if (out->empty()) {
     *error = path + ": no calibration records";
     return false;

@@ -13,6 +13,16 @@
 namespace wc {
 namespace formats {
 
+bool LoadKeypoints(const std::string& csv_path, Dataset* keypoints, Dataset* result,
+                   std::string* error) {
+  *keypoints = Dataset();
+  if (!csv_path.empty() && !ReadSequenceCsv(csv_path, keypoints, error)) return false;
+  *result = Dataset();
+  result->wrists_only = keypoints->wrists_only;
+  result->extra_columns = keypoints->extra_columns;
+  return true;
+}
+
 bool FindKeypoints(const Dataset& keypoints, const std::string& csv_path,
                    const std::string& video, bool single_pose_video,
                    const Sequence** found, std::string* error) {
@@ -165,12 +175,8 @@ bool ReadEpicFields(const std::vector<std::string>& json_files,
     *error = "epic-fields: no JSON file given";
     return false;
   }
-  Dataset keypoints;
-  if (!keypoints_csv.empty() && !ReadSequenceCsv(keypoints_csv, &keypoints, error))
-    return false;
-  Dataset result;
-  result.wrists_only = keypoints.wrists_only;
-  result.extra_columns = keypoints.extra_columns;
+  Dataset keypoints, result;
+  if (!formats::LoadKeypoints(keypoints_csv, &keypoints, &result, error)) return false;
   for (const std::string& path : json_files) {
     std::map<int64_t, Mat3> poses;
     if (!LoadEpicPoses(path, &poses, error)) return false;

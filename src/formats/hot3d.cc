@@ -201,35 +201,20 @@ bool ReadHot3d(const std::string& dir, const FormatOptions& options, Dataset* ou
   }
   const std::string hands_path = JoinPath(
       dir, mano ? "mano_hand_pose_trajectory.jsonl" : "umetrack_hand_pose_trajectory.jsonl");
-  std::string text;
-  if (!formats::ReadTextFile(hands_path, &text, error)) return false;
-
   struct Row {
     int64_t ts;
     Hand left, right;
   };
   std::vector<Row> rows;
-  std::istringstream in(text);
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::string where = hands_path + ":" + std::to_string(number);
-    Json rec;
-    if (!formats::ParseJsonText(line, where, &rec, error)) return false;
-    const Json *tsj = nullptr, *poses = nullptr;
-    if (!formats::JsonChild(rec, "timestamp_ns", where, &tsj, error) ||
+  auto read_record = [&](const Json& rec, const std::string& where) {
+    const Json* poses = nullptr;
+    int64_t ts = 0;
+    if (!formats::JsonInteger(rec, "timestamp_ns", where, &ts, error) ||
         !formats::JsonChild(rec, "hand_poses", where, &poses, error))
       return false;
-    if (!tsj->is_number_integer()) {
-      *error = where + ": timestamp_ns: expected an integer";
-      return false;
-    }
-    const int64_t ts = tsj->get<int64_t>();
-    if (have_masks && !allowed.count(ts)) continue;
+    if (have_masks && !allowed.count(ts)) return true;
     auto dev = world_T_device.find(ts);
-    if (dev == world_T_device.end()) continue;  // no headset pose: no camera
+    if (dev == world_T_device.end()) return true;  // no headset pose: no camera
     const Rigid cam_T_world = (dev->second * device_T_cam).Inverse();
     Row row{ts, {}, {}};
     for (const char* side : {"0", "1"}) {
@@ -261,7 +246,9 @@ bool ReadHot3d(const std::string& dir, const FormatOptions& options, Dataset* ou
       for (int k = 0; k < kJointsPerHand; ++k) hand.joints[k] = cam_T_world * joints[k];
     }
     rows.push_back(row);
-  }
+    return true;
+  };
+  if (!formats::ForEachJsonLine(hands_path, read_record, error)) return false;
   if (rows.empty()) {
     *error = hands_path + ": no frame of stream " + stream +
              " has both a hand pose and a headset pose";

@@ -200,6 +200,36 @@ bool ParseJsonFile(const std::string& path, Json* out, std::string* error) {
   return ParseJsonText(text, path, out, error);
 }
 
+bool ForEachJsonLine(const std::string& path,
+                     const std::function<bool(const Json&, const std::string&)>& fn,
+                     std::string* error) {
+  std::string text;
+  if (!ReadTextFile(path, &text, error)) return false;
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string where = path + ":" + std::to_string(number);
+    Json record;
+    if (!ParseJsonText(line, where, &record, error) || !fn(record, where)) return false;
+  }
+  return true;
+}
+
+bool JsonInteger(const Json& j, const std::string& key, const std::string& where,
+                 int64_t* v, std::string* error) {
+  const Json* child = nullptr;
+  if (!JsonChild(j, key, where, &child, error)) return false;
+  if (!child->is_number_integer()) {
+    *error = where + ": " + key + ": expected an integer";
+    return false;
+  }
+  *v = child->get<int64_t>();
+  return true;
+}
+
 bool JsonNumber(const Json& j, const std::string& where, double* v,
                 std::string* error) {
   if (!j.is_number()) {

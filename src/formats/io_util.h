@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -54,6 +55,14 @@ bool ParseJsonFile(const std::string& path, Json* out, std::string* error);
 // Parses one JSON text (e.g. a .jsonl line) labelled `where` in errors.
 bool ParseJsonText(const std::string& text, const std::string& where,
                    Json* out, std::string* error);
+// Calls fn(record, where) for each non-blank line of a JSON-lines file, with
+// where = "file:line"; stops at the first invalid line or when fn fails.
+bool ForEachJsonLine(const std::string& path,
+                     const std::function<bool(const Json&, const std::string& where)>& fn,
+                     std::string* error);
+// Integer child `key` of object `j`; fails naming where + ": " + key.
+bool JsonInteger(const Json& j, const std::string& key, const std::string& where,
+                 int64_t* v, std::string* error);
 // `j` must be a number (where = "file: json.path").
 bool JsonNumber(const Json& j, const std::string& where, double* v,
                 std::string* error);

@@ -9,6 +9,11 @@
 
 namespace wc::formats {
 
+// Reads the keypoints CSV when `csv_path` is not empty (else `keypoints` is
+// left empty) and starts `result` with the same column layout.
+bool LoadKeypoints(const std::string& csv_path, Dataset* keypoints, Dataset* result,
+                   std::string* error);
+
 // The keypoints of `video`: the sequence of that id, or the only sequence of
 // a one-video file when `single_pose_video` (one pose file was given).
 bool FindKeypoints(const Dataset& keypoints, const std::string& csv_path,

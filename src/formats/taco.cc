@@ -16,12 +16,8 @@ bool ReadTaco(const std::vector<std::string>& extrinsics,
     *error = "taco: no egocentric_frame_extrinsic.npy given";
     return false;
   }
-  Dataset keypoints;
-  if (!keypoints_csv.empty() && !ReadSequenceCsv(keypoints_csv, &keypoints, error))
-    return false;
-  Dataset result;
-  result.wrists_only = keypoints.wrists_only;
-  result.extra_columns = keypoints.extra_columns;
+  Dataset keypoints, result;
+  if (!formats::LoadKeypoints(keypoints_csv, &keypoints, &result, error)) return false;
   for (std::string path : extrinsics) {
     if (formats::IsDirectory(path))
       path = formats::JoinPath(path, "egocentric_frame_extrinsic.npy");

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 
 #include "vision/hand_landmarker.h"
 #include "vision/hand_sides.h"
@@ -224,6 +225,50 @@ TEST(HandTracker, HandednessFollowsAMirrorAndTheMirroredOption) {
     // The mirror image of a right hand looks like a left hand, unless we are
     // told the frame is mirrored.
     EXPECT_EQ(h->right, mirrored);
+  }
+}
+
+// Egocentric footage shows the wearer's hands from behind: the back of the
+// hand, fingers pointing away and up the image. No egocentric photo is at
+// hand, but the man's hip hand shows the back of his right hand (checked by
+// eye: knuckles and nails visible, thumb hidden behind the hand), fingers
+// pointing down-right; turning the photo 180 degrees gives exactly the
+// wearer's view of the back of a right hand, fingers up. In-plane rotations
+// keep a hand's chirality, so the label must not change with them.
+TEST(HandTracker, HandednessHoldsForTheBackOfTheHandTurnedAsAWearerSeesIt) {
+  REQUIRE_PHOTO(img, "2009_004587.jpg");
+  const double w = img.cols - 1, h = img.rows - 1;
+  struct Turn {
+    int code;
+    std::function<Eigen::Vector2d(const Eigen::Vector2d&)> map;
+  };
+  const Turn turns[] = {
+      {cv::ROTATE_180, [&](const Eigen::Vector2d& p) { return Eigen::Vector2d(w - p.x(), h - p.y()); }},
+      {cv::ROTATE_90_CLOCKWISE, [&](const Eigen::Vector2d& p) { return Eigen::Vector2d(h - p.y(), p.x()); }},
+      {cv::ROTATE_90_COUNTERCLOCKWISE,
+       [&](const Eigen::Vector2d& p) { return Eigen::Vector2d(p.y(), w - p.x()); }},
+  };
+  for (const Turn& turn : turns) {
+    SCOPED_TRACE("cv::rotate code " + std::to_string(turn.code));
+    cv::Mat turned;
+    cv::rotate(img, turned, turn.code);
+    std::string error;
+    HandTrackerOptions options;
+    options.tracking = false;
+    auto tracker = HandTracker::Create(options, &error);
+    ASSERT_TRUE(tracker) << error;
+    Frame frame;
+    ASSERT_TRUE(tracker->Process(View(turned), IntrinsicsFromFov(60, turned.cols, turned.rows),
+                                 &frame, &error))
+        << error;
+    const HandObservation* right = Near(tracker->observations(), turn.map(kManRightWrist), 45);
+    const HandObservation* left = Near(tracker->observations(), turn.map(kManLeftWrist), 28);
+    ASSERT_TRUE(right) << "no wrist near the hip hand";
+    EXPECT_TRUE(right->right);
+    EXPECT_GT(right->right_score, 0.8);
+    ASSERT_TRUE(left) << "no wrist near the raised hand";
+    EXPECT_FALSE(left->right);
+    EXPECT_LT(left->right_score, 0.2);
   }
 }
 

@@ -152,6 +152,25 @@ const HandObservation* Near(const std::vector<HandObservation>& hands, Eigen::Ve
   return nullptr;
 }
 
+// Hands found in one photo on its own (no tracking), with the intrinsics
+// of a 60-degree field of view; a tracker error fails the calling test.
+std::vector<HandObservation> DetectHands(const cv::Mat& img, bool mirrored = false,
+                                         Frame* frame_out = nullptr) {
+  HandTrackerOptions options;
+  options.tracking = false;
+  options.mirrored = mirrored;
+  std::string error;
+  auto tracker = HandTracker::Create(options, &error);
+  Frame frame;
+  if (!tracker ||
+      !tracker->Process(View(img), IntrinsicsFromFov(60, img.cols, img.rows), &frame, &error)) {
+    ADD_FAILURE() << error;
+    return {};
+  }
+  if (frame_out) *frame_out = frame;
+  return tracker->observations();
+}
+
 #define REQUIRE_PHOTO(img, file)                                                      \
   if (!ModelsPresent()) GTEST_SKIP() << "models missing: run scripts/fetch_models";   \
   const cv::Mat img = LoadPhoto(file);                                                \
@@ -167,16 +186,8 @@ const Eigen::Vector2d kManRightWrist(34, 441), kManLeftWrist(282, 228);
 
 TEST(HandTracker, FindsBothHandsInTheTwoPeoplePhoto) {
   REQUIRE_PHOTO(img, "2009_004587.jpg");
-  std::string error;
-  HandTrackerOptions options;
-  options.tracking = false;
-  auto tracker = HandTracker::Create(options, &error);
-  ASSERT_TRUE(tracker) << error;
   Frame frame;
-  ASSERT_TRUE(tracker->Process(View(img), IntrinsicsFromFov(60, img.cols, img.rows), &frame,
-                               &error))
-      << error;
-  const auto& hands = tracker->observations();
+  const auto hands = DetectHands(img, false, &frame);
   ASSERT_EQ(hands.size(), 2u);
   const HandObservation* right = Near(hands, kManRightWrist, 45);
   const HandObservation* left = Near(hands, kManLeftWrist, 28);
@@ -211,16 +222,8 @@ TEST(HandTracker, HandednessFollowsAMirrorAndTheMirroredOption) {
   cv::flip(img, flipped, 1);
   const Eigen::Vector2d hip(img.cols - 1 - kManRightWrist.x(), kManRightWrist.y());
   for (bool mirrored : {false, true}) {
-    std::string error;
-    HandTrackerOptions options;
-    options.tracking = false;
-    options.mirrored = mirrored;
-    auto tracker = HandTracker::Create(options, &error);
-    ASSERT_TRUE(tracker) << error;
-    Frame frame;
-    ASSERT_TRUE(tracker->Process(View(flipped), IntrinsicsFromFov(60, img.cols, img.rows),
-                                 &frame, &error));
-    const HandObservation* h = Near(tracker->observations(), hip, 45);
+    const auto hands = DetectHands(flipped, mirrored);
+    const HandObservation* h = Near(hands, hip, 45);
     ASSERT_TRUE(h);
     // The mirror image of a right hand looks like a left hand, unless we are
     // told the frame is mirrored.
@@ -252,17 +255,9 @@ TEST(HandTracker, HandednessHoldsForTheBackOfTheHandTurnedAsAWearerSeesIt) {
     SCOPED_TRACE("cv::rotate code " + std::to_string(turn.code));
     cv::Mat turned;
     cv::rotate(img, turned, turn.code);
-    std::string error;
-    HandTrackerOptions options;
-    options.tracking = false;
-    auto tracker = HandTracker::Create(options, &error);
-    ASSERT_TRUE(tracker) << error;
-    Frame frame;
-    ASSERT_TRUE(tracker->Process(View(turned), IntrinsicsFromFov(60, turned.cols, turned.rows),
-                                 &frame, &error))
-        << error;
-    const HandObservation* right = Near(tracker->observations(), turn.map(kManRightWrist), 45);
-    const HandObservation* left = Near(tracker->observations(), turn.map(kManLeftWrist), 28);
+    const auto hands = DetectHands(turned);
+    const HandObservation* right = Near(hands, turn.map(kManRightWrist), 45);
+    const HandObservation* left = Near(hands, turn.map(kManLeftWrist), 28);
     ASSERT_TRUE(right) << "no wrist near the hip hand";
     EXPECT_TRUE(right->right);
     EXPECT_GT(right->right_score, 0.8);
@@ -312,15 +307,7 @@ TEST(HandTracker, TracksWithoutPalmDetectionOnceBothHandsAreFound) {
 // hand about 25 px long.
 TEST(HandTracker, FindsTheOpenHandInTheFootballPhoto) {
   REQUIRE_PHOTO(img, "messi5.jpg");
-  std::string error;
-  HandTrackerOptions options;
-  options.tracking = false;
-  auto tracker = HandTracker::Create(options, &error);
-  ASSERT_TRUE(tracker) << error;
-  Frame frame;
-  ASSERT_TRUE(tracker->Process(View(img), IntrinsicsFromFov(60, img.cols, img.rows), &frame,
-                               &error));
-  EXPECT_TRUE(Near(tracker->observations(), {345, 163}, 15));
+  EXPECT_TRUE(Near(DetectHands(img), {345, 163}, 15));
 }
 
 TEST(HandTracker, MissingModelFolderIsAClearError) {

@@ -43,7 +43,9 @@ struct HandTrackerOptions {
   // the cache filled by scripts/fetch_models.
   std::string model_dir;
   bool lite = false;     // the lite models (faster, less accurate)
-  int threads = 1;       // XNNPACK threads, shared by both models
+  // XNNPACK threads of palm detection and of a lone hand's landmarks; with 2
+  // or more, two tracked hands run at once, one thread each.
+  int threads = 1;
   int max_hands = 2;
   double min_detection_confidence = 0.5;  // palm score
   double min_tracking_confidence = 0.5;   // landmark presence to keep a track

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <thread>
 
 #include "vision/hand_landmarker.h"
 #include "vision/hand_sides.h"
@@ -64,6 +65,9 @@ class HandTrackerImpl : public HandTracker {
   std::unique_ptr<vision::ThreadPool> pool_;
   std::unique_ptr<vision::PalmDetector> palm_;
   std::unique_ptr<vision::HandLandmarker> landmarker_;
+  // With 2+ threads: one single-threaded landmarker per tracked hand, so
+  // that two hands run at once (better than splitting each inference).
+  std::unique_ptr<vision::HandLandmarker> pair_[2];
   std::vector<Track> tracks_;
   std::vector<HandObservation> observations_;
   StageTimes times_;
@@ -85,9 +89,14 @@ bool HandTrackerImpl::Init(const HandTrackerOptions& options, std::string* error
     return vision::LoadTfliteModel(path, model->get(), error);
   };
   std::shared_ptr<vision::Model> palm, landmark;
-  return load("palm_detection", &palm) && load("hand_landmark", &landmark) &&
-         vision::PalmDetector::Create(palm, pool_.get(), &palm_, error) &&
-         vision::HandLandmarker::Create(landmark, pool_.get(), &landmarker_, error);
+  if (!load("palm_detection", &palm) || !load("hand_landmark", &landmark) ||
+      !vision::PalmDetector::Create(palm, pool_.get(), &palm_, error) ||
+      !vision::HandLandmarker::Create(landmark, pool_.get(), &landmarker_, error))
+    return false;
+  if (options.threads >= 2 && options.max_hands == 2)
+    for (auto& landmarker : pair_)
+      if (!vision::HandLandmarker::Create(landmark, nullptr, &landmarker, error)) return false;
+  return true;
 }
 
 bool HandTrackerImpl::Landmarks(const cv::Mat& bgr, const RotatedRect& roi, HandLandmarks* out,
@@ -131,11 +140,28 @@ bool HandTrackerImpl::Process(const ImageView& image, const Intrinsics& intrinsi
   if (!options_.tracking) tracks_.clear();
 
   // 1. Follow the tracked hands into this frame; drop those that are lost.
-  std::vector<Track> kept;
-  for (Track& t : tracks_) {
-    if (!Landmarks(bgr, t.roi, &t.landmarks, error)) return false;
-    if (t.landmarks.presence >= options_.min_tracking_confidence) kept.push_back(t);
+  if (tracks_.size() == 2 && pair_[1]) {
+    const auto start = std::chrono::steady_clock::now();
+    std::string second_error;
+    bool second_ok = true;
+    std::thread second([&] {
+      second_ok = pair_[1]->Run(bgr, tracks_[1].roi, &tracks_[1].landmarks, &second_error);
+    });
+    const bool first_ok = pair_[0]->Run(bgr, tracks_[0].roi, &tracks_[0].landmarks, error);
+    second.join();
+    times_.landmark_ms += Ms(start);
+    if (!first_ok) return false;
+    if (!second_ok) {
+      *error = second_error;
+      return false;
+    }
+  } else {
+    for (Track& t : tracks_)
+      if (!Landmarks(bgr, t.roi, &t.landmarks, error)) return false;
   }
+  std::vector<Track> kept;
+  for (Track& t : tracks_)
+    if (t.landmarks.presence >= options_.min_tracking_confidence) kept.push_back(t);
   tracks_ = std::move(kept);
 
   // 2. Detect palms while fewer than max_hands are tracked.

@@ -4,6 +4,7 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -300,6 +301,41 @@ TEST(HandTracker, TracksWithoutPalmDetectionOnceBothHandsAreFound) {
   EXPECT_FALSE(frame.right.present || frame.left.present);
   ASSERT_TRUE(tracker->Process(View(blank), k, &frame, &error));
   EXPECT_GT(tracker->times().palm_ms, 0.0);
+}
+
+// With two threads the two tracked hands run at once on their own
+// landmarkers: the hands must be the ones a single thread finds.
+TEST(HandTracker, TwoHandsAtOnceGiveWhatOneThreadGives) {
+  REQUIRE_PHOTO(img, "2009_004587.jpg");
+  const Intrinsics k = IntrinsicsFromFov(60, img.cols, img.rows);
+  // The photo moved by a few pixels from frame to frame, so that a hand's
+  // landmarks left over from the frame before would show.
+  std::vector<cv::Mat> moved;
+  for (const auto& [dx, dy] : {std::pair{0, 0}, {10, 6}, {-8, -4}, {4, 10}}) {
+    const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, dx, 0, 1, dy);
+    moved.emplace_back();
+    cv::warpAffine(img, moved.back(), shift, img.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  }
+  std::vector<Frame> frames[2];
+  for (int threads : {1, 2}) {
+    std::string error;
+    HandTrackerOptions options;
+    options.threads = threads;
+    auto tracker = HandTracker::Create(options, &error);
+    ASSERT_TRUE(tracker) << error;
+    for (const cv::Mat& image : moved) {
+      Frame frame;
+      ASSERT_TRUE(tracker->Process(View(image), k, &frame, &error)) << error;
+      frames[threads - 1].push_back(frame);
+    }
+  }
+  for (int i = 0; i < 4; ++i) {
+    const Frame &one = frames[0][i], &two = frames[1][i];
+    ASSERT_TRUE(one.right.present && one.left.present && two.right.present && two.left.present);
+    // Threads only change XNNPACK's float summation order: micrometres.
+    EXPECT_LT((one.right.wrist() - two.right.wrist()).norm(), 1e-4) << "frame " << i;
+    EXPECT_LT((one.left.wrist() - two.left.wrist()).norm(), 1e-4) << "frame " << i;
+  }
 }
 
 // messi5.jpg (548x342): Messi striking the ball; his left hand, at the right

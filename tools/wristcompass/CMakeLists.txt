@@ -1,11 +1,11 @@
 # The CLI: main.cc plus one cmd_<name>.cc per subcommand (self-registering).
 file(GLOB WC_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
-add_executable(wristcompass_cli main.cc ${WC_CLI_COMMANDS})
+add_executable(wristcompass_cli main.cc video_options.cc ${WC_CLI_COMMANDS})
 set_target_properties(wristcompass_cli PROPERTIES OUTPUT_NAME wristcompass
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_include_directories(wristcompass_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(wristcompass_cli PRIVATE wristcompass CLI11::CLI11 nlohmann_json::nlohmann_json)
 
-wc_test(cli_test SOURCES cli_test.cc DEPS nlohmann_json::nlohmann_json)
+wc_test(cli_test SOURCES cli_test.cc DEPS wc_vision nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE WC_CLI="$<TARGET_FILE:wristcompass_cli>")
 add_dependencies(cli_test wristcompass_cli)

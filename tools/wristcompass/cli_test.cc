@@ -14,6 +14,8 @@
 #include <sstream>
 #include <string>
 
+#include "vision/model_files.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -114,6 +116,77 @@ TEST(Cli, BadInputGivesOneLineErrorAndNoOutput) {
   // Nothing temporary left behind.
   for (const auto& e : fs::directory_iterator(d))
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+// The video front end through the real binary, on a real photograph: an
+// image folder of 14 copies of 2009_004587.jpg (two hands) with one corrupt
+// file among them, then `run` with a small model to TUM rotations.
+TEST(Cli, ExtractAndRunOnARealPhotoWithABadFrame) {
+  const std::string photo = wc::vision::TestImagePath("2009_004587.jpg");
+  if (!fs::exists(photo) || !fs::exists(wc::vision::ModelFilePath("hand_landmark_full")))
+    GTEST_SKIP() << "photo or models missing: run scripts/fetch_test_images, fetch_models";
+  const std::string d = Dir() + "/video";
+  fs::create_directories(d + "/frames");
+  char name[64];
+  for (int i = 0; i < 14; ++i) {
+    std::snprintf(name, sizeof name, "/frames/f%03d.jpg", i);
+    fs::copy_file(photo, d + name, fs::copy_options::overwrite_existing);
+  }
+  std::ofstream(d + "/frames/f006b.jpg") << "not a jpeg";
+  CliRun e = Exec("extract " + d + "/frames -o " + d + "/tracks.csv --fov 60 --threads 2");
+  ASSERT_EQ(e.code, 0) << e.err;
+  EXPECT_NE(e.err.find("skipped 1 undecodable frame"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("both in 14"), std::string::npos) << e.err;
+  std::ifstream tracks(d + "/tracks.csv");
+  std::string header, row;
+  std::getline(tracks, header);
+  int rows = 0;
+  while (std::getline(tracks, row)) ++rows;
+  EXPECT_EQ(rows, 14);
+  EXPECT_NE(header.find("r20_z"), std::string::npos) << "all 21 joints of each hand";
+  EXPECT_NE(header.find("l0_x"), std::string::npos);
+
+  ASSERT_EQ(Exec("simulate --preset taco --seed 5 --subjects 2 --videos 2 -o " + d + "/sim.csv").code,
+            0);
+  CliRun t = Exec("train " + d + "/sim.csv -o " + d + "/m.wcm --epochs 1");
+  ASSERT_EQ(t.code, 0) << t.err;
+  CliRun r = Exec("run " + d + "/frames --model " + d + "/m.wcm -o " + d +
+                  "/rot.txt --format tum --fov 60 --tracks " + d + "/tracks2.csv");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("skipped 1 undecodable frame"), std::string::npos) << r.err;
+  // One TUM line (timestamp tx ty tz qx qy qz qw) per frame with both hands,
+  // all 14 (the first W-1 windows repeat the first frame), times increasing.
+  std::ifstream tum(d + "/rot.txt");
+  std::string line;
+  int poses = 0;
+  double last_time = -1;
+  while (std::getline(tum, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream in(line);
+    double v[8], q = 0;
+    for (double& x : v) ASSERT_TRUE(in >> x) << line;
+    for (int k = 4; k < 8; ++k) q += v[k] * v[k];
+    EXPECT_NEAR(q, 1.0, 1e-6) << line;
+    EXPECT_GT(v[0], last_time) << line;
+    last_time = v[0];
+    ++poses;
+  }
+  EXPECT_EQ(poses, 14);
+  EXPECT_TRUE(fs::exists(d + "/tracks2.csv"));
+
+  // Bad input: one line naming the file, non-zero, nothing written.
+  CliRun m = Exec("extract " + d + "/nothing.mp4 -o " + d + "/never.csv");
+  EXPECT_NE(m.code, 0);
+  EXPECT_NE(m.err.find(d + "/nothing.mp4: no such file"), std::string::npos) << m.err;
+  EXPECT_EQ(std::count(m.err.begin(), m.err.end(), '\n'), 1) << m.err;
+  CliRun b = Exec("run " + d + "/frames --model " + d + "/sim.csv -o " + d + "/never.txt");
+  EXPECT_NE(b.code, 0);
+  EXPECT_NE(b.err.find("sim.csv"), std::string::npos) << b.err;
+  CliRun f = Exec("extract " + d + "/frames -o " + d + "/never.csv --model huge");
+  EXPECT_NE(f.code, 0);
+  EXPECT_NE(f.err.find("--model: expected full or lite"), std::string::npos) << f.err;
+  EXPECT_FALSE(fs::exists(d + "/never.csv"));
+  EXPECT_FALSE(fs::exists(d + "/never.txt"));
 }
 
 }  // namespace

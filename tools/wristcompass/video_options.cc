@@ -1,0 +1,89 @@
+#include "video_options.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+namespace wc::cli {
+
+void AddVideoOptions(CLI::App* app, const std::string& hand_model_flag, VideoOptions* o) {
+  app->add_option("input", o->input, "video file (anything FFmpeg decodes) or image folder")
+      ->required();
+  app->add_option("--intrinsics", o->intrinsics, "camera intrinsics fx,fy,cx,cy in pixels");
+  app->add_option("--fov", o->fov,
+                  "horizontal field of view in degrees, used when --intrinsics is not given")
+      ->capture_default_str();
+  app->add_option(hand_model_flag, o->hand_model, "MediaPipe hand models: full or lite")
+      ->capture_default_str();
+  app->add_option("--threads", o->threads,
+                  "inference threads; with 2+, two tracked hands run at once (decoding runs "
+                  "on its own thread besides)")
+      ->capture_default_str();
+  app->add_option("--fps", o->fps, "frame rate of an image folder")->capture_default_str();
+  app->add_option("--models", o->models_dir, "folder of the .tflite models (default: the cache)");
+  app->add_flag("--no-tracking", o->no_tracking,
+                "detect palms on every frame (unrelated images) instead of tracking");
+  app->add_flag("--mirrored", o->mirrored, "the frames are mirrored (a selfie preview)");
+  app->add_flag("-q,--quiet", o->quiet, "no progress output");
+}
+
+bool ToExtractOptions(const VideoOptions& o, const std::string& hand_model_flag,
+                      ExtractOptions* out, std::string* error) {
+  if (o.hand_model != "full" && o.hand_model != "lite") {
+    *error = hand_model_flag + ": expected full or lite, got '" + o.hand_model + "'";
+    return false;
+  }
+  if (o.threads < 1) {
+    *error = "--threads must be at least 1";
+    return false;
+  }
+  if (!(o.fov > 1 && o.fov < 179)) {
+    *error = "--fov must be in (1, 179) degrees";
+    return false;
+  }
+  if (!(o.fps > 0)) {
+    *error = "--fps must be positive";
+    return false;
+  }
+  *out = ExtractOptions();
+  if (!o.intrinsics.empty()) {
+    if (!ParseIntrinsics(o.intrinsics, &out->intrinsics, error)) {
+      *error = "--intrinsics: " + *error;
+      return false;
+    }
+    out->has_intrinsics = true;
+  }
+  out->fov_deg = o.fov;
+  out->image_fps = o.fps;
+  out->tracker.lite = o.hand_model == "lite";
+  out->tracker.threads = o.threads;
+  out->tracker.model_dir = o.models_dir;
+  out->tracker.tracking = !o.no_tracking;
+  out->tracker.mirrored = o.mirrored;
+  return true;
+}
+
+VideoProgress::VideoProgress(std::string cmd, bool quiet)
+    : cmd_(std::move(cmd)), quiet_(quiet), tty_(isatty(STDERR_FILENO)) {}
+
+void VideoProgress::Update(const ExtractStats& s, int64_t total) {
+  if (quiet_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_ < std::chrono::milliseconds(tty_ ? 500 : 10000)) return;
+  last_ = now;
+  char pct[48] = "";
+  if (total > 0)
+    std::snprintf(pct, sizeof(pct), "/%lld (%.0f%%)", static_cast<long long>(total),
+                  100.0 * s.frames / total);
+  std::fprintf(stderr, "%s%s: frame %lld%s, %.1f fps%s", tty_ ? "\r" : "", cmd_.c_str(),
+               static_cast<long long>(s.frames), pct, s.frames / std::max(s.seconds, 1e-9),
+               tty_ ? "   " : "\n");
+  dirty_ = tty_;
+}
+
+void VideoProgress::Done() {
+  if (dirty_) std::fprintf(stderr, "\n");
+  dirty_ = false;
+}
+
+}  // namespace wc::cli

@@ -1,0 +1,42 @@
+// The options `extract` and `run` share (camera, hand models, threads), their
+// checks, and the progress line both print while frames go through.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <string>
+
+#include "wristcompass/vision.h"
+
+namespace wc::cli {
+
+struct VideoOptions {
+  std::string input, intrinsics, hand_model = "full", models_dir;
+  double fov = kDefaultHorizontalFovDeg, fps = 30.0;
+  int threads = 2;
+  bool no_tracking = false, mirrored = false, quiet = false;
+};
+
+// Adds the positional input and the shared options; the hand-model choice is
+// called `hand_model_flag` (extract: --model, run: --hand-model).
+void AddVideoOptions(CLI::App* app, const std::string& hand_model_flag, VideoOptions* o);
+
+// Checks the values and fills `out`; false with a message naming the option.
+bool ToExtractOptions(const VideoOptions& o, const std::string& hand_model_flag,
+                      ExtractOptions* out, std::string* error);
+
+// "<cmd>: frame N/TOTAL (P%), F fps": every half second on a terminal
+// (rewritten in place), every ten seconds otherwise; nothing when quiet.
+class VideoProgress {
+ public:
+  VideoProgress(std::string cmd, bool quiet);
+  void Update(const ExtractStats& s, int64_t total);
+  void Done();  // ends a line left open on a terminal
+
+ private:
+  std::string cmd_;
+  bool quiet_, tty_, dirty_ = false;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+}  // namespace wc::cli

@@ -5,11 +5,13 @@
 // Usage: wristcompass-vision-bench [VIDEO] [--model full|lite] [--repeats N]
 // Without VIDEO it uses <cache>/bench/hands_1080p.mp4, made once with ffmpeg
 // from the two cached test photographs (10 s, 30 fps, panning crops, a cut).
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -232,6 +234,57 @@ int main(int argc, char** argv) {
     return 1000.0 / std::max({r.cpu_main, rest, r.cpu_process / 2});
   };
   line("frames/s two idle cores could sustain", bound(rows[0]), bound(rows[1]));
+
+  // Two tracked hands, side by side in one loop: on two threads with each
+  // hand on its own thread (the default), on two threads with each inference
+  // split over both, and on one thread. Frames rotate between the three
+  // trackers, so load on the machine hits all alike; medians of per-frame
+  // wall times.
+  {
+    const cv::Mat two_hands = cv::imread(wc::vision::TestImagePath("2009_004587.jpg"));
+    constexpr int kModes = 3;
+    const char* names[kModes] = {"2 threads, one hand per thread (default)",
+                                 "2 threads, each inference split", "1 thread"};
+    std::unique_ptr<wc::HandTracker> trackers[kModes];
+    for (int mode = 0; mode < kModes; ++mode) {
+      wc::HandTrackerOptions options;
+      options.threads = mode == 2 ? 1 : 2;
+      options.lite = variant == "lite";
+      options.parallel_hands = mode == 0;
+      trackers[mode] = wc::HandTracker::Create(options, &error);
+      if (!trackers[mode]) {
+        std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
+        return 1;
+      }
+    }
+    const wc::ImageView view{two_hands.data, two_hands.cols, two_hands.rows, two_hands.step[0]};
+    const wc::Intrinsics k = wc::IntrinsicsFromFov(60, two_hands.cols, two_hands.rows);
+    std::vector<double> ms[kModes];
+    int both[kModes] = {0, 0, 0};
+    wc::Frame frame;
+    for (int i = 0; i < 3 + 10 * repeats; ++i)
+      for (int mode = 0; mode < kModes; ++mode) {
+        const auto t0 = Clock::now();
+        if (!trackers[mode]->Process(view, k, &frame, &error)) {
+          std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
+          return 1;
+        }
+        if (i < 3) continue;  // palm detection, then tracking settles
+        ms[mode].push_back(MsSince(t0));
+        both[mode] += frame.right.present && frame.left.present;
+      }
+    double median[kModes];
+    for (int mode = 0; mode < kModes; ++mode) {
+      std::vector<double> v = ms[mode];
+      std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+      median[mode] = v[v.size() / 2];
+    }
+    std::printf("\ntwo tracked hands (2009_004587.jpg), %zu rotating frames per mode:\n",
+                ms[0].size());
+    for (int mode = 0; mode < kModes; ++mode)
+      std::printf("%-44s %7.2f ms/frame  x%.2f  (both hands on %d)\n", names[mode], median[mode],
+                  median[2] / median[mode], both[mode]);
+  }
   double load_avg[1] = {0};
   if (getloadavg(load_avg, 1) == 1)
     std::printf("(load average at the end: %.2f on %d cores)\n", load_avg[0],

@@ -44,8 +44,10 @@ struct HandTrackerOptions {
   std::string model_dir;
   bool lite = false;     // the lite models (faster, less accurate)
   // XNNPACK threads of palm detection and of a lone hand's landmarks; with 2
-  // or more, two tracked hands run at once, one thread each.
+  // or more and `parallel_hands`, two tracked hands run at once, one thread
+  // each (else each hand's inference is split over the threads).
   int threads = 1;
+  bool parallel_hands = true;
   int max_hands = 2;
   double min_detection_confidence = 0.5;  // palm score
   double min_tracking_confidence = 0.5;   // landmark presence to keep a track

@@ -93,7 +93,7 @@ bool HandTrackerImpl::Init(const HandTrackerOptions& options, std::string* error
       !vision::PalmDetector::Create(palm, pool_.get(), &palm_, error) ||
       !vision::HandLandmarker::Create(landmark, pool_.get(), &landmarker_, error))
     return false;
-  if (options.threads >= 2 && options.max_hands == 2)
+  if (options.threads >= 2 && options.max_hands == 2 && options.parallel_hands)
     for (auto& landmarker : pair_)
       if (!vision::HandLandmarker::Create(landmark, nullptr, &landmarker, error)) return false;
   return true;

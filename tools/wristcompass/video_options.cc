@@ -2,9 +2,15 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <thread>
 
 namespace wc::cli {
+
+int DefaultThreads() {
+  return std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 2);
+}
 
 void AddVideoOptions(CLI::App* app, const std::string& hand_model_flag, VideoOptions* o) {
   app->add_option("input", o->input, "video file (anything FFmpeg decodes) or image folder")

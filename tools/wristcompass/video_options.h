@@ -10,10 +10,14 @@
 
 namespace wc::cli {
 
+// Threads for the hand models when --threads is not given: one per tracked
+// hand, min(2, cores).
+int DefaultThreads();
+
 struct VideoOptions {
   std::string input, intrinsics, hand_model = "full", models_dir;
   double fov = kDefaultHorizontalFovDeg, fps = 30.0;
-  int threads = 2;
+  int threads = DefaultThreads();  // min(2, cores): two hands at once
   bool no_tracking = false, mirrored = false, quiet = false;
 };
 

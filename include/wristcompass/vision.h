@@ -27,16 +27,34 @@ struct ImageView {
   size_t stride = 0;
 };
 
-// Pinhole intrinsics in pixels.
+// Lens distortion, in OpenCV's (and COLMAP's) two models:
+//  * kRadialTangential: k1,k2,p1,p2,k3 (cv::undistortPoints; COLMAP OPENCV,
+//    EPIC Fields' cameras); x_d = x (1 + k1 r^2 + k2 r^4 + k3 r^6) + tangential.
+//  * kFisheye: equidistant k1..k4 (cv::fisheye; COLMAP OPENCV_FISHEYE);
+//    theta_d = theta (1 + k1 theta^2 + k2 theta^4 + k3 theta^6 + k4 theta^8).
+enum class Distortion { kNone, kRadialTangential, kFisheye };
+
+// Pinhole intrinsics in pixels, plus the lens distortion of the frames. The
+// hand models run on the frames as they are; only the landmarks are
+// undistorted, before lifting.
 struct Intrinsics {
   double fx = 0, fy = 0, cx = 0, cy = 0;
+  Distortion distortion = Distortion::kNone;
+  std::array<double, 5> coeffs{};  // k1,k2,p1,p2,k3 or k1,k2,k3,k4,(unused)
 };
 // The default guess when no calibration is given: this horizontal field of
 // view, square pixels, principal point at the image centre.
 constexpr double kDefaultHorizontalFovDeg = 90.0;
 Intrinsics IntrinsicsFromFov(double horizontal_fov_deg, int width, int height);
-// Parses "fx,fy,cx,cy" (pixels, all positive and finite).
+// Parses "fx,fy,cx,cy" (pixels, all positive and finite); keeps the distortion.
 bool ParseIntrinsics(const std::string& text, Intrinsics* out, std::string* error);
+// Parses "opencv:k1,k2,p1,p2[,k3]" or "fisheye:k1,k2,k3,k4" into out's distortion.
+bool ParseDistortion(const std::string& text, Intrinsics* out, std::string* error);
+// Where the lens images the point that an ideal pinhole camera with the same
+// fx,fy,cx,cy images at `ideal` (pixels), and the inverse (iterative; exact to
+// about 1e-6 pixels inside the image). Identity without distortion.
+Eigen::Vector2d DistortPixel(const Intrinsics& k, const Eigen::Vector2d& ideal);
+Eigen::Vector2d UndistortPixel(const Intrinsics& k, const Eigen::Vector2d& distorted);
 
 struct HandTrackerOptions {
   // Folder with {palm_detection,hand_landmark}_{full,lite}.tflite; empty means
@@ -136,8 +154,8 @@ class OverlayWriter {
 
 struct ExtractOptions {
   HandTrackerOptions tracker;
-  bool has_intrinsics = false;   // else IntrinsicsFromFov(fov_deg, ...)
-  Intrinsics intrinsics;
+  bool has_intrinsics = false;   // else fx..cy from IntrinsicsFromFov(fov_deg, ...)
+  Intrinsics intrinsics;         // its distortion applies either way
   double fov_deg = kDefaultHorizontalFovDeg;
   double image_fps = 30.0;       // for a folder of images
   std::string overlay;           // empty: none
@@ -164,9 +182,10 @@ bool ExtractSequence(const std::string& input, const ExtractOptions& options,
                      std::string* error);
 
 // 3D lifting of one hand: the rigid pose (R, t) of the metric `world` hand
-// that best projects onto `image` with `intrinsics` (a linear solve for t with
-// R from the model, then cv::solvePnP refinement); `camera` = R * world + t.
-// Returns the RMS reprojection error in pixels, or a negative value when no
+// that best projects onto `image` (pixels of the distorted frame) with
+// `intrinsics` (landmarks undistorted, a linear solve for t with R from the
+// model, then cv::solvePnP refinement); `camera` = R * world + t. Returns the
+// RMS reprojection error in undistorted pixels, or a negative value when no
 // pose in front of the camera was found.
 double LiftHand(const std::array<Vec3, kJointsPerHand>& world,
                 const std::array<Eigen::Vector2d, kJointsPerHand>& image,

@@ -30,9 +30,14 @@ bool ExtractSequence(const std::string& input, const ExtractOptions& options,
   int64_t index = 0;
   double time = 0;
   while (reader->Next(&image, &index, &time)) {
-    const Intrinsics k = options.has_intrinsics
-                             ? options.intrinsics
-                             : IntrinsicsFromFov(options.fov_deg, image.width, image.height);
+    Intrinsics k = options.intrinsics;  // with its distortion
+    if (!options.has_intrinsics) {
+      const Intrinsics guess = IntrinsicsFromFov(options.fov_deg, image.width, image.height);
+      k.fx = guess.fx;
+      k.fy = guess.fy;
+      k.cx = guess.cx;
+      k.cy = guess.cy;
+    }
     stats->intrinsics = k;
     Frame frame;
     frame.index = index;

@@ -1,10 +1,9 @@
-// 3D lifting of a hand by PnP: a linear solve for the translation of the
-// model's metric hand, then cv::solvePnP refinement of the full pose.
+// 3D lifting of a hand by PnP: landmarks undistorted, a linear solve for the
+// translation of the model's metric hand, then cv::solvePnP refinement.
 #include <opencv2/calib3d.hpp>
 
 #include <Eigen/Dense>
 #include <cmath>
-#include <sstream>
 #include <vector>
 
 #include "wristcompass/vision.h"
@@ -27,38 +26,12 @@ double RmsReprojection(const std::array<Vec3, kJointsPerHand>& camera,
 
 }  // namespace
 
-Intrinsics IntrinsicsFromFov(double horizontal_fov_deg, int width, int height) {
-  Intrinsics k;
-  k.fx = k.fy = 0.5 * width / std::tan(0.5 * DegToRad(horizontal_fov_deg));
-  k.cx = 0.5 * (width - 1);
-  k.cy = 0.5 * (height - 1);
-  return k;
-}
-
-bool ParseIntrinsics(const std::string& text, Intrinsics* out, std::string* error) {
-  std::vector<double> v;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(x) || x <= 0) {
-      *error = "--intrinsics: '" + item + "' is not a positive number (expected fx,fy,cx,cy)";
-      return false;
-    }
-    v.push_back(x);
-  }
-  if (v.size() != 4) {
-    *error = "--intrinsics: expected 4 values fx,fy,cx,cy, got " + std::to_string(v.size());
-    return false;
-  }
-  *out = {v[0], v[1], v[2], v[3]};
-  return true;
-}
-
 double LiftHand(const std::array<Vec3, kJointsPerHand>& world,
-                const std::array<Eigen::Vector2d, kJointsPerHand>& image,
+                const std::array<Eigen::Vector2d, kJointsPerHand>& distorted,
                 const Intrinsics& k, std::array<Vec3, kJointsPerHand>* camera) {
+  // Everything below is pinhole geometry on the undistorted landmarks.
+  std::array<Eigen::Vector2d, kJointsPerHand> image;
+  for (int i = 0; i < kJointsPerHand; ++i) image[i] = UndistortPixel(k, distorted[i]);
   // The model's world axes are the camera's up to a small rotation, so with
   // R = I each joint gives two equations linear in t:
   //   fx tx - (u - cx) tz = (u - cx) Qz - fx Qx,  and likewise in y.

@@ -2,6 +2,7 @@
 // tracker on two real photographs (Debian's libdlib19.1 and opencv-doc).
 #include <gtest/gtest.h>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -122,6 +123,95 @@ TEST(LiftHand, RecoversAKnownPose) {
   const double rms = LiftHand(world, image, k, &camera);
   EXPECT_LT(rms, 1e-3);
   for (int i = 0; i < kJointsPerHand; ++i) EXPECT_LT((camera[i] - truth[i]).norm(), 1e-5) << i;
+}
+
+// A GoPro-like radial-tangential lens and an Aria-like fisheye on 1080p.
+Intrinsics Lens(Distortion model) {
+  Intrinsics k = IntrinsicsFromFov(model == Distortion::kFisheye ? 110 : 90, 1920, 1080);
+  k.distortion = model;
+  if (model == Distortion::kRadialTangential)
+    k.coeffs = {-0.28, 0.08, 1e-3, -5e-4, -0.01};
+  else
+    k.coeffs = {0.03, -0.01, 2e-3, -5e-4, 0};
+  return k;
+}
+
+TEST(Distortion, MatchesOpenCvProjectionAndRoundTrips) {
+  for (Distortion model : {Distortion::kRadialTangential, Distortion::kFisheye}) {
+    const Intrinsics k = Lens(model);
+    const cv::Matx33d K(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+    double largest_shift = 0;
+    for (double u = 0; u <= 1920; u += 240)
+      for (double v = 0; v <= 1080; v += 180) {
+        const Eigen::Vector2d ideal(u, v);
+        const Eigen::Vector2d d = DistortPixel(k, ideal);
+        // OpenCV's own projection of the same ray.
+        const std::vector<cv::Point3d> ray{{(u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0}};
+        std::vector<cv::Point2d> cv_pixel;
+        if (model == Distortion::kRadialTangential)
+          cv::projectPoints(ray, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K,
+                            cv::Vec<double, 5>(k.coeffs[0], k.coeffs[1], k.coeffs[2],
+                                               k.coeffs[3], k.coeffs[4]),
+                            cv_pixel);
+        else
+          cv::fisheye::projectPoints(ray, cv_pixel, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K,
+                                     cv::Vec4d(k.coeffs[0], k.coeffs[1], k.coeffs[2], k.coeffs[3]));
+        EXPECT_NEAR(d.x(), cv_pixel[0].x, 1e-6) << u << "," << v;
+        EXPECT_NEAR(d.y(), cv_pixel[0].y, 1e-6) << u << "," << v;
+        EXPECT_LT((UndistortPixel(k, d) - ideal).norm(), 1e-6) << u << "," << v;
+        largest_shift = std::max(largest_shift, (d - ideal).norm());
+      }
+    EXPECT_GT(largest_shift, 50.0) << "the test lens must bend the corners";
+  }
+  Intrinsics pinhole = IntrinsicsFromFov(90, 1920, 1080);
+  EXPECT_EQ(DistortPixel(pinhole, {10, 20}), Eigen::Vector2d(10, 20));
+  EXPECT_EQ(UndistortPixel(pinhole, {10, 20}), Eigen::Vector2d(10, 20));
+}
+
+TEST(LiftHand, UndistortsTheLandmarksOfADistortedFrame) {
+  const auto world = SyntheticHand();
+  const Mat3 cam_R_hand = ExpSO3(Vec3(0.2, -0.3, 0.1));
+  const Vec3 t(0.25, 0.2, 0.45);  // off-centre, where the lens bends most
+  for (Distortion model : {Distortion::kRadialTangential, Distortion::kFisheye}) {
+    const Intrinsics k = Lens(model);
+    std::array<Eigen::Vector2d, kJointsPerHand> image;
+    std::array<Vec3, kJointsPerHand> truth;
+    for (int i = 0; i < kJointsPerHand; ++i) {
+      truth[i] = cam_R_hand * world[i] + t;
+      image[i] = DistortPixel(k, {k.fx * truth[i].x() / truth[i].z() + k.cx,
+                                  k.fy * truth[i].y() / truth[i].z() + k.cy});
+    }
+    std::array<Vec3, kJointsPerHand> camera;
+    EXPECT_LT(LiftHand(world, image, k, &camera), 1e-3);
+    EXPECT_LT((camera[0] - truth[0]).norm(), 1e-5);
+    // Ignoring the lens puts the wrist centimetres off.
+    Intrinsics pinhole = k;
+    pinhole.distortion = Distortion::kNone;
+    LiftHand(world, image, pinhole, &camera);
+    EXPECT_GT((camera[0] - truth[0]).norm(), 0.02);
+  }
+}
+
+TEST(Intrinsics, ParsesDistortionModels) {
+  Intrinsics k = IntrinsicsFromFov(90, 1920, 1080);
+  std::string error;
+  ASSERT_TRUE(ParseDistortion("opencv:-0.28,0.08,0.001,-0.0005", &k, &error)) << error;
+  EXPECT_EQ(k.distortion, Distortion::kRadialTangential);
+  EXPECT_DOUBLE_EQ(k.coeffs[0], -0.28);
+  EXPECT_DOUBLE_EQ(k.coeffs[4], 0.0);
+  ASSERT_TRUE(ParseDistortion("fisheye:0.03,-0.01,0.002,-0.0005", &k, &error)) << error;
+  EXPECT_EQ(k.distortion, Distortion::kFisheye);
+  EXPECT_DOUBLE_EQ(k.coeffs[3], -0.0005);
+  EXPECT_NEAR(k.fx, 960, 1e-9) << "fx..cy are kept";
+  EXPECT_FALSE(ParseDistortion("fisheye:1,2,3", &k, &error));
+  EXPECT_NE(error.find("fisheye takes 4 values"), std::string::npos) << error;
+  EXPECT_FALSE(ParseDistortion("kannala:1,2,3,4", &k, &error));
+  EXPECT_NE(error.find("expected opencv:"), std::string::npos) << error;
+  EXPECT_FALSE(ParseDistortion("opencv:1,x,3,4", &k, &error));
+  EXPECT_NE(error.find("'x'"), std::string::npos) << error;
+  // Parsing fx..cy afterwards keeps the lens.
+  ASSERT_TRUE(ParseIntrinsics("900,910,960,540", &k, &error));
+  EXPECT_EQ(k.distortion, Distortion::kFisheye);
 }
 
 TEST(Intrinsics, ParsesFourPositiveNumbers) {

@@ -185,6 +185,9 @@ TEST(Cli, ExtractAndRunOnARealPhotoWithABadFrame) {
   CliRun f = Exec("extract " + d + "/frames -o " + d + "/never.csv --model huge");
   EXPECT_NE(f.code, 0);
   EXPECT_NE(f.err.find("--model: expected full or lite"), std::string::npos) << f.err;
+  CliRun l = Exec("extract " + d + "/frames -o " + d + "/never.csv --distortion fisheye:0.1");
+  EXPECT_NE(l.code, 0);
+  EXPECT_NE(l.err.find("--distortion: fisheye takes 4 values"), std::string::npos) << l.err;
   EXPECT_FALSE(fs::exists(d + "/never.csv"));
   EXPECT_FALSE(fs::exists(d + "/never.txt"));
 }

@@ -16,6 +16,9 @@ void AddVideoOptions(CLI::App* app, const std::string& hand_model_flag, VideoOpt
   app->add_option("input", o->input, "video file (anything FFmpeg decodes) or image folder")
       ->required();
   app->add_option("--intrinsics", o->intrinsics, "camera intrinsics fx,fy,cx,cy in pixels");
+  app->add_option("--distortion", o->distortion,
+                  "lens distortion of the frames: opencv:k1,k2,p1,p2[,k3] or fisheye:k1,k2,k3,k4 "
+                  "(the landmarks are undistorted before lifting)");
   app->add_option("--fov", o->fov,
                   "horizontal field of view in degrees, used when --intrinsics is not given")
       ->capture_default_str();
@@ -53,12 +56,11 @@ bool ToExtractOptions(const VideoOptions& o, const std::string& hand_model_flag,
   }
   *out = ExtractOptions();
   if (!o.intrinsics.empty()) {
-    if (!ParseIntrinsics(o.intrinsics, &out->intrinsics, error)) {
-      *error = "--intrinsics: " + *error;
-      return false;
-    }
+    if (!ParseIntrinsics(o.intrinsics, &out->intrinsics, error)) return false;
     out->has_intrinsics = true;
   }
+  if (!o.distortion.empty() && !ParseDistortion(o.distortion, &out->intrinsics, error))
+    return false;
   out->fov_deg = o.fov;
   out->image_fps = o.fps;
   out->tracker.lite = o.hand_model == "lite";

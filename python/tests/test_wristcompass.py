@@ -170,3 +170,61 @@ class FormatsTest(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+CACHE = wc.cache_dir()
+PHOTO = os.path.join(CACHE, "images/2009_004587.jpg")
+MODELS = os.path.join(CACHE, "models/hand_landmark_full.tflite")
+
+
+@unittest.skipUnless(os.path.exists(PHOTO) and os.path.exists(MODELS),
+                     "photo or models missing: run scripts/fetch_test_images, fetch_models")
+class VisionTest(unittest.TestCase):
+    # 2009_004587.jpg: the man's right hand on his hip, wrist at about
+    # (34, 441) px, his left hand raised at about (282, 228) (read by eye; see
+    # src/vision/pipeline_test.cc).
+    def test_tracker_finds_and_lifts_both_hands_of_a_real_photo(self):
+        image = wc.read_image(PHOTO)
+        self.assertEqual(image.shape, (500, 400, 3))
+        self.assertEqual(image.dtype, np.uint8)
+        hands = wc.HandTracker(tracking=False).process(image, fov=60)
+        self.assertEqual(len(hands), 2)
+        by_side = {h["side"]: h for h in hands}
+        self.assertLess(np.linalg.norm(by_side["right"]["image"][0] - [34, 441]), 45)
+        self.assertLess(np.linalg.norm(by_side["left"]["image"][0] - [282, 228]), 28)
+        self.assertGreater(by_side["right"]["right_score"], 0.8)
+        for h in hands:
+            self.assertEqual(h["camera"].shape, (21, 3))
+            self.assertTrue(np.all(h["camera"][:, 2] > 0.1))
+            palm = np.linalg.norm(h["camera"][9] - h["camera"][0])
+            self.assertTrue(0.06 < palm < 0.13, palm)
+
+    def test_extract_an_image_folder_skips_a_bad_frame(self):
+        with tempfile.TemporaryDirectory() as d:
+            with open(PHOTO, "rb") as f:
+                data = f.read()
+            for i in range(3):
+                with open(os.path.join(d, "f%d.jpg" % i), "wb") as f:
+                    f.write(data)
+            with open(os.path.join(d, "f1b.jpg"), "w") as f:
+                f.write("not a jpeg")
+            arrays, stats = wc.extract(d, fov=60)
+        self.assertEqual(stats["frames"], 3)
+        self.assertEqual(stats["skipped"], 1)
+        self.assertEqual(stats["with_both"], 3)
+        self.assertEqual(arrays["right"].shape, (3, 21, 3))
+        self.assertTrue(np.all(np.isfinite(arrays["right"])) and np.all(np.isfinite(arrays["left"])))
+        # The same hands as one frame through the tracker.
+        hands = wc.HandTracker(tracking=False).process(wc.read_image(PHOTO), fov=60)
+        right = [h for h in hands if h["side"] == "right"][0]
+        self.assertLess(np.linalg.norm(arrays["right"][0, 0] - right["camera"][0]), 0.05)
+
+    def test_bad_input_raises_value_error(self):
+        with self.assertRaisesRegex(ValueError, "no such file"):
+            wc.extract("/nonexistent/video.mp4")
+        with self.assertRaisesRegex(ValueError, "full or lite"):
+            wc.HandTracker(hand_model="huge")
+        with self.assertRaisesRegex(ValueError, "uint8 BGR"):
+            wc.HandTracker().process(np.zeros((10, 10), np.uint8))
+        with self.assertRaisesRegex(ValueError, "fisheye takes 4 values"):
+            wc.HandTracker().process(np.zeros((10, 10, 3), np.uint8), distortion="fisheye:1")

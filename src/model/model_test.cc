@@ -68,6 +68,13 @@ TEST(FusedGru, MatchesLibtorch) {
   ASSERT_EQ(out.rows(), 5);
   for (int b = 0; b < 5; ++b)
     for (int k = 0; k < 6; ++k) EXPECT_NEAR(out(b, k), ref[b][k].item<float>(), 2e-5);
+  // One window takes its own path (matrix-vector products).
+  for (int b = 0; b < 5; ++b) {
+    RowMatrixXf one = windows.row(b), out1;
+    fused.Forward(one, 12, &out1);
+    ASSERT_EQ(out1.rows(), 1);
+    for (int k = 0; k < 6; ++k) EXPECT_NEAR(out1(0, k), ref[b][k].item<float>(), 2e-5);
+  }
 }
 
 TEST(FusedMlp, MatchesLibtorch) {

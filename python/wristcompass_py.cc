@@ -297,9 +297,19 @@ HandTrackerOptions TrackerOptions(const std::string& hand_model, int threads, bo
 py::tuple ExtractPy(const std::string& input, const std::optional<std::vector<double>>& intrinsics,
                     double fov, const std::optional<std::string>& distortion,
                     const std::string& hand_model, int threads, bool mirrored, bool tracking,
-                    double fps) {
+                    double fps, const std::optional<std::string>& camera) {
   ExtractOptions options;
   options.tracker = TrackerOptions(hand_model, threads, mirrored, tracking);
+  if (camera) {
+    if (intrinsics || distortion) Raise("camera replaces intrinsics and distortion");
+    CameraCalibration calibration;
+    std::string error;
+    if (!ReadCameraFile(*camera, &calibration, &error)) Raise(error);
+    options.intrinsics = calibration.intrinsics;
+    options.intrinsics_width = calibration.width;
+    options.intrinsics_height = calibration.height;
+    options.has_intrinsics = true;
+  }
   CameraOptions(intrinsics, distortion, &options);
   if (!(fov > 1 && fov < 179)) Raise("fov must be in (1, 179) degrees");
   options.fov_deg = fov;
@@ -558,7 +568,7 @@ dict
   m.def("extract", &ExtractPy, py::arg("input"), py::arg("intrinsics") = py::none(),
         py::arg("fov") = kDefaultHorizontalFovDeg, py::arg("distortion") = py::none(),
         py::arg("hand_model") = "full", py::arg("threads") = 2, py::arg("mirrored") = false,
-        py::arg("tracking") = true, py::arg("fps") = 30.0,
+        py::arg("tracking") = true, py::arg("fps") = 30.0, py::arg("camera") = py::none(),
         R"(Both hands' 21 joints in the camera frame from a video or image folder
 (as `wristcompass extract`; MediaPipe Hands models from scripts/fetch_models).
 
@@ -582,6 +592,9 @@ tracking : bool, optional
     Follow hands from frame to frame (default); False detects on every frame.
 fps : float, optional
     Frame rate of an image folder.
+camera : str, optional
+    A calibrated camera file (EPIC Fields JSON or COLMAP cameras.txt),
+    rescaled to the frames; replaces intrinsics and distortion.
 
 Returns
 -------

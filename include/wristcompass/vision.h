@@ -50,6 +50,23 @@ Intrinsics IntrinsicsFromFov(double horizontal_fov_deg, int width, int height);
 bool ParseIntrinsics(const std::string& text, Intrinsics* out, std::string* error);
 // Parses "opencv:k1,k2,p1,p2[,k3]" or "fisheye:k1,k2,k3,k4" into out's distortion.
 bool ParseDistortion(const std::string& text, Intrinsics* out, std::string* error);
+// A calibrated camera read from a file, at the image size it was calibrated
+// for: an EPIC Fields JSON (its "camera": COLMAP model, width, height,
+// params) or a COLMAP cameras.txt (the first camera). Models SIMPLE_PINHOLE,
+// PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV, OPENCV_FISHEYE. COLMAP puts the
+// centre of the top-left pixel at (0.5, 0.5); the intrinsics here are in
+// this header's convention (0, 0).
+struct CameraCalibration {
+  Intrinsics intrinsics;
+  int width = 0, height = 0;
+};
+bool ReadCameraFile(const std::string& path, CameraCalibration* out, std::string* error);
+// The same camera for frames of width x height (EPIC Fields calibrates
+// 456x256 frames of 1920x1080 videos): a pure rescaling. False when the
+// aspect ratios differ by more than 1% (a crop, which no scale undoes).
+bool ScaleIntrinsics(const CameraCalibration& camera, int width, int height, Intrinsics* out,
+                     std::string* error);
+
 // Where the lens images the point that an ideal pinhole camera with the same
 // fx,fy,cx,cy images at `ideal` (pixels), and the inverse (iterative; exact to
 // about 1e-6 pixels inside the image). Identity without distortion.
@@ -156,6 +173,9 @@ struct ExtractOptions {
   HandTrackerOptions tracker;
   bool has_intrinsics = false;   // else fx..cy from IntrinsicsFromFov(fov_deg, ...)
   Intrinsics intrinsics;         // its distortion applies either way
+  // The image size `intrinsics` are for, when not the frames' own (e.g. from
+  // ReadCameraFile): they are rescaled to the frames. 0: the frames' size.
+  int intrinsics_width = 0, intrinsics_height = 0;
   double fov_deg = kDefaultHorizontalFovDeg;
   double image_fps = 30.0;       // for a folder of images
   std::string overlay;           // empty: none

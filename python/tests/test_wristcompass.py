@@ -219,6 +219,15 @@ class VisionTest(unittest.TestCase):
         right = [h for h in hands if h["side"] == "right"][0]
         self.assertLess(np.linalg.norm(arrays["right"][0, 0] - right["camera"][0]), 0.05)
 
+    def test_extract_rescales_a_camera_file_to_the_frames(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "P01_01.json")
+            with open(path, "w") as f:
+                f.write('{"camera": {"id": 1, "model": "OPENCV", "width": 200, "height": 250,'
+                        ' "params": [173.2, 173.2, 100, 125, 0, 0, 0, 0]}, "images": {}}')
+            _, stats = wc.extract(PHOTO, camera=path)
+        np.testing.assert_allclose(stats["intrinsics"], (346.4, 346.4, 199.5, 249.5))
+
     def test_bad_input_raises_value_error(self):
         with self.assertRaisesRegex(ValueError, "no such file"):
             wc.extract("/nonexistent/video.mp4")

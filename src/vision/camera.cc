@@ -3,6 +3,9 @@
 #include <opencv2/calib3d.hpp>
 
 #include <cmath>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <vector>
 
@@ -32,7 +35,161 @@ cv::Matx33d CameraMatrix(const Intrinsics& k) {
   return cv::Matx33d(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
 }
 
+// COLMAP camera `model` with `params` (COLMAP pixel convention) -> ours.
+bool FromColmap(const std::string& model, const std::vector<double>& params,
+                const std::string& where, Intrinsics* k, std::string* error) {
+  static const std::map<std::string, size_t> kParams = {
+      {"SIMPLE_PINHOLE", 3}, {"PINHOLE", 4}, {"SIMPLE_RADIAL", 4},
+      {"RADIAL", 5},         {"OPENCV", 8},  {"OPENCV_FISHEYE", 8}};
+  const auto it = kParams.find(model);
+  if (it == kParams.end()) {
+    *error = where + ": camera model '" + model +
+             "' is not supported (SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV, "
+             "OPENCV_FISHEYE)";
+    return false;
+  }
+  if (params.size() != it->second) {
+    *error = where + ": " + model + " takes " + std::to_string(it->second) + " parameters, got " +
+             std::to_string(params.size());
+    return false;
+  }
+  const bool one_focal = model == "SIMPLE_PINHOLE" || model == "SIMPLE_RADIAL" || model == "RADIAL";
+  const size_t c = one_focal ? 1 : 2;  // index of cx
+  *k = Intrinsics();
+  k->fx = params[0];
+  k->fy = one_focal ? params[0] : params[1];
+  k->cx = params[c] - 0.5;
+  k->cy = params[c + 1] - 0.5;
+  if (!(k->fx > 0 && k->fy > 0)) {
+    *error = where + ": focal lengths must be positive";
+    return false;
+  }
+  if (model == "SIMPLE_RADIAL" || model == "RADIAL" || model == "OPENCV") {
+    k->distortion = Distortion::kRadialTangential;
+    for (size_t i = c + 2; i < params.size(); ++i) k->coeffs[i - c - 2] = params[i];
+  } else if (model == "OPENCV_FISHEYE") {
+    k->distortion = Distortion::kFisheye;
+    for (size_t i = 4; i < 8; ++i) k->coeffs[i - 4] = params[i];
+  }
+  return true;
+}
+
+bool ReadEpicFieldsCamera(const std::string& path, const std::string& text,
+                          CameraCalibration* out, std::string* error) {
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    *error = path + ": invalid JSON at byte " + std::to_string(e.byte);
+    return false;
+  }
+  const std::string where = path + ": camera";
+  if (!doc.is_object() || !doc.contains("camera") || !doc["camera"].is_object()) {
+    *error = path + ": missing field 'camera'";
+    return false;
+  }
+  const nlohmann::json& cam = doc["camera"];
+  for (const char* key : {"model", "width", "height", "params"})
+    if (!cam.contains(key)) {
+      *error = where + ": missing field '" + key + "'";
+      return false;
+    }
+  if (!cam["model"].is_string() || !cam["width"].is_number_integer() ||
+      !cam["height"].is_number_integer() || !cam["params"].is_array()) {
+    *error = where + ": model must be a string, width and height integers, params an array";
+    return false;
+  }
+  std::vector<double> params;
+  for (const auto& p : cam["params"]) {
+    if (!p.is_number() || !std::isfinite(p.get<double>())) {
+      *error = where + ".params: expected numbers";
+      return false;
+    }
+    params.push_back(p.get<double>());
+  }
+  out->width = cam["width"].get<int>();
+  out->height = cam["height"].get<int>();
+  return FromColmap(cam["model"].get<std::string>(), params, where, &out->intrinsics, error);
+}
+
+bool ReadColmapCameras(const std::string& path, const std::string& text, CameraCalibration* out,
+                       std::string* error) {
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    const size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::string where = path + ":" + std::to_string(number);
+    std::istringstream fields(line);
+    long id = 0;
+    std::string model;
+    if (!(fields >> id >> model >> out->width >> out->height)) {
+      *error = where + ": expected CAMERA_ID MODEL WIDTH HEIGHT PARAMS...";
+      return false;
+    }
+    std::vector<double> params;
+    std::string item;
+    while (fields >> item) {
+      std::vector<double> one;
+      std::string bad;
+      if (!ParseNumbers(item, &one, &bad) || one.size() != 1) {
+        *error = where + ": '" + item + "' is not a number";
+        return false;
+      }
+      params.push_back(one[0]);
+    }
+    return FromColmap(model, params, where, &out->intrinsics, error);
+  }
+  *error = path + ": no camera line";
+  return false;
+}
+
 }  // namespace
+
+bool ReadCameraFile(const std::string& path, CameraCalibration* out, std::string* error) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) {
+    *error = path + ": cannot open the camera file";
+    return false;
+  }
+  std::stringstream buffer;
+  buffer << f.rdbuf();
+  const std::string text = buffer.str();
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  const bool json = first != std::string::npos && text[first] == '{';
+  *out = CameraCalibration();
+  const bool ok = json ? ReadEpicFieldsCamera(path, text, out, error)
+                       : ReadColmapCameras(path, text, out, error);
+  if (ok && (out->width < 1 || out->height < 1)) {
+    *error = path + ": camera width and height must be positive";
+    return false;
+  }
+  return ok;
+}
+
+bool ScaleIntrinsics(const CameraCalibration& camera, int width, int height, Intrinsics* out,
+                     std::string* error) {
+  const double sx = static_cast<double>(width) / camera.width;
+  const double sy = static_cast<double>(height) / camera.height;
+  if (std::fabs(sx / sy - 1) > 0.01) {
+    std::ostringstream s;
+    s << "the camera is calibrated for " << camera.width << "x" << camera.height
+      << " images, the frames are " << width << "x" << height
+      << ": the aspect ratios differ (a crop?), so no scale maps one onto the other";
+    *error = s.str();
+    return false;
+  }
+  // Scale continuous coordinates, whose origin is the top-left corner of the
+  // image, half a pixel before our pixel centres.
+  *out = camera.intrinsics;
+  out->fx *= sx;
+  out->fy *= sy;
+  out->cx = sx * (camera.intrinsics.cx + 0.5) - 0.5;
+  out->cy = sy * (camera.intrinsics.cy + 0.5) - 0.5;
+  return true;
+}
 
 Intrinsics IntrinsicsFromFov(double horizontal_fov_deg, int width, int height) {
   Intrinsics k;

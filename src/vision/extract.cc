@@ -31,6 +31,15 @@ bool ExtractSequence(const std::string& input, const ExtractOptions& options,
   double time = 0;
   while (reader->Next(&image, &index, &time)) {
     Intrinsics k = options.intrinsics;  // with its distortion
+    if (options.has_intrinsics && options.intrinsics_width > 0 &&
+        (options.intrinsics_width != image.width || options.intrinsics_height != image.height)) {
+      CameraCalibration calibrated{options.intrinsics, options.intrinsics_width,
+                                   options.intrinsics_height};
+      if (!ScaleIntrinsics(calibrated, image.width, image.height, &k, error)) {
+        *error = input + ": frame " + std::to_string(index) + ": " + *error;
+        return false;
+      }
+    }
     if (!options.has_intrinsics) {
       const Intrinsics guess = IntrinsicsFromFov(options.fov_deg, image.width, image.height);
       k.fx = guess.fx;

@@ -214,6 +214,78 @@ TEST(Intrinsics, ParsesDistortionModels) {
   EXPECT_EQ(k.distortion, Distortion::kFisheye);
 }
 
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/wc_camera_" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(CameraFile, ReadsAnEpicFieldsCameraAndRescalesItToTheVideo) {
+  // EPIC Fields' layout (epic-kitchens/epic-fields-code README): COLMAP
+  // OPENCV params [fx, fy, cx, cy, k1, k2, p1, p2] for 456x256 frames.
+  const std::string path = WriteTemp(
+      "epic.json",
+      R"({"camera": {"id": 1, "model": "OPENCV", "width": 456, "height": 256,
+          "params": [230.0, 231.0, 228.0, 128.0, -0.05, 0.01, 0.001, -0.002]},
+          "images": {"frame_0000000001.jpg": [1, 0, 0, 0, 0, 0, 0]}})");
+  CameraCalibration camera;
+  std::string error;
+  ASSERT_TRUE(ReadCameraFile(path, &camera, &error)) << error;
+  EXPECT_EQ(camera.width, 456);
+  EXPECT_EQ(camera.height, 256);
+  const Intrinsics& low = camera.intrinsics;
+  EXPECT_DOUBLE_EQ(low.fx, 230.0);
+  EXPECT_DOUBLE_EQ(low.cx, 227.5) << "COLMAP's pixel centres are at +0.5";
+  EXPECT_EQ(low.distortion, Distortion::kRadialTangential);
+  EXPECT_DOUBLE_EQ(low.coeffs[3], -0.002);
+  EXPECT_DOUBLE_EQ(low.coeffs[4], 0.0);
+  // 1920x1080 is 456x256 up to 0.1% in aspect: the same rays must land on
+  // the same places of the image, in each image's own pixels.
+  Intrinsics full;
+  ASSERT_TRUE(ScaleIntrinsics(camera, 1920, 1080, &full, &error)) << error;
+  const double sx = 1920.0 / 456, sy = 1080.0 / 256;
+  for (const Vec3 ray : {Vec3(0, 0, 1), Vec3(0.4, -0.3, 1), Vec3(-0.7, 0.5, 1)}) {
+    const Eigen::Vector2d a = DistortPixel(low, {low.fx * ray.x() + low.cx, low.fy * ray.y() + low.cy});
+    const Eigen::Vector2d b =
+        DistortPixel(full, {full.fx * ray.x() + full.cx, full.fy * ray.y() + full.cy});
+    // Pixel p of the small image covers [p - 0.5, p + 0.5]: scale the edges.
+    EXPECT_NEAR(b.x(), sx * (a.x() + 0.5) - 0.5, 1e-9);
+    EXPECT_NEAR(b.y(), sy * (a.y() + 0.5) - 0.5, 1e-9);
+  }
+  EXPECT_FALSE(ScaleIntrinsics(camera, 1440, 1080, &full, &error));
+  EXPECT_NE(error.find("aspect ratios differ"), std::string::npos) << error;
+}
+
+TEST(CameraFile, ReadsColmapCamerasTxtAndNamesBadLines) {
+  CameraCalibration camera;
+  std::string error;
+  ASSERT_TRUE(ReadCameraFile(WriteTemp("cameras.txt",
+                                       "# Camera list with one line of data per camera:\n"
+                                       "#   CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n"
+                                       "1 SIMPLE_RADIAL 1920 1080 1000 960.5 540.5 -0.1\n"),
+                             &camera, &error))
+      << error;
+  EXPECT_DOUBLE_EQ(camera.intrinsics.fy, 1000.0);
+  EXPECT_DOUBLE_EQ(camera.intrinsics.cx, 960.0);
+  EXPECT_DOUBLE_EQ(camera.intrinsics.coeffs[0], -0.1);
+  ASSERT_TRUE(ReadCameraFile(WriteTemp("fisheye.txt", "7 OPENCV_FISHEYE 1408 1408 600 601 704 704 "
+                                                      "0.03 -0.01 0.002 -0.0005\n"),
+                             &camera, &error))
+      << error;
+  EXPECT_EQ(camera.intrinsics.distortion, Distortion::kFisheye);
+  EXPECT_DOUBLE_EQ(camera.intrinsics.coeffs[3], -0.0005);
+  const std::string bad = WriteTemp("bad.txt", "# header\n1 FULL_OPENCV 640 480 1 2 3 4 5 6 7 8 9 10 11 12\n");
+  EXPECT_FALSE(ReadCameraFile(bad, &camera, &error));
+  EXPECT_EQ(error.rfind(bad + ":2: camera model 'FULL_OPENCV' is not supported", 0), 0u) << error;
+  EXPECT_FALSE(ReadCameraFile(WriteTemp("short.txt", "1 PINHOLE 640 480 500 500 320\n"), &camera,
+                              &error));
+  EXPECT_NE(error.find("PINHOLE takes 4 parameters, got 3"), std::string::npos) << error;
+  EXPECT_FALSE(ReadCameraFile(WriteTemp("nocam.json", R"({"images": {}})"), &camera, &error));
+  EXPECT_NE(error.find("missing field 'camera'"), std::string::npos) << error;
+  EXPECT_FALSE(ReadCameraFile("/nonexistent/cameras.txt", &camera, &error));
+  EXPECT_NE(error.find("cannot open"), std::string::npos);
+}
+
 TEST(Intrinsics, ParsesFourPositiveNumbers) {
   Intrinsics k;
   std::string error;

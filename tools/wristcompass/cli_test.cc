@@ -146,6 +146,20 @@ TEST(Cli, ExtractAndRunOnARealPhotoWithABadFrame) {
   EXPECT_NE(header.find("r20_z"), std::string::npos) << "all 21 joints of each hand";
   EXPECT_NE(header.find("l0_x"), std::string::npos);
 
+  // A COLMAP camera calibrated at half the photo's size is rescaled to it.
+  std::ofstream(d + "/cameras.txt") << "# CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n"
+                                    << "1 PINHOLE 200 250 173.2 173.2 100 125\n";
+  CliRun c = Exec("extract " + d + "/frames -o " + d + "/tracks_cam.csv -q --camera " + d +
+                  "/cameras.txt");
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.err.find("intrinsics fx 346.4 fy 346.4 cx 199.5 cy 249.5\n"), std::string::npos)
+      << c.err;
+  std::ofstream(d + "/wide.txt") << "1 PINHOLE 400 250 173.2 173.2 200 125\n";
+  CliRun w = Exec("extract " + d + "/frames -o " + d + "/never.csv --camera " + d + "/wide.txt");
+  EXPECT_NE(w.code, 0);
+  EXPECT_NE(w.err.find("frame 0: the camera is calibrated for 400x250 images"), std::string::npos)
+      << w.err;
+
   ASSERT_EQ(Exec("simulate --preset taco --seed 5 --subjects 2 --videos 2 -o " + d + "/sim.csv").code,
             0);
   CliRun t = Exec("train " + d + "/sim.csv -o " + d + "/m.wcm --epochs 1");

@@ -16,6 +16,9 @@ void AddVideoOptions(CLI::App* app, const std::string& hand_model_flag, VideoOpt
   app->add_option("input", o->input, "video file (anything FFmpeg decodes) or image folder")
       ->required();
   app->add_option("--intrinsics", o->intrinsics, "camera intrinsics fx,fy,cx,cy in pixels");
+  app->add_option("--camera", o->camera,
+                  "calibrated camera: an EPIC Fields JSON or a COLMAP cameras.txt (rescaled to "
+                  "the frames' size; replaces --intrinsics and --distortion)");
   app->add_option("--distortion", o->distortion,
                   "lens distortion of the frames: opencv:k1,k2,p1,p2[,k3] or fisheye:k1,k2,k3,k4 "
                   "(the landmarks are undistorted before lifting)");
@@ -55,6 +58,18 @@ bool ToExtractOptions(const VideoOptions& o, const std::string& hand_model_flag,
     return false;
   }
   *out = ExtractOptions();
+  if (!o.camera.empty() && (!o.intrinsics.empty() || !o.distortion.empty())) {
+    *error = "--camera replaces --intrinsics and --distortion: give one or the other";
+    return false;
+  }
+  if (!o.camera.empty()) {
+    CameraCalibration camera;
+    if (!ReadCameraFile(o.camera, &camera, error)) return false;
+    out->intrinsics = camera.intrinsics;
+    out->intrinsics_width = camera.width;
+    out->intrinsics_height = camera.height;
+    out->has_intrinsics = true;
+  }
   if (!o.intrinsics.empty()) {
     if (!ParseIntrinsics(o.intrinsics, &out->intrinsics, error)) return false;
     out->has_intrinsics = true;

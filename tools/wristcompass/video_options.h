@@ -15,7 +15,7 @@ namespace wc::cli {
 int DefaultThreads();
 
 struct VideoOptions {
-  std::string input, intrinsics, distortion, hand_model = "full", models_dir;
+  std::string input, intrinsics, distortion, camera, hand_model = "full", models_dir;
   double fov = kDefaultHorizontalFovDeg, fps = 30.0;
   int threads = DefaultThreads();  // min(2, cores): two hands at once
   bool no_tracking = false, mirrored = false, quiet = false;

@@ -239,12 +239,17 @@ py::array_t<double> Features(const py::dict& arrays, const std::string& kind, bo
   return out;
 }
 
-py::array_t<double> Predict(const std::string& model_path, const py::dict& arrays) {
+py::array_t<double> Predict(const std::string& model_path, const py::dict& arrays, bool causal,
+                            double prior_frames) {
   Model model;
   std::string error;
   if (!Model::Load(model_path, &model, &error)) Raise(error);
+  if (!(prior_frames >= 0)) Raise("prior_frames must be >= 0");
   const Dataset data = FromArrays(arrays);
-  const Dataset pred = PredictDataset(model, data);
+  PredictOptions options;
+  options.causal = causal;
+  options.prior_frames = prior_frames;
+  const Dataset pred = PredictDataset(model, data, nullptr, options);
   auto out = Zeros({static_cast<py::ssize_t>(data.NumFrames()), 3, 3}, kNaN);
   auto o = out.mutable_unchecked<3>();
   py::ssize_t i = 0;
@@ -532,6 +537,7 @@ ndarray of float64, shape (N, 4) or (N, 126)
     (a needed hand absent).)");
 
   m.def("predict", &Predict, py::arg("model_path"), py::arg("arrays"),
+        py::arg("causal") = false, py::arg("prior_frames") = PredictOptions().prior_frames,
         R"(Predict world_R_cam with a trained model file.
 
 Parameters
@@ -540,6 +546,12 @@ model_path : str
     A model written by `wristcompass train`.
 arrays : dict
     Frame arrays (hands; any world_R_cam is ignored).
+causal : bool, optional
+    Online: frame t is centred with the running mean of frames 0..t (started
+    from `prior_frames` frames of the training mean) instead of the whole
+    video's mean, so no prediction depends on later frames.
+prior_frames : float, optional
+    See `causal` (default 240).
 
 Returns
 -------

@@ -67,6 +67,21 @@ struct TrainSummary {
 
 // A trained model: configuration, normalisation statistics and weights.
 // Invariant: a Model obtained from Train() or Load() is complete and usable.
+// How Predict() sees a video.
+struct PredictOptions {
+  // false (the paper): features are centred with the whole video's mean, so
+  // a frame's prediction depends on frames after it. true (online, e.g. a
+  // robot using the camera as it streams): frame t is centred with the mean
+  // of frames 0..t, and depends on nothing later.
+  bool causal = false;
+  // Causal only: the running mean starts from this many frames' worth of the
+  // training mean (zero after z-scoring), so the first frames are not centred
+  // on themselves alone: mean_t = sum(x_0..x_t) / (prior_frames + t + 1).
+  // 240 (8 s at 30 fps) was chosen on a validation simulation (taco preset,
+  // seed 7) and checked on zero-shot epic; see the README.
+  double prior_frames = 240;
+};
+
 class Model {
  public:
   Model();
@@ -89,8 +104,9 @@ class Model {
   // nullopt elsewhere. With an ensemble, the chordal mean of the members and,
   // if `spread_deg` is given, the median geodesic distance of the members from
   // it (NaN where no prediction).
-  std::vector<std::optional<Mat3>> Predict(
-      const Sequence& seq, std::vector<double>* spread_deg = nullptr) const;
+  std::vector<std::optional<Mat3>> Predict(const Sequence& seq,
+                                           std::vector<double>* spread_deg = nullptr,
+                                           const PredictOptions& options = {}) const;
 
   struct Impl;
   Impl* impl() const { return impl_.get(); }
@@ -115,6 +131,7 @@ bool TrainOnSplit(const Dataset& data, const std::vector<FrameRef>& train,
 // (cleared where none). `spread_deg`, if given, gets one value per frame in
 // dataset order.
 Dataset PredictDataset(const Model& model, const Dataset& data,
-                       std::vector<double>* spread_deg = nullptr);
+                       std::vector<double>* spread_deg = nullptr,
+                       const PredictOptions& options = {});
 
 }  // namespace wc

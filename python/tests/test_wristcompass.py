@@ -119,6 +119,28 @@ class EvaluateTest(unittest.TestCase):
 
 
 class PredictTest(unittest.TestCase):
+    @unittest.skipUnless(os.environ.get("WC_CLI"), "WC_CLI (the wristcompass binary) not set")
+    def test_causal_prediction_does_not_look_ahead(self):
+        cli = os.environ["WC_CLI"]
+        with tempfile.TemporaryDirectory() as d:
+            data, model = os.path.join(d, "sim.csv"), os.path.join(d, "gru.wcm")
+            subprocess.run([cli, "simulate", "--preset", "taco", "--seed", "3", "--subjects", "2",
+                            "--videos", "2", "-o", data], check=True, capture_output=True)
+            subprocess.run([cli, "train", data, "-o", model, "--epochs", "1"], check=True,
+                           capture_output=True)
+            arrays = wc.read_csv(data)
+            first = arrays["video"] == arrays["video"][0]
+            one = {k: v[first] if isinstance(v, np.ndarray) else v for k, v in arrays.items()}
+            head = {k: v[:40] if isinstance(v, np.ndarray) else v for k, v in one.items()}
+            full_causal = wc.predict(model, one, causal=True)
+            head_causal = wc.predict(model, head, causal=True)
+            full_offline = wc.predict(model, one)
+            head_offline = wc.predict(model, head)
+        ok = ~np.isnan(head_causal[:, 0, 0])
+        self.assertGreater(ok.sum(), 30)
+        np.testing.assert_allclose(full_causal[:40][ok], head_causal[ok], atol=1e-5)
+        self.assertGreater(np.abs(full_offline[:40][ok] - head_offline[ok]).max(), 1e-4)
+
     def test_bad_model_file_raises(self):
         with tempfile.TemporaryDirectory() as d:
             path = os.path.join(d, "model.wcm")

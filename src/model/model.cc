@@ -136,8 +136,12 @@ Mat3 RowMajor9(const float* p) {
 
 }  // namespace
 
-void Model::Impl::RunMember(int m, const Eigen::MatrixXf& x,
-                            std::vector<Mat3>* rotations) const {
+void Model::Impl::RunMember(int m, const Eigen::MatrixXf& x_in, std::vector<Mat3>* rotations,
+                            const Eigen::MatrixXf* shift) const {
+  // Per-frame models read each row minus its shift.
+  Eigen::MatrixXf shifted;
+  if (shift && config.arch != Arch::kGru) shifted = x_in - *shift;
+  const Eigen::MatrixXf& x = shifted.size() ? shifted : x_in;
   const int n = static_cast<int>(x.rows());
   const int dim = static_cast<int>(x.cols());
   rotations->assign(n, Mat3::Identity());
@@ -150,7 +154,13 @@ void Model::Impl::RunMember(int m, const Eigen::MatrixXf& x,
       for (int start = 0; start < n; start += kChunk) {
         const int b = std::min(kChunk, n - start);
         win.resize(b, static_cast<Eigen::Index>(W) * dim);
-        for (int i = 0; i < b; ++i) GatherWindow(x, start + i, W, win.row(i).data());
+        for (int i = 0; i < b; ++i) {
+          GatherWindow(x, start + i, W, win.row(i).data());
+          if (shift)
+            for (int k = 0; k < W; ++k)
+              Eigen::Map<Eigen::RowVectorXf>(win.row(i).data() + k * dim, dim) -=
+                  shift->row(start + i);
+        }
         grus[m].Forward(win, W, &out);
         for (int i = 0; i < b; ++i) (*rotations)[start + i] = RotationFrom6D(out.row(i).data());
       }
@@ -190,17 +200,31 @@ void Model::Impl::RunMember(int m, const Eigen::MatrixXf& x,
   }
 }
 
-std::vector<std::optional<Mat3>> Model::Predict(
-    const Sequence& seq, std::vector<double>* spread_deg) const {
+std::vector<std::optional<Mat3>> Model::Predict(const Sequence& seq,
+                                                std::vector<double>* spread_deg,
+                                                const PredictOptions& options) const {
   std::vector<std::optional<Mat3>> out(seq.frames.size());
   if (spread_deg)
     spread_deg->assign(seq.frames.size(), std::numeric_limits<double>::quiet_NaN());
   const VideoFeatures vf = ExtractVideoFeatures(seq, impl_->config.features);
   if (vf.frames.empty()) return out;
-  const Eigen::MatrixXf x = NormaliseVideo(vf, impl_->stats, true);
   const int K = ensemble_size();
   std::vector<std::vector<Mat3>> per(K);
-  for (int m = 0; m < K; ++m) impl_->RunMember(m, x, &per[m]);
+  if (!options.causal) {
+    const Eigen::MatrixXf x = NormaliseVideo(vf, impl_->stats, true);
+    for (int m = 0; m < K; ++m) impl_->RunMember(m, x, &per[m]);
+  } else {
+    // Online: at frame t only frames 0..t are known, so centre with their
+    // running mean (the same subtraction as NormaliseVideo's, up to t).
+    const Eigen::MatrixXf x = NormaliseVideo(vf, impl_->stats, false);
+    Eigen::MatrixXf running(x.rows(), x.cols());
+    Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(x.cols());
+    for (Eigen::Index t = 0; t < x.rows(); ++t) {
+      sum += x.row(t).cast<double>();
+      running.row(t) = (sum / (options.prior_frames + static_cast<double>(t + 1))).cast<float>();
+    }
+    for (int m = 0; m < K; ++m) impl_->RunMember(m, x, &per[m], &running);
+  }
   for (size_t i = 0; i < vf.frames.size(); ++i) {
     Mat3 R;
     if (K == 1) {
@@ -225,12 +249,12 @@ std::vector<std::optional<Mat3>> Model::Predict(
 }
 
 Dataset PredictDataset(const Model& model, const Dataset& data,
-                       std::vector<double>* spread_deg) {
+                       std::vector<double>* spread_deg, const PredictOptions& options) {
   Dataset out = data;
   if (spread_deg) spread_deg->clear();
   for (auto& seq : out.sequences) {
     std::vector<double> spread;
-    const auto pred = model.Predict(seq, spread_deg ? &spread : nullptr);
+    const auto pred = model.Predict(seq, spread_deg ? &spread : nullptr, options);
     for (size_t i = 0; i < seq.frames.size(); ++i) seq.frames[i].world_R_cam = pred[i];
     if (spread_deg) spread_deg->insert(spread_deg->end(), spread.begin(), spread.end());
   }

@@ -21,9 +21,10 @@ struct Model::Impl {
   // Builds the fused networks; false when the weights do not fit the config.
   bool Prepare(std::string* error);
   // Rotations (row-major 3x3, one row of 9 per window/frame) of member `m`
-  // for the normalised feature matrix of one video.
-  void RunMember(int m, const Eigen::MatrixXf& normalised,
-                 std::vector<Mat3>* rotations) const;
+  // for the normalised feature matrix of one video. With `shift`, the input
+  // of row t (its window, for the GRU) is reduced by shift.row(t) first.
+  void RunMember(int m, const Eigen::MatrixXf& normalised, std::vector<Mat3>* rotations,
+                 const Eigen::MatrixXf* shift = nullptr) const;
 };
 
 // Number of scalar parameters of one member of `config` (for reports).

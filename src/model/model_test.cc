@@ -176,6 +176,29 @@ TEST_F(TrainedModel, MissingWristGivesNoPrediction) {
   EXPECT_TRUE(pred[6].has_value());
 }
 
+// Causal prediction: frame t sees nothing after t; the paper's per-video
+// centring does. At the last frame both centre with the same (full) mean.
+TEST_F(TrainedModel, CausalPredictionDoesNotLookAhead) {
+  const Sequence& full = data_->sequences[2];
+  Sequence head = full;
+  head.frames.resize(60);
+  PredictOptions causal;
+  causal.causal = true;
+  const auto a = model_->Predict(full, nullptr, causal);
+  const auto b = model_->Predict(head, nullptr, causal);
+  for (size_t i = 0; i < head.frames.size(); ++i)
+    EXPECT_LT(GeodesicDistanceDeg(*a[i], *b[i]), 1e-4) << "frame " << i;
+  const auto offline_full = model_->Predict(full), offline_head = model_->Predict(head);
+  EXPECT_GT(GeodesicDistanceDeg(*offline_full[30], *offline_head[30]), 1e-3)
+      << "offline centring uses the whole video";
+  EXPECT_GT(GeodesicDistanceDeg(*a[30], *offline_full[30]), 1e-3);
+  // Without the prior, the running mean at the last frame is the video's mean.
+  causal.prior_frames = 0;
+  const auto plain = model_->Predict(full, nullptr, causal);
+  EXPECT_LT(GeodesicDistanceDeg(*plain.back(), *offline_full.back()), 1e-4);
+  EXPECT_GT(GeodesicDistanceDeg(*plain[30], *a[30]), 1e-3) << "the prior must matter early on";
+}
+
 TEST_F(TrainedModel, SaveLoadRoundTripGivesIdenticalPredictions) {
   const std::string path = ::testing::TempDir() + "/wc_model_roundtrip.wcm";
   std::string err;

@@ -10,6 +10,8 @@ namespace {
 
 struct Opts {
   std::string model, data, out, format = "csv";
+  bool causal = false;
+  double prior_frames = PredictOptions().prior_frames;
 };
 
 std::function<int()> Setup(CLI::App* app) {
@@ -21,6 +23,12 @@ std::function<int()> Setup(CLI::App* app) {
   app->add_option("--format", o->format,
                   "csv (the input's columns, qw..qz replaced) | tum (one file per video: "
                   "OUT, or OUT with _<video> before the extension when there are several)")
+      ->capture_default_str();
+  app->add_flag("--causal", o->causal,
+                "online: centre frame t with the mean of frames 0..t only (no look-ahead)");
+  app->add_option("--prior-frames", o->prior_frames,
+                  "with --causal: start the running mean from this many frames of the "
+                  "training mean")
       ->capture_default_str();
   return [o]() {
     std::string err;
@@ -44,7 +52,11 @@ std::function<int()> Setup(CLI::App* app) {
               if (c < f.extras.size()) f.extras.erase(f.extras.begin() + c);
         }
     }
-    Dataset pred = PredictDataset(model, data, ens ? &spread : nullptr);
+    PredictOptions options;
+    options.causal = o->causal;
+    options.prior_frames = o->prior_frames;
+    if (!(o->prior_frames >= 0)) return Fail("predict", "--prior-frames must be >= 0");
+    Dataset pred = PredictDataset(model, data, ens ? &spread : nullptr, options);
     size_t n = 0;
     for (const auto& s : pred.sequences)
       for (const auto& f : s.frames) n += f.world_R_cam.has_value();

@@ -18,6 +18,7 @@ namespace {
 struct Opts {
   VideoOptions video_options;
   std::string model, output, format = "csv", tracks;
+  bool causal = false;
 };
 
 // video,frame,time,qw,qx,qy,qz (world_R_cam, scalar first; empty: none).
@@ -50,6 +51,8 @@ std::function<int()> Setup(CLI::App* app) {
                   "csv (video,frame,time,qw,qx,qy,qz) or tum (timestamp tx ty tz qx qy qz qw)")
       ->capture_default_str();
   app->add_option("--tracks", o->tracks, "also write the hand keypoints (WristCompass CSV)");
+  app->add_flag("--causal", o->causal,
+                "online: centre frame t with the mean of frames 0..t only (no look-ahead)");
   return [o]() {
     std::string error;
     if (o->format != "csv" && o->format != "tum")
@@ -79,7 +82,9 @@ std::function<int()> Setup(CLI::App* app) {
       csv.write_ground_truth = false;
       if (!WriteSequenceCsv(o->tracks, data, csv, &error)) return Fail("run", error);
     }
-    const Dataset pred = PredictDataset(model, data);
+    PredictOptions predict_options;
+    predict_options.causal = o->causal;
+    const Dataset pred = PredictDataset(model, data, nullptr, predict_options);
     size_t n = 0;
     for (const Frame& f : pred.sequences[0].frames) n += f.world_R_cam.has_value();
     if (o->format == "tum") {

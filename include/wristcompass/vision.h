@@ -193,6 +193,10 @@ struct ExtractStats {
 // Called after each frame with the stats so far and the source's frame count.
 using ExtractProgress = std::function<void(const ExtractStats&, int64_t frame_count)>;
 
+// The video id ExtractSequence gives `input`: a file's name without its
+// extension, a folder's own name ("video" when there is none).
+std::string VideoIdOf(const std::string& input);
+
 // Video (or image folder) -> one Sequence with both hands' joints per frame
 // (absent hands not present), id = the input's base name. Bad frames are
 // skipped and counted; a video that cannot be opened or a missing model is

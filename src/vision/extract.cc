@@ -7,6 +7,12 @@
 
 namespace wc {
 
+std::string VideoIdOf(const std::string& input) {
+  const std::filesystem::path p(input);
+  std::string id = p.has_stem() ? p.stem().string() : p.parent_path().filename().string();
+  return id.empty() ? "video" : id;
+}
+
 bool ExtractSequence(const std::string& input, const ExtractOptions& options,
                      const ExtractProgress& progress, Sequence* out, ExtractStats* stats,
                      std::string* error) {
@@ -23,9 +29,7 @@ bool ExtractSequence(const std::string& input, const ExtractOptions& options,
     if (!overlay) return false;
   }
   Sequence seq;
-  const std::filesystem::path p(input);
-  seq.video = p.has_stem() ? p.stem().string() : p.parent_path().filename().string();
-  if (seq.video.empty()) seq.video = "video";
+  seq.video = VideoIdOf(input);
   ImageView image;
   int64_t index = 0;
   double time = 0;

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -145,6 +146,27 @@ TEST(Cli, ExtractAndRunOnARealPhotoWithABadFrame) {
   EXPECT_EQ(rows, 14);
   EXPECT_NE(header.find("r20_z"), std::string::npos) << "all 21 joints of each hand";
   EXPECT_NE(header.find("l0_x"), std::string::npos);
+
+  // Several inputs, two at once: one CSV, a video id each.
+  fs::create_directories(d + "/second");
+  for (int i = 0; i < 3; ++i)
+    fs::copy_file(photo, d + "/second/s" + std::to_string(i) + ".jpg",
+                  fs::copy_options::overwrite_existing);
+  CliRun many = Exec("extract " + d + "/frames " + d + "/second -o " + d +
+                     "/many.csv --fov 60 --jobs 2");
+  ASSERT_EQ(many.code, 0) << many.err;
+  EXPECT_NE(many.err.find("] " + d + "/second: 3 frames"), std::string::npos) << many.err;
+  EXPECT_NE(many.err.find("[2/2]"), std::string::npos) << many.err;
+  EXPECT_NE(many.err.find("both in 17"), std::string::npos) << many.err;
+  std::ifstream many_csv(d + "/many.csv");
+  std::getline(many_csv, header);
+  std::map<std::string, int> per_video;
+  while (std::getline(many_csv, row)) ++per_video[row.substr(0, row.find(','))];
+  EXPECT_EQ(per_video, (std::map<std::string, int>{{"frames", 14}, {"second", 3}}));
+  fs::create_directories(d + "/other/frames");
+  CliRun same = Exec("extract " + d + "/frames " + d + "/other/frames -o " + d + "/never.csv");
+  EXPECT_NE(same.code, 0);
+  EXPECT_NE(same.err.find("both give the video id 'frames'"), std::string::npos) << same.err;
 
   // A COLMAP camera calibrated at half the photo's size is rescaled to it.
   std::ofstream(d + "/cameras.txt") << "# CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n"

@@ -1,7 +1,12 @@
 // wristcompass extract: a video (or a folder of images) -> the WristCompass
 // CSV of both hands' 21 joints in the camera frame, via MediaPipe Hands.
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <vector>
 
 #include "command.h"
 #include "video_options.h"
@@ -13,53 +18,122 @@ namespace {
 struct Opts {
   VideoOptions video_options;
   std::string output, overlay, video;
+  int jobs = 1;
+};
+
+// What one input gave.
+struct Result {
+  Sequence sequence;
+  ExtractStats stats;
+  std::string error;
+  bool ok = false;
 };
 
 std::function<int()> Setup(CLI::App* app) {
   auto o = std::make_shared<Opts>();
   app->description(
-      "Hand keypoints from a video or an image folder: both hands' 21 joints in the camera "
-      "frame (MediaPipe Hands models, run scripts/fetch_models once)");
-  AddVideoOptions(app, "--model", &o->video_options);
+      "Hand keypoints from videos or image folders: both hands' 21 joints in the camera "
+      "frame (MediaPipe Hands models, run scripts/fetch_models once); several inputs give one "
+      "CSV with a video each");
+  AddVideoOptions(app, "--model", true, &o->video_options);
   app->add_option("-o,--output", o->output, "output WristCompass CSV")->required();
   app->add_option("--overlay", o->overlay,
-                  "draw the hands: OUT.mp4 (.avi .mkv .mov) or a folder for JPEG frames");
-  app->add_option("--video", o->video, "video id in the CSV (default: the input's name)");
+                  "draw the hands (one input): OUT.mp4 (.avi .mkv .mov) or a folder for JPEG "
+                  "frames");
+  app->add_option("--video", o->video, "video id in the CSV (one input; default: its name)");
+  app->add_option("--jobs", o->jobs,
+                  "inputs processed at once, one thread each (several inputs)")
+      ->capture_default_str();
   return [o]() {
+    const std::vector<std::string>& inputs = o->video_options.inputs;
+    const size_t n = inputs.size();
     ExtractOptions options;
     std::string error;
     if (!ToExtractOptions(o->video_options, "--model", &options, &error))
       return Fail("extract", error);
+    if (n > 1 && (!o->overlay.empty() || !o->video.empty()))
+      return Fail("extract", "--overlay and --video take a single input");
+    if (o->jobs < 1) return Fail("extract", "--jobs must be at least 1");
+    // One video id per input, checked before any work.
+    std::map<std::string, std::string> ids;
+    for (const std::string& in : inputs) {
+      const auto [it, fresh] = ids.emplace(VideoIdOf(in), in);
+      if (!fresh)
+        return Fail("extract", in + " and " + it->second + " both give the video id '" +
+                                   it->first + "'; rename one");
+    }
     options.overlay = o->overlay;
+    const int jobs = static_cast<int>(std::min<size_t>(o->jobs, n));
+    if (jobs > 1) options.tracker.threads = 1;
+
+    std::vector<Result> results(n);
+    std::atomic<size_t> next{0};
+    std::atomic<bool> failed{false};
+    std::mutex print;
+    size_t finished = 0;
     VideoProgress progress("extract", o->video_options.quiet);
+    auto work = [&] {
+      for (size_t i; !failed && (i = next++) < n;) {
+        Result& r = results[i];
+        ExtractProgress on_frame;
+        if (jobs == 1)
+          on_frame = [&](const ExtractStats& s, int64_t total) { progress.Update(s, total); };
+        r.ok = ExtractSequence(inputs[i], options, on_frame, &r.sequence, &r.stats, &r.error);
+        if (!r.ok) failed = true;
+        std::lock_guard<std::mutex> lock(print);
+        progress.Done();
+        ++finished;
+        if (n > 1 && r.ok && !o->video_options.quiet)
+          std::fprintf(stderr, "extract: [%zu/%zu] %s: %lld frames in %.1f s (%.1f fps), both "
+                               "hands in %lld\n",
+                       finished, n, inputs[i].c_str(), static_cast<long long>(r.stats.frames),
+                       r.stats.seconds, r.stats.frames / std::max(r.stats.seconds, 1e-9),
+                       static_cast<long long>(r.stats.with_both));
+      }
+    };
+    std::vector<std::thread> workers;
+    for (int j = 1; j < jobs; ++j) workers.emplace_back(work);
+    work();
+    for (std::thread& w : workers) w.join();
+    for (const Result& r : results)
+      if (!r.ok && !r.error.empty()) return Fail("extract", r.error);
+
     Dataset data;
-    data.sequences.emplace_back();
-    ExtractStats stats;
-    const bool ok = ExtractSequence(
-        o->video_options.input, options,
-        [&](const ExtractStats& s, int64_t total) { progress.Update(s, total); },
-        &data.sequences[0], &stats, &error);
-    progress.Done();
-    if (!ok) return Fail("extract", error);
+    ExtractStats total;
+    for (Result& r : results) {
+      data.sequences.push_back(std::move(r.sequence));
+      total.frames += r.stats.frames;
+      total.skipped += r.stats.skipped;
+      total.with_right += r.stats.with_right;
+      total.with_left += r.stats.with_left;
+      total.with_both += r.stats.with_both;
+      total.seconds += r.stats.seconds;
+      total.intrinsics = r.stats.intrinsics;
+    }
     if (!o->video.empty()) data.sequences[0].video = o->video;
     CsvWriteOptions csv;
     csv.write_ground_truth = false;
     if (!WriteSequenceCsv(o->output, data, csv, &error)) return Fail("extract", error);
-    const Intrinsics& k = stats.intrinsics;
-    std::fprintf(stderr,
-                 "extract: %lld frames in %.1f s (%.1f fps), intrinsics fx %.1f fy %.1f cx %.1f "
-                 "cy %.1f%s\n",
-                 static_cast<long long>(stats.frames), stats.seconds,
-                 stats.frames / std::max(stats.seconds, 1e-9), k.fx, k.fy, k.cx, k.cy,
-                 options.has_intrinsics ? "" : " (from --fov)");
-    const int64_t none = stats.frames - stats.with_right - stats.with_left + stats.with_both;
+    if (n == 1) {
+      const Intrinsics& k = total.intrinsics;
+      std::fprintf(stderr,
+                   "extract: %lld frames in %.1f s (%.1f fps), intrinsics fx %.1f fy %.1f cx %.1f "
+                   "cy %.1f%s\n",
+                   static_cast<long long>(total.frames), total.seconds,
+                   total.frames / std::max(total.seconds, 1e-9), k.fx, k.fy, k.cx, k.cy,
+                   options.has_intrinsics ? "" : " (from --fov)");
+    } else {
+      std::fprintf(stderr, "extract: %zu videos, %lld frames\n", n,
+                   static_cast<long long>(total.frames));
+    }
+    const int64_t none = total.frames - total.with_right - total.with_left + total.with_both;
     std::fprintf(stderr,
                  "extract: right hand in %lld frames, left in %lld, both in %lld, none in %lld\n",
-                 static_cast<long long>(stats.with_right), static_cast<long long>(stats.with_left),
-                 static_cast<long long>(stats.with_both), static_cast<long long>(none));
-    if (stats.skipped > 0)
+                 static_cast<long long>(total.with_right), static_cast<long long>(total.with_left),
+                 static_cast<long long>(total.with_both), static_cast<long long>(none));
+    if (total.skipped > 0)
       std::fprintf(stderr, "extract: skipped %lld undecodable frame(s)\n",
-                   static_cast<long long>(stats.skipped));
+                   static_cast<long long>(total.skipped));
     std::fprintf(stderr, "extract: wrote %s%s%s\n", o->output.c_str(),
                  o->overlay.empty() ? "" : " and overlay ", o->overlay.c_str());
     return 0;

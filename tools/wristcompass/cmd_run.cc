@@ -44,7 +44,7 @@ bool WriteRotationsCsv(const std::string& path, const Dataset& data, std::string
 std::function<int()> Setup(CLI::App* app) {
   auto o = std::make_shared<Opts>();
   app->description("Video -> camera rotations: hand keypoints (as extract), then a model");
-  AddVideoOptions(app, "--hand-model", &o->video_options);
+  AddVideoOptions(app, "--hand-model", false, &o->video_options);
   app->add_option("--model", o->model, "model file from `wristcompass train`")->required();
   app->add_option("-o,--output", o->output, "output rotations")->required();
   app->add_option("--format", o->format,
@@ -67,7 +67,7 @@ std::function<int()> Setup(CLI::App* app) {
     ExtractStats stats;
     VideoProgress progress("run", o->video_options.quiet);
     const bool ok = ExtractSequence(
-        o->video_options.input, options,
+        o->video_options.inputs.at(0), options,
         [&](const ExtractStats& s, int64_t total) { progress.Update(s, total); },
         &data.sequences[0], &stats, &error);
     progress.Done();

@@ -12,9 +12,13 @@ int DefaultThreads() {
   return std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 2);
 }
 
-void AddVideoOptions(CLI::App* app, const std::string& hand_model_flag, VideoOptions* o) {
-  app->add_option("input", o->input, "video file (anything FFmpeg decodes) or image folder")
-      ->required();
+void AddVideoOptions(CLI::App* app, const std::string& hand_model_flag, bool many,
+                     VideoOptions* o) {
+  app->add_option("input", o->inputs,
+                  many ? "video files (anything FFmpeg decodes) or image folders, one video each"
+                       : "video file (anything FFmpeg decodes) or image folder")
+      ->required()
+      ->expected(1, many ? 1 << 30 : 1);
   app->add_option("--intrinsics", o->intrinsics, "camera intrinsics fx,fy,cx,cy in pixels");
   app->add_option("--camera", o->camera,
                   "calibrated camera: an EPIC Fields JSON or a COLMAP cameras.txt (rescaled to "

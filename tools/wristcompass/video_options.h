@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <string>
+#include <vector>
 
 #include "wristcompass/vision.h"
 
@@ -15,15 +16,18 @@ namespace wc::cli {
 int DefaultThreads();
 
 struct VideoOptions {
-  std::string input, intrinsics, distortion, camera, hand_model = "full", models_dir;
+  std::vector<std::string> inputs;
+  std::string intrinsics, distortion, camera, hand_model = "full", models_dir;
   double fov = kDefaultHorizontalFovDeg, fps = 30.0;
   int threads = DefaultThreads();  // min(2, cores): two hands at once
   bool no_tracking = false, mirrored = false, quiet = false;
 };
 
-// Adds the positional input and the shared options; the hand-model choice is
-// called `hand_model_flag` (extract: --model, run: --hand-model).
-void AddVideoOptions(CLI::App* app, const std::string& hand_model_flag, VideoOptions* o);
+// Adds the positional input(s) (one, or several when `many`) and the shared
+// options; the hand-model choice is called `hand_model_flag` (extract:
+// --model, run: --hand-model).
+void AddVideoOptions(CLI::App* app, const std::string& hand_model_flag, bool many,
+                     VideoOptions* o);
 
 // Checks the values and fills `out`; false with a message naming the option.
 bool ToExtractOptions(const VideoOptions& o, const std::string& hand_model_flag,

@@ -426,6 +426,54 @@ class PyHandTracker {
   std::unique_ptr<HandTracker> tracker_;
 };
 
+// Streaming prediction from Python: hands in, rotation out, one frame at a time.
+class PyOnlinePredictor {
+ public:
+  PyOnlinePredictor(const std::string& model_path, double prior_frames) {
+    std::string error;
+    if (!Model::Load(model_path, &model_, &error)) Raise(error);
+    PredictOptions options;
+    options.causal = true;
+    options.prior_frames = prior_frames;
+    online_ = OnlinePredictor::Create(model_, options, &error);
+    if (!online_) Raise(error);
+  }
+
+  py::object Push(const py::object& right, const py::object& left) {
+    Frame frame;
+    SetHand(right, "right", &frame.right);
+    SetHand(left, "left", &frame.left);
+    const auto R = online_->Push(frame);
+    if (!R) return py::none();
+    auto out = Zeros({3, 3}, 0);
+    auto o = out.mutable_unchecked<2>();
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) o(a, b) = (*R)(a, b);
+    return out;
+  }
+
+  void Reset() { online_->Reset(); }
+
+ private:
+  // None, or (21, 3) / (3,) joints in the camera frame; absent when the
+  // wrist is not finite.
+  static void SetHand(const py::object& joints, const char* name, Hand* hand) {
+    if (joints.is_none()) return;
+    auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(joints);
+    if (!a || !((a.ndim() == 2 && a.shape(0) == kJointsPerHand && a.shape(1) == 3) ||
+                (a.ndim() == 1 && a.shape(0) == 3)))
+      Raise(std::string(name) + ": expected None, (21, 3) joints or a (3,) wrist");
+    const double* p = a.data();
+    const int n = a.ndim() == 2 ? kJointsPerHand : 1;
+    for (auto& j : hand->joints) j = Vec3::Constant(kNaN);
+    for (int j = 0; j < n; ++j) hand->joints[j] = Vec3(p[3 * j], p[3 * j + 1], p[3 * j + 2]);
+    hand->present = hand->joints[0].allFinite();
+  }
+
+  Model model_;
+  std::unique_ptr<OnlinePredictor> online_;
+};
+
 }  // namespace
 }  // namespace wc
 
@@ -638,4 +686,15 @@ list of dict
     frame (NaN if lifting failed), world (21, 3) the model's metric hand,
     reprojection_rms (pixels).)")
       .def("reset", &PyHandTracker::Reset, "Forget the tracked hands (e.g. at a cut).");
+
+  py::class_<PyOnlinePredictor>(m, "OnlinePredictor", R"(Causal prediction one frame at a time (e.g.
+fed by HandTracker on a live camera): the same rotations as predict(...,
+causal=True) on the frames so far.)")
+      .def(py::init<const std::string&, double>(), py::arg("model_path"),
+           py::arg("prior_frames") = PredictOptions().prior_frames)
+      .def("push", &PyOnlinePredictor::Push, py::arg("right"), py::arg("left"),
+           R"(Add the next frame's hands: None, (21, 3) joints or a (3,) wrist each,
+camera frame, metres. Returns the (3, 3) world_R_cam, or None when the frame
+is not valid for the model's features.)")
+      .def("reset", &PyOnlinePredictor::Reset, "Start a new video.");
 }

@@ -127,6 +127,30 @@ bool TrainOnSplit(const Dataset& data, const std::vector<FrameRef>& train,
                   const TrainParams& params, Model* model,
                   TrainSummary* summary, std::string* error);
 
+// The streaming form of Predict(seq, nullptr, {causal}): frames go in one at
+// a time (e.g. from a HandTracker on a live camera) and each gets its
+// prediction at once, with the same result as the causal batch prediction
+// of the frames so far, at the cost of one window per frame.
+class OnlinePredictor {
+ public:
+  // Fails for models whose features are smoothed (Kalman-RTS looks ahead).
+  // `model` must outlive the predictor.
+  static std::unique_ptr<OnlinePredictor> Create(const Model& model,
+                                                 const PredictOptions& options,
+                                                 std::string* error);
+  ~OnlinePredictor();
+  // world_R_cam of this frame (in the model's frame, as Predict), or nullopt
+  // when the frame is not valid for the model's features.
+  std::optional<Mat3> Push(const Frame& frame);
+  // Starts a new video.
+  void Reset();
+
+ private:
+  OnlinePredictor();
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
 // Fills world_R_cam of every frame of a copy of `data` with the prediction
 // (cleared where none). `spread_deg`, if given, gets one value per frame in
 // dataset order.

@@ -136,10 +136,20 @@ class PredictTest(unittest.TestCase):
             head_causal = wc.predict(model, head, causal=True)
             full_offline = wc.predict(model, one)
             head_offline = wc.predict(model, head)
+            online = wc.OnlinePredictor(model)
         ok = ~np.isnan(head_causal[:, 0, 0])
         self.assertGreater(ok.sum(), 30)
         np.testing.assert_allclose(full_causal[:40][ok], head_causal[ok], atol=1e-5)
         self.assertGreater(np.abs(full_offline[:40][ok] - head_offline[ok]).max(), 1e-4)
+        # The streaming predictor gives the same rotations, frame by frame.
+        for i in range(40):
+            r = online.push(head["right"][i], head["left"][i])
+            if ok[i]:
+                np.testing.assert_allclose(r, head_causal[i], atol=1e-4)
+            else:
+                self.assertIsNone(r)
+        with self.assertRaisesRegex(ValueError, "expected None"):
+            online.push(np.zeros((2, 2)), None)
 
     def test_bad_model_file_raises(self):
         with tempfile.TemporaryDirectory() as d:

@@ -199,6 +199,29 @@ TEST_F(TrainedModel, CausalPredictionDoesNotLookAhead) {
   EXPECT_GT(GeodesicDistanceDeg(*plain[30], *a[30]), 1e-3) << "the prior must matter early on";
 }
 
+TEST_F(TrainedModel, OnlinePredictorStreamsTheCausalPrediction) {
+  Sequence seq = data_->sequences[1];
+  seq.frames[7].left.present = false;  // an invalid frame mid-window
+  seq.frames[40].right.present = false;
+  for (double prior : {0.0, 240.0}) {
+    PredictOptions options;
+    options.causal = true;
+    options.prior_frames = prior;
+    const auto batch = model_->Predict(seq, nullptr, options);
+    std::string err;
+    auto online = OnlinePredictor::Create(*model_, options, &err);
+    ASSERT_TRUE(online) << err;
+    for (int pass = 0; pass < 2; ++pass) {  // Reset() starts the video again
+      for (size_t i = 0; i < seq.frames.size(); ++i) {
+        const auto r = online->Push(seq.frames[i]);
+        ASSERT_EQ(r.has_value(), batch[i].has_value()) << "frame " << i;
+        if (r) EXPECT_LT(GeodesicDistanceDeg(*r, *batch[i]), 1e-3) << "frame " << i;
+      }
+      online->Reset();
+    }
+  }
+}
+
 TEST_F(TrainedModel, SaveLoadRoundTripGivesIdenticalPredictions) {
   const std::string path = ::testing::TempDir() + "/wc_model_roundtrip.wcm";
   std::string err;
@@ -318,6 +341,37 @@ TEST(Baselines, ConstantPredictsOneRotation) {
   ASSERT_TRUE(Train(d, c, p, &m, nullptr, &err)) << err;
   const auto pred = m.Predict(d.sequences[1]);
   for (const auto& r : pred) EXPECT_LT(GeodesicDistance(*r, *pred[0]), 1e-12);
+}
+
+// Per-frame models stream too (the MLP through the shift of RunMember), and
+// smoothed features, which look ahead, are refused.
+TEST(Online, MlpStreamsAndSmoothedFeaturesAreRefused) {
+  Dataset d = RotatingCameraData(2, 40, 5);
+  ModelConfig c;
+  c.arch = Arch::kMlp;
+  c.window = 1;
+  TrainParams p;
+  p.progress = false;
+  p.max_epochs = 2;
+  Model m;
+  std::string err;
+  ASSERT_TRUE(Train(d, c, p, &m, nullptr, &err)) << err;
+  PredictOptions options;
+  options.causal = true;
+  const auto batch = m.Predict(d.sequences[0], nullptr, options);
+  auto online = OnlinePredictor::Create(m, options, &err);
+  ASSERT_TRUE(online) << err;
+  for (size_t i = 0; i < batch.size(); ++i) {
+    const auto r = online->Push(d.sequences[0].frames[i]);
+    ASSERT_TRUE(r && batch[i]);
+    EXPECT_LT(GeodesicDistanceDeg(*r, *batch[i]), 1e-3) << "frame " << i;
+  }
+  c.arch = Arch::kConstant;
+  c.features.smooth = true;
+  Model smoothed;
+  ASSERT_TRUE(Train(d, c, p, &smoothed, nullptr, &err)) << err;
+  EXPECT_FALSE(OnlinePredictor::Create(smoothed, options, &err));
+  EXPECT_NE(err.find("smooths its features"), std::string::npos) << err;
 }
 
 TEST(Ensemble, MeanAndSpread) {

@@ -1,5 +1,5 @@
 // wristcompass-vision-bench: milliseconds per frame of each stage of the hand
-// front end (decode, palm, landmark, PnP, GRU) on one and two threads, and the
+// front end (decode, palm, landmark, PnP, GRU batch and online) on one and two threads, and the
 // end-to-end frames per second with tracking, on a 1080p video.
 //
 // Usage: wristcompass-vision-bench [VIDEO] [--model full|lite] [--repeats N]
@@ -62,7 +62,8 @@ bool MakeVideo(const std::string& path) {
 }
 
 struct Row {
-  double decode = 0, palm = 0, landmark = 0, pnp = 0, gru = 0, fps = 0, fps_gru = 0;
+  double decode = 0, palm = 0, landmark = 0, pnp = 0, gru = 0, gru_online = 0, fps = 0,
+         fps_gru = 0;
   double hands_per_frame = 0, palm_frames = 0;
   // CPU ms per frame: the tracking thread, and the whole process (decoding
   // threads and XNNPACK workers included).
@@ -205,6 +206,15 @@ int main(int argc, char** argv) {
     const double gru_ms = MsSince(t);
     r.gru = gru_ms / stats.frames;
     r.fps_gru = stats.frames / (stats.seconds + gru_ms / 1000);
+    // The same model streaming, one frame at a time (a live camera).
+    auto online = wc::OnlinePredictor::Create(gru, wc::PredictOptions(), &error);
+    if (!online) {
+      std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
+      return 1;
+    }
+    t = Clock::now();
+    for (const wc::Frame& f : seq.frames) online->Push(f);
+    r.gru_online = MsSince(t) / stats.frames;
     std::printf("threads %d: landmark %.2f ms per hand (alone), %.2f hands per frame, "
                 "palm detection on %.0f%% of frames\n",
                 threads, per_hand, r.hands_per_frame, 100 * r.palm_frames);
@@ -219,6 +229,7 @@ int main(int argc, char** argv) {
   line("hand landmarks (all hands, in the run)", rows[0].landmark, rows[1].landmark);
   line("PnP lifting (all hands)", rows[0].pnp, rows[1].pnp);
   line("GRU prediction (whole video, per frame)", rows[0].gru, rows[1].gru);
+  line("GRU online (OnlinePredictor, per frame)", rows[0].gru_online, rows[1].gru_online);
   line("end to end with tracking, frames/s", rows[0].fps, rows[1].fps);
   line("end to end with tracking + GRU, frames/s", rows[0].fps_gru, rows[1].fps_gru);
   std::printf("\nCPU time, immune to other load on the machine (ms per frame)\n");

@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -271,16 +272,27 @@ py::object EvaluatePy(const py::dict& truth, const py::dict& pred, bool per_fram
   return py::module_::import("json").attr("loads")(EvalReportJson(report, per_frame));
 }
 
-// Camera of the video front end from Python arguments: (fx, fy, cx, cy) or
-// None (then `fov` applies), and an optional "opencv:..."/"fisheye:..." lens.
+// The camera part of ExtractOptions from Python arguments: (fx, fy, cx, cy),
+// a camera file, or neither (then the fov guess applies); an optional
+// "opencv:..."/"fisheye:..." lens.
 void CameraOptions(const std::optional<std::vector<double>>& intrinsics,
-                   const std::optional<std::string>& distortion, ExtractOptions* out) {
+                   const std::optional<std::string>& distortion,
+                   const std::optional<std::string>& camera, ExtractOptions* out) {
   std::string error;
+  if (camera) {
+    if (intrinsics || distortion) Raise("camera replaces intrinsics and distortion");
+    if (!UseCameraFile(*camera, out, &error)) Raise(error);
+  }
   if (intrinsics) {
-    if (intrinsics->size() != 4) Raise("intrinsics: expected (fx, fy, cx, cy)");
-    std::string text;
-    for (double v : *intrinsics) text += (text.empty() ? "" : ",") + std::to_string(v);
-    if (!ParseIntrinsics(text, &out->intrinsics, &error)) Raise(error);
+    const std::vector<double>& v = *intrinsics;
+    if (v.size() != 4 || !std::all_of(v.begin(), v.end(), [](double x) {
+          return std::isfinite(x) && x > 0;
+        }))
+      Raise("intrinsics: expected 4 positive numbers (fx, fy, cx, cy)");
+    out->intrinsics.fx = v[0];
+    out->intrinsics.fy = v[1];
+    out->intrinsics.cx = v[2];
+    out->intrinsics.cy = v[3];
     out->has_intrinsics = true;
   }
   if (distortion && !ParseDistortion(*distortion, &out->intrinsics, &error)) Raise(error);
@@ -305,17 +317,7 @@ py::tuple ExtractPy(const std::string& input, const std::optional<std::vector<do
                     double fps, const std::optional<std::string>& camera) {
   ExtractOptions options;
   options.tracker = TrackerOptions(hand_model, threads, mirrored, tracking);
-  if (camera) {
-    if (intrinsics || distortion) Raise("camera replaces intrinsics and distortion");
-    CameraCalibration calibration;
-    std::string error;
-    if (!ReadCameraFile(*camera, &calibration, &error)) Raise(error);
-    options.intrinsics = calibration.intrinsics;
-    options.intrinsics_width = calibration.width;
-    options.intrinsics_height = calibration.height;
-    options.has_intrinsics = true;
-  }
-  CameraOptions(intrinsics, distortion, &options);
+  CameraOptions(intrinsics, distortion, camera, &options);
   if (!(fov > 1 && fov < 179)) Raise("fov must be in (1, 179) degrees");
   options.fov_deg = fov;
   options.image_fps = fps;
@@ -372,20 +374,16 @@ class PyHandTracker {
     if (image.ndim() != 3 || image.shape(2) != 3)
       Raise("image: expected an (H, W, 3) uint8 BGR array");
     ExtractOptions camera;
-    CameraOptions(intrinsics, distortion, &camera);
+    CameraOptions(intrinsics, distortion, std::nullopt, &camera);
+    if (!camera.has_intrinsics && !(fov > 1 && fov < 179))
+      Raise("fov must be in (1, 179) degrees");
+    camera.fov_deg = fov;
     const int w = static_cast<int>(image.shape(1)), h = static_cast<int>(image.shape(0));
-    Intrinsics k = camera.intrinsics;
-    if (!camera.has_intrinsics) {
-      if (!(fov > 1 && fov < 179)) Raise("fov must be in (1, 179) degrees");
-      const Intrinsics guess = IntrinsicsFromFov(fov, w, h);
-      k.fx = guess.fx;
-      k.fy = guess.fy;
-      k.cx = guess.cx;
-      k.cy = guess.cy;
-    }
+    Intrinsics k;
+    std::string error;
+    if (!FrameIntrinsics(camera, w, h, &k, &error)) Raise(error);
     const ImageView view{image.data(), w, h, static_cast<size_t>(3 * w)};
     Frame frame;
-    std::string error;
     bool ok;
     {
       py::gil_scoped_release release;

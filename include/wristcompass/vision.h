@@ -181,6 +181,16 @@ struct ExtractOptions {
   std::string overlay;           // empty: none
 };
 
+// The intrinsics of a width x height frame under `options`: the given ones
+// (rescaled from intrinsics_width x intrinsics_height when those are set) or
+// the field-of-view guess, with options.intrinsics' distortion either way.
+// False when a rescaling is impossible (see ScaleIntrinsics).
+bool FrameIntrinsics(const ExtractOptions& options, int width, int height, Intrinsics* out,
+                     std::string* error);
+// Takes the intrinsics, their image size and the lens from a camera file
+// (ReadCameraFile) into `options`.
+bool UseCameraFile(const std::string& path, ExtractOptions* options, std::string* error);
+
 struct ExtractStats {
   int64_t frames = 0, skipped = 0;
   int64_t with_right = 0, with_left = 0, with_both = 0;

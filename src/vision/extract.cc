@@ -7,6 +7,34 @@
 
 namespace wc {
 
+bool FrameIntrinsics(const ExtractOptions& options, int width, int height, Intrinsics* out,
+                     std::string* error) {
+  *out = options.intrinsics;  // with its distortion
+  if (!options.has_intrinsics) {
+    const Intrinsics guess = IntrinsicsFromFov(options.fov_deg, width, height);
+    out->fx = guess.fx;
+    out->fy = guess.fy;
+    out->cx = guess.cx;
+    out->cy = guess.cy;
+    return true;
+  }
+  if (options.intrinsics_width > 0 &&
+      (options.intrinsics_width != width || options.intrinsics_height != height))
+    return ScaleIntrinsics({options.intrinsics, options.intrinsics_width, options.intrinsics_height},
+                           width, height, out, error);
+  return true;
+}
+
+bool UseCameraFile(const std::string& path, ExtractOptions* options, std::string* error) {
+  CameraCalibration camera;
+  if (!ReadCameraFile(path, &camera, error)) return false;
+  options->intrinsics = camera.intrinsics;
+  options->intrinsics_width = camera.width;
+  options->intrinsics_height = camera.height;
+  options->has_intrinsics = true;
+  return true;
+}
+
 std::string VideoIdOf(const std::string& input) {
   const std::filesystem::path p(input);
   std::string id = p.has_stem() ? p.stem().string() : p.parent_path().filename().string();
@@ -34,22 +62,10 @@ bool ExtractSequence(const std::string& input, const ExtractOptions& options,
   int64_t index = 0;
   double time = 0;
   while (reader->Next(&image, &index, &time)) {
-    Intrinsics k = options.intrinsics;  // with its distortion
-    if (options.has_intrinsics && options.intrinsics_width > 0 &&
-        (options.intrinsics_width != image.width || options.intrinsics_height != image.height)) {
-      CameraCalibration calibrated{options.intrinsics, options.intrinsics_width,
-                                   options.intrinsics_height};
-      if (!ScaleIntrinsics(calibrated, image.width, image.height, &k, error)) {
-        *error = input + ": frame " + std::to_string(index) + ": " + *error;
-        return false;
-      }
-    }
-    if (!options.has_intrinsics) {
-      const Intrinsics guess = IntrinsicsFromFov(options.fov_deg, image.width, image.height);
-      k.fx = guess.fx;
-      k.fy = guess.fy;
-      k.cx = guess.cx;
-      k.cy = guess.cy;
+    Intrinsics k;
+    if (!FrameIntrinsics(options, image.width, image.height, &k, error)) {
+      *error = input + ": frame " + std::to_string(index) + ": " + *error;
+      return false;
     }
     stats->intrinsics = k;
     Frame frame;

@@ -66,14 +66,7 @@ bool ToExtractOptions(const VideoOptions& o, const std::string& hand_model_flag,
     *error = "--camera replaces --intrinsics and --distortion: give one or the other";
     return false;
   }
-  if (!o.camera.empty()) {
-    CameraCalibration camera;
-    if (!ReadCameraFile(o.camera, &camera, error)) return false;
-    out->intrinsics = camera.intrinsics;
-    out->intrinsics_width = camera.width;
-    out->intrinsics_height = camera.height;
-    out->has_intrinsics = true;
-  }
+  if (!o.camera.empty() && !UseCameraFile(o.camera, out, error)) return false;
   if (!o.intrinsics.empty()) {
     if (!ParseIntrinsics(o.intrinsics, &out->intrinsics, error)) return false;
     out->has_intrinsics = true;

@@ -52,6 +52,10 @@ struct FeatureStats {
 };
 FeatureStats ComputeFeatureStats(const std::vector<VideoFeatures>& videos);
 
+// z-score of one frame's raw feature: out[c] = (raw[c] - mean[c]) / std[c],
+// the row NormaliseVideo(..., centre = false) gives.
+void NormaliseRow(const double* raw, const FeatureStats& stats, float* out);
+
 // z-score with `stats`, then subtract this video's own mean: the matrix the
 // models read. Rows as in `video.frames`. An empty matrix when `stats` does
 // not have the feature's dimension.

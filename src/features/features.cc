@@ -188,6 +188,11 @@ FeatureStats ComputeFeatureStats(const std::vector<VideoFeatures>& videos) {
   return stats;
 }
 
+void NormaliseRow(const double* raw, const FeatureStats& stats, float* out) {
+  for (size_t c = 0; c < stats.mean.size(); ++c)
+    out[c] = static_cast<float>((raw[c] - stats.mean[c]) * (1.0 / stats.std[c]));
+}
+
 Eigen::MatrixXf NormaliseVideo(const VideoFeatures& video, const FeatureStats& stats, bool centre) {
   const Eigen::Index rows = video.x.rows(), dim = video.x.cols();
   if (static_cast<size_t>(dim) != stats.mean.size() || stats.std.size() != stats.mean.size())

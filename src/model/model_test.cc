@@ -68,7 +68,7 @@ TEST(FusedGru, MatchesLibtorch) {
   ASSERT_EQ(out.rows(), 5);
   for (int b = 0; b < 5; ++b)
     for (int k = 0; k < 6; ++k) EXPECT_NEAR(out(b, k), ref[b][k].item<float>(), 2e-5);
-  // One window takes its own path (matrix-vector products).
+  // One window at a time (batch size 1, as OnlinePredictor runs it).
   for (int b = 0; b < 5; ++b) {
     RowMatrixXf one = windows.row(b), out1;
     fused.Forward(one, 12, &out1);

@@ -14,7 +14,7 @@ struct OnlinePredictor::State {
   std::deque<Eigen::RowVectorXf> history;  // z-scored, uncentred; at most W rows
   Eigen::RowVectorXd sum;
   int64_t valid = 0;
-  Eigen::RowVectorXf first;  // the video's first valid row (pads early windows)
+  RowMatrixXf window, out;  // the GRU's one window and output, reused
 };
 
 OnlinePredictor::OnlinePredictor() : state_(new State) {}
@@ -58,9 +58,7 @@ std::optional<Mat3> OnlinePredictor::Push(const Frame& frame) {
   if (!ComputeFrameFeature(frame, impl.config.features.kind, raw.data())) return std::nullopt;
   // As NormaliseVideo(centre = false), then the running mean of Predict.
   Eigen::RowVectorXf row(dim);
-  for (int c = 0; c < dim; ++c)
-    row(c) = static_cast<float>((raw[c] - impl.stats.mean[c]) * (1.0 / impl.stats.std[c]));
-  if (s.valid == 0) s.first = row;
+  NormaliseRow(raw.data(), impl.stats, row.data());
   s.sum += row.cast<double>();
   ++s.valid;
   const Eigen::RowVectorXf mean =
@@ -70,19 +68,24 @@ std::optional<Mat3> OnlinePredictor::Push(const Frame& frame) {
   s.history.push_back(row);
   while (static_cast<int>(s.history.size()) > W) s.history.pop_front();
 
+  // The members all read the same input: the window (padded, as
+  // GatherWindow pads, with the first valid row, which is history.front()
+  // until the history is full) or the frame, minus the running mean.
+  if (gru) {
+    s.window.resize(1, static_cast<Eigen::Index>(W) * dim);
+    const int missing = W - static_cast<int>(s.history.size());
+    for (int k = 0; k < W; ++k) {
+      const Eigen::RowVectorXf& r = k < missing ? s.history.front() : s.history[k - missing];
+      s.window.block(0, static_cast<Eigen::Index>(k) * dim, 1, dim) = r - mean;
+    }
+  }
+  const Eigen::MatrixXf x = row, shift = mean;
   std::vector<Mat3> members(impl.members.size());
   for (size_t m = 0; m < members.size(); ++m) {
     if (gru) {
-      RowMatrixXf window(1, static_cast<Eigen::Index>(W) * dim), out;
-      const int missing = W - static_cast<int>(s.history.size());
-      for (int k = 0; k < W; ++k) {
-        const Eigen::RowVectorXf& r = k < missing ? s.first : s.history[k - missing];
-        window.block(0, static_cast<Eigen::Index>(k) * dim, 1, dim) = r - mean;
-      }
-      impl.grus[m].Forward(window, W, &out);
-      members[m] = RotationFrom6D(out.data());
+      impl.grus[m].Forward(s.window, W, &s.out);
+      members[m] = RotationFrom6D(s.out.data());
     } else {
-      const Eigen::MatrixXf x = row, shift = mean;
       std::vector<Mat3> one;
       impl.RunMember(static_cast<int>(m), x, &one, &shift);
       members[m] = one[0];

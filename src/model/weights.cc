@@ -63,9 +63,7 @@ bool FusedGru::Init(const Member& m, int input_dim, int hidden, int layers,
         !Fetch(m, "gru.bias_ih" + s, {3 * hidden}, &bih, error) ||
         !Fetch(m, "gru.bias_hh" + s, {3 * hidden}, &bhh, error))
       return false;
-    layers_.push_back({Transposed(*wih), Transposed(*whh),
-                       Eigen::Map<const RowMatrixXf>(whh->data.data(), 3 * hidden, hidden),
-                       AsRow(*bih), AsRow(*bhh)});
+    layers_.push_back({Transposed(*wih), Transposed(*whh), AsRow(*bih), AsRow(*bhh)});
     in = hidden;
   }
   const NamedTensor *hw, *hb;
@@ -81,11 +79,6 @@ void FusedGru::Forward(const RowMatrixXf& windows, int window,
                        RowMatrixXf* out) const {
   const int B = static_cast<int>(windows.rows());
   const int H = hidden_;
-  if (B == 1) {
-    out->resize(1, 6);
-    ForwardOne(windows.data(), window, out->data());
-    return;
-  }
   // seq: (B*W) x in, time-major blocks: row t*B + b is window b at step t.
   RowMatrixXf seq(static_cast<Eigen::Index>(B) * window, input_dim_);
   for (int t = 0; t < window; ++t)
@@ -123,35 +116,6 @@ void FusedGru::Forward(const RowMatrixXf& windows, int window,
   // Head on the last step's hidden state.
   *out = h * head_t;
   out->rowwise() += head_b;
-}
-
-void FusedGru::ForwardOne(const float* window_data, int window, float* out6) const {
-  const int H = hidden_;
-  RowMatrixXf seq = Eigen::Map<const RowMatrixXf>(window_data, window, input_dim_);
-  RowMatrixXf gi, next(window, H);
-  Eigen::VectorXf h(H), gh(3 * H), r(H), z(H), n(H);
-  for (const Layer& L : layers_) {
-    gi.noalias() = seq * L.wih_t;  // every step's input projection at once
-    gi.rowwise() += L.bih;
-    h.setZero();
-    for (int t = 0; t < window; ++t) {
-      if (t == 0) {
-        gh = L.bhh.transpose();
-      } else {
-        gh.noalias() = L.whh * h;
-        gh += L.bhh.transpose();
-      }
-      const auto g = gi.row(t).transpose();
-      r = 1.0f / (1.0f + (-(g.head(H) + gh.head(H)).array()).exp());
-      z = 1.0f / (1.0f + (-(g.segment(H, H) + gh.segment(H, H)).array()).exp());
-      n = (g.tail(H).array() + r.array() * gh.tail(H).array()).tanh();
-      h = ((1.0f - z.array()) * n.array() + z.array() * h.array()).matrix();
-      next.row(t) = h.transpose();
-    }
-    seq.swap(next);
-    next.resize(window, H);
-  }
-  Eigen::Map<Eigen::RowVectorXf>(out6, 6) = h.transpose() * head_t + head_b;
 }
 
 bool FusedMlp::Init(const Member& m, int input_dim, std::string* error) {

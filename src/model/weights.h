@@ -42,12 +42,8 @@ class FusedGru {
   int input_dim() const { return input_dim_; }
 
  private:
-  // One window: matrix-vector products on whh (row-major dot products) and
-  // no per-step allocations; same arithmetic as the batched path.
-  void ForwardOne(const float* window_data, int window, float* out6) const;
   struct Layer {
     RowMatrixXf wih_t, whh_t;  // (in x 3H), (H x 3H)
-    RowMatrixXf whh;           // (3H x H), for ForwardOne
     Eigen::RowVectorXf bih, bhh;
   };
   std::vector<Layer> layers_;

@@ -2,7 +2,7 @@
 # detector, spread-vs-error statistics, and the self-contained HTML report.
 wc_component(report
   SOURCES svg.cc sha256.cc inputs.cc series.cc figures.cc decoupling.cc uncertainty.cc held_out.cc report.cc
-  DEPS wc_eval wc_model wc_features wc_data wc_geometry wc_version nlohmann_json::nlohmann_json)
+  DEPS wc_formats wc_eval wc_model wc_features wc_data wc_geometry wc_version nlohmann_json::nlohmann_json)
 wc_test(svg_test SOURCES svg_test.cc DEPS wc_report)
 wc_test(sha256_test SOURCES sha256_test.cc DEPS wc_report)
 wc_test(decoupling_test SOURCES decoupling_test.cc DEPS wc_report)

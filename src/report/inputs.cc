@@ -2,6 +2,8 @@
 // name the file and the JSON path of the offending value.
 #include "report/inputs.h"
 
+#include "formats/io_util.h"
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -106,14 +108,7 @@ struct Reader {
 };
 
 bool ParseJson(const std::string& path, json* doc, std::string* error) {
-  std::string text;
-  if (!ReadTextFile(path, &text, error)) return false;
-  try {
-    *doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    *error = path + ": not valid JSON: " + e.what();
-    return false;
-  }
+  if (!formats::ParseJsonFile(path, doc, error)) return false;
   if (!doc->is_object()) {
     *error = path + ": expected a JSON object at the top level";
     return false;
@@ -122,22 +117,6 @@ bool ParseJson(const std::string& path, json* doc, std::string* error) {
 }
 
 }  // namespace
-
-bool ReadTextFile(const std::string& path, std::string* text, std::string* error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *error = path + ": cannot open: " + std::strerror(errno);
-    return false;
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) {
-    *error = path + ": read error";
-    return false;
-  }
-  *text = ss.str();
-  return true;
-}
 
 bool ReadEvalReportJson(const std::string& path, EvalReport* r, std::string* error) {
   *r = EvalReport();

@@ -13,6 +13,5 @@ namespace wc {
 // are optional (`eval --no-frames`); when present they must have equal lengths.
 bool ReadEvalReportJson(const std::string& path, EvalReport* report, std::string* error);
 bool ReadAblationJson(const std::string& path, AblationReport* report, std::string* error);
-bool ReadTextFile(const std::string& path, std::string* text, std::string* error);
 
 }  // namespace wc

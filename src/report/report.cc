@@ -204,18 +204,19 @@ bool WriteReport(const ReportInputs& in, const ReportOptions& opt, ReportSummary
     double seconds = 0, duration = 0;
   };
   std::map<std::string, DecoupledTime> decoupled;
+  std::vector<Stretch> stretches;  // of the worst video
   for (const VideoSeries& v : series) {
     DecoupledTime& d = decoupled[v.activity];
     ++d.videos;
-    for (const Stretch& s : FindDecouplingStretches(v.motion, th, opt.decoupling)) {
+    const std::vector<Stretch> found = FindDecouplingStretches(v.motion, th, opt.decoupling);
+    for (const Stretch& s : found) {
       ++d.stretches;
       d.seconds += s.t1 - s.t0;
     }
+    if (&v == worst) stretches = found;
     if (!v.motion.time.empty()) d.duration += v.motion.time.back() - v.motion.time.front();
   }
-  std::vector<Stretch> stretches;
   if (worst) {
-    stretches = FindDecouplingStretches(worst->motion, th, opt.decoupling);
     summary->worst_video = worst->video;
     summary->decoupling_stretches = static_cast<int>(stretches.size());
   }

@@ -13,7 +13,6 @@
 namespace wc::sim {
 namespace {
 
-constexpr double kPi = 3.141592653589793;
 const Vec3 kX(1, 0, 0), kY(0, 1, 0), kZ(0, 0, 1), k0(0, 0, 0);
 
 // What the hands do at a site.
@@ -619,7 +618,6 @@ const ActivityInfo* FindActivity(const std::string& name) {
 Script ComposeScript(const ActivityInfo& activity, const Subject& subject,
                      const Scene& scene, const ComposeOptions& options, Rng* rng) {
   Script s;
-  s.duration = options.duration;
   Author a(subject, scene, &s, rng);
   const Spec& spec = *FindSpec(activity.name);
   for (int h = 0; h < 2; ++h) s.hands[h].swivel = rng->Uniform(-0.15, 0.25);

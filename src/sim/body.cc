@@ -123,7 +123,6 @@ Frames ComputeFrames(const Subject& s, const Posture& p) {
   f.neck_pivot = f.hip + f.world_R_trunk * NeckPivotInTrunk(s);
   f.world_R_head = f.world_R_trunk * RotZ(p.neck_yaw) * RotX(p.neck_pitch) *
                    RotY(p.neck_roll);
-  f.eyes = f.neck_pivot + f.world_R_head * EyeOffsetInHead();
   return f;
 }
 
@@ -154,10 +153,7 @@ ArmPose SolveArm(const Subject& s, const Frames& f, HandSide side,
   const Vec3 v = world_wrist_target - arm.shoulder;
   const Vec3 u = Normalized(v, outward_down.normalized());
   double d = v.norm();
-  if (d > reach_max || d < reach_min) {
-    d = std::clamp(d, reach_min, reach_max);
-    arm.clamped = true;
-  }
+  d = std::clamp(d, reach_min, reach_max);
   arm.wrist = arm.shoulder + d * u;
   // Elbow circle: centre at distance x along u, radius r.
   const double x = (a * a + d * d - b * b) / (2 * d);

@@ -82,7 +82,7 @@ struct Posture {
 
 struct Frames {
   Mat3 world_R_trunk, world_R_head;
-  Vec3 hip, neck_pivot, eyes;             // world positions
+  Vec3 hip, neck_pivot;                   // world positions
   std::array<Vec3, 2> shoulders;          // [kRight], [kLeft]
 };
 
@@ -109,7 +109,6 @@ CameraPose ChestCamera(const Subject& s, const Frames& f);
 // preferred direction turned by `swivel` (rad) about the shoulder-wrist axis.
 struct ArmPose {
   Vec3 shoulder, elbow, wrist;
-  bool clamped = false;
 };
 ArmPose SolveArm(const Subject& s, const Frames& f, HandSide side,
                  const Vec3& world_wrist_target, double swivel);

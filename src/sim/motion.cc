@@ -125,7 +125,6 @@ class Body {
       gaze = eyes + dist * Vec3(std::cos(elev) * std::cos(yaw), std::cos(elev) * std::sin(yaw),
                                 std::sin(elev));
     }
-    gaze_ = gaze;
 
     // Trunk: turns towards where the hands work and the eyes look, leans to
     // reach far targets, and sways.
@@ -234,7 +233,6 @@ class Body {
     f.world_R_head = frames_.world_R_head;
     f.world_R_trunk = frames_.world_R_trunk;
     f.world_joints = {joints_[0], joints_[1]};
-    f.world_gaze_target = gaze_;
     return f;
   }
 
@@ -253,7 +251,6 @@ class Body {
   Frames frames_;
   Vec3 world_targets_[2];
   Vec3 grasp_[2];
-  Vec3 gaze_ = Vec3::Zero();
   ArmPose arms_[2];
   std::array<Vec3, 21> joints_[2];
 };

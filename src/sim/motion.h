@@ -29,7 +29,6 @@ struct TruthFrame {
   Mat3 world_R_cam, world_R_head, world_R_trunk;
   Vec3 cam_position, neck_pivot;
   std::array<std::array<Vec3, 21>, 2> world_joints;  // [kRight], [kLeft]
-  Vec3 world_gaze_target;
 };
 
 // Deterministic for (inputs, trunk_seed, head_seed). The trunk and hands use

@@ -76,7 +76,6 @@ struct Script {
   std::vector<Fixation> fixations;    // sorted by t0; each holds until the next
   std::vector<Glance> glances;        // sorted, non-overlapping
   std::vector<ScalarKey> body_turns;  // base yaw keys (rad)
-  double duration = 0;
 
   // The fixation active at t (the first one before it starts); false when
   // there is none.

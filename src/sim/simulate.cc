@@ -186,7 +186,7 @@ bool PlanSimulation(const SimParams& p, uint64_t seed, SimPlan* plan, std::strin
 }
 
 std::vector<TruthFrame> SimulateTruth(const SimParams& p, const SimPlan& plan,
-                                      const VideoPlan& video, Script* script_out) {
+                                      const VideoPlan& video) {
   const Subject& subject = plan.subjects[video.subject_index];
   ComposeOptions co;
   co.duration = video.frames / p.fps;
@@ -201,10 +201,7 @@ std::vector<TruthFrame> SimulateTruth(const SimParams& p, const SimPlan& plan,
   mo.frames = video.frames;
   mo.mount = p.mount;
   mo.head_motion_scale = p.head_motion_scale;
-  std::vector<TruthFrame> truth = SimulateMotion(subject, script, mo, MixSeed(video.seed, 2),
-                                                 MixSeed(video.seed, 3));
-  if (script_out) *script_out = std::move(script);
-  return truth;
+  return SimulateMotion(subject, script, mo, MixSeed(video.seed, 2), MixSeed(video.seed, 3));
 }
 
 }  // namespace sim

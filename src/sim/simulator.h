@@ -29,8 +29,8 @@ struct SimPlan {
 bool PlanSimulation(const SimParams& params, uint64_t seed, SimPlan* plan,
                     std::string* error);
 
-// The script and ground-truth motion of one planned video.
+// The ground-truth motion of one planned video.
 std::vector<TruthFrame> SimulateTruth(const SimParams& params, const SimPlan& plan,
-                                      const VideoPlan& video, Script* script = nullptr);
+                                      const VideoPlan& video);
 
 }  // namespace wc::sim

@@ -13,6 +13,7 @@
 // standard deviation of the pooled median over seeds.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,9 @@ struct AblationParams {
   std::vector<int> windows = {32, 16, 12};
   bool paper_protocol = true;   // also run the frame-level protocol
   int jobs = 0;                 // trainings in parallel (0 = cores), 1 thread each
+  // Videos added to every held-out-subject and zero-shot training set, never
+  // evaluated (e.g. simulated videos beside real ones); null: none.
+  const Dataset* extra_train = nullptr;
   bool progress = true;
 };
 AblationParams DefaultAblationParams();
@@ -42,6 +46,13 @@ struct AblationRow {
   double video_mean_deg = 0;
   double constant_deg = 0;  // the constant baseline on the same frames
   int frames = 0;
+  // Per head-motion stratum (eval.h MotionStratum): mean over seeds of the
+  // pooled median, and the constant baseline on the same frames.
+  struct Stratum {
+    int videos = 0, frames = 0;
+    double mean_deg = 0, constant_deg = 0;
+  };
+  std::map<std::string, Stratum> per_motion;
 };
 
 // Supplement A: the same GRU on 4D and on 126D, per held-out-subject fold.

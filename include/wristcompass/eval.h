@@ -53,7 +53,15 @@ struct EvalReport {
   double yaw_median_deg = 0, pitch_median_deg = 0, roll_median_deg = 0;
   std::vector<VideoEval> per_video;
   std::map<std::string, GroupEval> per_activity, per_subject;
+  // Videos pooled by how much the head moves: MotionStratum of their constant
+  // baseline. The paper's limit: on a near-static head the method cannot beat
+  // constant; where the head moves it must.
+  std::map<std::string, GroupEval> per_motion;
 };
+
+// "rich (constant > 10 deg)", "moderate (constant 5-10 deg)" or
+// "near-static (constant < 5 deg)": a video's stratum by its constant baseline.
+const char* MotionStratum(double constant_median_deg);
 
 // `truth` holds ground truth, `pred` predictions (world_R_cam per frame);
 // frames are matched by (video, frame index). Fails when no video of `pred`

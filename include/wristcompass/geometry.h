@@ -64,6 +64,10 @@ Mat3 ExpSO3(const Vec3& omega);
 // Accurate for every angle, including near 0 and near pi.
 Vec3 LogSO3(const Mat3& R);
 
+// The rotation a fraction t in [0, 1] of the way from A to B along the
+// shortest geodesic: A Exp(t Log(A^T B)). Slerp(A, B, 0) = A, (A, B, 1) = B.
+Mat3 Slerp(const Mat3& A, const Mat3& B, double t);
+
 // Nearest rotation to an arbitrary 3x3 matrix in Frobenius norm (SVD).
 Mat3 ProjectToSO3(const Mat3& M);
 

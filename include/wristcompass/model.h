@@ -115,6 +115,11 @@ class Model {
   std::unique_ptr<Impl> impl_;
 };
 
+// The model `run` and `predict` use when none is given: $WRISTCOMPASS_MODEL
+// when set, else models/default.wcm of the source tree this library was
+// built from (trained on real footage; models/README.md says how).
+std::string DefaultModelPath();
+
 // Trains on `data` (frames with ground truth), holding out a frame-level
 // `val_fraction` stratified by subject for early stopping only.
 bool Train(const Dataset& data, const ModelConfig& config,

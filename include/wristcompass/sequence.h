@@ -104,6 +104,18 @@ void FrameLevelSplit(const std::vector<FrameRef>& candidates,
 std::vector<std::vector<int>> SubjectFolds(const Dataset& data, int k,
                                            uint64_t seed);
 
+// Sets each video's subject to the block of contiguous video ids it falls in:
+// the ids sorted (as strings) and dealt into `blocks` runs of near-equal size,
+// named "block1".."blockN". For clips cut from longer recordings with
+// sequential ids (HOT3D-Clips), neighbouring ids are likely one recording, so
+// subject-level folds over blocks keep a recording on one side of a split.
+void SubjectsFromIdBlocks(Dataset* data, int blocks);
+
+// Appends `more`'s videos to `data` (e.g. simulated videos beside real ones).
+// False naming the first video id both hold. The result is wrists-only when
+// either is; extra columns are kept only when both have the same ones.
+bool AppendDataset(const Dataset& more, Dataset* data, std::string* error);
+
 // The sub-dataset with the given sequence indices (copies).
 Dataset Subset(const Dataset& data, const std::vector<int>& sequences);
 

@@ -56,9 +56,24 @@ bool ParseDistortion(const std::string& text, Intrinsics* out, std::string* erro
 // PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV, OPENCV_FISHEYE. COLMAP puts the
 // centre of the top-left pixel at (0.5, 0.5); the intrinsics here are in
 // this header's convention (0, 0).
+//   Also an Aria online_calibration.jsonl (its first line) or a JSON object
+// with "CameraCalibrations": the camera-rgb FISHEYE624 lens, which OpenCV
+// lacks, is fitted by an OpenCV fisheye (k1..k4 by least squares on its radial
+// part, f and c kept) and given for the UPRIGHT image (the sensor image turned
+// a quarter turn clockwise, as Aria tools and HOT3D show it; native_R_upright
+// = RotZ(-90 deg)). `fit` says how far the fit is from the whole model.
+// The fit holds inside the image's inscribed circle, radius_px around the
+// principal point (four coefficients cannot follow the lens's steep rise at
+// the corners); the errors are over rays inside it, in calibration pixels.
+struct CameraFit {
+  double rms_px = 0, max_px = 0;
+  double radius_px = 0;       // 0: no fit (the file's own model is exact)
+  double max_theta_deg = 0;   // the ray angle at radius_px
+};
 struct CameraCalibration {
   Intrinsics intrinsics;
   int width = 0, height = 0;
+  CameraFit fit;  // zero unless the lens was fitted
 };
 bool ReadCameraFile(const std::string& path, CameraCalibration* out, std::string* error);
 // The same camera for frames of width x height (EPIC Fields calibrates
@@ -176,6 +191,9 @@ struct ExtractOptions {
   // The image size `intrinsics` are for, when not the frames' own (e.g. from
   // ReadCameraFile): they are rescaled to the frames. 0: the frames' size.
   int intrinsics_width = 0, intrinsics_height = 0;
+  // A fitted lens holds within this radius of the principal point, in pixels
+  // of intrinsics_width (CameraFit::radius_px); 0: everywhere.
+  double valid_radius_px = 0;
   double fov_deg = kDefaultHorizontalFovDeg;
   double image_fps = 30.0;       // for a folder of images
   std::string overlay;           // empty: none

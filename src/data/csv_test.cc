@@ -549,6 +549,24 @@ TEST(Dataset, IsValidCatchesBrokenInvariants) {
   }
 }
 
+TEST(Dataset, AppendRefusesASharedVideoAndMergesWristsOnly) {
+  Dataset a, b;
+  a.sequences.resize(1);
+  a.sequences[0].video = "real";
+  b.sequences.resize(2);
+  b.sequences[0].video = "sim1";
+  b.sequences[1].video = "sim2";
+  b.wrists_only = true;
+  std::string error;
+  ASSERT_TRUE(AppendDataset(b, &a, &error)) << error;
+  EXPECT_EQ(a.sequences.size(), 3u);
+  EXPECT_EQ(a.sequences[2].video, "sim2");
+  EXPECT_TRUE(a.wrists_only);
+  EXPECT_FALSE(AppendDataset(b, &a, &error));
+  EXPECT_EQ(error, "video 'sim1' is in both datasets");
+  EXPECT_EQ(a.sequences.size(), 3u);
+}
+
 TEST(Dataset, SubsetCopiesSelectedSequences) {
   const Dataset d = RandomDataset(true, 12);
   const Dataset s = Subset(d, {2, 0});

@@ -81,6 +81,25 @@ bool Dataset::IsValid(std::string* error) const {
   return true;
 }
 
+bool AppendDataset(const Dataset& more, Dataset* data, std::string* error) {
+  for (const Sequence& s : more.sequences)
+    if (data->Find(s.video) >= 0) {
+      *error = "video '" + s.video + "' is in both datasets";
+      return false;
+    }
+  const bool same_extras = data->sequences.empty() || data->extra_columns == more.extra_columns;
+  const bool was_empty = data->sequences.empty();
+  data->sequences.insert(data->sequences.end(), more.sequences.begin(), more.sequences.end());
+  data->wrists_only = (data->wrists_only && !was_empty) || more.wrists_only;
+  if (was_empty) data->extra_columns = more.extra_columns;
+  if (!same_extras) {
+    data->extra_columns.clear();
+    for (Sequence& s : data->sequences)
+      for (Frame& f : s.frames) f.extras.clear();
+  }
+  return true;
+}
+
 Dataset Subset(const Dataset& data, const std::vector<int>& sequences) {
   Dataset out;
   out.wrists_only = data.wrists_only;

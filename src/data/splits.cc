@@ -94,4 +94,18 @@ std::vector<std::vector<int>> SubjectFolds(const Dataset& data, int k, uint64_t 
   return folds;
 }
 
+void SubjectsFromIdBlocks(Dataset* data, int blocks) {
+  const int n = static_cast<int>(data->sequences.size());
+  if (n == 0 || blocks < 1) return;
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return data->sequences[a].video < data->sequences[b].video;
+  });
+  blocks = std::min(blocks, n);
+  for (int rank = 0; rank < n; ++rank)
+    data->sequences[order[rank]].subject =
+        "block" + std::to_string(1 + static_cast<int64_t>(rank) * blocks / n);
+}
+
 }  // namespace wc

@@ -185,5 +185,27 @@ TEST(SubjectFolds, DeterministicForASeed) {
   EXPECT_TRUE(SubjectFolds(d, 0, 1).empty());
 }
 
+TEST(SubjectsFromIdBlocks, ContiguousSortedBlocksOfNearEqualSize) {
+  Dataset d;
+  for (const char* id : {"clip-007", "clip-001", "clip-010", "clip-003", "clip-004", "clip-002",
+                         "clip-009"}) {
+    Sequence s;
+    s.video = id;
+    s.subject = "old";
+    d.sequences.push_back(s);
+  }
+  SubjectsFromIdBlocks(&d, 3);
+  std::map<std::string, std::string> block;
+  for (const Sequence& s : d.sequences) block[s.video] = s.subject;
+  // Sorted: 001 002 003 004 007 009 010 -> ranks 0..6, block = 1 + rank*3/7.
+  EXPECT_EQ(block["clip-001"], "block1");
+  EXPECT_EQ(block["clip-002"], "block1");
+  EXPECT_EQ(block["clip-003"], "block1");
+  EXPECT_EQ(block["clip-004"], "block2");
+  EXPECT_EQ(block["clip-007"], "block2");
+  EXPECT_EQ(block["clip-009"], "block3");
+  EXPECT_EQ(block["clip-010"], "block3");
+}
+
 }  // namespace
 }  // namespace wc

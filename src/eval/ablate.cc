@@ -214,10 +214,10 @@ bool RunAblation(const Dataset& data, const Dataset* test,
       bool ok;
       if (j.use_refs) {
         ok = TrainOnSplit(data, j.train_refs, j.val_refs, m.config, tp, &model, &summary, &j.error);
-      } else if (j.train_all) {
-        ok = Train(data, m.config, tp, &model, &summary, &j.error);
       } else {
-        ok = Train(Subset(data, j.train_sequences), m.config, tp, &model, &summary, &j.error);
+        Dataset train = j.train_all ? data : Subset(data, j.train_sequences);
+        ok = (!params.extra_train || AppendDataset(*params.extra_train, &train, &j.error)) &&
+             Train(train, m.config, tp, &model, &summary, &j.error);
       }
       if (ok) {
         for (int si : j.eval_sequences) j.pred.push_back(model.Predict(j.eval_data->sequences[si]));
@@ -266,10 +266,18 @@ bool RunAblation(const Dataset& data, const Dataset* test,
         if (!Evaluate(ref, pred, &r, error)) return false;
         row.seed_median_deg.push_back(r.median_deg);
         row.seed_video_median_deg.push_back(r.video_median_deg);
+        for (const auto& [name, g] : r.per_motion) {
+          AblationRow::Stratum& st = row.per_motion[name];
+          st.videos = g.videos;
+          st.frames = g.frames;
+          st.mean_deg += g.median_deg;  // summed here, averaged below
+          st.constant_deg = g.constant_median_deg;
+        }
         row.constant_deg = r.constant_median_deg;
         row.frames = r.frames;
       }
       if (row.seed_median_deg.empty()) continue;
+      for (auto& kv : row.per_motion) kv.second.mean_deg /= row.seed_median_deg.size();
       row.mean_deg = MeanOf(row.seed_median_deg);
       row.std_deg = StdOf(row.seed_median_deg);
       row.video_mean_deg = MeanOf(row.seed_video_median_deg);
@@ -332,6 +340,12 @@ std::string AblationText(const AblationReport& r) {
     std::snprintf(buf, sizeof buf, "  %-36s %18s %10.2f %9zu\n", row.method.c_str(), val,
                   row.video_mean_deg, row.seed_median_deg.size());
     o << buf;
+    if (row.per_motion.size() > 1)
+      for (const auto& [name, st] : row.per_motion) {
+        std::snprintf(buf, sizeof buf, "      %-32s %6.2f vs constant %6.2f (%d videos, %d frames)\n",
+                      name.c_str(), st.mean_deg, st.constant_deg, st.videos, st.frames);
+        o << buf;
+      }
   }
   if (!r.folds.empty()) {
     o << "\nSupplement A: GRU W=12, 4D vs 126D, per held-out-subject fold (mean over seeds)\n";
@@ -361,7 +375,13 @@ std::string AblationText(const AblationReport& r) {
 std::string AblationJson(const AblationReport& r) {
   nlohmann::json j;
   nlohmann::json rows = nlohmann::json::array();
-  for (const AblationRow& row : r.rows)
+  for (const AblationRow& row : r.rows) {
+    nlohmann::json motion = nlohmann::json::object();
+    for (const auto& [name, st] : row.per_motion)
+      motion[name] = {{"videos", st.videos},
+                      {"frames", st.frames},
+                      {"mean_deg", st.mean_deg},
+                      {"constant_deg", st.constant_deg}};
     rows.push_back({{"method", row.method},
                     {"protocol", row.protocol},
                     {"arch", ArchName(row.config.arch)},
@@ -374,7 +394,9 @@ std::string AblationJson(const AblationReport& r) {
                     {"std_deg", row.std_deg},
                     {"video_mean_deg", row.video_mean_deg},
                     {"constant_deg", row.constant_deg},
-                    {"frames", row.frames}});
+                    {"frames", row.frames},
+                    {"per_motion", motion}});
+  }
   j["rows"] = rows;
   nlohmann::json folds = nlohmann::json::array();
   for (const FoldRow& f : r.folds)

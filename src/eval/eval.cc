@@ -163,7 +163,22 @@ bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report,
   };
   fill_groups(by_activity, &report->per_activity);
   fill_groups(by_subject, &report->per_subject);
+  std::map<std::string, Pooled> by_motion;
+  for (const VideoEval& v : report->per_video) {
+    if (v.frames == 0) continue;
+    Pooled& g = by_motion[MotionStratum(v.constant_median_deg)];
+    g.err.insert(g.err.end(), v.error_deg.begin(), v.error_deg.end());
+    g.constant.insert(g.constant.end(), v.constant_error_deg.begin(), v.constant_error_deg.end());
+    ++g.videos;
+  }
+  fill_groups(by_motion, &report->per_motion);
   return true;
+}
+
+const char* MotionStratum(double constant_median_deg) {
+  if (constant_median_deg > 10) return "rich (constant > 10 deg)";
+  if (constant_median_deg < 5) return "near-static (constant < 5 deg)";
+  return "moderate (constant 5-10 deg)";
 }
 
 namespace {
@@ -209,6 +224,7 @@ std::string EvalReportJson(const EvalReport& r, bool per_frame) {
                    {"roll_median_deg", Num(r.roll_median_deg)}};
   j["per_activity"] = Groups(r.per_activity);
   j["per_subject"] = Groups(r.per_subject);
+  j["per_motion"] = Groups(r.per_motion);
   nlohmann::json vids = nlohmann::json::array();
   for (const VideoEval& v : r.per_video) {
     nlohmann::json o = {{"video", v.video},
@@ -270,6 +286,7 @@ std::string EvalReportText(const EvalReport& r) {
   };
   groups("activity", r.per_activity);
   groups("subject", r.per_subject);
+  groups("head motion", r.per_motion);
   return o.str();
 }
 

@@ -114,6 +114,29 @@ TEST(Evaluate, GroupsAndJsonKeys) {
   EXPECT_NE(EvalReportText(r).find("per activity"), std::string::npos);
 }
 
+TEST(Evaluate, PoolsVideosByHeadMotion) {
+  Dataset gt = SweepVideo("sweep", "s1", "stir", 200);  // +-30 deg yaw: rich
+  Sequence still = SweepVideo("still", "s1", "stir", 100).sequences[0];
+  for (auto& f : still.frames) f.world_R_cam = Rot(1.0 * std::sin(f.index * 0.3), 0, 0);
+  gt.sequences.push_back(still);
+  Dataset pred = gt;
+  for (auto& s : pred.sequences)
+    for (auto& f : s.frames) f.world_R_cam = Rot(0, 0, 0);  // constant
+  EvalReport r;
+  std::string err;
+  ASSERT_TRUE(Evaluate(gt, pred, &r, &err)) << err;
+  ASSERT_EQ(r.per_motion.size(), 2u);
+  const GroupEval& rich = r.per_motion.at(MotionStratum(20));
+  const GroupEval& calm = r.per_motion.at(MotionStratum(1));
+  EXPECT_EQ(rich.videos, 1);
+  EXPECT_EQ(rich.frames, 200);
+  EXPECT_EQ(calm.frames, 100);
+  EXPECT_GT(rich.constant_median_deg, 10);
+  EXPECT_LT(calm.constant_median_deg, 5);
+  EXPECT_STREQ(MotionStratum(7), "moderate (constant 5-10 deg)");
+  EXPECT_NE(EvalReportJson(r).find("per_motion"), std::string::npos);
+}
+
 TEST(Evaluate, NoMatchingVideoIsAnError) {
   Dataset gt = SweepVideo("a", "s1", "stir", 10);
   Dataset pred = SweepVideo("zzz", "s1", "stir", 10);

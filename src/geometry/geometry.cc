@@ -166,6 +166,10 @@ Vec3 LogSO3(const Mat3& R) {
   return (angle / s) * v;
 }
 
+Mat3 Slerp(const Mat3& A, const Mat3& B, double t) {
+  return ProjectToSO3(A * ExpSO3(t * LogSO3(A.transpose() * B)));
+}
+
 Mat3 ProjectToSO3(const Mat3& M) {
   Eigen::JacobiSVD<Mat3> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Mat3& U = svd.matrixU();

@@ -241,6 +241,20 @@ TEST(ExpLog, AccurateNearPi) {
 
 // ---- Projection -----------------------------------------------------------
 
+TEST(Slerp, EndsMidpointAndShortestWay) {
+  const Mat3 A = ExpSO3(Vec3(0.3, -0.2, 0.9));
+  const Mat3 B = ExpSO3(Vec3(-0.5, 1.1, 0.2));
+  EXPECT_LT(GeodesicDistanceDeg(Slerp(A, B, 0), A), 1e-9);
+  EXPECT_LT(GeodesicDistanceDeg(Slerp(A, B, 1), B), 1e-9);
+  const double whole = GeodesicDistance(A, B);
+  const Mat3 quarter = Slerp(A, B, 0.25);
+  EXPECT_NEAR(GeodesicDistance(A, quarter), 0.25 * whole, 1e-9);
+  EXPECT_NEAR(GeodesicDistance(quarter, B), 0.75 * whole, 1e-9);
+  // 350 degrees one way is 10 the other: the midpoint is 5 degrees from A.
+  const Mat3 Z = ExpSO3(Vec3(0, 0, DegToRad(-10)));
+  EXPECT_NEAR(GeodesicDistanceDeg(Slerp(Mat3::Identity(), Z, 0.5), Mat3::Identity()), 5, 1e-9);
+}
+
 TEST(Project, NearestRotation) {
   std::mt19937_64 rng(5);
   std::normal_distribution<double> n(0.0, 0.01);

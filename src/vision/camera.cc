@@ -74,15 +74,153 @@ bool FromColmap(const std::string& model, const std::vector<double>& params,
   return true;
 }
 
-bool ReadEpicFieldsCamera(const std::string& path, const std::string& text,
+
+// ---- Aria FISHEYE624 (projectaria's FisheyeRadTanThinPrism) ----------------
+// params f, cx, cy, k0..k5, p0, p1, s0..s3. Radial: theta_d = theta + k0
+// theta^3 + ... + k5 theta^13 (Kannala-Brandt), then tangential and thin-prism
+// terms on the radially distorted point, then pixel = f * point + c.
+constexpr int kFisheye624Params = 15;
+
+Eigen::Vector2d ProjectFisheye624(const std::vector<double>& p, double theta, double phi) {
+  double theta_d = theta, t = theta;
+  for (int i = 0; i < 6; ++i) {
+    t *= theta * theta;
+    theta_d += p[3 + i] * t;
+  }
+  const double u = theta_d * std::cos(phi), v = theta_d * std::sin(phi);
+  const double r2 = u * u + v * v, r4 = r2 * r2;
+  const double p0 = p[9], p1 = p[10];
+  const double ut = u + (2 * u * u + r2) * p0 + 2 * u * v * p1 + p[11] * r2 + p[12] * r4;
+  const double vt = v + 2 * u * v * p0 + (2 * v * v + r2) * p1 + p[13] * r2 + p[14] * r4;
+  return {p[0] * ut + p[1], p[0] * vt + p[2]};
+}
+
+// Least-squares OpenCV fisheye k1..k4 for FISHEYE624's radial part, sampled
+// for ray angles up to the image's inscribed circle; f and c are kept. Four
+// coefficients cannot follow the lens's steep rise towards the corners (on
+// Aria's RGB camera: 0.8 px worst inside the circle, 31 px at the corners), so
+// the fit is valid inside that circle only: fit->radius_px. Fills the fit's
+// pixel error there against the whole FISHEYE624 model (radial, tangential,
+// thin prism), on a grid of rays.
+void FitOpenCvFisheye(const std::vector<double>& p, int width, int height, Intrinsics* k,
+                      CameraFit* fit) {
+  const double radius = std::min({p[1], width - 1 - p[1], p[2], height - 1 - p[2]});
+  auto radial = [&](double theta) { return ProjectFisheye624(p, theta, 0).x() - p[1]; };
+  double lo = 0, hi = 0.5 * M_PI * 0.97;  // rays in front of the camera
+  for (int i = 0; i < 60; ++i) {  // bisection: theta_d grows with theta up to there
+    const double mid = 0.5 * (lo + hi);
+    (radial(mid) < radius ? lo : hi) = mid;
+  }
+  const double theta_max = lo;
+  constexpr int kSamples = 400;
+  Eigen::MatrixXd A(kSamples, 4);
+  Eigen::VectorXd b(kSamples);
+  for (int i = 0; i < kSamples; ++i) {
+    const double theta = theta_max * (i + 1) / kSamples;
+    double t = theta;
+    for (int j = 0; j < 4; ++j) {
+      t *= theta * theta;
+      A(i, j) = t;
+    }
+    b(i) = radial(theta) / p[0] - theta;
+  }
+  const Eigen::Vector4d c = A.colPivHouseholderQr().solve(b);
+  *k = Intrinsics();
+  k->fx = k->fy = p[0];
+  k->cx = p[1];
+  k->cy = p[2];
+  k->distortion = Distortion::kFisheye;
+  for (int j = 0; j < 4; ++j) k->coeffs[j] = c(j);
+  double sum2 = 0, worst = 0;
+  int n = 0;
+  for (int i = 1; i <= 60; ++i)
+    for (int j = 0; j < 72; ++j) {
+      const double theta = theta_max * i / 60, phi = 2 * M_PI * j / 72;
+      const Eigen::Vector2d ideal(k->cx + k->fx * std::tan(theta) * std::cos(phi),
+                                  k->cy + k->fy * std::tan(theta) * std::sin(phi));
+      const double e = (DistortPixel(*k, ideal) - ProjectFisheye624(p, theta, phi)).norm();
+      sum2 += e * e;
+      worst = std::max(worst, e);
+      ++n;
+    }
+  fit->rms_px = std::sqrt(sum2 / n);
+  fit->max_px = worst;
+  fit->radius_px = radius;
+  fit->max_theta_deg = theta_max * 180 / M_PI;
+}
+
+// The upright image of Aria tools (and HOT3D clips) is the sensor image turned
+// a quarter turn clockwise: upright pixel (u', v') = (H - 1 - v, u), so the
+// principal point moves and width and height swap (native_R_upright = RotZ(-90
+// deg), as formats.h). The lens is radially symmetric, so k1..k4 stay.
+void TurnUpright(CameraCalibration* camera) {
+  Intrinsics& k = camera->intrinsics;
+  const double cx = camera->height - 1 - k.cy, cy = k.cx;
+  k.cx = cx;
+  k.cy = cy;
+  std::swap(k.fx, k.fy);
+  std::swap(camera->width, camera->height);
+}
+
+// An Aria online_calibration.jsonl (its first line) or a single JSON object
+// with "CameraCalibrations": the camera labelled camera-rgb.
+bool ReadAriaCamera(const std::string& path, const nlohmann::json& doc, CameraCalibration* out,
+                    std::string* error) {
+  const std::string label = "camera-rgb";
+  for (const auto& cam : doc["CameraCalibrations"]) {
+    if (!cam.is_object() || cam.value("Label", "") != label) continue;
+    const std::string where = path + ": CameraCalibrations[" + label + "].Projection";
+    const auto proj = cam.find("Projection");
+    if (proj == cam.end() || !proj->is_object() || !proj->contains("Params") ||
+        !(*proj)["Params"].is_array()) {
+      *error = where + ": missing Params";
+      return false;
+    }
+    const std::string name = proj->value("Name", "");
+    if (name != "FisheyeRadTanThinPrism") {
+      *error = where + ": model '" + name + "' is not supported (FisheyeRadTanThinPrism)";
+      return false;
+    }
+    std::vector<double> p;
+    for (const auto& v : (*proj)["Params"]) {
+      if (!v.is_number() || !std::isfinite(v.get<double>())) {
+        *error = where + ".Params: expected numbers";
+        return false;
+      }
+      p.push_back(v.get<double>());
+    }
+    if (p.size() != kFisheye624Params || !(p[0] > 0)) {
+      *error = where + ".Params: expected 15 numbers f,cx,cy,k0..k5,p0,p1,s0..s3 with f > 0";
+      return false;
+    }
+    // Aria's RGB sensor is square; its size is twice the principal point,
+    // rounded to the 1408 or 2880 px of the two RGB resolutions.
+    const int size = p[1] < 1000 ? 1408 : 2880;
+    out->width = out->height = size;
+    FitOpenCvFisheye(p, size, size, &out->intrinsics, &out->fit);
+    TurnUpright(out);
+    return true;
+  }
+  *error = path + ": no camera labelled '" + label + "' in CameraCalibrations";
+  return false;
+}
+
+bool ReadJsonCamera(const std::string& path, const std::string& text,
                           CameraCalibration* out, std::string* error) {
   nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    *error = path + ": invalid JSON at byte " + std::to_string(e.byte);
-    return false;
+  // One JSON document, or JSON lines (an Aria online_calibration.jsonl, whose
+  // first line describes the device).
+  doc = nlohmann::json::parse(text, nullptr, false);
+  if (doc.is_discarded()) {
+    try {
+      doc = nlohmann::json::parse(text.substr(0, text.find('\n')));
+    } catch (const nlohmann::json::parse_error& e) {
+      *error = path + ": invalid JSON at byte " + std::to_string(e.byte);
+      return false;
+    }
   }
+  if (doc.is_object() && doc.contains("CameraCalibrations") && doc["CameraCalibrations"].is_array())
+    return ReadAriaCamera(path, doc, out, error);
   const std::string where = path + ": camera";
   if (!doc.is_object() || !doc.contains("camera") || !doc["camera"].is_object()) {
     *error = path + ": missing field 'camera'";
@@ -160,7 +298,7 @@ bool ReadCameraFile(const std::string& path, CameraCalibration* out, std::string
   const size_t first = text.find_first_not_of(" \t\r\n");
   const bool json = first != std::string::npos && text[first] == '{';
   *out = CameraCalibration();
-  const bool ok = json ? ReadEpicFieldsCamera(path, text, out, error)
+  const bool ok = json ? ReadJsonCamera(path, text, out, error)
                        : ReadColmapCameras(path, text, out, error);
   if (ok && (out->width < 1 || out->height < 1)) {
     *error = path + ": camera width and height must be positive";

@@ -31,6 +31,7 @@ bool UseCameraFile(const std::string& path, ExtractOptions* options, std::string
   options->intrinsics = camera.intrinsics;
   options->intrinsics_width = camera.width;
   options->intrinsics_height = camera.height;
+  options->valid_radius_px = camera.fit.radius_px;
   options->has_intrinsics = true;
   return true;
 }

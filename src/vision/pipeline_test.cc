@@ -10,6 +10,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <nlohmann/json.hpp>
 
 #include "vision/hand_landmarker.h"
 #include "vision/hand_sides.h"
@@ -284,6 +285,63 @@ TEST(CameraFile, ReadsColmapCamerasTxtAndNamesBadLines) {
   EXPECT_NE(error.find("missing field 'camera'"), std::string::npos) << error;
   EXPECT_FALSE(ReadCameraFile("/nonexistent/cameras.txt", &camera, &error));
   EXPECT_NE(error.find("cannot open"), std::string::npos);
+}
+
+// FISHEYE624 as projectaria's FisheyeRadTanThinPrism.h writes it, for the
+// native (sideways) sensor image: the reference the fit is checked against.
+Eigen::Vector2d AriaProject(const std::vector<double>& p, const Vec3& ray) {
+  const double a = ray.x() / ray.z(), b = ray.y() / ray.z(), r = std::hypot(a, b);
+  const double th = std::atan(r);
+  double thd = th;
+  for (int i = 0; i < 6; ++i) thd += p[3 + i] * std::pow(th, 2 * i + 3);
+  const double u = r > 0 ? a * thd / r : 0, v = r > 0 ? b * thd / r : 0;
+  const double r2 = u * u + v * v;
+  const double ut = u + (2 * u * u + r2) * p[9] + 2 * u * v * p[10] + p[11] * r2 + p[12] * r2 * r2;
+  const double vt = v + 2 * u * v * p[9] + (2 * v * v + r2) * p[10] + p[13] * r2 + p[14] * r2 * r2;
+  return {p[0] * ut + p[1], p[0] * vt + p[2]};
+}
+
+TEST(CameraFile, FitsAriasFisheye624AndTurnsItUpright) {
+  const std::string path = std::string(WC_SHARED_DIR) +
+                           "/data/hot3d_sample/Aria/P0003_c701bd11/mps/slam/online_calibration.jsonl";
+  std::ifstream in(path);
+  if (!in) GTEST_SKIP() << path << " missing";
+  std::string line;
+  std::getline(in, line);
+  std::vector<double> p;
+  const nlohmann::json doc = nlohmann::json::parse(line);
+  for (const auto& cam : doc["CameraCalibrations"])
+    if (cam["Label"] == "camera-rgb") p = cam["Projection"]["Params"].get<std::vector<double>>();
+  ASSERT_EQ(p.size(), 15u);
+  CameraCalibration camera;
+  std::string error;
+  ASSERT_TRUE(ReadCameraFile(path, &camera, &error)) << error;
+  EXPECT_EQ(camera.width, 1408);
+  EXPECT_EQ(camera.intrinsics.distortion, Distortion::kFisheye);
+  EXPECT_GT(camera.fit.radius_px, 690);
+  // Tangential and thin-prism terms, which OpenCV's fisheye lacks, and the
+  // radial misfit: 0.64 px RMS, 2.8 px worst at 1408 (0.22 / 0.96 at 480).
+  EXPECT_LT(camera.fit.rms_px, 1.0);
+  EXPECT_LT(camera.fit.max_px, 3.5);
+  // A ray in upright camera coordinates is (y, -x, z) natively
+  // (native_R_upright = RotZ(-90)); its native pixel (u, v) is upright
+  // pixel (1407 - v, u).
+  double worst = 0;
+  for (double theta_deg : {0.0, 10.0, 25.0, 40.0, 52.0})
+    for (double phi_deg = 0; phi_deg < 360; phi_deg += 30) {
+      const double t = DegToRad(theta_deg), f = DegToRad(phi_deg);
+      const Vec3 up(std::sin(t) * std::cos(f), std::sin(t) * std::sin(f), std::cos(t));
+      const Eigen::Vector2d native = AriaProject(p, Vec3(up.y(), -up.x(), up.z()));
+      const Eigen::Vector2d expected(1407 - native.y(), native.x());
+      const Intrinsics& k = camera.intrinsics;
+      const Eigen::Vector2d got =
+          DistortPixel(k, {k.fx * up.x() / up.z() + k.cx, k.fy * up.y() / up.z() + k.cy});
+      worst = std::max(worst, (got - expected).norm());
+    }
+  EXPECT_LT(worst, 3.0) << "pixels, at 1408x1408";
+  EXPECT_FALSE(ReadCameraFile(WriteTemp("noaria.json", R"({"CameraCalibrations": []})"), &camera,
+                              &error));
+  EXPECT_NE(error.find("no camera labelled 'camera-rgb'"), std::string::npos) << error;
 }
 
 TEST(Intrinsics, ParsesFourPositiveNumbers) {

@@ -9,7 +9,7 @@ namespace wc::cli {
 namespace {
 
 struct Opts {
-  std::string data, test, json;
+  std::string data, test, json, extra;
   int seeds = 5, folds = 5, epochs = -1, patience = -1, jobs = 0;
   uint64_t seed = 0;
   std::vector<int> windows = {32, 16, 12};
@@ -21,6 +21,9 @@ std::function<int()> Setup(CLI::App* app) {
   app->description("Reproduce the paper's ablation (Table 1, supplement A) on a dataset");
   app->add_option("data", o->data, "training sequence CSV")->required();
   app->add_option("--test", o->test, "also evaluate zero-shot on this sequence CSV");
+  app->add_option("--extra-train", o->extra,
+                  "sequence CSV added to every held-out-subject and zero-shot training set, never "
+                  "evaluated (e.g. simulated videos beside real ones)");
   app->add_option("--seeds", o->seeds, "seeds per neural row")->capture_default_str();
   app->add_option("--folds", o->folds, "held-out-subject folds (0 = none)")->capture_default_str();
   app->add_option("--windows", o->windows, "GRU windows to compare, e.g. 32,16,12")
@@ -34,8 +37,9 @@ std::function<int()> Setup(CLI::App* app) {
   app->add_option("--json", o->json, "write the tables as JSON");
   return [o]() {
     std::string err;
-    Dataset data, test;
+    Dataset data, test, extra;
     if (!ReadSequenceCsv(o->data, &data, &err)) return Fail("ablate", err);
+    if (!o->extra.empty() && !ReadSequenceCsv(o->extra, &extra, &err)) return Fail("ablate", err);
     if (!o->test.empty() && !ReadSequenceCsv(o->test, &test, &err)) return Fail("ablate", err);
     AblationParams p = DefaultAblationParams();
     p.seeds = o->seeds;
@@ -44,6 +48,7 @@ std::function<int()> Setup(CLI::App* app) {
     p.jobs = o->jobs;
     p.seed = o->seed;
     p.paper_protocol = !o->no_paper;
+    if (!o->extra.empty()) p.extra_train = &extra;
     if (o->epochs > 0) p.train.max_epochs = o->epochs;
     if (o->patience > 0) p.train.patience = o->patience;
     AblationReport r;

@@ -9,6 +9,7 @@ namespace wc::cli {
 namespace {
 
 struct Opts {
+  std::vector<std::string> positional;  // [MODEL] DATA
   std::string model, data, out, format = "csv";
   bool causal = false;
   double prior_frames = PredictOptions().prior_frames;
@@ -17,8 +18,12 @@ struct Opts {
 std::function<int()> Setup(CLI::App* app) {
   auto o = std::make_shared<Opts>();
   app->description("Predict world_R_cam for every frame with both wrists");
-  app->add_option("model", o->model, "model file from `wristcompass train`")->required();
-  app->add_option("data", o->data, "sequence CSV (wrist tracks)")->required();
+  app->add_option("inputs", o->positional,
+                  "[MODEL] DATA: a model file from `wristcompass train` (default: --model, else "
+                  "the shipped default " + DefaultModelPath() + ") and the sequence CSV (wrist tracks)")
+      ->required()
+      ->expected(1, 2);
+  app->add_option("--model", o->model, "model file (instead of the first positional)");
   app->add_option("-o,--output", o->out, "output file")->required();
   app->add_option("--format", o->format,
                   "csv (the input's columns, qw..qz replaced) | tum (one file per video: "
@@ -34,6 +39,11 @@ std::function<int()> Setup(CLI::App* app) {
     std::string err;
     if (o->format != "csv" && o->format != "tum")
       return Fail("predict", "unknown --format '" + o->format + "'");
+    if (o->positional.size() == 2 && !o->model.empty())
+      return Fail("predict", "give the model once: as --model or as the first positional");
+    o->data = o->positional.back();
+    if (o->positional.size() == 2) o->model = o->positional[0];
+    if (o->model.empty()) o->model = DefaultModelPath();
     Model model;
     if (!Model::Load(o->model, &model, &err)) return Fail("predict", err);
     Dataset data;

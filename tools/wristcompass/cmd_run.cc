@@ -45,7 +45,9 @@ std::function<int()> Setup(CLI::App* app) {
   auto o = std::make_shared<Opts>();
   app->description("Video -> camera rotations: hand keypoints (as extract), then a model");
   AddVideoOptions(app, "--hand-model", false, &o->video_options);
-  app->add_option("--model", o->model, "model file from `wristcompass train`")->required();
+  app->add_option("--model", o->model,
+                  "model file from `wristcompass train` (default: the shipped " +
+                      DefaultModelPath() + ", trained on real Aria footage)");
   app->add_option("-o,--output", o->output, "output rotations")->required();
   app->add_option("--format", o->format,
                   "csv (video,frame,time,qw,qx,qy,qz) or tum (timestamp tx ty tz qx qy qz qw)")
@@ -58,6 +60,7 @@ std::function<int()> Setup(CLI::App* app) {
     if (o->format != "csv" && o->format != "tum")
       return Fail("run", "--format: expected csv or tum, got '" + o->format + "'");
     Model model;
+    if (o->model.empty()) o->model = DefaultModelPath();
     if (!Model::Load(o->model, &model, &error)) return Fail("run", error);
     ExtractOptions options;
     if (!ToExtractOptions(o->video_options, "--hand-model", &options, &error))

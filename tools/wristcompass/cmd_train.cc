@@ -8,7 +8,8 @@ namespace wc::cli {
 namespace {
 
 struct Opts {
-  std::string data, out, arch = "gru", features = "4d", target = "relative";
+  std::vector<std::string> data;
+  std::string out, arch = "gru", features = "4d", target = "relative";
   int window = 12, epochs = -1, ensemble = 1, threads = 0, patience = -1, batch = -1;
   uint64_t seed = 0;
   double lr = -1;
@@ -19,7 +20,9 @@ std::function<int()> Setup(CLI::App* app) {
   auto o = std::make_shared<Opts>();
   const TrainParams d = DefaultTrainParams();
   app->description("Train an orientation model on a sequence CSV with ground truth");
-  app->add_option("data", o->data, "training sequence CSV")->required();
+  app->add_option("data", o->data,
+                  "training sequence CSV(s); several are one training set (unique video ids)")
+      ->required();
   app->add_option("-o,--output", o->out, "output model file")->required();
   app->add_option("--arch", o->arch, "gru | mlp | nn | constant")->capture_default_str();
   app->add_option("--features", o->features, "4d | 126d")->capture_default_str();
@@ -53,10 +56,14 @@ std::function<int()> Setup(CLI::App* app) {
     p.threads = o->threads;
     std::string err;
     Dataset data;
-    if (!ReadSequenceCsv(o->data, &data, &err)) return Fail("train", err);
+    for (const std::string& path : o->data) {
+      Dataset one;
+      if (!ReadSequenceCsv(path, &one, &err)) return Fail("train", err);
+      if (!AppendDataset(one, &data, &err)) return Fail("train", path + ": " + err);
+    }
     Model model;
     TrainSummary s;
-    if (!Train(data, c, p, &model, &s, &err)) return Fail("train", o->data + ": " + err);
+    if (!Train(data, c, p, &model, &s, &err)) return Fail("train", o->data[0] + ": " + err);
     if (!model.Save(o->out, &err)) return Fail("train", err);
     std::fprintf(stderr,
                  "train: %s %s W=%d, %zu parameters, %zu train / %zu val windows, best val median %.2f deg "

@@ -1,0 +1,10 @@
+# label: camera rotation labels for a video by structure-from-motion (Debian's
+# COLMAP run as a subprocess), hands masked by the vision front end.
+wc_component(label
+  SOURCES label.cc colmap_runner.cc
+  DEPS wc_vision wc_formats wc_geometry)
+
+# The test's independent rotation estimate uses OpenCV's KLT (video module).
+find_package(OpenCV 4 REQUIRED COMPONENTS video)
+wc_test(label_test SOURCES label_test.cc DEPS wc_label opencv_video
+  PROPERTIES TIMEOUT 600)

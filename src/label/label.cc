@@ -1,0 +1,271 @@
+// LabelVideo: decode once, keyframes and their masks into a work folder,
+// COLMAP's sequential reconstruction, the largest model's rotations, and
+// slerp across short gaps between registered keyframes.
+#include "wristcompass/label.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "label/colmap_runner.h"
+
+namespace wc {
+namespace fs = std::filesystem;
+namespace {
+
+bool Fail(const std::string& message, std::string* error) {
+  *error = message;
+  return false;
+}
+
+// The hand's landmarks and its forearm (from the wrist away from the middle
+// finger's knuckle, three hand lengths), filled and dilated.
+void MaskHand(const HandObservation& hand, cv::Mat* mask) {
+  std::vector<cv::Point> points, hull;
+  for (const Eigen::Vector2d& p : hand.image)
+    points.emplace_back(cvRound(p.x()), cvRound(p.y()));
+  cv::convexHull(points, hull);
+  const Eigen::Vector2d wrist = hand.image[0], knuckle = hand.image[9];
+  const double length = (knuckle - wrist).norm();
+  const double width = (hand.image[5] - hand.image[17]).norm();
+  const int margin = std::max(4, cvRound(0.35 * std::max(length, width)));
+  cv::Mat one = cv::Mat::zeros(mask->size(), CV_8U);
+  cv::fillConvexPoly(one, hull, 255);
+  if (length > 1) {
+    const Eigen::Vector2d elbow = wrist + 3.0 * (wrist - knuckle);
+    cv::line(one, cv::Point(cvRound(wrist.x()), cvRound(wrist.y())),
+             cv::Point(cvRound(elbow.x()), cvRound(elbow.y())), 255,
+             std::max(2, cvRound(1.2 * std::max(width, 0.6 * length))));
+  }
+  cv::dilate(one, one, cv::getStructuringElement(cv::MORPH_ELLIPSE,
+                                                 cv::Size(2 * margin + 1, 2 * margin + 1)));
+  mask->setTo(0, one);
+}
+
+// The mask every keyframe shares: overlays, the user's mask, and the circle
+// outside which a fitted lens does not hold.
+bool StaticMask(const LabelOptions& o, int width, int height, const Intrinsics& k,
+                cv::Mat* mask, std::string* error) {
+  *mask = cv::Mat(height, width, CV_8U, cv::Scalar(255));
+  if (o.mask_top > 0) (*mask)(cv::Rect(0, 0, width, std::min(o.mask_top, height))) = 0;
+  if (o.mask_bottom > 0) {
+    const int rows = std::min(o.mask_bottom, height);
+    (*mask)(cv::Rect(0, height - rows, width, rows)) = 0;
+  }
+  if (o.video.valid_radius_px > 0 && o.video.intrinsics_width > 0) {
+    const double r = o.video.valid_radius_px * width / o.video.intrinsics_width;
+    cv::Mat circle = cv::Mat::zeros(height, width, CV_8U);
+    cv::circle(circle, cv::Point(cvRound(k.cx), cvRound(k.cy)), cvRound(r), 255, -1);
+    mask->setTo(0, circle == 0);
+  }
+  if (!o.mask_image.empty()) {
+    const cv::Mat user = cv::imread(o.mask_image, cv::IMREAD_GRAYSCALE);
+    if (user.empty()) return Fail(o.mask_image + ": cannot read the mask image", error);
+    if (user.cols != width || user.rows != height)
+      return Fail(o.mask_image + ": the mask is " + std::to_string(user.cols) + "x" +
+                      std::to_string(user.rows) + ", the frames " + std::to_string(width) + "x" +
+                      std::to_string(height),
+                  error);
+    mask->setTo(0, user == 0);
+  }
+  return true;
+}
+
+struct Decoded {
+  std::vector<int64_t> index;   // every decoded frame
+  std::vector<double> time;
+  std::vector<int64_t> keyframes;
+  Intrinsics intrinsics;
+};
+
+// Writes every step-th frame to images/ (JPEG, quality 95) and its mask to
+// masks/<name>.png, tracking the hands on every frame.
+bool WriteKeyframes(const std::string& input, const LabelOptions& o, const std::string& dir,
+                    const LabelProgress& progress, Decoded* d, std::string* error) {
+  auto reader = FrameReader::Open(input, o.video.image_fps, error);
+  if (!reader) return false;
+  std::unique_ptr<HandTracker> tracker;
+  if (o.mask_hands && !(tracker = HandTracker::Create(o.video.tracker, error))) return false;
+  fs::create_directories(dir + "/images");
+  fs::create_directories(dir + "/masks");
+  cv::Mat base;
+  ImageView view;
+  int64_t index = 0;
+  double time = 0;
+  for (int64_t n = 0; reader->Next(&view, &index, &time); ++n) {
+    const std::string where = input + ": frame " + std::to_string(index) + ": ";
+    if (n == 0 && (!FrameIntrinsics(o.video, view.width, view.height, &d->intrinsics, error) ||
+                   !StaticMask(o, view.width, view.height, d->intrinsics, &base, error))) {
+      *error = where + *error;
+      return false;
+    }
+    if (view.width != base.cols || view.height != base.rows)
+      return Fail(where + "the frame size changed", error);
+    d->index.push_back(index);
+    d->time.push_back(time);
+    Frame frame;
+    if (tracker && !tracker->Process(view, d->intrinsics, &frame, error)) {
+      *error = where + *error;
+      return false;
+    }
+    if (progress && n % 30 == 0) progress("decoding", n);
+    if (n % o.step != 0) continue;
+    const cv::Mat image(view.height, view.width, CV_8UC3, const_cast<uint8_t*>(view.data),
+                        view.stride);
+    char name[32];
+    std::snprintf(name, sizeof(name), "%010lld.jpg", static_cast<long long>(index));
+    cv::Mat mask = base.clone();
+    if (tracker)
+      for (const HandObservation& hand : tracker->observations()) MaskHand(hand, &mask);
+    if (!cv::imwrite(dir + "/images/" + name, image, {cv::IMWRITE_JPEG_QUALITY, 95}) ||
+        !cv::imwrite(dir + "/masks/" + name + ".png", mask))
+      return Fail(dir + ": cannot write keyframe " + name, error);
+    d->keyframes.push_back(index);
+  }
+  if (d->index.empty()) return Fail(input + ": no frame could be decoded", error);
+  return true;
+}
+
+// The registered keyframes' rotations, and slerp between two of them at most
+// max_gap frames apart.
+void Interpolate(const Decoded& d, const label::ColmapModel& model, int max_gap,
+                 Sequence* out) {
+  const auto& key = model.cam_R_world;
+  for (size_t i = 0; i < d.index.size(); ++i) {
+    const int64_t f = d.index[i];
+    auto next = key.lower_bound(f);
+    if (next == key.end()) continue;
+    Mat3 cam_R_world;
+    if (next->first == f) {
+      cam_R_world = next->second;
+    } else {
+      if (next == key.begin()) continue;
+      const auto prev = std::prev(next);
+      if (next->first - prev->first > max_gap) continue;
+      const double t = static_cast<double>(f - prev->first) / (next->first - prev->first);
+      cam_R_world = Slerp(prev->second, next->second, t);
+    }
+    Frame frame;
+    frame.index = f;
+    frame.time = d.time[i];
+    frame.world_R_cam = cam_R_world.transpose();
+    out->frames.push_back(std::move(frame));
+  }
+}
+
+}  // namespace
+
+bool LabelOptions::IsValid(std::string* error) const {
+  if (step < 1) return Fail("--step must be at least 1", error);
+  if (mask_top < 0 || mask_bottom < 0) return Fail("--mask-top/--mask-bottom must be >= 0", error);
+  if (max_gap < 0) return Fail("--max-gap must be >= 0", error);
+  if (!(min_registered > 0 && min_registered <= 1))
+    return Fail("--min-registered must be in (0, 1]", error);
+  if (max_image_size < 64) return Fail("--max-image-size must be at least 64", error);
+  if (threads < 1) return Fail("--threads must be at least 1", error);
+  return true;
+}
+
+bool LabelVideo(const std::string& input, const LabelOptions& options,
+                const LabelProgress& progress, Sequence* out, LabelStats* stats,
+                std::string* error) {
+  const auto start = std::chrono::steady_clock::now();
+  *stats = LabelStats();
+  if (!options.IsValid(error)) return false;
+  std::string dir = options.workdir;
+  bool temporary = dir.empty();
+  if (temporary) {
+    std::string pattern = (fs::temp_directory_path() / "wristcompass-label-XXXXXX").string();
+    if (!mkdtemp(pattern.data())) return Fail("cannot create a temporary folder", error);
+    dir = pattern;
+  }
+  struct Cleanup {
+    std::string dir;
+    bool on;
+    ~Cleanup() {
+      std::error_code ec;
+      if (on) fs::remove_all(dir, ec);
+    }
+  } cleanup{dir, temporary};
+  std::error_code ec;
+  fs::remove_all(dir + "/images", ec);
+  fs::remove_all(dir + "/masks", ec);
+  Decoded d;
+  if (!WriteKeyframes(input, options, dir, progress, &d, error)) return false;
+  stats->frames = static_cast<int64_t>(d.index.size());
+  stats->keyframes = static_cast<int64_t>(d.keyframes.size());
+  if (stats->keyframes < 3)
+    return Fail(input + ": " + std::to_string(stats->keyframes) +
+                    " keyframes are too few for structure-from-motion (lower --step)",
+                error);
+  label::ColmapJob job;
+  job.colmap = options.colmap;
+  job.workdir = dir;
+  job.masks = true;
+  job.camera = label::ToColmapCamera(d.intrinsics, options.video.has_intrinsics);
+  job.threads = options.threads;
+  job.max_image_size = options.max_image_size;
+  const auto colmap_start = std::chrono::steady_clock::now();
+  std::vector<label::ColmapModel> models;
+  auto stage = [&](const std::string& s) { if (progress) progress(s, stats->frames); };
+  if (!label::RunSequentialSfm(job, stage, error) || !label::ReadColmapModels(job, &models, error)) {
+    *error = input + ": " + *error;
+    return false;
+  }
+  stats->colmap_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - colmap_start).count();
+  stats->models = static_cast<int>(models.size());
+  if (!models.empty()) {
+    stats->registered = static_cast<int64_t>(models[0].cam_R_world.size());
+    stats->points = models[0].points;
+    stats->mean_reprojection_px = models[0].mean_reprojection_px;
+  }
+  stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (stats->registered_fraction() < options.min_registered) {
+    char why[200];
+    std::snprintf(why, sizeof(why),
+                  ": only %lld of %lld keyframes registered in one model (%.0f%%, below "
+                  "--min-registered %.0f%%; --keep-workdir keeps COLMAP's log)",
+                  static_cast<long long>(stats->registered),
+                  static_cast<long long>(stats->keyframes), 100 * stats->registered_fraction(),
+                  100 * options.min_registered);
+    return Fail(input + why, error);
+  }
+  Sequence seq;
+  seq.video = VideoIdOf(input);
+  Interpolate(d, models[0], options.max_gap > 0 ? options.max_gap : 2 * options.step, &seq);
+  stats->labelled = static_cast<int64_t>(seq.frames.size());
+  *out = std::move(seq);
+  return true;
+}
+
+int64_t JoinGroundTruth(const Dataset& truth, Dataset* tracks, int* unmatched_videos) {
+  int64_t labelled = 0;
+  *unmatched_videos = 0;
+  for (Sequence& s : tracks->sequences)
+    for (Frame& f : s.frames) f.world_R_cam.reset();
+  for (const Sequence& t : truth.sequences) {
+    const int s = tracks->Find(t.video);
+    if (s < 0) {
+      ++*unmatched_videos;
+      continue;
+    }
+    std::map<int64_t, const Mat3*> by_index;
+    for (const Frame& f : t.frames)
+      if (f.world_R_cam) by_index[f.index] = &*f.world_R_cam;
+    for (Frame& f : tracks->sequences[s].frames) {
+      const auto it = by_index.find(f.index);
+      if (it == by_index.end()) continue;
+      f.world_R_cam = *it->second;
+      ++labelled;
+    }
+  }
+  return labelled;
+}
+
+}  // namespace wc

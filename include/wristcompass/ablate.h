@@ -32,6 +32,9 @@ struct AblationParams {
   // Videos added to every held-out-subject and zero-shot training set, never
   // evaluated (e.g. simulated videos beside real ones); null: none.
   const Dataset* extra_train = nullptr;
+  // Extra rows: the default GRU's (W=12, 4D) predictions through each of
+  // these output filters, on the same trainings.
+  std::vector<OutputOptions> outputs;
   bool progress = true;
 };
 AblationParams DefaultAblationParams();

@@ -32,6 +32,19 @@ bool ParseArch(const std::string& s, Arch* a);
 const char* TargetModeName(TargetMode t);  // "absolute", "relative"
 bool ParseTargetMode(const std::string& s, TargetMode* t);
 
+// What happens to a video's predicted rotations after the network, in this
+// order: Gaussian smoothing over time (offline centred, causal one-sided: the
+// past only), then shrinking each rotation's deviation from the video's mean
+// prediction (offline the whole video's chordal mean, causal the running
+// mean) to `gain` of its angle. gain 0 is the constant baseline's answer;
+// on a near-static head, where the wrists carry little signal, less jitter
+// is less error.
+struct OutputOptions {
+  double smoothing_s = 0;  // Gaussian sigma, seconds; 0: off
+  double gain = 1;         // in [0, 1]; 1: off
+  bool IsValid(std::string* error) const;
+};
+
 struct ModelConfig {
   Arch arch = Arch::kGru;
   FeatureOptions features;     // 4D by default; smoothing off
@@ -39,6 +52,7 @@ struct ModelConfig {
   int hidden = 128;
   int layers = 2;
   TargetMode target = TargetMode::kRelative;
+  OutputOptions output;        // saved with the model; Predict may override
   bool IsValid(std::string* error) const;
 };
 ModelConfig DefaultModelConfig();
@@ -80,7 +94,26 @@ struct PredictOptions {
   // 240 (8 s at 30 fps) was chosen on a validation simulation (taco preset,
   // seed 7) and checked on zero-shot epic; see the README.
   double prior_frames = 240;
+  // Replaces the model's own OutputOptions when set.
+  std::optional<OutputOptions> output;
 };
+
+// The causal form of OutputOptions, one prediction at a time: Predict(causal)
+// and OnlinePredictor both run their outputs through it.
+class CausalOutputFilter {
+ public:
+  explicit CausalOutputFilter(const OutputOptions& options) : options_(options) {}
+  Mat3 Push(double time, const Mat3& R);
+  void Reset();
+
+ private:
+  OutputOptions options_;
+  std::vector<std::pair<double, Mat3>> recent_;  // within 3 sigma of the last
+  Mat3 sum_ = Mat3::Zero();                      // of the smoothed outputs
+};
+// The offline form over one video's predictions (nullopt: no prediction).
+void FilterOutputs(const OutputOptions& options, const std::vector<double>& times,
+                   std::vector<std::optional<Mat3>>* rotations);
 
 class Model {
  public:

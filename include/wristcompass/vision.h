@@ -194,6 +194,7 @@ struct ExtractOptions {
   // A fitted lens holds within this radius of the principal point, in pixels
   // of intrinsics_width (CameraFit::radius_px); 0: everywhere.
   double valid_radius_px = 0;
+  CameraFit camera_fit;          // of the camera file's lens, when it was fitted
   double fov_deg = kDefaultHorizontalFovDeg;
   double image_fps = 30.0;       // for a folder of images
   std::string overlay;           // empty: none

@@ -28,6 +28,7 @@ struct Method {
   ModelConfig config;
   bool neural = true;
   bool fold_4d = false, fold_126d = false;  // rows of supplement A
+  int filtered_from = -1;  // >= 0: that method's predictions, output-filtered
 };
 
 std::vector<Method> Methods(const AblationParams& p, bool wrists_only,
@@ -62,6 +63,20 @@ std::vector<Method> Methods(const AblationParams& p, bool wrists_only,
     m.push_back(row);
   } else {
     notes->push_back("wrists-only data: the 126D rows (MLP, GRU 126D, supplement A) were skipped");
+  }
+  // The default GRU's predictions through each output filter (no training).
+  int base = -1;
+  for (size_t i = 0; i < m.size(); ++i)
+    if (m[i].fold_4d) base = static_cast<int>(i);
+  for (const OutputOptions& o : p.outputs) {
+    if (base < 0) break;
+    char name[96];
+    std::snprintf(name, sizeof name, "GRU W=12 (4D), output smoothing %.2g s, gain %.2g",
+                  o.smoothing_s, o.gain);
+    Method row{name, m[base].config, true};
+    row.config.output = o;
+    row.filtered_from = base;
+    m.push_back(row);
   }
   return m;
 }
@@ -141,6 +156,7 @@ bool RunAblation(const Dataset& data, const Dataset* test,
   for (size_t i = 0; i < all_seq.size(); ++i) all_seq[i] = static_cast<int>(i);
   for (int mi = 0; mi < static_cast<int>(methods.size()); ++mi) {
     const Method& m = methods[mi];
+    if (m.filtered_from >= 0) continue;  // made from another method's jobs below
     const int seeds = m.neural ? params.seeds : 1;
     for (int s = 0; s < seeds; ++s) {
       for (int f = 0; f < static_cast<int>(folds.size()); ++f) {
@@ -246,6 +262,23 @@ bool RunAblation(const Dataset& data, const Dataset* test,
       return false;
     }
   report->trainings = static_cast<int>(jobs.size());
+  // Output-filtered rows: copies of their base method's jobs, predictions filtered.
+  const size_t trained = jobs.size();
+  for (int mi = 0; mi < static_cast<int>(methods.size()); ++mi) {
+    if (methods[mi].filtered_from < 0) continue;
+    for (size_t k = 0; k < trained; ++k) {
+      if (jobs[k].method != methods[mi].filtered_from) continue;
+      Job j = jobs[k];
+      j.method = mi;
+      for (size_t e = 0; e < j.eval_sequences.size(); ++e) {
+        const Sequence& seq = j.eval_data->sequences[j.eval_sequences[e]];
+        std::vector<double> times;
+        for (const Frame& f : seq.frames) times.push_back(f.time);
+        FilterOutputs(methods[mi].config.output, times, &j.pred[e]);
+      }
+      jobs.push_back(std::move(j));
+    }
+  }
 
   // Aggregate rows: per method and protocol, per seed, one evaluation.
   for (const char* protocol : {kHeldOut, kZeroShot, kPaper}) {

@@ -55,6 +55,7 @@ bool ModelConfig::IsValid(std::string* error) const {
     *error = "hidden must be in 1..4096 and layers in 1..8";
     return false;
   }
+  if (!output.IsValid(error)) return false;
   return true;
 }
 
@@ -244,6 +245,15 @@ std::vector<std::optional<Mat3>> Model::Predict(const Sequence& seq,
     }
     if (spread_deg && K == 1) (*spread_deg)[vf.frames[i]] = 0.0;
     out[vf.frames[i]] = R;
+  }
+  const OutputOptions& post = options.output ? *options.output : impl_->config.output;
+  if (options.causal) {
+    CausalOutputFilter filter(post);
+    for (int f : vf.frames) out[f] = filter.Push(seq.frames[f].time, *out[f]);
+  } else {
+    std::vector<double> times(seq.frames.size());
+    for (size_t i = 0; i < times.size(); ++i) times[i] = seq.frames[i].time;
+    FilterOutputs(post, times, &out);
   }
   return out;
 }

@@ -53,7 +53,9 @@ nlohmann::json ConfigJson(const ModelConfig& c) {
           {"window", c.window},
           {"hidden", c.hidden},
           {"layers", c.layers},
-          {"target", TargetModeName(c.target)}};
+          {"target", TargetModeName(c.target)},
+          {"output_smoothing_s", c.output.smoothing_s},
+          {"output_gain", c.output.gain}};
 }
 
 bool ConfigFromJson(const nlohmann::json& j, ModelConfig* c, std::string* error) {
@@ -70,6 +72,9 @@ bool ConfigFromJson(const nlohmann::json& j, ModelConfig* c, std::string* error)
     c->window = j.at("window").get<int>();
     c->hidden = j.at("hidden").get<int>();
     c->layers = j.at("layers").get<int>();
+    // Absent in files from before output filtering: off.
+    c->output.smoothing_s = j.value("output_smoothing_s", 0.0);
+    c->output.gain = j.value("output_gain", 1.0);
   } catch (const std::exception& e) {
     *error = std::string("configuration: ") + e.what();
     return false;

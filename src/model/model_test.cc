@@ -207,6 +207,7 @@ TEST_F(TrainedModel, OnlinePredictorStreamsTheCausalPrediction) {
     PredictOptions options;
     options.causal = true;
     options.prior_frames = prior;
+    if (prior > 0) options.output = OutputOptions{0.2, 0.5};  // the causal filter too
     const auto batch = model_->Predict(seq, nullptr, options);
     std::string err;
     auto online = OnlinePredictor::Create(*model_, options, &err);
@@ -220,6 +221,54 @@ TEST_F(TrainedModel, OnlinePredictorStreamsTheCausalPrediction) {
       online->Reset();
     }
   }
+}
+
+TEST_F(TrainedModel, OutputFilterSmoothsShrinksAndTravelsWithTheModel) {
+  const Sequence& seq = data_->sequences[2];
+  const auto raw = model_->Predict(seq);
+  PredictOptions o;
+  o.output = OutputOptions{0, 0};  // gain 0: every frame is the video's mean
+  const auto flat = model_->Predict(seq, nullptr, o);
+  for (const auto& r : flat) EXPECT_LT(GeodesicDistanceDeg(*r, *flat[0]), 1e-6);
+  std::vector<Mat3> all;
+  for (const auto& r : raw) all.push_back(*r);
+  EXPECT_LT(GeodesicDistanceDeg(*flat[0], ChordalMean(all)), 1e-6);
+  // Half the gain halves every deviation from that mean.
+  o.output = OutputOptions{0, 0.5};
+  const auto half = model_->Predict(seq, nullptr, o);
+  for (size_t i = 0; i < raw.size(); i += 17)
+    EXPECT_NEAR(GeodesicDistanceDeg(*half[i], *flat[0]),
+                0.5 * GeodesicDistanceDeg(*raw[i], *flat[0]), 1e-6);
+  // Smoothing lowers the frame-to-frame change.
+  o.output = OutputOptions{0.3, 1};
+  const auto smooth = model_->Predict(seq, nullptr, o);
+  double step_raw = 0, step_smooth = 0;
+  for (size_t i = 1; i < raw.size(); ++i) {
+    step_raw += GeodesicDistanceDeg(*raw[i], *raw[i - 1]);
+    step_smooth += GeodesicDistanceDeg(*smooth[i], *smooth[i - 1]);
+  }
+  EXPECT_LT(step_smooth, 0.7 * step_raw);
+  // Trained into a model, it is what Predict does by default, and it is saved.
+  ModelConfig c;
+  c.output = OutputOptions{0, 0.5};
+  TrainParams p;
+  p.progress = false;
+  p.max_epochs = 1;
+  Model m, copy;
+  std::string err;
+  ASSERT_TRUE(Train(*data_, c, p, &m, nullptr, &err)) << err;
+  o.output = OutputOptions{0, 0.5};
+  const auto own = m.Predict(seq), forced = m.Predict(seq, nullptr, o);
+  o.output = OutputOptions{0, 1};
+  const auto unfiltered = m.Predict(seq, nullptr, o);
+  EXPECT_LT(GeodesicDistanceDeg(*own[5], *forced[5]), 1e-9);
+  EXPECT_GT(GeodesicDistanceDeg(*own[5], *unfiltered[5]), 1e-6);
+  const std::string path = ::testing::TempDir() + "/wc_model_output.wcm";
+  ASSERT_TRUE(m.Save(path, &err)) << err;
+  ASSERT_TRUE(Model::Load(path, &copy, &err)) << err;
+  EXPECT_DOUBLE_EQ(copy.config().output.gain, 0.5);
+  EXPECT_FALSE(OutputOptions({-1, 1}).IsValid(&err));
+  EXPECT_FALSE(OutputOptions({0, 1.5}).IsValid(&err));
 }
 
 TEST_F(TrainedModel, SaveLoadRoundTripGivesIdenticalPredictions) {

@@ -15,6 +15,7 @@ struct OnlinePredictor::State {
   Eigen::RowVectorXd sum;
   int64_t valid = 0;
   RowMatrixXf window, out;  // the GRU's one window and output, reused
+  std::optional<CausalOutputFilter> filter;
 };
 
 OnlinePredictor::OnlinePredictor() : state_(new State) {}
@@ -39,6 +40,7 @@ std::unique_ptr<OnlinePredictor> OnlinePredictor::Create(const Model& model,
   std::unique_ptr<OnlinePredictor> p(new OnlinePredictor);
   p->state_->model = &model;
   p->state_->options = options;
+  p->state_->filter.emplace(options.output ? *options.output : model.config().output);
   p->Reset();
   return p;
 }
@@ -48,6 +50,7 @@ void OnlinePredictor::Reset() {
   s.history.clear();
   s.sum = Eigen::RowVectorXd::Zero(FeatureDim(s.model->config().features.kind));
   s.valid = 0;
+  s.filter->Reset();
 }
 
 std::optional<Mat3> OnlinePredictor::Push(const Frame& frame) {
@@ -91,7 +94,7 @@ std::optional<Mat3> OnlinePredictor::Push(const Frame& frame) {
       members[m] = one[0];
     }
   }
-  return members.size() == 1 ? members[0] : ChordalMean(members);
+  return s.filter->Push(frame.time, members.size() == 1 ? members[0] : ChordalMean(members));
 }
 
 }  // namespace wc

@@ -19,9 +19,13 @@ bool FrameIntrinsics(const ExtractOptions& options, int width, int height, Intri
     return true;
   }
   if (options.intrinsics_width > 0 &&
-      (options.intrinsics_width != width || options.intrinsics_height != height))
-    return ScaleIntrinsics({options.intrinsics, options.intrinsics_width, options.intrinsics_height},
-                           width, height, out, error);
+      (options.intrinsics_width != width || options.intrinsics_height != height)) {
+    CameraCalibration camera;
+    camera.intrinsics = options.intrinsics;
+    camera.width = options.intrinsics_width;
+    camera.height = options.intrinsics_height;
+    return ScaleIntrinsics(camera, width, height, out, error);
+  }
   return true;
 }
 
@@ -32,6 +36,7 @@ bool UseCameraFile(const std::string& path, ExtractOptions* options, std::string
   options->intrinsics_width = camera.width;
   options->intrinsics_height = camera.height;
   options->valid_radius_px = camera.fit.radius_px;
+  options->camera_fit = camera.fit;
   options->has_intrinsics = true;
   return true;
 }

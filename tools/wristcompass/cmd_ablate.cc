@@ -13,6 +13,7 @@ struct Opts {
   int seeds = 5, folds = 5, epochs = -1, patience = -1, jobs = 0;
   uint64_t seed = 0;
   std::vector<int> windows = {32, 16, 12};
+  std::vector<std::string> outputs;
   bool no_paper = false;
 };
 
@@ -24,6 +25,10 @@ std::function<int()> Setup(CLI::App* app) {
   app->add_option("--extra-train", o->extra,
                   "sequence CSV added to every held-out-subject and zero-shot training set, never "
                   "evaluated (e.g. simulated videos beside real ones)");
+  app->add_option("--outputs", o->outputs,
+                  "also the default GRU through output filters SMOOTHING_S:GAIN, e.g. "
+                  "0.2:1,0:0.5 (rows made from the same trainings)")
+      ->delimiter(',');
   app->add_option("--seeds", o->seeds, "seeds per neural row")->capture_default_str();
   app->add_option("--folds", o->folds, "held-out-subject folds (0 = none)")->capture_default_str();
   app->add_option("--windows", o->windows, "GRU windows to compare, e.g. 32,16,12")
@@ -49,6 +54,15 @@ std::function<int()> Setup(CLI::App* app) {
     p.seed = o->seed;
     p.paper_protocol = !o->no_paper;
     if (!o->extra.empty()) p.extra_train = &extra;
+    for (const std::string& text : o->outputs) {
+      OutputOptions out;
+      char tail = 0;
+      if (std::sscanf(text.c_str(), "%lf:%lf%c", &out.smoothing_s, &out.gain, &tail) != 2 ||
+          !out.IsValid(&err))
+        return Fail("ablate", "--outputs: '" + text + "' is not SMOOTHING_S:GAIN" +
+                                  (err.empty() ? "" : " (" + err + ")"));
+      p.outputs.push_back(out);
+    }
     if (o->epochs > 0) p.train.max_epochs = o->epochs;
     if (o->patience > 0) p.train.patience = o->patience;
     AblationReport r;

@@ -1,4 +1,5 @@
 // wristcompass predict: run a model over a sequence CSV.
+#include <cmath>
 #include <cstdio>
 
 #include "command.h"
@@ -13,6 +14,7 @@ struct Opts {
   std::string model, data, out, format = "csv";
   bool causal = false;
   double prior_frames = PredictOptions().prior_frames;
+  double output_smoothing = std::nan(""), output_gain = std::nan("");  // NaN: not given
 };
 
 std::function<int()> Setup(CLI::App* app) {
@@ -35,6 +37,9 @@ std::function<int()> Setup(CLI::App* app) {
                   "with --causal: start the running mean from this many frames of the "
                   "training mean")
       ->capture_default_str();
+  app->add_option("--output-smoothing", o->output_smoothing,
+                  "override the model's output smoothing (sigma, seconds)");
+  app->add_option("--output-gain", o->output_gain, "override the model's output gain");
   return [o]() {
     std::string err;
     if (o->format != "csv" && o->format != "tum")
@@ -65,6 +70,13 @@ std::function<int()> Setup(CLI::App* app) {
     PredictOptions options;
     options.causal = o->causal;
     options.prior_frames = o->prior_frames;
+    if (!std::isnan(o->output_smoothing) || !std::isnan(o->output_gain)) {
+      OutputOptions out = model.config().output;
+      if (!std::isnan(o->output_smoothing)) out.smoothing_s = o->output_smoothing;
+      if (!std::isnan(o->output_gain)) out.gain = o->output_gain;
+      if (!out.IsValid(&err)) return Fail("predict", "--output-smoothing/--output-gain: " + err);
+      options.output = out;
+    }
     if (!(o->prior_frames >= 0)) return Fail("predict", "--prior-frames must be >= 0");
     Dataset pred = PredictDataset(model, data, ens ? &spread : nullptr, options);
     size_t n = 0;

@@ -12,7 +12,7 @@ struct Opts {
   std::string out, arch = "gru", features = "4d", target = "relative";
   int window = 12, epochs = -1, ensemble = 1, threads = 0, patience = -1, batch = -1;
   uint64_t seed = 0;
-  double lr = -1;
+  double lr = -1, output_smoothing = 0, output_gain = 1;
   bool smooth = false;
 };
 
@@ -36,8 +36,17 @@ std::function<int()> Setup(CLI::App* app) {
   app->add_option("--seed", o->seed, "random seed")->capture_default_str();
   app->add_option("--ensemble", o->ensemble, "train K members (seeds seed..seed+K-1)")->capture_default_str();
   app->add_option("--threads", o->threads, "threads (0 = all cores)")->capture_default_str();
+  app->add_option("--output-smoothing", o->output_smoothing,
+                  "Gaussian smoothing of the predicted rotations over time, sigma in seconds "
+                  "(stored with the model)")
+      ->capture_default_str();
+  app->add_option("--output-gain", o->output_gain,
+                  "keep this fraction of each prediction's turn from the video's mean (stored "
+                  "with the model; 1 = all)")
+      ->capture_default_str();
   app->add_flag("--smooth", o->smooth, "Kalman-RTS smoothing of the keypoints before features");
   return [o]() {
+    std::string err;
     ModelConfig c = DefaultModelConfig();
     TrainParams p = DefaultTrainParams();
     if (!ParseArch(o->arch, &c.arch)) return Fail("train", "unknown --arch '" + o->arch + "'");
@@ -47,6 +56,8 @@ std::function<int()> Setup(CLI::App* app) {
       return Fail("train", "unknown --target '" + o->target + "'");
     c.window = c.arch == Arch::kGru ? o->window : 1;
     c.features.smooth = o->smooth;
+    c.output = {o->output_smoothing, o->output_gain};
+    if (!c.output.IsValid(&err)) return Fail("train", "--output-smoothing/--output-gain: " + err);
     if (o->epochs > 0) p.max_epochs = o->epochs;
     if (o->patience > 0) p.patience = o->patience;
     if (o->batch > 0) p.batch_size = o->batch;
@@ -54,7 +65,6 @@ std::function<int()> Setup(CLI::App* app) {
     p.seed = o->seed;
     p.ensemble = o->ensemble;
     p.threads = o->threads;
-    std::string err;
     Dataset data;
     for (const std::string& path : o->data) {
       Dataset one;

@@ -67,6 +67,13 @@ bool ToExtractOptions(const VideoOptions& o, const std::string& hand_model_flag,
     return false;
   }
   if (!o.camera.empty() && !UseCameraFile(o.camera, out, error)) return false;
+  const CameraFit& fit = out->camera_fit;
+  if (fit.radius_px > 0 && !o.quiet)
+    std::fprintf(stderr,
+                 "%s: lens fitted by OpenCV's fisheye model: %.2f px RMS, %.2f px worst within "
+                 "%.0f px of the centre (%.0f deg), at the calibration's %dx%d\n",
+                 o.camera.c_str(), fit.rms_px, fit.max_px, fit.radius_px, fit.max_theta_deg,
+                 out->intrinsics_width, out->intrinsics_height);
   if (!o.intrinsics.empty()) {
     if (!ParseIntrinsics(o.intrinsics, &out->intrinsics, error)) return false;
     out->has_intrinsics = true;

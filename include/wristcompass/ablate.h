@@ -35,6 +35,8 @@ struct AblationParams {
   // Extra rows: the default GRU's (W=12, 4D) predictions through each of
   // these output filters, on the same trainings.
   std::vector<OutputOptions> outputs;
+  // Adds a row fine-tuned from this model (e.g. one trained on simulation).
+  const Model* init = nullptr;
   bool progress = true;
 };
 AblationParams DefaultAblationParams();

@@ -32,6 +32,8 @@ bool ParseArch(const std::string& s, Arch* a);
 const char* TargetModeName(TargetMode t);  // "absolute", "relative"
 bool ParseTargetMode(const std::string& s, TargetMode* t);
 
+class Model;
+
 // What happens to a video's predicted rotations after the network, in this
 // order: Gaussian smoothing over time (offline centred, causal one-sided: the
 // past only), then shrinking each rotation's deviation from the video's mean
@@ -67,6 +69,10 @@ struct TrainParams {
   int ensemble = 1;             // K members trained with seeds seed..seed+K-1
   int threads = 0;              // GRU gradient threads; 0 = all cores
   bool progress = true;         // one line per epoch on stderr
+  // Fine-tuning: start every member from this model's first member and
+  // normalise with its feature statistics. Its arch, features, window, size
+  // and target must be the configuration's. Null: fresh weights.
+  const Model* init = nullptr;
 };
 TrainParams DefaultTrainParams();
 

@@ -29,6 +29,7 @@ struct Method {
   bool neural = true;
   bool fold_4d = false, fold_126d = false;  // rows of supplement A
   int filtered_from = -1;  // >= 0: that method's predictions, output-filtered
+  bool fine_tune = false;  // trained from AblationParams::init
 };
 
 std::vector<Method> Methods(const AblationParams& p, bool wrists_only,
@@ -63,6 +64,11 @@ std::vector<Method> Methods(const AblationParams& p, bool wrists_only,
     m.push_back(row);
   } else {
     notes->push_back("wrists-only data: the 126D rows (MLP, GRU 126D, supplement A) were skipped");
+  }
+  if (p.init) {
+    Method row{"fine-tuned from the initial model", p.init->config(), true};
+    row.fine_tune = true;
+    m.push_back(row);
   }
   // The default GRU's predictions through each output filter (no training).
   int base = -1;
@@ -225,6 +231,7 @@ bool RunAblation(const Dataset& data, const Dataset* test,
       tp.threads = 1;
       tp.progress = false;
       tp.ensemble = 1;
+      tp.init = m.fine_tune ? params.init : nullptr;
       Model model;
       TrainSummary summary;
       bool ok;

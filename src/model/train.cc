@@ -26,8 +26,8 @@ struct Prepared {
   FeatureStats stats;
 };
 
-bool Prepare(const Dataset& data, const ModelConfig& config, Prepared* p,
-             std::string* error) {
+bool Prepare(const Dataset& data, const ModelConfig& config, const FeatureStats* stats,
+             Prepared* p, std::string* error) {
   const size_t S = data.sequences.size();
   p->raw.resize(S);
   p->row_of_frame.resize(S);
@@ -40,7 +40,7 @@ bool Prepare(const Dataset& data, const ModelConfig& config, Prepared* p,
     for (size_t r = 0; r < p->raw[s].frames.size(); ++r)
       p->row_of_frame[s][p->raw[s].frames[r]] = static_cast<int>(r);
   }
-  p->stats = ComputeFeatureStats(p->raw);
+  p->stats = stats ? *stats : ComputeFeatureStats(p->raw);
   if (!p->stats.IsValid(error)) return false;
   for (size_t s = 0; s < S; ++s) {
     const Sequence& seq = data.sequences[s];
@@ -91,6 +91,10 @@ Member TrainNet(const ModelConfig& config, const WindowSet& tr, const WindowSet&
                 const TrainParams& params, uint64_t seed, int member, int members,
                 TrainSummary* summary) {
   WindowTrainer trainer(config, params, seed);
+  if (params.init) {  // checked compatible by TrainOnSplit
+    std::string unused;
+    trainer.Import(params.init->impl()->members[0], &unused);
+  }
   Member best = trainer.Export();
   double best_val = 1e9;
   int best_epoch = 0, epochs = 0;
@@ -152,6 +156,27 @@ Member ConstantMember(const WindowSet& tr) {
   return m;
 }
 
+// A model to fine-tune from must have the configuration being trained, and
+// trained weights (a network, not a baseline).
+bool InitFits(const Model& init, const ModelConfig& c, std::string* error) {
+  const ModelConfig& i = init.config();
+  if (!init.impl() || init.impl()->members.empty() ||
+      (i.arch != Arch::kGru && i.arch != Arch::kMlp)) {
+    *error = "the initial model must be a trained gru or mlp";
+    return false;
+  }
+  if (i.arch != c.arch || i.features.kind != c.features.kind || i.window != c.window ||
+      i.hidden != c.hidden || i.layers != c.layers || i.target != c.target ||
+      i.features.smooth != c.features.smooth) {
+    *error = std::string("the initial model is ") + ArchName(i.arch) + " " +
+             FeatureName(i.features.kind) + " W=" + std::to_string(i.window) + " " +
+             TargetModeName(i.target) + "; fine-tuning keeps its configuration";
+    return false;
+  }
+  WindowTrainer probe(c, TrainParams(), 0);
+  return probe.Import(init.impl()->members[0], error);
+}
+
 }  // namespace
 
 bool TrainOnSplit(const Dataset& data, const std::vector<FrameRef>& train,
@@ -172,8 +197,10 @@ bool TrainOnSplit(const Dataset& data, const std::vector<FrameRef>& train,
   }
   const auto t0 = std::chrono::steady_clock::now();
   PinLibraryThreads();
+  if (params.init && !InitFits(*params.init, config, error)) return false;
   Prepared p;
-  if (!Prepare(data, config, &p, error)) return false;
+  if (!Prepare(data, config, params.init ? &params.init->stats() : nullptr, &p, error))
+    return false;
   const int W = config.window;
   const int D = FeatureDim(config.features.kind);
   const WindowSet tr = Gather(data, p, train, W);

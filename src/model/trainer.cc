@@ -176,4 +176,18 @@ std::vector<double> WindowTrainer::Errors(const float* x, const float* y, size_t
 
 Member WindowTrainer::Export() const { return ExportMember(*impl_->net); }
 
+bool WindowTrainer::Import(const Member& member, std::string* error) {
+  torch::NoGradGuard guard;
+  for (auto& p : impl_->net->named_parameters()) {
+    const NamedTensor* t = member.Find(p.key());
+    if (!t || t->numel() != p.value().numel()) {
+      *error = "the initial model has no tensor " + p.key() + " of " +
+               std::to_string(p.value().numel()) + " values";
+      return false;
+    }
+    std::copy(t->data.begin(), t->data.end(), p.value().data_ptr<float>());
+  }
+  return true;
+}
+
 }  // namespace wc

@@ -29,6 +29,9 @@ class WindowTrainer {
   // Geodesic errors (radians) of the current weights on n windows.
   std::vector<double> Errors(const float* x, const float* y, size_t n);
   Member Export() const;
+  // Sets the network's weights to a member's of the same configuration (to
+  // fine-tune); false naming the first tensor missing or of another size.
+  bool Import(const Member& member, std::string* error);
   // True when the hand-written GRU gradient is used (false: libtorch autograd).
   bool fast_path() const;
 

@@ -9,7 +9,7 @@ namespace wc::cli {
 namespace {
 
 struct Opts {
-  std::string data, test, json, extra;
+  std::string data, test, json, extra, init;
   int seeds = 5, folds = 5, epochs = -1, patience = -1, jobs = 0;
   uint64_t seed = 0;
   std::vector<int> windows = {32, 16, 12};
@@ -25,6 +25,8 @@ std::function<int()> Setup(CLI::App* app) {
   app->add_option("--extra-train", o->extra,
                   "sequence CSV added to every held-out-subject and zero-shot training set, never "
                   "evaluated (e.g. simulated videos beside real ones)");
+  app->add_option("--init", o->init,
+                  "add a row fine-tuned from this model (its configuration) in every training");
   app->add_option("--outputs", o->outputs,
                   "also the default GRU through output filters SMOOTHING_S:GAIN, e.g. "
                   "0.2:1,0:0.5 (rows made from the same trainings)")
@@ -54,6 +56,11 @@ std::function<int()> Setup(CLI::App* app) {
     p.seed = o->seed;
     p.paper_protocol = !o->no_paper;
     if (!o->extra.empty()) p.extra_train = &extra;
+    Model init;
+    if (!o->init.empty()) {
+      if (!Model::Load(o->init, &init, &err)) return Fail("ablate", err);
+      p.init = &init;
+    }
     for (const std::string& text : o->outputs) {
       OutputOptions out;
       char tail = 0;

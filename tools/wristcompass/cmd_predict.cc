@@ -22,7 +22,9 @@ std::function<int()> Setup(CLI::App* app) {
   app->description("Predict world_R_cam for every frame with both wrists");
   app->add_option("inputs", o->positional,
                   "[MODEL] DATA: a model file from `wristcompass train` (default: --model, else "
-                  "the shipped default " + DefaultModelPath() + ") and the sequence CSV (wrist tracks)")
+                  "the shipped default " + DefaultModelPath() +
+                      ", trained on 98 real HOT3D Aria clips; see models/README.md) and the "
+                      "sequence CSV (wrist tracks)")
       ->required()
       ->expected(1, 2);
   app->add_option("--model", o->model, "model file (instead of the first positional)");

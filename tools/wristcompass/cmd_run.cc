@@ -47,7 +47,7 @@ std::function<int()> Setup(CLI::App* app) {
   AddVideoOptions(app, "--hand-model", false, &o->video_options);
   app->add_option("--model", o->model,
                   "model file from `wristcompass train` (default: the shipped " +
-                      DefaultModelPath() + ", trained on real Aria footage)");
+                      DefaultModelPath() + ", trained on 98 real HOT3D Aria clips; see models/README.md)");
   app->add_option("-o,--output", o->output, "output rotations")->required();
   app->add_option("--format", o->format,
                   "csv (video,frame,time,qw,qx,qy,qz) or tum (timestamp tx ty tz qx qy qz qw)")

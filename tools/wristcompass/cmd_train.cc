@@ -9,7 +9,7 @@ namespace {
 
 struct Opts {
   std::vector<std::string> data;
-  std::string out, arch = "gru", features = "4d", target = "relative";
+  std::string out, init, arch = "gru", features = "4d", target = "relative";
   int window = 12, epochs = -1, ensemble = 1, threads = 0, patience = -1, batch = -1;
   uint64_t seed = 0;
   double lr = -1, output_smoothing = 0, output_gain = 1;
@@ -45,7 +45,10 @@ std::function<int()> Setup(CLI::App* app) {
                   "with the model; 1 = all)")
       ->capture_default_str();
   app->add_flag("--smooth", o->smooth, "Kalman-RTS smoothing of the keypoints before features");
-  return [o]() {
+  app->add_option("--init", o->init,
+                  "fine-tune: start from this model's weights and feature statistics, keeping its "
+                  "arch, features, window and target");
+  return [o, app]() {
     std::string err;
     ModelConfig c = DefaultModelConfig();
     TrainParams p = DefaultTrainParams();
@@ -56,6 +59,16 @@ std::function<int()> Setup(CLI::App* app) {
       return Fail("train", "unknown --target '" + o->target + "'");
     c.window = c.arch == Arch::kGru ? o->window : 1;
     c.features.smooth = o->smooth;
+    Model init;
+    if (!o->init.empty()) {
+      for (const char* flag : {"--arch", "--features", "--target", "--window", "--smooth"})
+        if (app->count(flag) > 0)
+          return Fail("train", std::string(flag) + " cannot apply with --init: fine-tuning keeps "
+                                                   "the initial model's configuration");
+      if (!Model::Load(o->init, &init, &err)) return Fail("train", err);
+      c = init.config();  // the output filter is this training's (below)
+      p.init = &init;
+    }
     c.output = {o->output_smoothing, o->output_gain};
     if (!c.output.IsValid(&err)) return Fail("train", "--output-smoothing/--output-gain: " + err);
     if (o->epochs > 0) p.max_epochs = o->epochs;

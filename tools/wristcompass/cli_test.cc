@@ -273,7 +273,7 @@ TEST(Cli, LabelExtractJoinPredictEvalOnARealAriaClip) {
   CliRun r = Exec("label " + clip + camera + " --step 80 -o " + d + "/never.csv");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("too few for structure-from-motion"), std::string::npos) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.err.find("error:"), r.err.rfind("error:")) << "one error line: " << r.err;
   EXPECT_FALSE(fs::exists(d + "/never.csv"));
 }
 

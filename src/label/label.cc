@@ -214,7 +214,7 @@ bool LabelVideo(const std::string& input, const LabelOptions& options,
   std::vector<label::ColmapModel> models;
   auto stage = [&](const std::string& s) { if (progress) progress(s, stats->frames); };
   if (!label::RunSequentialSfm(job, stage, error) || !label::ReadColmapModels(job, &models, error)) {
-    *error = input + ": " + *error;
+    *error = input + ": " + *error + (temporary ? "; --keep-workdir DIR keeps the log" : "");
     return false;
   }
   stats->colmap_seconds =

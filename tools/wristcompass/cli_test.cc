@@ -246,13 +246,13 @@ TEST(Cli, LabelExtractJoinPredictEvalOnARealAriaClip) {
   const std::string d = Dir() + "/real";
   fs::create_directories(d);
   const std::string camera = " --camera " + calib;
-  CliRun l = Exec("label " + clip + camera + " --mask-top 16 --mask-bottom 10 --step 10 --json " +
+  CliRun l = Exec("label " + clip + camera + " --mask-top 16 --mask-bottom 10 --threads 1 --json " +
                   d + "/label.json -o " + d + "/truth.csv");
   ASSERT_EQ(l.code, 0) << l.err;
-  EXPECT_NE(l.err.find("of 15 keyframes registered"), std::string::npos) << l.err;
+  EXPECT_NE(l.err.find("of 30 keyframes registered"), std::string::npos) << l.err;
   std::ifstream lj(d + "/label.json");
   const auto stats = nlohmann::json::parse(lj);
-  EXPECT_EQ(stats[0]["keyframes"], 15);
+  EXPECT_EQ(stats[0]["keyframes"], 30);  // the default --step 5
   EXPECT_GE(stats[0]["registered_fraction"].get<double>(), 0.9);
   EXPECT_GE(stats[0]["labelled"].get<int>(), 140);
   EXPECT_LT(stats[0]["mean_reprojection_px"].get<double>(), 1.5);

@@ -54,14 +54,7 @@ std::function<int()> Setup(CLI::App* app) {
     if (n > 1 && (!o->overlay.empty() || !o->video.empty()))
       return Fail("extract", "--overlay and --video take a single input");
     if (o->jobs < 1) return Fail("extract", "--jobs must be at least 1");
-    // One video id per input, checked before any work.
-    std::map<std::string, std::string> ids;
-    for (const std::string& in : inputs) {
-      const auto [it, fresh] = ids.emplace(VideoIdOf(in), in);
-      if (!fresh)
-        return Fail("extract", in + " and " + it->second + " both give the video id '" +
-                                   it->first + "'; rename one");
-    }
+    if (!CheckUniqueVideoIds(inputs, &error)) return Fail("extract", error);
     options.overlay = o->overlay;
     const int jobs = static_cast<int>(std::min<size_t>(o->jobs, n));
     if (jobs > 1) options.tracker.threads = 1;

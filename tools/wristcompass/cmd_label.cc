@@ -89,13 +89,7 @@ int Run(Opts& o) {
   base.threads = std::max(1, o.video.threads / jobs);
   if (jobs > 1) base.video.tracker.threads = 1;
   if (!base.IsValid(&error)) return Fail("label", error);
-  std::map<std::string, std::string> ids;
-  for (const std::string& in : inputs) {
-    const auto [it, fresh] = ids.emplace(VideoIdOf(in), in);
-    if (!fresh)
-      return Fail("label", in + " and " + it->second + " both give the video id '" + it->first +
-                               "'; rename one");
-  }
+  if (!CheckUniqueVideoIds(inputs, &error)) return Fail("label", error);
   std::vector<Result> results(n);
   std::atomic<size_t> next{0};
   std::mutex print;

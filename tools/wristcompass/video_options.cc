@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <thread>
 
 namespace wc::cli {
@@ -87,6 +88,18 @@ bool ToExtractOptions(const VideoOptions& o, const std::string& hand_model_flag,
   out->tracker.model_dir = o.models_dir;
   out->tracker.tracking = !o.no_tracking;
   out->tracker.mirrored = o.mirrored;
+  return true;
+}
+
+bool CheckUniqueVideoIds(const std::vector<std::string>& inputs, std::string* error) {
+  std::map<std::string, std::string> ids;
+  for (const std::string& in : inputs) {
+    const auto [it, fresh] = ids.emplace(VideoIdOf(in), in);
+    if (!fresh) {
+      *error = in + " and " + it->second + " both give the video id '" + it->first + "'; rename one";
+      return false;
+    }
+  }
   return true;
 }
 

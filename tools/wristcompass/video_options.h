@@ -33,6 +33,10 @@ void AddVideoOptions(CLI::App* app, const std::string& hand_model_flag, bool man
 bool ToExtractOptions(const VideoOptions& o, const std::string& hand_model_flag,
                       ExtractOptions* out, std::string* error);
 
+// False naming two inputs that give one video id (VideoIdOf), checked before
+// any work so that one output CSV has one video per input.
+bool CheckUniqueVideoIds(const std::vector<std::string>& inputs, std::string* error);
+
 // "<cmd>: frame N/TOTAL (P%), F fps": every half second on a terminal
 // (rewritten in place), every ten seconds otherwise; nothing when quiet.
 class VideoProgress {

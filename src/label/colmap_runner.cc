@@ -135,6 +135,11 @@ ColmapCamera ToColmapCamera(const Intrinsics& k, bool known) {
   return c;
 }
 
+// COLMAP's RANSAC and sampling seed. Two runs of the mapper on one database
+// with one thread gave identical poses; the whole pipeline (extraction,
+// matching, mapping) still differs between runs by a fraction of a degree.
+const char* const kSeed = "1";
+
 bool RunSequentialSfm(const ColmapJob& job, const std::function<void(const std::string&)>& stage,
                       std::string* error) {
   const std::string dir = job.workdir, db = dir + "/db.db", log = dir + "/colmap.log";
@@ -144,7 +149,7 @@ bool RunSequentialSfm(const ColmapJob& job, const std::function<void(const std::
   fs::remove_all(dir + "/sparse", ec);
   fs::create_directories(dir + "/sparse", ec);
   std::vector<std::string> extract = {
-      job.colmap, "feature_extractor", "--database_path", db, "--image_path", dir + "/images",
+      job.colmap, "feature_extractor", "--random_seed", kSeed, "--database_path", db, "--image_path", dir + "/images",
       "--ImageReader.single_camera", "1", "--ImageReader.camera_model", job.camera.model,
       "--SiftExtraction.use_gpu", "0", "--SiftExtraction.num_threads", threads,
       "--SiftExtraction.max_image_size", std::to_string(job.max_image_size)};
@@ -159,7 +164,7 @@ bool RunSequentialSfm(const ColmapJob& job, const std::function<void(const std::
   if (stage) stage("features");
   if (!RunLogged(extract, log, "colmap feature_extractor", error)) return false;
   if (stage) stage("matching");
-  if (!RunLogged({job.colmap, "sequential_matcher", "--database_path", db,
+  if (!RunLogged({job.colmap, "sequential_matcher", "--random_seed", kSeed, "--database_path", db,
                   "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads", threads,
                   "--SequentialMatching.overlap", std::to_string(job.overlap)},
                  log, "colmap sequential_matcher", error))
@@ -175,7 +180,8 @@ bool RunSequentialSfm(const ColmapJob& job, const std::function<void(const std::
   // rotations 0.45 deg apart (median).
   // COLMAP's mapper exits 1 when it builds no model at all; that is a video
   // with nothing to register, which the caller reports as such.
-  const bool mapped = RunLogged({job.colmap, "mapper", "--database_path", db, "--image_path",
+  const bool mapped = RunLogged({job.colmap, "mapper", "--random_seed", kSeed, "--database_path",
+                                 db, "--image_path",
                     dir + "/images", "--output_path", dir + "/sparse", "--Mapper.num_threads",
                     threads, "--Mapper.ba_refine_focal_length", refine,
                     "--Mapper.ba_refine_principal_point", "0", "--Mapper.ba_refine_extra_params",

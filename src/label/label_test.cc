@@ -86,7 +86,7 @@ TEST(LabelVideo, RealAriaClipRegistersAndAgreesWithTheHomographyRotation) {
   options.mask_top = 16;
   options.mask_bottom = 10;
   options.mask_hands = false;  // the models may be absent; the hands are RANSAC outliers
-  options.threads = 1;  // COLMAP single-threaded with its fixed seed: repeatable
+  options.threads = 1;
   Sequence seq;
   LabelStats stats;
   ASSERT_TRUE(LabelVideo(clip, options, nullptr, &seq, &stats, &error)) << error;

@@ -226,6 +226,13 @@ using ExtractProgress = std::function<void(const ExtractStats&, int64_t frame_co
 // extension, a folder's own name ("video" when there is none).
 std::string VideoIdOf(const std::string& input);
 
+// Called after each frame's hands are found: the decoded frame (valid during
+// the call), its intrinsics, the frame as it goes into the Sequence, and the
+// hands found. Returning false stops ExtractSequence with `error`.
+using FrameObserver =
+    std::function<bool(const ImageView& image, const Intrinsics& intrinsics, const Frame& frame,
+                       const std::vector<HandObservation>& hands, std::string* error)>;
+
 // Video (or image folder) -> one Sequence with both hands' joints per frame
 // (absent hands not present), id = the input's base name. Bad frames are
 // skipped and counted; a video that cannot be opened or a missing model is
@@ -233,6 +240,11 @@ std::string VideoIdOf(const std::string& input);
 bool ExtractSequence(const std::string& input, const ExtractOptions& options,
                      const ExtractProgress& progress, Sequence* out, ExtractStats* stats,
                      std::string* error);
+// The same, with `observer` seeing every frame (e.g. VisualRotation, which then
+// shares the decoding and the hands).
+bool ExtractSequence(const std::string& input, const ExtractOptions& options,
+                     const ExtractProgress& progress, const FrameObserver& observer,
+                     Sequence* out, ExtractStats* stats, std::string* error);
 
 // 3D lifting of one hand: the rigid pose (R, t) of the metric `world` hand
 // that best projects onto `image` (pixels of the distorted frame) with

@@ -13,6 +13,7 @@
 #include <filesystem>
 
 #include "label/colmap_runner.h"
+#include "vision/hand_mask.h"
 
 namespace wc {
 namespace fs = std::filesystem;
@@ -21,30 +22,6 @@ namespace {
 bool Fail(const std::string& message, std::string* error) {
   *error = message;
   return false;
-}
-
-// The hand's landmarks and its forearm (from the wrist away from the middle
-// finger's knuckle, three hand lengths), filled and dilated.
-void MaskHand(const HandObservation& hand, cv::Mat* mask) {
-  std::vector<cv::Point> points, hull;
-  for (const Eigen::Vector2d& p : hand.image)
-    points.emplace_back(cvRound(p.x()), cvRound(p.y()));
-  cv::convexHull(points, hull);
-  const Eigen::Vector2d wrist = hand.image[0], knuckle = hand.image[9];
-  const double length = (knuckle - wrist).norm();
-  const double width = (hand.image[5] - hand.image[17]).norm();
-  const int margin = std::max(4, cvRound(0.35 * std::max(length, width)));
-  cv::Mat one = cv::Mat::zeros(mask->size(), CV_8U);
-  cv::fillConvexPoly(one, hull, 255);
-  if (length > 1) {
-    const Eigen::Vector2d elbow = wrist + 3.0 * (wrist - knuckle);
-    cv::line(one, cv::Point(cvRound(wrist.x()), cvRound(wrist.y())),
-             cv::Point(cvRound(elbow.x()), cvRound(elbow.y())), 255,
-             std::max(2, cvRound(1.2 * std::max(width, 0.6 * length))));
-  }
-  cv::dilate(one, one, cv::getStructuringElement(cv::MORPH_ELLIPSE,
-                                                 cv::Size(2 * margin + 1, 2 * margin + 1)));
-  mask->setTo(0, one);
 }
 
 // The mask every keyframe shares: overlays, the user's mask, and the circle
@@ -121,7 +98,7 @@ bool WriteKeyframes(const std::string& input, const LabelOptions& o, const std::
     std::snprintf(name, sizeof(name), "%010lld.jpg", static_cast<long long>(index));
     cv::Mat mask = base.clone();
     if (tracker)
-      for (const HandObservation& hand : tracker->observations()) MaskHand(hand, &mask);
+      for (const HandObservation& hand : tracker->observations()) MaskHand(hand, 1.0, &mask);
     if (!cv::imwrite(dir + "/images/" + name, image, {cv::IMWRITE_JPEG_QUALITY, 95}) ||
         !cv::imwrite(dir + "/masks/" + name + ".png", mask))
       return Fail(dir + ": cannot write keyframe " + name, error);

@@ -50,6 +50,12 @@ std::string VideoIdOf(const std::string& input) {
 bool ExtractSequence(const std::string& input, const ExtractOptions& options,
                      const ExtractProgress& progress, Sequence* out, ExtractStats* stats,
                      std::string* error) {
+  return ExtractSequence(input, options, progress, nullptr, out, stats, error);
+}
+
+bool ExtractSequence(const std::string& input, const ExtractOptions& options,
+                     const ExtractProgress& progress, const FrameObserver& observer,
+                     Sequence* out, ExtractStats* stats, std::string* error) {
   const auto start = std::chrono::steady_clock::now();
   *stats = ExtractStats();
   auto tracker = HandTracker::Create(options.tracker, error);
@@ -91,6 +97,10 @@ bool ExtractSequence(const std::string& input, const ExtractOptions& options,
     stats->with_left += frame.left.present;
     stats->with_both += frame.right.present && frame.left.present;
     if (overlay && !overlay->Write(image, index, tracker->observations(), error)) return false;
+    if (observer && !observer(image, k, frame, tracker->observations(), error)) {
+      *error = input + ": frame " + std::to_string(index) + ": " + *error;
+      return false;
+    }
     seq.frames.push_back(std::move(frame));
     stats->skipped = reader->skipped();
     stats->decode_ms = reader->decode_ms();

@@ -1,6 +1,6 @@
 # The CLI: main.cc plus one cmd_<name>.cc per subcommand (self-registering).
 file(GLOB WC_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
-add_executable(wristcompass_cli main.cc video_options.cc ${WC_CLI_COMMANDS})
+add_executable(wristcompass_cli main.cc video_options.cc motion_options.cc ${WC_CLI_COMMANDS})
 set_target_properties(wristcompass_cli PROPERTIES OUTPUT_NAME wristcompass
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_include_directories(wristcompass_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)

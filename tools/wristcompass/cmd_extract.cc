@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "command.h"
+#include "motion_options.h"
 #include "video_options.h"
 #include "wristcompass/vision.h"
 
@@ -17,13 +18,16 @@ namespace {
 
 struct Opts {
   VideoOptions video_options;
-  std::string output, overlay, video;
+  std::string output, overlay, video, visual_out;
+  VisualCliOptions visual;
+  std::vector<CLI::Option*> visual_flags;
   int jobs = 1;
 };
 
 // What one input gave.
 struct Result {
   Sequence sequence;
+  VisualTrack track;  // with --visual-out
   ExtractStats stats;
   std::string error;
   bool ok = false;
@@ -44,6 +48,9 @@ std::function<int()> Setup(CLI::App* app) {
   app->add_option("--jobs", o->jobs,
                   "inputs processed at once, one thread each (several inputs)")
       ->capture_default_str();
+  app->add_option("--visual-out", o->visual_out,
+                  "also write the visual rotation track (as `visual` does, in the same pass)");
+  o->visual_flags = AddVisualOptions(app, false, &o->visual);
   return [o]() {
     const std::vector<std::string>& inputs = o->video_options.inputs;
     const size_t n = inputs.size();
@@ -54,6 +61,10 @@ std::function<int()> Setup(CLI::App* app) {
     if (n > 1 && (!o->overlay.empty() || !o->video.empty()))
       return Fail("extract", "--overlay and --video take a single input");
     if (o->jobs < 1) return Fail("extract", "--jobs must be at least 1");
+    VisualOptions visual;
+    if (!OnlyWith(!o->visual_out.empty(), o->visual_flags, "--visual-out", &error) ||
+        (!o->visual_out.empty() && !ToVisualOptions(o->visual, options, &visual, &error)))
+      return Fail("extract", error);
     if (!CheckUniqueVideoIds(inputs, &error)) return Fail("extract", error);
     options.overlay = o->overlay;
     const int jobs = static_cast<int>(std::min<size_t>(o->jobs, n));
@@ -71,7 +82,21 @@ std::function<int()> Setup(CLI::App* app) {
         ExtractProgress on_frame;
         if (jobs == 1)
           on_frame = [&](const ExtractStats& s, int64_t total) { progress.Update(s, total); };
-        r.ok = ExtractSequence(inputs[i], options, on_frame, &r.sequence, &r.stats, &r.error);
+        FrameObserver observer;
+        std::unique_ptr<VisualRotation> rotation;
+        if (!o->visual_out.empty()) {
+          rotation = VisualRotation::Create(visual, &r.error);
+          r.track.video = VideoIdOf(inputs[i]);
+          observer = [&](const ImageView& image, const Intrinsics& k, const Frame& frame,
+                         const std::vector<HandObservation>& hands, std::string* err) {
+            r.track.steps.emplace_back();
+            return rotation->Process(image, k, hands, frame.index, frame.time,
+                                     &r.track.steps.back(), err);
+          };
+        }
+        r.ok = (o->visual_out.empty() || rotation) &&
+               ExtractSequence(inputs[i], options, on_frame, observer, &r.sequence, &r.stats,
+                               &r.error);
         if (!r.ok) failed = true;
         std::lock_guard<std::mutex> lock(print);
         progress.Done();
@@ -93,8 +118,10 @@ std::function<int()> Setup(CLI::App* app) {
 
     Dataset data;
     ExtractStats total;
+    std::vector<VisualTrack> tracks;
     for (Result& r : results) {
       data.sequences.push_back(std::move(r.sequence));
+      tracks.push_back(std::move(r.track));
       total.frames += r.stats.frames;
       total.skipped += r.stats.skipped;
       total.with_right += r.stats.with_right;
@@ -103,10 +130,12 @@ std::function<int()> Setup(CLI::App* app) {
       total.seconds += r.stats.seconds;
       total.intrinsics = r.stats.intrinsics;
     }
-    if (!o->video.empty()) data.sequences[0].video = o->video;
+    if (!o->video.empty()) data.sequences[0].video = tracks[0].video = o->video;
     CsvWriteOptions csv;
     csv.write_ground_truth = false;
-    if (!WriteSequenceCsv(o->output, data, csv, &error)) return Fail("extract", error);
+    if (!WriteSequenceCsv(o->output, data, csv, &error) ||
+        (!o->visual_out.empty() && !WriteVisualCsv(o->visual_out, tracks, &error)))
+      return Fail("extract", error);
     if (n == 1) {
       const Intrinsics& k = total.intrinsics;
       std::fprintf(stderr,
@@ -127,8 +156,9 @@ std::function<int()> Setup(CLI::App* app) {
     if (total.skipped > 0)
       std::fprintf(stderr, "extract: skipped %lld undecodable frame(s)\n",
                    static_cast<long long>(total.skipped));
-    std::fprintf(stderr, "extract: wrote %s%s%s\n", o->output.c_str(),
-                 o->overlay.empty() ? "" : " and overlay ", o->overlay.c_str());
+    std::fprintf(stderr, "extract: wrote %s%s%s%s%s\n", o->output.c_str(),
+                 o->overlay.empty() ? "" : " and overlay ", o->overlay.c_str(),
+                 o->visual_out.empty() ? "" : " and visual track ", o->visual_out.c_str());
     return 0;
   };
 }

@@ -1,8 +1,10 @@
 // wristcompass predict: run a model over a sequence CSV.
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "command.h"
+#include "motion_options.h"
 #include "wristcompass/formats.h"
 #include "wristcompass/model.h"
 
@@ -11,11 +13,39 @@ namespace {
 
 struct Opts {
   std::vector<std::string> positional;  // [MODEL] DATA
-  std::string model, data, out, format = "csv";
+  std::string model, data, out, format = "csv", visual;
+  FusionOptions fusion;
+  std::vector<CLI::Option*> fusion_flags;
   bool causal = false;
   double prior_frames = PredictOptions().prior_frames;
   double output_smoothing = std::nan(""), output_gain = std::nan("");  // NaN: not given
 };
+
+// The hand predictions of `pred` fused with the visual tracks, written back
+// onto pred's own frames (by index); pred's videos without a track are refused.
+bool FuseOnto(const std::vector<VisualTrack>& tracks, const FusionOptions& options,
+              const std::vector<double>* spread, Dataset* pred, std::string* error) {
+  std::vector<VisualTrack> used;
+  for (const Sequence& s : pred->sequences)
+    for (const VisualTrack& t : tracks)
+      if (t.video == s.video) used.push_back(t);
+  Dataset fused;
+  FusionStats stats;
+  if (!FuseDataset(*pred, spread, used, options, &fused, &stats, error)) return false;
+  for (size_t i = 0; i < pred->sequences.size(); ++i) {
+    std::map<int64_t, Mat3> by_index;
+    for (const Frame& f : fused.sequences[i].frames) by_index[f.index] = *f.world_R_cam;
+    for (Frame& f : pred->sequences[i].frames) {
+      const auto it = by_index.find(f.index);
+      if (it == by_index.end()) f.world_R_cam.reset();
+      else f.world_R_cam = it->second;
+    }
+  }
+  std::fprintf(stderr, "predict: fused with %lld visual increments; %lld hand measurements "
+               "used, %lld gated\n", static_cast<long long>(stats.visual_valid),
+               static_cast<long long>(stats.hand_used), static_cast<long long>(stats.hand_gated));
+  return true;
+}
 
 std::function<int()> Setup(CLI::App* app) {
   auto o = std::make_shared<Opts>();
@@ -42,6 +72,10 @@ std::function<int()> Setup(CLI::App* app) {
   app->add_option("--output-smoothing", o->output_smoothing,
                   "override the model's output smoothing (sigma, seconds)");
   app->add_option("--output-gain", o->output_gain, "override the model's output gain");
+  app->add_option("--visual", o->visual,
+                  "fuse with these visual tracks (`visual`, `extract --visual-out`): every frame "
+                  "of a track gets a rotation");
+  o->fusion_flags = AddFusionOptions(app, &o->fusion);
   return [o]() {
     std::string err;
     if (o->format != "csv" && o->format != "tum")
@@ -80,7 +114,16 @@ std::function<int()> Setup(CLI::App* app) {
       options.output = out;
     }
     if (!(o->prior_frames >= 0)) return Fail("predict", "--prior-frames must be >= 0");
+    if (!OnlyWith(!o->visual.empty(), o->fusion_flags, "--visual", &err))
+      return Fail("predict", err);
+    std::vector<VisualTrack> tracks;
+    if (!o->visual.empty() && !ReadVisualCsv(o->visual, &tracks, &err)) return Fail("predict", err);
     Dataset pred = PredictDataset(model, data, ens ? &spread : nullptr, options);
+    if (!o->visual.empty()) {
+      o->fusion.causal = o->causal;
+      if (!FuseOnto(tracks, o->fusion, ens ? &spread : nullptr, &pred, &err))
+        return Fail("predict", o->visual + ": " + err);
+    }
     size_t n = 0;
     for (const auto& s : pred.sequences)
       for (const auto& f : s.frames) n += f.world_R_cam.has_value();

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "command.h"
+#include "motion_options.h"
 #include "video_options.h"
 #include "data/atomic_file.h"
 #include "wristcompass/formats.h"
@@ -17,8 +18,11 @@ namespace {
 
 struct Opts {
   VideoOptions video_options;
-  std::string model, output, format = "csv", tracks;
-  bool causal = false;
+  std::string model, output, format = "csv", tracks, visual_out;
+  bool causal = false, fuse = false;
+  VisualCliOptions visual;
+  FusionOptions fusion;
+  std::vector<CLI::Option*> visual_flags, fusion_flags;
 };
 
 // video,frame,time,qw,qx,qy,qz (world_R_cam, scalar first; empty: none).
@@ -55,6 +59,13 @@ std::function<int()> Setup(CLI::App* app) {
   app->add_option("--tracks", o->tracks, "also write the hand keypoints (WristCompass CSV)");
   app->add_flag("--causal", o->causal,
                 "online: centre frame t with the mean of frames 0..t only (no look-ahead)");
+  app->add_flag("--fuse", o->fuse,
+                "fuse the hand model with the camera rotation seen in the background (every "
+                "frame gets a rotation; see `visual` and `fuse`)");
+  o->visual_flags = AddVisualOptions(app, false, &o->visual);
+  o->visual_flags.push_back(
+      app->add_option("--visual-out", o->visual_out, "with --fuse: also write the visual track"));
+  o->fusion_flags = AddFusionOptions(app, &o->fusion);
   return [o]() {
     std::string error;
     if (o->format != "csv" && o->format != "tum")
@@ -65,13 +76,32 @@ std::function<int()> Setup(CLI::App* app) {
     ExtractOptions options;
     if (!ToExtractOptions(o->video_options, "--hand-model", &options, &error))
       return Fail("run", error);
+    std::vector<CLI::Option*> fuse_only = o->visual_flags;
+    fuse_only.insert(fuse_only.end(), o->fusion_flags.begin(), o->fusion_flags.end());
+    VisualOptions visual;
+    if (!OnlyWith(o->fuse, fuse_only, "--fuse", &error) ||
+        (o->fuse && !ToVisualOptions(o->visual, options, &visual, &error)))
+      return Fail("run", error);
+    o->fusion.causal = o->causal;
+    std::unique_ptr<VisualRotation> rotation;
+    if (o->fuse && !(rotation = VisualRotation::Create(visual, &error))) return Fail("run", error);
+    VisualTrack track;
+    track.video = VideoIdOf(o->video_options.inputs.at(0));
+    FrameObserver observer;
+    if (rotation)
+      observer = [&](const ImageView& image, const Intrinsics& k, const Frame& frame,
+                     const std::vector<HandObservation>& hands, std::string* err) {
+        track.steps.emplace_back();
+        return rotation->Process(image, k, hands, frame.index, frame.time, &track.steps.back(),
+                                 err);
+      };
     Dataset data;
     data.sequences.emplace_back();
     ExtractStats stats;
     VideoProgress progress("run", o->video_options.quiet);
     const bool ok = ExtractSequence(
         o->video_options.inputs.at(0), options,
-        [&](const ExtractStats& s, int64_t total) { progress.Update(s, total); },
+        [&](const ExtractStats& s, int64_t total) { progress.Update(s, total); }, observer,
         &data.sequences[0], &stats, &error);
     progress.Done();
     if (!ok) return Fail("run", error);
@@ -87,7 +117,22 @@ std::function<int()> Setup(CLI::App* app) {
     }
     PredictOptions predict_options;
     predict_options.causal = o->causal;
-    const Dataset pred = PredictDataset(model, data, nullptr, predict_options);
+    std::vector<double> spread;
+    Dataset pred = PredictDataset(model, data, model.ensemble_size() > 1 ? &spread : nullptr,
+                                  predict_options);
+    if (o->fuse) {
+      FusionStats fused;
+      Sequence out;
+      if (!FuseRotations(pred.sequences[0], spread, track, o->fusion, &out, &fused, &error) ||
+          (!o->visual_out.empty() && !WriteVisualCsv(o->visual_out, {track}, &error)))
+        return Fail("run", error);
+      std::fprintf(stderr, "run: fused %lld frames: %lld with a visual increment, %lld hand "
+                   "measurements used, %lld gated\n", static_cast<long long>(fused.frames),
+                   static_cast<long long>(fused.visual_valid),
+                   static_cast<long long>(fused.hand_used),
+                   static_cast<long long>(fused.hand_gated));
+      pred.sequences[0].frames = std::move(out.frames);
+    }
     size_t n = 0;
     for (const Frame& f : pred.sequences[0].frames) n += f.world_R_cam.has_value();
     if (o->format == "tum") {

@@ -1,0 +1,173 @@
+// Camera rotation from the static background, and its fusion with the hand
+// model's orientation.
+//
+//   VisualRotation: frame-to-frame camera rotation from sparse features
+//   (Shi-Tomasi corners tracked by pyramidal KLT from a keyframe), with the
+//   tracked hands and forearms masked out, bearing vectors through the lens
+//   model, and a robust two-view rotation (RANSAC). Each frame gets the
+//   rotation from the previous frame and a confidence that says when vision
+//   is blind (too few inliers: no rotation at all).
+//
+//   FuseRotations: an error-state Kalman filter on SO(3) whose process is the
+//   visual increments (each with its own noise) and whose measurements are the
+//   hand model's per-frame orientations; Rauch-Tung-Striebel smoothing for a
+//   whole video, the forward filter alone for causal (online) use.
+//
+// Conventions as in geometry.h: OpenCV camera axes, `a_R_b` maps b-frame
+// vectors into frame a. `prev_R_cam` maps this frame's camera vectors into the
+// previous frame's camera: world_R_cam(t) = world_R_cam(t-1) * prev_R_cam(t).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "wristcompass/geometry.h"
+#include "wristcompass/sequence.h"
+#include "wristcompass/vision.h"
+
+namespace wc {
+
+// ---- Visual rotation -------------------------------------------------------
+
+enum class RotationSolver {
+  kRotationOnly,  // bearings b_key = R b_cam, 2-point RANSAC then least squares
+  kEssential,     // five-point essential matrix (OpenCV), R from its decomposition
+};
+
+struct VisualOptions {
+  // Frames are turned grey and shrunk to at most this width before tracking.
+  int process_width = 640;
+  int max_features = 300;           // corners detected at each keyframe
+  double min_feature_distance = 8;  // between corners, processing pixels
+  int klt_window = 21;              // pixels
+  int klt_levels = 3;               // pyramid levels above the base
+  RotationSolver solver = RotationSolver::kRotationOnly;
+  double inlier_threshold_deg = 0.25;  // angle between a bearing and its model
+  int ransac_iterations = 200;
+  // Below this many inliers a frame is blind: no rotation, a new keyframe.
+  int min_inliers = 15;
+  // A new keyframe when fewer than this fraction of the keyframe's corners
+  // are still inliers, or when the camera has turned this far from it.
+  double keyframe_min_fraction = 0.5;
+  double keyframe_max_angle_deg = 20;
+  int keyframe_max_frames = 60;
+  bool mask_hands = true;  // drop corners on the hands and forearms
+  // Frame pixels: rows at the top and bottom to ignore (burnt-in overlays).
+  int mask_top = 0, mask_bottom = 0;
+  // Corners further from the principal point than this fraction of the frame's
+  // width are dropped (a fitted lens's limit; see UseLensLimit). 0: none.
+  double valid_radius_fraction = 0;
+  uint64_t seed = 1;       // RANSAC's random stream (results repeat exactly)
+
+  bool IsValid(std::string* error) const;
+};
+
+// Takes the fitted lens's valid radius from `video` (ExtractOptions::
+// valid_radius_px) into options->valid_radius_fraction.
+void UseLensLimit(const ExtractOptions& video, VisualOptions* options);
+
+// One frame's visual estimate.
+struct VisualStep {
+  int64_t index = 0;
+  double time = 0;
+  bool valid = false;     // false: vision is blind on this frame (prev_R_cam = I)
+  Mat3 prev_R_cam = Mat3::Identity();
+  bool keyframe = false;  // a keyframe starts at this frame
+  int tracked = 0;        // corners tracked from the keyframe
+  int inliers = 0;        // of them, consistent with the rotation
+  double residual_deg = 0;  // RMS angle of the inliers to the model
+  double spread = 0;      // inliers' spread over the view, in [0, 1]
+  // In [0, 1]: 1 for a well-spread, well-populated fit; 0 when blind.
+  double confidence = 0;
+};
+
+struct VisualTrack {
+  std::string video;
+  std::vector<VisualStep> steps;  // every decoded frame, increasing index
+};
+
+class VisualRotation {
+ public:
+  static std::unique_ptr<VisualRotation> Create(const VisualOptions& options,
+                                                std::string* error);
+  virtual ~VisualRotation() = default;
+  // The next frame of one video, with its lens and the hands found in it (to
+  // mask; may be empty). The first frame, and every frame after a blind one,
+  // starts a keyframe and is itself invalid (nothing to compare with).
+  virtual bool Process(const ImageView& image, const Intrinsics& intrinsics,
+                       const std::vector<HandObservation>& hands, int64_t index, double time,
+                       VisualStep* out, std::string* error) = 0;
+  // Milliseconds spent in the last Process() call.
+  virtual double last_ms() const = 0;
+  virtual void Reset() = 0;
+};
+
+// The visual track of a whole video (frames decoded here; hands tracked with
+// `tracker` when options.mask_hands), e.g. for tests and benchmarks. `extract
+// --visual-out` computes the same in its own pass over the frames.
+bool TrackVisualRotation(const std::string& input, const ExtractOptions& video,
+                         const VisualOptions& options, VisualTrack* out, std::string* error);
+
+// The visual increments chained from the first frame (world = the first
+// frame's camera); a blind frame holds the previous rotation. Every frame gets
+// a rotation; a Sequence (frames without hands) so that eval reads it.
+Sequence ChainVisualTrack(const VisualTrack& track);
+
+// Visual track CSV, one row per frame:
+//   video,frame,time,valid,qw,qx,qy,qz,keyframe,tracked,inliers,residual_deg,spread,confidence
+// with q = prev_R_cam (scalar first). Written atomically.
+bool WriteVisualCsv(const std::string& path, const std::vector<VisualTrack>& tracks,
+                    std::string* error);
+// Errors read "<path>:<line>: <what>"; on failure `out` is untouched.
+bool ReadVisualCsv(const std::string& path, std::vector<VisualTrack>* out, std::string* error);
+
+// ---- Fusion ----------------------------------------------------------------
+
+struct FusionOptions {
+  // The hand model's orientation error per frame (its median on real clips is
+  // 5-15 deg, and it is correlated over seconds: keep this large). A frame's
+  // `hand_spread_deg`, when given, adds in quadrature.
+  double hand_sigma_deg = 15;
+  // Noise of one confident visual increment; a less confident one has
+  // visual_sigma_deg / confidence.
+  double visual_sigma_deg = 0.1;
+  // Process noise of a frame on which vision is blind (the head may turn).
+  double blind_sigma_deg = 6;
+  // Uncertainty of the first frame's orientation before any measurement.
+  double prior_sigma_deg = 30;
+  // Hand measurements further than this many sigmas from the filter's
+  // prediction are dropped (a gate against the model's gross errors).
+  double gate_sigmas = 3;
+  bool causal = false;  // forward filter only: frame t uses frames 0..t
+
+  bool IsValid(std::string* error) const;
+};
+
+struct FusionStats {
+  int64_t frames = 0;        // frames of the visual track, all given a rotation
+  int64_t visual_valid = 0;  // frames with a visual increment
+  int64_t hand_used = 0;     // hand measurements used
+  int64_t hand_gated = 0;    // hand measurements dropped by the gate
+};
+
+// Fuses the hand model's predictions of one video (`hands`: world_R_cam on the
+// frames it predicts, matched by frame index; may have none) with the visual
+// track of the same video. Output: every frame of the track, world_R_cam in
+// the hand model's world (or the first camera's when there is no hand
+// measurement). `hand_spread_deg`, when not empty, is aligned with
+// hands.frames. False when the track is empty or has non-increasing indices.
+bool FuseRotations(const Sequence& hands, const std::vector<double>& hand_spread_deg,
+                   const VisualTrack& visual, const FusionOptions& options, Sequence* out,
+                   FusionStats* stats, std::string* error);
+
+// Every video of `visual` fused with the same video's hand predictions in
+// `hands` (none: vision alone). `spread_deg`, when given, is aligned with
+// hands' frames in dataset order (PredictDataset's). False naming a video of
+// `hands` that has no visual track, or a bad track. `total` sums the videos'.
+bool FuseDataset(const Dataset& hands, const std::vector<double>* spread_deg,
+                 const std::vector<VisualTrack>& visual, const FusionOptions& options,
+                 Dataset* out, FusionStats* total, std::string* error);
+
+}  // namespace wc

@@ -1,0 +1,10 @@
+# motion: camera rotation from the static background (KLT corners, bearing
+# vectors, RANSAC rotation) and its fusion with the hand model (an error-state
+# Kalman filter and RTS smoother on SO(3)).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc video calib3d)
+wc_component(motion
+  SOURCES rotation_solver.cc visual_rotation.cc visual_track.cc fusion.cc
+  DEPS wc_vision wc_data wc_geometry ${OpenCV_LIBS})
+
+wc_test(motion_test SOURCES motion_test.cc DEPS wc_motion PROPERTIES TIMEOUT 300)
+target_compile_definitions(motion_test PRIVATE WC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,190 @@
+// FuseRotations: an error-state Kalman filter on SO(3), world_R_cam(t) =
+// R_t Exp(delta_t) with the error delta in the camera's own (right) tangent
+// space. Process: R_t = R_{t-1} D_t with D_t the visual increment (identity
+// when blind), so delta_t = D_t^T delta_{t-1} + w_t. Measurement: the hand
+// model's orientation G_t = R_t Exp(v_t). Smoothed backwards by
+// Rauch-Tung-Striebel on the same linearisation.
+#include <Eigen/Dense>
+#include <cmath>
+#include <unordered_map>
+
+#include "wristcompass/motion.h"
+
+namespace wc {
+namespace {
+
+bool Fail(const std::string& message, std::string* error) {
+  *error = message;
+  return false;
+}
+
+struct Slice {
+  Mat3 R_pred, P_pred;  // before the measurement
+  Mat3 R, P;            // after it
+  Mat3 F;               // delta_t = F delta_{t-1} + w (F = D^T)
+};
+
+// The hand measurement of each track frame (nullptr: none) and its sigma.
+struct Measurements {
+  std::vector<const Mat3*> R;
+  std::vector<double> sigma_rad;
+};
+
+Measurements MatchHands(const Sequence& hands, const std::vector<double>& spread_deg,
+                        const VisualTrack& visual, const FusionOptions& o) {
+  std::unordered_map<int64_t, size_t> by_index;
+  for (size_t i = 0; i < hands.frames.size(); ++i)
+    if (hands.frames[i].world_R_cam) by_index[hands.frames[i].index] = i;
+  Measurements m;
+  m.R.assign(visual.steps.size(), nullptr);
+  m.sigma_rad.assign(visual.steps.size(), 0);
+  for (size_t t = 0; t < visual.steps.size(); ++t) {
+    const auto it = by_index.find(visual.steps[t].index);
+    if (it == by_index.end()) continue;
+    m.R[t] = &*hands.frames[it->second].world_R_cam;
+    double s = o.hand_sigma_deg;
+    if (it->second < spread_deg.size() && std::isfinite(spread_deg[it->second]))
+      s = std::hypot(s, spread_deg[it->second]);
+    m.sigma_rad[t] = DegToRad(s);
+  }
+  return m;
+}
+
+// The process noise (radians) of step t.
+double ProcessSigma(const VisualStep& s, const FusionOptions& o) {
+  if (!s.valid) return DegToRad(o.blind_sigma_deg);
+  return DegToRad(o.visual_sigma_deg) / std::max(s.confidence, 0.05);
+}
+
+// Applies measurement t to slice `x` (gated); returns whether it was used.
+bool Update(const Mat3& G, double sigma, const FusionOptions& o, Slice* x) {
+  const Vec3 r = LogSO3(x->R_pred.transpose() * G);
+  const Mat3 S = x->P_pred + sigma * sigma * Mat3::Identity();
+  const Mat3 S_inv = S.inverse();
+  if (std::sqrt(r.dot(S_inv * r)) > o.gate_sigmas) return false;
+  const Mat3 K = x->P_pred * S_inv;
+  x->R = ProjectToSO3(x->R_pred * ExpSO3(K * r));
+  x->P = (Mat3::Identity() - K) * x->P_pred;
+  x->P = 0.5 * (x->P + x->P.transpose());
+  return true;
+}
+
+std::vector<Slice> Forward(const VisualTrack& visual, const Measurements& m,
+                           const FusionOptions& o, FusionStats* stats) {
+  std::vector<Slice> x(visual.steps.size());
+  const double prior = DegToRad(o.prior_sigma_deg);
+  for (size_t t = 0; t < x.size(); ++t) {
+    const VisualStep& s = visual.steps[t];
+    if (t == 0) {
+      x[t].F = Mat3::Identity();
+      x[t].R_pred = Mat3::Identity();
+      x[t].P_pred = prior * prior * Mat3::Identity();
+    } else {
+      const Mat3 D = s.valid ? s.prev_R_cam : Mat3::Identity();
+      const double q = ProcessSigma(s, o);
+      x[t].F = D.transpose();
+      x[t].R_pred = ProjectToSO3(x[t - 1].R * D);
+      x[t].P_pred = x[t].F * x[t - 1].P * x[t].F.transpose() + q * q * Mat3::Identity();
+    }
+    x[t].R = x[t].R_pred;
+    x[t].P = x[t].P_pred;
+    stats->visual_valid += t > 0 && s.valid;
+    if (!m.R[t]) continue;
+    if (Update(*m.R[t], m.sigma_rad[t], o, &x[t]))
+      ++stats->hand_used;
+    else
+      ++stats->hand_gated;
+  }
+  return x;
+}
+
+// Rauch-Tung-Striebel: x[t].R, P become the smoothed estimates.
+void Backward(std::vector<Slice>* xs) {
+  std::vector<Slice>& x = *xs;
+  for (size_t t = x.size() - 1; t-- > 0;) {
+    const Mat3 C = x[t].P * x[t + 1].F.transpose() * x[t + 1].P_pred.inverse();
+    const Vec3 d = C * LogSO3(x[t + 1].R_pred.transpose() * x[t + 1].R);
+    x[t].R = ProjectToSO3(x[t].R * ExpSO3(d));
+    x[t].P = x[t].P + C * (x[t + 1].P - x[t + 1].P_pred) * C.transpose();
+  }
+}
+
+}  // namespace
+
+bool FusionOptions::IsValid(std::string* error) const {
+  if (!(hand_sigma_deg > 0) || !(visual_sigma_deg > 0) || !(blind_sigma_deg > 0) ||
+      !(prior_sigma_deg > 0))
+    return Fail("fusion: every sigma must be > 0", error);
+  if (!(gate_sigmas > 0)) return Fail("fusion: the gate must be > 0 sigmas", error);
+  return true;
+}
+
+bool FuseRotations(const Sequence& hands, const std::vector<double>& hand_spread_deg,
+                   const VisualTrack& visual, const FusionOptions& options, Sequence* out,
+                   FusionStats* stats, std::string* error) {
+  *stats = FusionStats();
+  if (!options.IsValid(error)) return false;
+  if (visual.steps.empty()) return Fail("video '" + visual.video + "': empty visual track", error);
+  for (size_t t = 1; t < visual.steps.size(); ++t)
+    if (visual.steps[t].index <= visual.steps[t - 1].index)
+      return Fail("video '" + visual.video + "': visual track frame " +
+                      std::to_string(visual.steps[t].index) + " does not follow frame " +
+                      std::to_string(visual.steps[t - 1].index), error);
+  const Measurements m = MatchHands(hands, hand_spread_deg, visual, options);
+  std::vector<Slice> x = Forward(visual, m, options, stats);
+  if (!options.causal) Backward(&x);
+  Sequence seq;
+  seq.video = visual.video;
+  seq.subject = hands.subject;
+  seq.activity = hands.activity;
+  for (size_t t = 0; t < x.size(); ++t) {
+    Frame f;
+    f.index = visual.steps[t].index;
+    f.time = visual.steps[t].time;
+    f.world_R_cam = x[t].R;
+    seq.frames.push_back(std::move(f));
+  }
+  stats->frames = static_cast<int64_t>(seq.frames.size());
+  *out = std::move(seq);
+  return true;
+}
+
+bool FuseDataset(const Dataset& hands, const std::vector<double>* spread_deg,
+                 const std::vector<VisualTrack>& visual, const FusionOptions& options,
+                 Dataset* out, FusionStats* total, std::string* error) {
+  *total = FusionStats();
+  std::unordered_map<std::string, size_t> track_of;
+  for (size_t v = 0; v < visual.size(); ++v) track_of[visual[v].video] = v;
+  for (const Sequence& s : hands.sequences)
+    if (!track_of.count(s.video))
+      return Fail("video '" + s.video + "' has hand predictions but no visual track", error);
+  std::unordered_map<std::string, std::pair<size_t, size_t>> hands_of;  // sequence, first frame
+  for (size_t i = 0, offset = 0; i < hands.sequences.size(); ++i) {
+    hands_of[hands.sequences[i].video] = {i, offset};
+    offset += hands.sequences[i].frames.size();
+  }
+  Dataset fused;
+  fused.wrists_only = true;
+  static const Sequence kNone;
+  for (const VisualTrack& track : visual) {
+    const auto it = hands_of.find(track.video);
+    const Sequence& h = it == hands_of.end() ? kNone : hands.sequences[it->second.first];
+    std::vector<double> spread;
+    if (spread_deg && it != hands_of.end())
+      spread.assign(spread_deg->begin() + it->second.second,
+                    spread_deg->begin() + it->second.second + h.frames.size());
+    Sequence seq;
+    FusionStats stats;
+    if (!FuseRotations(h, spread, track, options, &seq, &stats, error)) return false;
+    seq.video = track.video;
+    fused.sequences.push_back(std::move(seq));
+    total->frames += stats.frames;
+    total->visual_valid += stats.visual_valid;
+    total->hand_used += stats.hand_used;
+    total->hand_gated += stats.hand_gated;
+  }
+  *out = std::move(fused);
+  return true;
+}
+
+}  // namespace wc

@@ -1,0 +1,467 @@
+// Visual rotation and fusion: the solvers on exact synthetic bearings, the
+// tracker on frames rendered from a textured panorama under known rotations
+// and on a real Aria clip against COLMAP's labels, the visual CSV contract,
+// and the filter/smoother on a synthetic trajectory with a blind stretch.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "motion/rotation_solver.h"
+#include "wristcompass/motion.h"
+
+namespace wc {
+namespace {
+
+namespace fs = std::filesystem;
+
+Mat3 RandomRotation(std::mt19937_64* rng, double max_deg) {
+  std::normal_distribution<double> n(0, 1);
+  Vec3 axis(n(*rng), n(*rng), n(*rng));
+  std::uniform_real_distribution<double> u(0, DegToRad(max_deg));
+  return ExpSO3(axis.normalized() * u(*rng));
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? NAN : v[v.size() / 2];
+}
+
+// Median geodesic error (deg) of `pred` against `truth` after one Procrustes
+// rotation, over the frames both have.
+double AlignedMedianDeg(const Sequence& pred, const Sequence& truth) {
+  std::map<int64_t, Mat3> gt;
+  for (const Frame& f : truth.frames)
+    if (f.world_R_cam) gt[f.index] = *f.world_R_cam;
+  std::vector<Mat3> p, t;
+  for (const Frame& f : pred.frames)
+    if (f.world_R_cam && gt.count(f.index)) {
+      p.push_back(*f.world_R_cam);
+      t.push_back(gt[f.index]);
+    }
+  const Mat3 G = ProcrustesAlign(p, t);
+  std::vector<double> e;
+  for (size_t i = 0; i < p.size(); ++i) e.push_back(GeodesicDistanceDeg(G * p[i], t[i]));
+  return Median(e);
+}
+
+// ---- Solvers ----------------------------------------------------------------
+
+struct Pairs {
+  std::vector<Vec3> a, b;
+  Mat3 a_R_b;
+};
+
+// Bearings of random points seen from two cameras: b-camera at the origin,
+// a-camera = a_R_b * p + t. A fraction of the pairs are replaced by outliers.
+Pairs MakePairs(int n, double outliers, const Vec3& t, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1), depth(2, 8);
+  Pairs p;
+  p.a_R_b = RandomRotation(&rng, 10);
+  for (int i = 0; i < n; ++i) {
+    const Vec3 point = Vec3(u(rng), u(rng), 1).normalized() * depth(rng);
+    p.b.push_back(point.normalized());
+    Vec3 in_a = p.a_R_b * point + t;
+    if (i < outliers * n) in_a = p.a_R_b * Vec3(u(rng), u(rng), 1) * depth(rng);
+    p.a.push_back(in_a.normalized());
+  }
+  return p;
+}
+
+TEST(RotationSolver, RansacFindsThePureRotationAmongOutliers) {
+  const Pairs p = MakePairs(200, 0.4, Vec3::Zero(), 1);
+  std::mt19937_64 rng(3);
+  motion::RotationFit fit;
+  ASSERT_TRUE(motion::FitRotationRansac(p.a, p.b, DegToRad(0.2), 200, &rng, &fit));
+  EXPECT_LT(GeodesicDistanceDeg(fit.a_R_b, p.a_R_b), 1e-6);
+  EXPECT_EQ(fit.inliers, 120);  // exactly the inliers: the outliers are off by degrees
+  EXPECT_LT(fit.residual_deg, 1e-6);
+  EXPECT_EQ(fit.inlier[0], 0);
+  EXPECT_EQ(fit.inlier[199], 1);
+}
+
+TEST(RotationSolver, EssentialSeparatesTranslationFromRotation) {
+  // 20 cm sideways at 2-8 m: parallax of up to 5.7 deg, which a rotation-only
+  // model absorbs as a wrong rotation.
+  const Pairs p = MakePairs(200, 0.2, Vec3(0.2, 0.05, 0), 2);
+  motion::RotationFit essential;
+  ASSERT_TRUE(motion::FitRotationEssential(p.a, p.b, DegToRad(0.1), &essential));
+  EXPECT_LT(GeodesicDistanceDeg(essential.a_R_b, p.a_R_b), 0.05);
+  EXPECT_GE(essential.inliers, 150);
+  const Mat3 kabsch = motion::KabschRotation(
+      std::vector<Vec3>(p.a.begin() + 40, p.a.end()), std::vector<Vec3>(p.b.begin() + 40, p.b.end()),
+      nullptr);
+  EXPECT_GT(GeodesicDistanceDeg(kabsch, p.a_R_b), 0.5);  // what the parallax costs it
+}
+
+TEST(RotationSolver, RefusesTooFewPairs) {
+  const Pairs p = MakePairs(2, 0, Vec3::Zero(), 4);
+  std::mt19937_64 rng(1);
+  motion::RotationFit fit;
+  EXPECT_FALSE(motion::FitRotationRansac(p.a, p.b, 0.01, 10, &rng, &fit));
+  EXPECT_FALSE(motion::FitRotationEssential(p.a, p.b, 0.01, &fit));
+}
+
+// ---- The tracker on rendered frames -----------------------------------------
+
+// A textured sphere (equirectangular, smooth random blobs) seen by a pinhole
+// camera: a pure rotation, so the truth is exact.
+class Panorama {
+ public:
+  Panorama() : texture_(512, 1024, CV_8U) {
+    cv::Mat noise(64, 128, CV_8U);
+    cv::randu(noise, 0, 256);
+    cv::resize(noise, texture_, texture_.size(), 0, 0, cv::INTER_CUBIC);
+    cv::Mat fine(512, 1024, CV_8U);
+    cv::randu(fine, 0, 64);
+    cv::GaussianBlur(fine, fine, cv::Size(5, 5), 1.5);
+    texture_ += fine;
+  }
+  // BGR frame of width x height with world_R_cam.
+  cv::Mat Render(const Intrinsics& k, int width, int height, const Mat3& world_R_cam) const {
+    cv::Mat mx(height, width, CV_32F), my(height, width, CV_32F);
+    for (int v = 0; v < height; ++v)
+      for (int u = 0; u < width; ++u) {
+        const Vec3 ray = world_R_cam * Vec3((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1).normalized();
+        const double lon = std::atan2(ray.x(), ray.z()), lat = std::asin(ray.y());
+        mx.at<float>(v, u) = static_cast<float>((lon / (2 * kPi) + 0.5) * texture_.cols);
+        my.at<float>(v, u) = static_cast<float>((lat / kPi + 0.5) * texture_.rows);
+      }
+    cv::Mat grey, bgr;
+    cv::remap(texture_, grey, mx, my, cv::INTER_LINEAR, cv::BORDER_WRAP);
+    cv::cvtColor(grey, bgr, cv::COLOR_GRAY2BGR);
+    return bgr;
+  }
+
+ private:
+  cv::Mat texture_;
+};
+
+ImageView View(const cv::Mat& bgr) {
+  return ImageView{bgr.data, bgr.cols, bgr.rows, bgr.step[0]};
+}
+
+TEST(VisualRotation, FollowsARenderedRotationAndSaysWhenItIsBlind) {
+  const int w = 320, h = 240;
+  const Intrinsics k = IntrinsicsFromFov(70, w, h);
+  const Panorama pano;
+  std::string error;
+  VisualOptions options;
+  options.mask_hands = false;
+  auto visual = VisualRotation::Create(options, &error);
+  ASSERT_TRUE(visual) << error;
+  VisualTrack track;
+  Sequence truth;
+  Mat3 world_R_cam = Mat3::Identity();
+  const cv::Mat blank(h, w, CV_8UC3, cv::Scalar(128, 128, 128));
+  for (int t = 0; t < 60; ++t) {
+    // 1.5 deg/frame of yaw with some pitch and roll: 88 deg in all.
+    world_R_cam = world_R_cam * FromYawPitchRoll({DegToRad(1.5), DegToRad(0.4 * std::sin(t / 5.0)),
+                                                  DegToRad(0.3)});
+    const bool dark = t == 30 || t == 31;  // a blank view: vision must say it is blind
+    const cv::Mat frame = dark ? blank : pano.Render(k, w, h, world_R_cam);
+    VisualStep step;
+    ASSERT_TRUE(visual->Process(View(frame), k, {}, t, t / 30.0, &step, &error)) << error;
+    track.steps.push_back(step);
+    Frame f;
+    f.index = t;
+    f.world_R_cam = world_R_cam;
+    truth.frames.push_back(f);
+  }
+  EXPECT_FALSE(track.steps[0].valid);
+  EXPECT_TRUE(track.steps[0].keyframe);
+  for (int t : {30, 31, 32}) EXPECT_FALSE(track.steps[t].valid) << t;  // blank, blank, restart
+  int valid = 0;
+  for (int t = 1; t < 60; ++t) {
+    const VisualStep& s = track.steps[t];
+    if (!s.valid) continue;
+    ++valid;
+    const Mat3 truth_prev_R_cam =
+        truth.frames[t - 1].world_R_cam->transpose() * *truth.frames[t].world_R_cam;
+    EXPECT_LT(GeodesicDistanceDeg(s.prev_R_cam, truth_prev_R_cam), 0.1) << "frame " << t;
+    EXPECT_GE(s.inliers, 50) << t;
+    EXPECT_GT(s.confidence, 0.5) << t;
+  }
+  EXPECT_EQ(valid, 56);
+  // Chained over the first stretch (before the blank frames): no drift to speak of.
+  Sequence chained = ChainVisualTrack(track);
+  chained.frames.resize(30);
+  Sequence first = truth;
+  first.frames.resize(30);
+  EXPECT_LT(AlignedMedianDeg(chained, first), 0.15);
+}
+
+TEST(VisualRotation, OptionsAreValidated) {
+  std::string error;
+  VisualOptions o;
+  EXPECT_TRUE(o.IsValid(&error)) << error;
+  o.min_inliers = 2;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("min inliers"), std::string::npos);
+  EXPECT_EQ(VisualRotation::Create(o, &error), nullptr);
+  o = VisualOptions();
+  o.inlier_threshold_deg = 0;
+  EXPECT_FALSE(o.IsValid(&error));
+}
+
+// ---- A real Aria clip against COLMAP ----------------------------------------
+
+TEST(VisualRotation, RealAriaClipAgreesWithColmapLabels) {
+  const std::string shared = WC_SHARED_DIR;
+  const std::string clip = shared + "/data/hot3d_clips/clip-001907.mp4";
+  const std::string calibration =
+      shared + "/data/hot3d_sample/Aria/P0003_c701bd11/mps/slam/online_calibration.jsonl";
+  if (!fs::exists(clip) || !fs::exists(calibration))
+    GTEST_SKIP() << clip << " or the Aria calibration missing (../shared/data)";
+  ExtractOptions video;
+  std::string error;
+  ASSERT_TRUE(UseCameraFile(calibration, &video, &error)) << error;
+  VisualOptions options;
+  options.mask_hands = false;  // the hand models may be absent; the CLI test masks them
+  options.mask_top = 16;
+  options.mask_bottom = 10;
+  UseLensLimit(video, &options);
+  EXPECT_NEAR(options.valid_radius_fraction, 701.0 / 1408, 0.01);
+  VisualTrack track;
+  ASSERT_TRUE(TrackVisualRotation(clip, video, options, &track, &error)) << error;
+  EXPECT_EQ(track.video, "clip-001907");
+  ASSERT_EQ(track.steps.size(), 150u);
+  int valid = 0;
+  for (const VisualStep& s : track.steps) valid += s.valid;
+  EXPECT_GE(valid, 145);
+  Dataset labels;
+  ASSERT_TRUE(ReadSequenceCsv(std::string(WC_SOURCE_DIR) + "/src/motion/testdata/clip-001907_colmap.csv",
+                              &labels, &error)) << error;
+  const Sequence& truth = labels.sequences.at(0);
+  const double visual = AlignedMedianDeg(ChainVisualTrack(track), truth);
+  Sequence constant = truth;
+  for (Frame& f : constant.frames) f.world_R_cam = Mat3::Identity();
+  const double still = AlignedMedianDeg(constant, truth);
+  EXPECT_LT(visual, 2.0);
+  EXPECT_LT(visual, 0.3 * still) << "constant-R " << still;
+}
+
+// ---- The visual track CSV -----------------------------------------------------
+
+VisualTrack SmallTrack() {
+  VisualTrack t;
+  t.video = "kitchen, take 2";  // needs quoting
+  std::mt19937_64 rng(5);
+  for (int i = 0; i < 4; ++i) {
+    VisualStep s;
+    s.index = 10 + 2 * i;
+    s.time = s.index / 30.0;
+    s.valid = i != 2;
+    s.prev_R_cam = s.valid ? RandomRotation(&rng, 3) : Mat3::Identity();
+    s.keyframe = i == 0 || i == 2;
+    s.tracked = 100 + i;
+    s.inliers = 90 + i;
+    s.residual_deg = 0.05 * i;
+    s.spread = 0.5;
+    s.confidence = s.valid ? 0.8 : 0;
+    t.steps.push_back(s);
+  }
+  return t;
+}
+
+TEST(VisualCsv, RoundTripsEveryField) {
+  const std::string path = ::testing::TempDir() + "/visual_roundtrip.csv";
+  const VisualTrack t = SmallTrack();
+  std::string error;
+  ASSERT_TRUE(WriteVisualCsv(path, {t}, &error)) << error;
+  std::vector<VisualTrack> back;
+  ASSERT_TRUE(ReadVisualCsv(path, &back, &error)) << error;
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].video, t.video);
+  ASSERT_EQ(back[0].steps.size(), t.steps.size());
+  for (size_t i = 0; i < t.steps.size(); ++i) {
+    const VisualStep &a = t.steps[i], &b = back[0].steps[i];
+    EXPECT_EQ(a.index, b.index);
+    EXPECT_NEAR(a.time, b.time, 1e-6);
+    EXPECT_EQ(a.valid, b.valid);
+    EXPECT_EQ(a.keyframe, b.keyframe);
+    EXPECT_EQ(a.tracked, b.tracked);
+    EXPECT_EQ(a.inliers, b.inliers);
+    EXPECT_NEAR(a.residual_deg, b.residual_deg, 1e-4);
+    EXPECT_NEAR(a.confidence, b.confidence, 1e-4);
+    EXPECT_LT(GeodesicDistanceDeg(a.prev_R_cam, b.prev_R_cam), 1e-6);
+  }
+}
+
+TEST(VisualCsv, BadRowsAreRefusedWithTheLine) {
+  const std::string path = ::testing::TempDir() + "/visual_bad.csv";
+  std::string error;
+  ASSERT_TRUE(WriteVisualCsv(path, {SmallTrack()}, &error)) << error;
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(path);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+  }
+  struct Case {
+    int line;
+    std::string from, to, expect;
+  } cases[] = {
+      {3, ",0.8", ",1.8", ":3: column 'confidence'"},
+      {3, "\",12,", "\",9,", ":3: column 'frame': 9 does not follow frame 10"},
+      {5, "\",16,", "\",x,", ":5: column 'frame': not a finite number"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> bad = lines;
+    std::string& l = bad[c.line - 1];
+    const size_t at = l.rfind(c.from);
+    ASSERT_NE(at, std::string::npos) << c.from;
+    l.replace(at, c.from.size(), c.to);
+    const std::string p = ::testing::TempDir() + "/visual_bad2.csv";
+    std::ofstream(p) << [&] { std::string s; for (auto& x : bad) s += x + "\n"; return s; }();
+    std::vector<VisualTrack> out;
+    EXPECT_FALSE(ReadVisualCsv(p, &out, &error)) << c.expect;
+    EXPECT_NE(error.find(c.expect), std::string::npos) << error;
+    EXPECT_TRUE(out.empty());
+  }
+  std::ofstream(path) << "video,frame,time\nv,1,0\n";
+  std::vector<VisualTrack> out;
+  EXPECT_FALSE(ReadVisualCsv(path, &out, &error));
+  EXPECT_NE(error.find(":1: missing column 'valid'"), std::string::npos) << error;
+}
+
+// ---- Fusion -------------------------------------------------------------------
+
+struct Scenario {
+  Sequence truth, hands;
+  VisualTrack visual;
+};
+
+// 300 frames of a head turning smoothly; vision gives the increments with a
+// little noise but is blind over frames 100-159; the hand model measures
+// every other frame with 5 deg of noise per axis, correlated over a few frames.
+Scenario MakeScenario(uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0, 1);
+  Scenario s;
+  s.truth.video = s.hands.video = s.visual.video = "v";
+  Mat3 R = Mat3::Identity();
+  Vec3 bias = Vec3::Zero();
+  for (int t = 0; t < 300; ++t) {
+    const Mat3 D = FromYawPitchRoll({DegToRad(1.0 * std::sin(t / 40.0)),
+                                     DegToRad(0.5 * std::cos(t / 25.0)), 0});
+    if (t > 0) R = R * D;
+    Frame f;
+    f.index = t;
+    f.time = t / 30.0;
+    f.world_R_cam = R;
+    s.truth.frames.push_back(f);
+    VisualStep v;
+    v.index = t;
+    v.time = f.time;
+    v.valid = t > 0 && (t < 100 || t >= 160);
+    v.confidence = v.valid ? 1 : 0;
+    v.prev_R_cam = v.valid ? Mat3(D * ExpSO3(DegToRad(0.05) * Vec3(n(rng), n(rng), n(rng))))
+                           : Mat3::Identity();
+    s.visual.steps.push_back(v);
+    bias = 0.5 * bias + std::sqrt(1 - 0.5 * 0.5) * DegToRad(5) * Vec3(n(rng), n(rng), n(rng));
+    if (t % 2 == 0) {
+      Frame g = f;
+      g.world_R_cam = R * ExpSO3(bias);
+      s.hands.frames.push_back(g);
+    }
+  }
+  return s;
+}
+
+double MedianErrorDeg(const Sequence& pred, const Sequence& truth, int from, int to) {
+  std::vector<double> e;
+  for (int t = from; t < to; ++t)
+    e.push_back(GeodesicDistanceDeg(*pred.frames[t].world_R_cam, *truth.frames[t].world_R_cam));
+  return Median(e);
+}
+
+TEST(Fusion, BeatsBothSourcesAndCarriesTheBlindStretch) {
+  const Scenario s = MakeScenario(7);
+  FusionOptions options;
+  options.hand_sigma_deg = 8;
+  Sequence fused;
+  FusionStats stats;
+  std::string error;
+  ASSERT_TRUE(FuseRotations(s.hands, {}, s.visual, options, &fused, &stats, &error)) << error;
+  EXPECT_EQ(stats.frames, 300);
+  EXPECT_EQ(stats.visual_valid, 239);
+  EXPECT_EQ(stats.hand_used + stats.hand_gated, 150);
+  ASSERT_EQ(fused.frames.size(), 300u);
+  // Hands alone (8 deg noise) and vision alone (chained, holding through the
+  // blind stretch), after the per-video alignment eval applies.
+  const double hands = AlignedMedianDeg(s.hands, s.truth);
+  const double vision = AlignedMedianDeg(ChainVisualTrack(s.visual), s.truth);
+  const double both = AlignedMedianDeg(fused, s.truth);
+  EXPECT_GT(hands, 5);
+  EXPECT_GT(vision, 3);  // the blind stretch turns ~20 deg and is lost
+  EXPECT_LT(both, 0.5 * std::min(hands, vision)) << hands << " " << vision << " " << both;
+  // Inside the blind stretch the hands carry it: better than the hands there.
+  std::vector<double> hand_errors;
+  for (const Frame& f : s.hands.frames)
+    if (f.index >= 100 && f.index < 160)
+      hand_errors.push_back(GeodesicDistanceDeg(*f.world_R_cam, *s.truth.frames[f.index].world_R_cam));
+  EXPECT_LT(MedianErrorDeg(fused, s.truth, 100, 160), Median(hand_errors));
+}
+
+TEST(Fusion, CausalUsesNoLaterFrameAndWithoutHandsIsTheChain) {
+  Scenario s = MakeScenario(8);
+  FusionOptions options;
+  options.causal = true;
+  Sequence a, b;
+  FusionStats stats;
+  std::string error;
+  ASSERT_TRUE(FuseRotations(s.hands, {}, s.visual, options, &a, &stats, &error)) << error;
+  for (Frame& f : s.hands.frames)  // change every hand measurement after frame 200
+    if (f.index > 200) f.world_R_cam = Mat3::Identity();
+  for (size_t t = 201; t < s.visual.steps.size(); ++t) s.visual.steps[t].valid = false;
+  ASSERT_TRUE(FuseRotations(s.hands, {}, s.visual, options, &b, &stats, &error)) << error;
+  for (int t = 0; t <= 200; ++t)
+    EXPECT_LT(GeodesicDistanceDeg(*a.frames[t].world_R_cam, *b.frames[t].world_R_cam), 1e-12) << t;
+  options.causal = false;
+  ASSERT_TRUE(FuseRotations(s.hands, {}, s.visual, options, &b, &stats, &error)) << error;
+  EXPECT_GT(GeodesicDistanceDeg(*a.frames[150].world_R_cam, *b.frames[150].world_R_cam), 1e-3)
+      << "the smoother must use later frames";
+
+  Sequence none, chained = ChainVisualTrack(s.visual);
+  ASSERT_TRUE(FuseRotations(Sequence(), {}, s.visual, options, &none, &stats, &error)) << error;
+  EXPECT_EQ(stats.hand_used, 0);
+  for (size_t t = 0; t < none.frames.size(); ++t)
+    EXPECT_LT(GeodesicDistanceDeg(*none.frames[t].world_R_cam, *chained.frames[t].world_R_cam),
+              1e-6) << t;
+}
+
+TEST(Fusion, GrossHandErrorsAreGatedAndBadInputRefused) {
+  Scenario s = MakeScenario(9);
+  for (Frame& f : s.hands.frames)  // the model flips round on frames 200-240
+    if (f.index >= 200 && f.index < 240) f.world_R_cam = *f.world_R_cam * ExpSO3(Vec3(0, 2.5, 0));
+  FusionOptions options;
+  options.hand_sigma_deg = 8;
+  Sequence fused;
+  FusionStats stats;
+  std::string error;
+  ASSERT_TRUE(FuseRotations(s.hands, {}, s.visual, options, &fused, &stats, &error)) << error;
+  EXPECT_GE(stats.hand_gated, 20);
+  EXPECT_LT(MedianErrorDeg(fused, s.truth, 200, 240), 5);
+
+  VisualTrack bad = s.visual;
+  bad.steps[5].index = 3;
+  EXPECT_FALSE(FuseRotations(s.hands, {}, bad, options, &fused, &stats, &error));
+  EXPECT_NE(error.find("frame 3 does not follow frame 4"), std::string::npos) << error;
+  options.hand_sigma_deg = 0;
+  EXPECT_FALSE(FuseRotations(s.hands, {}, s.visual, options, &fused, &stats, &error));
+  Dataset hands;
+  hands.sequences.push_back(s.hands);
+  hands.sequences[0].video = "other";
+  Dataset out;
+  EXPECT_FALSE(FuseDataset(hands, nullptr, {s.visual}, FusionOptions(), &out, &stats, &error));
+  EXPECT_NE(error.find("'other' has hand predictions but no visual track"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace wc

@@ -1,0 +1,224 @@
+// VisualRotation by KLT from a keyframe: corners detected on the keyframe
+// (outside the hands), tracked frame to frame, their keyframe bearings matched
+// with the current ones by a robust rotation fit.
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+#include <chrono>
+#include <cmath>
+
+#include "motion/rotation_solver.h"
+#include "vision/hand_mask.h"
+#include "wristcompass/motion.h"
+
+namespace wc {
+namespace {
+
+bool Fail(const std::string& message, std::string* error) {
+  *error = message;
+  return false;
+}
+
+class KltVisualRotation : public VisualRotation {
+ public:
+  explicit KltVisualRotation(const VisualOptions& o) : o_(o), rng_(o.seed) {}
+
+  bool Process(const ImageView& image, const Intrinsics& k,
+               const std::vector<HandObservation>& hands, int64_t index, double time,
+               VisualStep* out, std::string* error) override;
+  double last_ms() const override { return last_ms_; }
+  void Reset() override {
+    have_key_ = false;
+    world_R_prev_ = Mat3::Identity();
+    rng_.seed(o_.seed);
+  }
+
+ private:
+  bool Prepare(const ImageView& image, const std::vector<HandObservation>& hands,
+               std::string* error);
+  Vec3 Bearing(const cv::Point2f& p) const;
+  void StartKeyframe(const Mat3& world_R_key);
+  bool Solve(const std::vector<Vec3>& a, const std::vector<Vec3>& b, motion::RotationFit* fit);
+  double Spread(const std::vector<cv::Point2f>& points) const;
+
+  VisualOptions o_;
+  std::mt19937_64 rng_;
+  Intrinsics k_;
+  double scale_ = 1;
+  cv::Mat grey_, prev_grey_, mask_, static_mask_;
+  bool have_key_ = false;
+  Mat3 world_R_key_ = Mat3::Identity(), world_R_prev_ = Mat3::Identity();
+  std::vector<Vec3> key_bearings_;      // of the keyframe's surviving corners
+  std::vector<cv::Point2f> points_;     // where they are in the previous frame
+  int key_corners_ = 0, key_age_ = 0;
+  double last_ms_ = 0;
+};
+
+// Grey, shrunk frame and its mask (static parts once, hands every frame).
+bool KltVisualRotation::Prepare(const ImageView& image, const std::vector<HandObservation>& hands,
+                                std::string* error) {
+  const cv::Mat bgr(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.data),
+                    image.stride);
+  scale_ = image.width > o_.process_width ? static_cast<double>(o_.process_width) / image.width : 1;
+  const cv::Size size(cvRound(image.width * scale_), cvRound(image.height * scale_));
+  if (!static_mask_.empty() && (static_mask_.cols != size.width || static_mask_.rows != size.height))
+    return Fail("the frame size changed", error);
+  cv::Mat grey;
+  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+  if (scale_ < 1)
+    cv::resize(grey, grey_, size, 0, 0, cv::INTER_AREA);
+  else
+    grey_ = grey;
+  if (static_mask_.empty()) {
+    static_mask_ = cv::Mat(size, CV_8U, cv::Scalar(255));
+    const int top = std::min(size.height, cvCeil(o_.mask_top * scale_));
+    const int bottom = std::min(size.height, cvCeil(o_.mask_bottom * scale_));
+    if (top > 0) static_mask_(cv::Rect(0, 0, size.width, top)) = 0;
+    if (bottom > 0) static_mask_(cv::Rect(0, size.height - bottom, size.width, bottom)) = 0;
+    if (o_.valid_radius_fraction > 0) {
+      cv::Mat circle = cv::Mat::zeros(size, CV_8U);
+      cv::circle(circle, cv::Point(cvRound(k_.cx * scale_), cvRound(k_.cy * scale_)),
+                 cvRound(o_.valid_radius_fraction * size.width), 255, -1);
+      static_mask_.setTo(0, circle == 0);
+    }
+  }
+  mask_ = static_mask_.clone();
+  if (o_.mask_hands)
+    for (const HandObservation& hand : hands) MaskHand(hand, scale_, &mask_);
+  return true;
+}
+
+// Unit bearing in the camera frame of a corner at processing pixels.
+Vec3 KltVisualRotation::Bearing(const cv::Point2f& p) const {
+  const Eigen::Vector2d full((p.x + 0.5) / scale_ - 0.5, (p.y + 0.5) / scale_ - 0.5);
+  const Eigen::Vector2d u = UndistortPixel(k_, full);
+  return Vec3((u.x() - k_.cx) / k_.fx, (u.y() - k_.cy) / k_.fy, 1).normalized();
+}
+
+void KltVisualRotation::StartKeyframe(const Mat3& world_R_key) {
+  std::vector<cv::Point2f> corners;
+  cv::goodFeaturesToTrack(grey_, corners, o_.max_features, 0.01, o_.min_feature_distance, mask_);
+  points_ = corners;
+  key_bearings_.clear();
+  for (const cv::Point2f& p : corners) key_bearings_.push_back(Bearing(p));
+  key_corners_ = static_cast<int>(corners.size());
+  key_age_ = 0;
+  world_R_key_ = world_R_key;
+  have_key_ = true;
+}
+
+bool KltVisualRotation::Solve(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
+                              motion::RotationFit* fit) {
+  const double t = DegToRad(o_.inlier_threshold_deg);
+  if (o_.solver == RotationSolver::kEssential) return motion::FitRotationEssential(a, b, t, fit);
+  return motion::FitRotationRansac(a, b, t, o_.ransac_iterations, &rng_, fit);
+}
+
+// Area of the points' convex hull over half the frame's, at most 1.
+double KltVisualRotation::Spread(const std::vector<cv::Point2f>& points) const {
+  if (points.size() < 3) return 0;
+  std::vector<cv::Point2f> hull;
+  cv::convexHull(points, hull);
+  return std::min(1.0, cv::contourArea(hull) / (0.5 * grey_.cols * grey_.rows));
+}
+
+bool KltVisualRotation::Process(const ImageView& image, const Intrinsics& k,
+                                const std::vector<HandObservation>& hands, int64_t index,
+                                double time, VisualStep* out, std::string* error) {
+  const auto start = std::chrono::steady_clock::now();
+  *out = VisualStep();
+  out->index = index;
+  out->time = time;
+  k_ = k;
+  if (!Prepare(image, hands, error)) return false;
+  motion::RotationFit fit;
+  std::vector<cv::Point2f> moved;
+  std::vector<Vec3> a, b;
+  std::vector<int> which;
+  if (have_key_ && !points_.empty()) {
+    std::vector<uchar> ok;
+    std::vector<float> err;
+    cv::calcOpticalFlowPyrLK(prev_grey_, grey_, points_, moved, ok, err,
+                             cv::Size(o_.klt_window, o_.klt_window), o_.klt_levels);
+    for (size_t i = 0; i < moved.size(); ++i) {
+      const cv::Point p(cvRound(moved[i].x), cvRound(moved[i].y));
+      if (!ok[i] || p.x < 0 || p.y < 0 || p.x >= mask_.cols || p.y >= mask_.rows ||
+          !mask_.at<uchar>(p))
+        continue;
+      a.push_back(key_bearings_[i]);
+      b.push_back(Bearing(moved[i]));
+      which.push_back(static_cast<int>(i));
+    }
+    out->tracked = static_cast<int>(a.size());
+  }
+  const bool solved = have_key_ && out->tracked >= o_.min_inliers && Solve(a, b, &fit) &&
+                      fit.inliers >= o_.min_inliers;
+  if (!solved) {  // blind: hold the rotation, start again from this frame
+    StartKeyframe(world_R_prev_);
+    out->keyframe = true;
+  } else {
+    const Mat3 world_R_cam = world_R_key_ * fit.a_R_b;
+    out->valid = true;
+    out->prev_R_cam = world_R_prev_.transpose() * world_R_cam;
+    out->inliers = fit.inliers;
+    out->residual_deg = fit.residual_deg;
+    std::vector<Vec3> kept_bearings;
+    std::vector<cv::Point2f> kept_points;
+    for (size_t j = 0; j < which.size(); ++j)
+      if (fit.inlier[j]) {
+        kept_bearings.push_back(key_bearings_[which[j]]);
+        kept_points.push_back(moved[which[j]]);
+      }
+    out->spread = Spread(kept_points);
+    out->confidence = std::min(1.0, fit.inliers / (4.0 * o_.min_inliers)) *
+                      std::min(1.0, out->spread / 0.3);
+    key_bearings_.swap(kept_bearings);
+    points_.swap(kept_points);
+    world_R_prev_ = world_R_cam;
+    ++key_age_;
+    if (fit.inliers < o_.keyframe_min_fraction * key_corners_ ||
+        GeodesicDistanceDeg(fit.a_R_b, Mat3::Identity()) > o_.keyframe_max_angle_deg ||
+        key_age_ >= o_.keyframe_max_frames) {
+      StartKeyframe(world_R_cam);
+      out->keyframe = true;
+    }
+  }
+  std::swap(prev_grey_, grey_);
+  last_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                 .count();
+  return true;
+}
+
+}  // namespace
+
+bool VisualOptions::IsValid(std::string* error) const {
+  if (process_width < 64) return Fail("visual: process width must be at least 64", error);
+  if (max_features < 8) return Fail("visual: max features must be at least 8", error);
+  if (!(min_feature_distance > 0)) return Fail("visual: min feature distance must be > 0", error);
+  if (klt_window < 5 || klt_levels < 0) return Fail("visual: KLT window >= 5, levels >= 0", error);
+  if (!(inlier_threshold_deg > 0 && inlier_threshold_deg < 10))
+    return Fail("visual: inlier threshold must be in (0, 10) deg", error);
+  if (ransac_iterations < 1) return Fail("visual: RANSAC iterations must be >= 1", error);
+  if (min_inliers < 5) return Fail("visual: min inliers must be at least 5", error);
+  if (!(keyframe_min_fraction >= 0 && keyframe_min_fraction <= 1))
+    return Fail("visual: keyframe fraction must be in [0, 1]", error);
+  if (!(keyframe_max_angle_deg > 0) || keyframe_max_frames < 1)
+    return Fail("visual: keyframe angle must be > 0 and frames >= 1", error);
+  if (mask_top < 0 || mask_bottom < 0 || !(valid_radius_fraction >= 0))
+    return Fail("visual: masks must be >= 0", error);
+  return true;
+}
+
+void UseLensLimit(const ExtractOptions& video, VisualOptions* options) {
+  options->valid_radius_fraction = video.valid_radius_px > 0 && video.intrinsics_width > 0
+                                       ? video.valid_radius_px / video.intrinsics_width
+                                       : 0;
+}
+
+std::unique_ptr<VisualRotation> VisualRotation::Create(const VisualOptions& options,
+                                                       std::string* error) {
+  if (!options.IsValid(error)) return nullptr;
+  return std::make_unique<KltVisualRotation>(options);
+}
+
+}  // namespace wc

@@ -1,0 +1,104 @@
+// wristcompass visual: videos -> their visual rotation tracks (camera rotation
+// from the static background, frame to frame, with a confidence), the hands
+// tracked and masked out unless --no-hand-mask.
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
+#include "command.h"
+#include "motion_options.h"
+#include "video_options.h"
+
+namespace wc::cli {
+namespace {
+
+struct Opts {
+  VideoOptions video;
+  VisualCliOptions visual;
+  std::string output;
+  int jobs = 1;
+};
+
+struct Result {
+  VisualTrack track;
+  std::string error;
+  bool ok = false;
+};
+
+void Summarise(const std::string& input, const VisualTrack& t, size_t done, size_t n) {
+  int64_t valid = 0, keyframes = 0;
+  std::vector<int> inliers;
+  for (const VisualStep& s : t.steps) {
+    valid += s.valid;
+    keyframes += s.keyframe;
+    if (s.valid) inliers.push_back(s.inliers);
+  }
+  std::sort(inliers.begin(), inliers.end());
+  std::fprintf(stderr, "visual: [%zu/%zu] %s: %zu frames, %lld with a rotation, %lld keyframes, "
+               "median %d inliers\n", done, n, input.c_str(), t.steps.size(),
+               static_cast<long long>(valid), static_cast<long long>(keyframes),
+               inliers.empty() ? 0 : inliers[inliers.size() / 2]);
+}
+
+int Run(Opts& o) {
+  const std::vector<std::string>& inputs = o.video.inputs;
+  const size_t n = inputs.size();
+  std::string error;
+  ExtractOptions video;
+  VisualOptions visual;
+  if (!ToExtractOptions(o.video, "--hand-model", &video, &error) ||
+      !ToVisualOptions(o.visual, video, &visual, &error))
+    return Fail("visual", error);
+  if (o.jobs < 1) return Fail("visual", "--jobs must be at least 1");
+  if (!CheckUniqueVideoIds(inputs, &error)) return Fail("visual", error);
+  const int jobs = static_cast<int>(std::min<size_t>(o.jobs, n));
+  if (jobs > 1) video.tracker.threads = 1;
+  std::vector<Result> results(n);
+  std::atomic<size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::mutex print;
+  size_t finished = 0;
+  auto work = [&] {
+    for (size_t i; !failed && (i = next++) < n;) {
+      Result& r = results[i];
+      r.ok = TrackVisualRotation(inputs[i], video, visual, &r.track, &r.error);
+      if (!r.ok) failed = true;
+      std::lock_guard<std::mutex> lock(print);
+      ++finished;
+      if (r.ok && !o.video.quiet) Summarise(inputs[i], r.track, finished, n);
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int j = 1; j < jobs; ++j) workers.emplace_back(work);
+  work();
+  for (std::thread& w : workers) w.join();
+  std::vector<VisualTrack> tracks;
+  for (Result& r : results) {
+    if (!r.ok && !r.error.empty()) return Fail("visual", r.error);
+    tracks.push_back(std::move(r.track));
+  }
+  if (!WriteVisualCsv(o.output, tracks, &error)) return Fail("visual", error);
+  std::fprintf(stderr, "visual: wrote %s (%zu videos)\n", o.output.c_str(), n);
+  return 0;
+}
+
+std::function<int()> Setup(CLI::App* app) {
+  auto o = std::make_shared<Opts>();
+  app->description(
+      "Camera rotation from the static background: KLT corners from a keyframe, hands masked, "
+      "bearings through the lens, RANSAC rotation; writes the visual track CSV (per frame: "
+      "rotation from the previous frame, inliers, confidence) that `fuse` and `predict "
+      "--visual` read");
+  AddVideoOptions(app, "--hand-model", true, &o->video);
+  AddVisualOptions(app, true, &o->visual);
+  app->add_option("-o,--output", o->output, "output visual track CSV")->required();
+  app->add_option("--jobs", o->jobs, "videos processed at once")->capture_default_str();
+  return [o]() { return Run(*o); };
+}
+
+Registrar reg{{"visual", Setup, 8}};
+
+}  // namespace
+}  // namespace wc::cli

@@ -1,0 +1,78 @@
+#include "motion_options.h"
+
+namespace wc::cli {
+
+std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_flag,
+                                           VisualCliOptions* o) {
+  VisualOptions& v = o->visual;
+  std::vector<CLI::Option*> added = {
+      app->add_option("--solver", o->solver,
+                      "visual two-view model: rotation (2-point RANSAC on bearings) or essential "
+                      "(five-point, OpenCV)")
+          ->capture_default_str(),
+      app->add_option("--visual-width", v.process_width,
+                      "visual tracking on frames shrunk to this width")
+          ->capture_default_str(),
+      app->add_option("--visual-features", v.max_features, "corners per visual keyframe")
+          ->capture_default_str(),
+      app->add_option("--inlier-deg", v.inlier_threshold_deg,
+                      "visual RANSAC inlier angle, degrees")
+          ->capture_default_str(),
+      app->add_option("--min-inliers", v.min_inliers, "fewer visual inliers: the frame is blind")
+          ->capture_default_str(),
+      app->add_option("--visual-mask-top", v.mask_top,
+                      "pixel rows at the top kept out of the corners"),
+      app->add_option("--visual-mask-bottom", v.mask_bottom, "pixel rows at the bottom kept out"),
+  };
+  if (with_hand_mask_flag)
+    added.push_back(app->add_flag(
+        "--no-hand-mask", o->no_hand_mask,
+        "do not track and mask the hands (faster; the hands are then RANSAC outliers)"));
+  return added;
+}
+
+bool ToVisualOptions(const VisualCliOptions& o, const ExtractOptions& video, VisualOptions* out,
+                     std::string* error) {
+  *out = o.visual;
+  if (o.solver == "rotation") {
+    out->solver = RotationSolver::kRotationOnly;
+  } else if (o.solver == "essential") {
+    out->solver = RotationSolver::kEssential;
+  } else {
+    *error = "--solver: expected rotation or essential, got '" + o.solver + "'";
+    return false;
+  }
+  out->mask_hands = !o.no_hand_mask;
+  UseLensLimit(video, out);
+  return out->IsValid(error);
+}
+
+std::vector<CLI::Option*> AddFusionOptions(CLI::App* app, FusionOptions* o) {
+  return {
+      app->add_option("--hand-sigma", o->hand_sigma_deg,
+                      "fusion: the hand model's orientation noise per frame, degrees")
+          ->capture_default_str(),
+      app->add_option("--visual-sigma", o->visual_sigma_deg,
+                      "fusion: noise of a confident visual increment, degrees")
+          ->capture_default_str(),
+      app->add_option("--blind-sigma", o->blind_sigma_deg,
+                      "fusion: process noise of a frame where vision is blind, degrees")
+          ->capture_default_str(),
+      app->add_option("--gate", o->gate_sigmas,
+                      "fusion: hand measurements this many sigmas off the prediction are dropped")
+          ->capture_default_str(),
+  };
+}
+
+bool OnlyWith(bool enabled, const std::vector<CLI::Option*>& options, const std::string& flag,
+              std::string* error) {
+  if (enabled) return true;
+  for (const CLI::Option* option : options)
+    if (option->count() > 0) {
+      *error = option->get_name() + " needs " + flag;
+      return false;
+    }
+  return true;
+}
+
+}  // namespace wc::cli

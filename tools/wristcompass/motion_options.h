@@ -1,0 +1,33 @@
+// The options of the visual rotation and of the fusion, shared by `visual`,
+// `extract --visual-out`, `fuse`, `predict --visual` and `run --fuse`.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "wristcompass/motion.h"
+
+namespace wc::cli {
+
+struct VisualCliOptions {
+  VisualOptions visual;
+  std::string solver = "rotation";
+  bool no_hand_mask = false;
+};
+// `with_hand_mask_flag`: whether the command offers --no-hand-mask (a command
+// that tracks the hands anyway always masks them).
+// Returns the options added, for OnlyWith().
+std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_flag,
+                                           VisualCliOptions* o);
+// Fills `out` (the lens limit from `video`); false with the option at fault.
+bool ToVisualOptions(const VisualCliOptions& o, const ExtractOptions& video, VisualOptions* out,
+                     std::string* error);
+
+std::vector<CLI::Option*> AddFusionOptions(CLI::App* app, FusionOptions* o);
+
+// False naming the first of `options` that was given when `enabled` is false
+// ("--inlier-deg needs --visual-out"): an option that cannot apply is refused.
+bool OnlyWith(bool enabled, const std::vector<CLI::Option*>& options, const std::string& flag,
+              std::string* error);
+
+}  // namespace wc::cli

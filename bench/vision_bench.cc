@@ -1,6 +1,8 @@
 // wristcompass-vision-bench: milliseconds per frame of each stage of the hand
-// front end (decode, palm, landmark, PnP, GRU batch and online) on one and two threads, and the
-// end-to-end frames per second with tracking, on a 1080p video.
+// front end (decode, palm, landmark, PnP, GRU batch and online, the visual
+// rotation) on one and two threads, and the end-to-end frames per second with
+// tracking (and with the visual rotation in the same pass, as `run --fuse`),
+// on a 1080p video. The first line names the CPU and its vector extensions.
 //
 // Usage: wristcompass-vision-bench [VIDEO] [--model full|lite] [--repeats N]
 // Without VIDEO it uses <cache>/bench/hands_1080p.mp4, made once with ffmpeg
@@ -24,6 +26,7 @@
 #include "vision/model_files.h"
 #include "vision/palm_detector.h"
 #include "wristcompass/model.h"
+#include "wristcompass/motion.h"
 #include "wristcompass/simulate.h"
 #include "wristcompass/vision.h"
 
@@ -61,9 +64,30 @@ bool MakeVideo(const std::string& path) {
   return std::system(cmd.c_str()) == 0;
 }
 
+// "model name (AVX2, no AVX-512)" from /proc/cpuinfo.
+std::string CpuDescription() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line, model = "unknown CPU", flags;
+  while (std::getline(in, line)) {
+    const auto value = [&] { return line.substr(line.find(':') + 2); };
+    if (line.rfind("model name", 0) == 0 && model == "unknown CPU") model = value();
+    if (line.rfind("flags", 0) == 0 && flags.empty()) flags = " " + value() + " ";
+  }
+  const bool avx2 = flags.find(" avx2 ") != std::string::npos;
+  const bool avx512 = flags.find(" avx512f ") != std::string::npos;
+  return model + " (" + (avx2 ? "AVX2" : "no AVX2") + (avx512 ? ", AVX-512" : ", no AVX-512") +
+         ", " + std::to_string(std::thread::hardware_concurrency()) + " cores)";
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
 struct Row {
   double decode = 0, palm = 0, landmark = 0, pnp = 0, gru = 0, gru_online = 0, fps = 0,
-         fps_gru = 0;
+         fps_gru = 0, visual = 0, cpu_visual = 0, fps_visual = 0;
   double hands_per_frame = 0, palm_frames = 0;
   // CPU ms per frame: the tracking thread, and the whole process (decoding
   // threads and XNNPACK workers included).
@@ -130,6 +154,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   const int frames_total = static_cast<int>(probe.get(cv::CAP_PROP_FRAME_COUNT));
+  std::printf("CPU: %s\n", CpuDescription().c_str());
   std::printf("video %s: %dx%d, %d frames; models %s; %d repeats per stage\n", video.c_str(),
               first.cols, first.rows, frames_total, variant.c_str(), repeats);
 
@@ -215,6 +240,29 @@ int main(int argc, char** argv) {
     t = Clock::now();
     for (const wc::Frame& f : seq.frames) online->Push(f);
     r.gru_online = MsSince(t) / stats.frames;
+    // Again with the visual rotation in the pass, on the tracking thread.
+    auto visual = wc::VisualRotation::Create(wc::VisualOptions(), &error);
+    std::vector<double> visual_ms, visual_cpu;
+    const wc::FrameObserver observe = [&](const wc::ImageView& image, const wc::Intrinsics& k,
+                                          const wc::Frame& f,
+                                          const std::vector<wc::HandObservation>& hands,
+                                          std::string* err) {
+      wc::VisualStep step;
+      const double cpu0 = CpuMs(CLOCK_THREAD_CPUTIME_ID);
+      if (!visual->Process(image, k, hands, f.index, f.time, &step, err)) return false;
+      visual_cpu.push_back(CpuMs(CLOCK_THREAD_CPUTIME_ID) - cpu0);
+      visual_ms.push_back(visual->last_ms());
+      return true;
+    };
+    wc::Sequence with_visual;
+    if (!visual ||
+        !wc::ExtractSequence(video, options, nullptr, observe, &with_visual, &stats, &error)) {
+      std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
+      return 1;
+    }
+    r.visual = Median(visual_ms);
+    r.cpu_visual = Median(visual_cpu);
+    r.fps_visual = stats.frames / stats.seconds;
     std::printf("threads %d: landmark %.2f ms per hand (alone), %.2f hands per frame, "
                 "palm detection on %.0f%% of frames\n",
                 threads, per_hand, r.hands_per_frame, 100 * r.palm_frames);
@@ -232,10 +280,13 @@ int main(int argc, char** argv) {
   line("GRU online (OnlinePredictor, per frame)", rows[0].gru_online, rows[1].gru_online);
   line("end to end with tracking, frames/s", rows[0].fps, rows[1].fps);
   line("end to end with tracking + GRU, frames/s", rows[0].fps_gru, rows[1].fps_gru);
+  line("visual rotation (median, in the run)", rows[0].visual, rows[1].visual);
+  line("end to end with tracking + visual, frames/s", rows[0].fps_visual, rows[1].fps_visual);
   std::printf("\nCPU time, immune to other load on the machine (ms per frame)\n");
   line("palm detection (one call, all threads)", rows[0].cpu_palm, rows[1].cpu_palm);
   line("hand landmark (one hand, all threads)", rows[0].cpu_landmark, rows[1].cpu_landmark);
   line("tracking thread, end to end", rows[0].cpu_main, rows[1].cpu_main);
+  line("visual rotation (median, its thread)", rows[0].cpu_visual, rows[1].cpu_visual);
   line("whole process (decode threads too)", rows[0].cpu_process, rows[1].cpu_process);
   // With the decoder on its own thread, two free cores would run at the rate
   // of the busier of (tracking thread) and (everything else), and at most at
@@ -285,11 +336,7 @@ int main(int argc, char** argv) {
         both[mode] += frame.right.present && frame.left.present;
       }
     double median[kModes];
-    for (int mode = 0; mode < kModes; ++mode) {
-      std::vector<double> v = ms[mode];
-      std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-      median[mode] = v[v.size() / 2];
-    }
+    for (int mode = 0; mode < kModes; ++mode) median[mode] = Median(ms[mode]);
     std::printf("\ntwo tracked hands (2009_004587.jpg), %zu rotating frames per mode:\n",
                 ms[0].size());
     for (int mode = 0; mode < kModes; ++mode)

@@ -232,6 +232,7 @@ struct Layout {
   int quat[4] = {-1, -1, -1, -1};
   std::vector<int> extras;  // field index of each extra column
   bool wrists_only = false;
+  bool no_hands = false;  // rotations only (e.g. `run`'s output): no joint column at all
   size_t num_fields = 0;
 };
 
@@ -241,7 +242,7 @@ bool ParseHeader(const std::string& path, const std::vector<std::string_view>& h
   std::memset(L->joint, -1, sizeof L->joint);
   L->num_fields = header.size();
   std::unordered_map<std::string, int> seen;
-  bool any_finger = false;
+  bool any_finger = false, any_joint = false;
   for (size_t i = 0; i < header.size(); ++i) {
     const std::string name(Trim(header[i]));
     names->push_back(name);
@@ -270,6 +271,7 @@ bool ParseHeader(const std::string& path, const std::vector<std::string_view>& h
         const int a = code % 3, j = (code / 3) % kJointsPerHand, h = code / (3 * kJointsPerHand);
         L->joint[h][j][a] = idx;
         any_finger |= j > 0;
+        any_joint = true;
       } else {
         L->extras.push_back(idx);
         extra_names->push_back(name);
@@ -283,14 +285,15 @@ bool ParseHeader(const std::string& path, const std::vector<std::string_view>& h
   if (L->frame < 0) return missing("frame", "");
   if (L->time < 0) return missing("time", "");
   L->wrists_only = !any_finger;
-  const int joints = L->wrists_only ? 1 : kJointsPerHand;
+  const int nq = (L->quat[0] >= 0) + (L->quat[1] >= 0) + (L->quat[2] >= 0) + (L->quat[3] >= 0);
+  L->no_hands = !any_joint && nq == 4;
+  const int joints = L->no_hands ? 0 : L->wrists_only ? 1 : kJointsPerHand;
   for (int h = 0; h < 2; ++h)
     for (int j = 0; j < joints; ++j)
       for (int a = 0; a < 3; ++a)
         if (L->joint[h][j][a] < 0)
           return missing(JointColumn(h, j, a),
                          j > 0 || !L->wrists_only ? " (a file with finger joints needs all 126 joint columns)" : "");
-  const int nq = (L->quat[0] >= 0) + (L->quat[1] >= 0) + (L->quat[2] >= 0) + (L->quat[3] >= 0);
   if (nq > 0 && nq < 4)
     for (int c = 0; c < 4; ++c)
       if (L->quat[c] < 0) return missing(kQuatNames[c], " (ground truth needs all of qw,qx,qy,qz)");
@@ -325,7 +328,7 @@ bool ReadSequenceCsv(const std::string& path, Dataset* out, std::string* error) 
   std::vector<std::string> names;
   if (!ParseHeader(path, fields, &L, &data.extra_columns, &names, error)) return false;
   data.wrists_only = L.wrists_only;
-  const int joints = L.wrists_only ? 1 : kJointsPerHand;
+  const int joints = L.no_hands ? 0 : L.wrists_only ? 1 : kJointsPerHand;
   const int per_hand = joints * 3;
   const bool has_quat = L.quat[0] >= 0;
   const std::string stem = FileStem(path);
@@ -451,7 +454,7 @@ bool ReadSequenceCsv(const std::string& path, Dataset* out, std::string* error) 
         return fail(first_missing, std::string(kHandNames[h]) + " hand partially given: empty here but column '" +
                                        names[first_filled] + "' has a value (a missing hand is empty in all " +
                                        std::to_string(per_hand) + " of its columns)");
-      hand.present = filled == per_hand;
+      hand.present = per_hand > 0 && filled == per_hand;
       if (!hand.present)
         for (Vec3& p : hand.joints) p.setConstant(kNaN);
     }

@@ -340,6 +340,27 @@ TEST(Csv, FullHandsWithoutGroundTruthColumns) {
   for (const Frame& f : back.sequences[0].frames) EXPECT_FALSE(f.world_R_cam.has_value());
 }
 
+TEST(Csv, RotationsOnlyFileIsAPredictionFile) {
+  // `run -o` writes video,frame,time,qw,qx,qy,qz: eval must read it as it is.
+  Dataset d;
+  ASSERT_EQ(ReadError("rot", "video,frame,time,qw,qx,qy,qz\n\"a, b\",0,0,1,0,0,0\n"
+                      "\"a, b\",1,0.03,0.7071068,0.7071068,0,0\n\"a, b\",2,0.06,,,,\n", &d), "");
+  ASSERT_EQ(d.sequences.size(), 1u);
+  EXPECT_EQ(d.sequences[0].video, "a, b");
+  EXPECT_TRUE(d.wrists_only);
+  ASSERT_EQ(d.sequences[0].frames.size(), 3u);
+  for (const Frame& f : d.sequences[0].frames) {
+    EXPECT_FALSE(f.right.present);
+    EXPECT_FALSE(f.left.present);
+  }
+  ASSERT_TRUE(d.sequences[0].frames[1].world_R_cam);
+  EXPECT_NEAR(GeodesicDistanceDeg(*d.sequences[0].frames[1].world_R_cam, Mat3::Identity()), 90, 1e-4);
+  EXPECT_FALSE(d.sequences[0].frames[2].world_R_cam);
+  // Without rotations, hand columns are still required.
+  EXPECT_NE(ReadError("none", "video,frame,time\nv,0,0\n", &d).find("column 'r0_x': missing"),
+            std::string::npos);
+}
+
 TEST(Csv, NoVideoColumnMeansOneVideoNamedAfterTheFile) {
   Dataset d;
   ASSERT_EQ(ReadError("single", "frame,time,r0_x,r0_y,r0_z,l0_x,l0_y,l0_z\n0,0,1,2,3,4,5,6\n1,0.1,1,2,3,,,\n", &d), "");

@@ -277,4 +277,83 @@ TEST(Cli, LabelExtractJoinPredictEvalOnARealAriaClip) {
   EXPECT_FALSE(fs::exists(d + "/never.csv"));
 }
 
+// Hands and eyes on a real clip: extract with the visual track in the same
+// pass, predict fused with it, fuse alone, run --fuse; every frame gets a
+// rotation that eval reads, against COLMAP's labels of the clip.
+TEST(Cli, VisualTrackAndFusionOnARealAriaClip) {
+  const std::string shared = WC_SHARED_DIR;
+  const std::string clip = shared + "/data/hot3d_clips/clip-001907.mp4";
+  const std::string calib =
+      shared + "/data/hot3d_sample/Aria/P0003_c701bd11/mps/slam/online_calibration.jsonl";
+  const std::string labels = std::string(WC_SOURCE_DIR) + "/src/motion/testdata/clip-001907_colmap.csv";
+  if (!fs::exists(clip) || !fs::exists(calib)) GTEST_SKIP() << clip << " missing";
+  if (!fs::exists(wc::vision::ModelFilePath("hand_landmark_full")))
+    GTEST_SKIP() << "models missing: run scripts/fetch_models";
+  const std::string d = Dir() + "/fusion";
+  fs::create_directories(d);
+  const std::string camera = " --camera " + calib + " --visual-mask-top 16 --visual-mask-bottom 10";
+  CliRun x = Exec("extract " + clip + camera + " -o " + d + "/tracks.csv --visual-out " + d +
+                  "/visual.csv");
+  ASSERT_EQ(x.code, 0) << x.err;
+  EXPECT_NE(x.err.find("and visual track"), std::string::npos) << x.err;
+  CliRun j = Exec("join " + d + "/tracks.csv " + labels + " -o " + d + "/data.csv");
+  ASSERT_EQ(j.code, 0) << j.err;
+  CliRun p = Exec("predict " + d + "/data.csv -o " + d + "/hands.csv");
+  ASSERT_EQ(p.code, 0) << p.err;
+  CliRun pv = Exec("predict " + d + "/data.csv --visual " + d + "/visual.csv -o " + d + "/fused.csv");
+  ASSERT_EQ(pv.code, 0) << pv.err;
+  EXPECT_NE(pv.err.find("150 of 150 frames predicted"), std::string::npos) << pv.err;
+  CliRun f = Exec("fuse " + d + "/visual.csv -o " + d + "/vision.csv");
+  ASSERT_EQ(f.code, 0) << f.err;
+  EXPECT_NE(f.err.find("(vision alone)"), std::string::npos) << f.err;
+  auto median = [&](const std::string& pred, double* coverage) {
+    CliRun e = Exec("eval " + labels + " " + pred + " --json " + pred + ".json");
+    EXPECT_EQ(e.code, 0) << e.err;
+    std::ifstream in(pred + ".json");
+    const auto report = nlohmann::json::parse(in);
+    *coverage = report["coverage"].get<double>();
+    return report["median_deg"].get<double>();
+  };
+  double hands_coverage, fused_coverage, vision_coverage;
+  const double hands = median(d + "/hands.csv", &hands_coverage);
+  const double fused = median(d + "/fused.csv", &fused_coverage);
+  const double vision = median(d + "/vision.csv", &vision_coverage);
+  EXPECT_LT(hands_coverage, 0.9) << "the hands are not both seen on every frame";
+  EXPECT_EQ(fused_coverage, 1.0);
+  EXPECT_EQ(vision_coverage, 1.0);
+  EXPECT_LT(fused, 2.0) << "hands " << hands << ", vision " << vision;
+  EXPECT_LT(fused, 0.5 * hands) << "hands " << hands << ", vision " << vision;
+
+  CliRun r = Exec("run " + clip + camera + " --fuse -o " + d + "/run.csv --visual-out " + d +
+                  "/run_visual.csv");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("150 of 150 frames predicted"), std::string::npos) << r.err;
+  double run_coverage;
+  EXPECT_LT(median(d + "/run.csv", &run_coverage), 2.0);
+  EXPECT_EQ(run_coverage, 1.0);
+  CliRun causal = Exec("run " + clip + camera + " --fuse --causal -o " + d + "/causal.csv");
+  ASSERT_EQ(causal.code, 0) << causal.err;
+
+  // Options that cannot apply are refused; a bad visual track names its line.
+  CliRun no = Exec("extract " + clip + " --inlier-deg 1 -o " + d + "/never.csv");
+  EXPECT_NE(no.code, 0);
+  EXPECT_NE(no.err.find("--inlier-deg needs --visual-out"), std::string::npos) << no.err;
+  no = Exec("run " + clip + " --blind-sigma 3 -o " + d + "/never.csv");
+  EXPECT_NE(no.err.find("--blind-sigma needs --fuse"), std::string::npos) << no.err;
+  no = Exec("predict " + d + "/data.csv --hand-sigma 3 -o " + d + "/never.csv");
+  EXPECT_NE(no.err.find("--hand-sigma needs --visual"), std::string::npos) << no.err;
+  no = Exec("visual " + clip + " --solver magic -o " + d + "/never.csv");
+  EXPECT_NE(no.err.find("--solver: expected rotation or essential"), std::string::npos) << no.err;
+  {
+    std::ifstream in(d + "/visual.csv");
+    std::ofstream bad(d + "/bad_visual.csv");
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n)
+      bad << (n == 7 ? line.substr(0, line.rfind(',')) + ",7" : line) << "\n";
+  }
+  no = Exec("fuse " + d + "/bad_visual.csv -o " + d + "/never.csv");
+  EXPECT_NE(no.err.find("bad_visual.csv:7: column 'confidence'"), std::string::npos) << no.err;
+  EXPECT_FALSE(fs::exists(d + "/never.csv"));
+}
+
 }  // namespace

@@ -31,7 +31,13 @@ bool WriteRotationsCsv(const std::string& path, const Dataset& data, std::string
   char buf[192];
   for (const Sequence& s : data.sequences)
     for (const Frame& f : s.frames) {
-      out += s.video;
+      if (s.video.find_first_of(",\"\n") == std::string::npos) {
+        out += s.video;
+      } else {  // quoted, inner quotes doubled, as the CSV reader expects
+        out += '"';
+        for (char c : s.video) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+        out += '"';
+      }
       std::snprintf(buf, sizeof(buf), ",%" PRId64 ",%.6f", f.index, f.time);
       out += buf;
       if (f.world_R_cam) {

@@ -269,3 +269,42 @@ class VisionTest(unittest.TestCase):
             wc.HandTracker().process(np.zeros((10, 10), np.uint8))
         with self.assertRaisesRegex(ValueError, "fisheye takes 4 values"):
             wc.HandTracker().process(np.zeros((10, 10, 3), np.uint8), distortion="fisheye:1")
+
+
+CLIP = os.path.join(SHARED, "data/hot3d_clips/clip-001907.mp4")
+ARIA_CALIBRATION = os.path.join(HOT3D_ARIA, "mps/slam/online_calibration.jsonl")
+LABELS = os.path.join(os.path.dirname(__file__), "../../src/motion/testdata/clip-001907_colmap.csv")
+
+
+@unittest.skipUnless(os.path.exists(CLIP) and os.path.exists(ARIA_CALIBRATION),
+                     "real Aria clip or calibration missing (../shared/data)")
+class MotionTest(unittest.TestCase):
+    def test_visual_track_and_fusion_of_a_real_clip(self):
+        track = wc.visual(CLIP, camera=ARIA_CALIBRATION, mask_top=16, mask_bottom=10,
+                          mask_hands=False)
+        self.assertEqual(track["video"], "clip-001907")
+        self.assertEqual(track["prev_R_cam"].shape, (150, 3, 3))
+        self.assertGreaterEqual(int(track["valid"].sum()), 145)
+        truth = wc.read_csv(LABELS)
+        n = len(track["frame"])
+        pred = {"video": np.array([track["video"]] * n), "frame": track["frame"],
+                "time": track["time"], "right": np.full((n, 21, 3), np.nan),
+                "left": np.full((n, 21, 3), np.nan), "wrists_only": True}
+        pred["world_R_cam"] = wc.fuse(track)                     # vision alone
+        alone = wc.evaluate(truth, pred)
+        self.assertEqual(alone["coverage"], 1.0)
+        self.assertLess(alone["median_deg"], 2.0)
+        self.assertLess(alone["median_deg"], 0.3 * alone["constant_median_deg"])
+        # The labels themselves as the hands' measurement pull it closer still.
+        hands = dict(truth)
+        fused = wc.fuse(track, hands, hand_sigma=2.0)
+        pred["world_R_cam"] = fused
+        self.assertLess(wc.evaluate(truth, pred)["median_deg"], alone["median_deg"])
+        causal = wc.fuse(track, hands, causal=True)
+        self.assertEqual(causal.shape, (150, 3, 3))
+        bad = dict(track)
+        bad["confidence"] = track["confidence"] + 2
+        with self.assertRaisesRegex(ValueError, "confidence of frame 0 is not in"):
+            wc.fuse(bad)
+        with self.assertRaisesRegex(ValueError, "solver: expected"):
+            wc.visual(CLIP, solver="magic")

@@ -56,12 +56,13 @@ double ProcessSigma(const VisualStep& s, const FusionOptions& o) {
   return DegToRad(o.visual_sigma_deg) / std::max(s.confidence, 0.05);
 }
 
-// Applies measurement t to slice `x` (gated); returns whether it was used.
-bool Update(const Mat3& G, double sigma, const FusionOptions& o, Slice* x) {
+// Applies measurement G to slice `x` unless it is more than `gate` sigmas off
+// the prediction; returns whether it was used.
+bool Update(const Mat3& G, double sigma, double gate, Slice* x) {
   const Vec3 r = LogSO3(x->R_pred.transpose() * G);
   const Mat3 S = x->P_pred + sigma * sigma * Mat3::Identity();
   const Mat3 S_inv = S.inverse();
-  if (std::sqrt(r.dot(S_inv * r)) > o.gate_sigmas) return false;
+  if (std::sqrt(r.dot(S_inv * r)) > gate) return false;
   const Mat3 K = x->P_pred * S_inv;
   x->R = ProjectToSO3(x->R_pred * ExpSO3(K * r));
   x->P = (Mat3::Identity() - K) * x->P_pred;
@@ -69,15 +70,36 @@ bool Update(const Mat3& G, double sigma, const FusionOptions& o, Slice* x) {
   return true;
 }
 
+// The first frame's orientation in the hand model's world that most hand
+// measurements agree with: the geodesic median over hand frames t of
+// G_t * (cam0_R_cam_t)^T, with cam0_R_cam_t the chained visual increments.
+// False without hand measurements.
+bool InitialOrientation(const VisualTrack& visual, const Measurements& m, Mat3* world_R_cam0) {
+  std::vector<Mat3> candidates;
+  Mat3 cam0_R_cam = Mat3::Identity();
+  for (size_t t = 0; t < visual.steps.size(); ++t) {
+    if (t > 0 && visual.steps[t].valid) cam0_R_cam = cam0_R_cam * visual.steps[t].prev_R_cam;
+    if (m.R[t]) candidates.push_back(*m.R[t] * cam0_R_cam.transpose());
+  }
+  if (candidates.empty()) return false;
+  *world_R_cam0 = GeodesicMedian(candidates);
+  return true;
+}
+
+// The forward filter. Offline, the first frame starts from InitialOrientation;
+// causally, from the identity until the first hand measurement, which is
+// taken whole. The gate applies once the filter holds an orientation.
 std::vector<Slice> Forward(const VisualTrack& visual, const Measurements& m,
                            const FusionOptions& o, FusionStats* stats) {
   std::vector<Slice> x(visual.steps.size());
   const double prior = DegToRad(o.prior_sigma_deg);
+  Mat3 start = Mat3::Identity();
+  bool locked = !o.causal && InitialOrientation(visual, m, &start);
   for (size_t t = 0; t < x.size(); ++t) {
     const VisualStep& s = visual.steps[t];
     if (t == 0) {
       x[t].F = Mat3::Identity();
-      x[t].R_pred = Mat3::Identity();
+      x[t].R_pred = start;
       x[t].P_pred = prior * prior * Mat3::Identity();
     } else {
       const Mat3 D = s.valid ? s.prev_R_cam : Mat3::Identity();
@@ -90,10 +112,11 @@ std::vector<Slice> Forward(const VisualTrack& visual, const Measurements& m,
     x[t].P = x[t].P_pred;
     stats->visual_valid += t > 0 && s.valid;
     if (!m.R[t]) continue;
-    if (Update(*m.R[t], m.sigma_rad[t], o, &x[t]))
+    if (Update(*m.R[t], m.sigma_rad[t], locked ? o.gate_sigmas : HUGE_VAL, &x[t]))
       ++stats->hand_used;
     else
       ++stats->hand_gated;
+    locked = true;
   }
   return x;
 }

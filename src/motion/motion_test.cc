@@ -436,6 +436,26 @@ TEST(Fusion, CausalUsesNoLaterFrameAndWithoutHandsIsTheChain) {
               1e-6) << t;
 }
 
+TEST(Fusion, TheHandModelsWorldMayBeFarFromTheFirstCamera) {
+  // COLMAP's or a model's world can be any rotation away from the first
+  // camera: the filter must lock on, not gate every measurement away.
+  Scenario s = MakeScenario(10);
+  const Mat3 far = ExpSO3(Vec3(0.3, -0.5, 0.8).normalized() * DegToRad(150));
+  for (Frame& f : s.hands.frames) f.world_R_cam = far * *f.world_R_cam;
+  for (Frame& f : s.truth.frames) f.world_R_cam = far * *f.world_R_cam;
+  for (bool causal : {false, true}) {
+    FusionOptions options;
+    options.hand_sigma_deg = 8;
+    options.causal = causal;
+    Sequence fused;
+    FusionStats stats;
+    std::string error;
+    ASSERT_TRUE(FuseRotations(s.hands, {}, s.visual, options, &fused, &stats, &error)) << error;
+    EXPECT_GE(stats.hand_used, 140) << "causal " << causal;
+    EXPECT_LT(MedianErrorDeg(fused, s.truth, 20, 300), 5) << "causal " << causal;
+  }
+}
+
 TEST(Fusion, GrossHandErrorsAreGatedAndBadInputRefused) {
   Scenario s = MakeScenario(9);
   for (Frame& f : s.hands.frames)  // the model flips round on frames 200-240

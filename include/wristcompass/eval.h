@@ -50,6 +50,9 @@ struct EvalReport {
   double blended_median_deg = 0;   // pooled over all gt frames
   double blended_video_median_deg = 0;
   double coverage = 0;             // frames / gt_frames
+  // Ground-truth videos with no prediction at all: their labelled frames count
+  // in gt_frames (lowering the coverage), never silently dropped.
+  std::vector<std::string> missing_videos;
   double yaw_median_deg = 0, pitch_median_deg = 0, roll_median_deg = 0;
   std::vector<VideoEval> per_video;
   std::map<std::string, GroupEval> per_activity, per_subject;

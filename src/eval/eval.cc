@@ -63,7 +63,11 @@ bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report,
   int matched_videos = 0;
   for (const Sequence& ts : truth.sequences) {
     const int p = pred.Find(ts.video);
-    if (p < 0) continue;
+    if (p < 0) {
+      report->missing_videos.push_back(ts.video);
+      for (const Frame& f : ts.frames) report->gt_frames += f.world_R_cam.has_value();
+      continue;
+    }
     ++matched_videos;
     const Sequence& ps = pred.sequences[p];
     std::map<int64_t, const Frame*> pred_by_index;
@@ -217,6 +221,7 @@ std::string EvalReportJson(const EvalReport& r, bool per_frame) {
   j["videos"] = r.videos;
   j["gt_frames"] = r.gt_frames;
   j["coverage"] = Num(r.coverage);
+  j["missing_videos"] = r.missing_videos;
   j["blended"] = {{"median_deg", Num(r.blended_median_deg)},
                   {"video_median_deg", Num(r.blended_video_median_deg)}};
   j["per_axis"] = {{"yaw_median_deg", Num(r.yaw_median_deg)},
@@ -287,6 +292,12 @@ std::string EvalReportText(const EvalReport& r) {
   groups("activity", r.per_activity);
   groups("subject", r.per_subject);
   groups("head motion", r.per_motion);
+  if (!r.missing_videos.empty()) {
+    o << "  " << r.missing_videos.size()
+      << " video(s) of the ground truth have no prediction (counted as uncovered):";
+    for (size_t i = 0; i < r.missing_videos.size() && i < 10; ++i) o << " " << r.missing_videos[i];
+    o << (r.missing_videos.size() > 10 ? " ...\n" : "\n");
+  }
   return o.str();
 }
 

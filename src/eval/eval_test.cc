@@ -94,6 +94,22 @@ TEST(Evaluate, MissingPredictionsAreBlendedAndCoverageCounted) {
   EXPECT_GT(r.blended_median_deg, 0.5);
 }
 
+TEST(Evaluate, GroundTruthVideosWithoutPredictionsCountAsUncovered) {
+  Dataset gt = SweepVideo("a", "s1", "stir", 100);
+  gt.sequences.push_back(SweepVideo("b", "s1", "stir", 60).sequences[0]);
+  Dataset pred = SweepVideo("a", "s1", "stir", 100);
+  EvalReport r;
+  std::string err;
+  ASSERT_TRUE(Evaluate(gt, pred, &r, &err)) << err;
+  EXPECT_EQ(r.frames, 100);
+  EXPECT_EQ(r.gt_frames, 160);
+  EXPECT_NEAR(r.coverage, 100.0 / 160, 1e-12);
+  ASSERT_EQ(r.missing_videos, std::vector<std::string>{"b"});
+  EXPECT_NE(EvalReportText(r).find("1 video(s) of the ground truth have no prediction"),
+            std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(EvalReportJson(r, false))["missing_videos"][0], "b");
+}
+
 TEST(Evaluate, GroupsAndJsonKeys) {
   Dataset gt = SweepVideo("a", "s1", "stir", 60);
   Dataset b = SweepVideo("b", "s2", "brush", 60);

@@ -2,6 +2,7 @@
 // throughput of the WristCompass GRU, side by side with the same network in
 // Python PyTorch (bench/torch_reference.py), in one run. Medians; ratios are
 // PyTorch time / ours (above 1 = we are faster).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -60,6 +61,12 @@ int main(int argc, char** argv) {
       return a == "--help" ? 0 : 2;
     }
   }
+  if (n < 1 || repeats < 1) {
+    std::fprintf(stderr, "wristcompass-bench: --windows and --repeats must be at least 1\n");
+    return 2;
+  }
+  // The throughput batch: 512 windows, or all of them when there are fewer.
+  const long batch = static_cast<long>(std::min<size_t>(n, 512));
   const int W = 12, D = 4;
   std::mt19937_64 rng(1);
   std::normal_distribution<float> g(0.f, 1.f);
@@ -83,8 +90,9 @@ int main(int argc, char** argv) {
   }
   std::printf("WristCompass GRU (2 layers, hidden 128, W=12, 4D), %zu windows, batch 64, Adam; medians of %d\n",
               n, repeats);
+  const std::string throughput = "windows/s (" + std::to_string(batch) + ")";
   std::printf("%-8s %-22s %12s %16s %16s\n", "threads", "implementation", "epoch (s)", "1 window (ms)",
-              "windows/s (512)");
+              throughput.c_str());
   for (int threads : {1, 2}) {
     wc::PinLibraryThreads();
     wc::ModelConfig cfg;
@@ -111,7 +119,7 @@ int main(int argc, char** argv) {
     std::string err;
     fused.Init(member, D, 128, 2, &err);
     wc::RowMatrixXf one = Eigen::Map<wc::RowMatrixXf>(x.data(), 1, W * D), out;
-    wc::RowMatrixXf many = Eigen::Map<wc::RowMatrixXf>(x.data(), 512, W * D);
+    wc::RowMatrixXf many = Eigen::Map<wc::RowMatrixXf>(x.data(), batch, W * D);
     std::vector<double> lat, thr;
     for (int r = 0; r < 50; ++r) fused.Forward(one, W, &out);
     for (int r = 0; r < 2000; ++r) {
@@ -126,14 +134,14 @@ int main(int argc, char** argv) {
       fused.Forward(many, W, &out);
       thr.push_back(Seconds(t0, Clock::now()));
     }
-    Figures ours{MedianOf(ep), 1e3 * MedianOf(lat), 512 / MedianOf(thr)};
+    Figures ours{MedianOf(ep), 1e3 * MedianOf(lat), batch / MedianOf(thr)};
     // libtorch inference on the same weights.
     wc::GruNet net(D, 128, 2);
     wc::ImportMember(member, *net, &err);
     net->eval();
     torch::NoGradGuard ng;
     auto t1 = torch::from_blob(x.data(), {1, W, D}, torch::kFloat32);
-    auto t512 = torch::from_blob(x.data(), {512, W, D}, torch::kFloat32);
+    auto tbatch = torch::from_blob(x.data(), {batch, W, D}, torch::kFloat32);
     std::vector<double> tl, tt;
     for (int r = 0; r < 20; ++r) wc::RotationFrom6DTorch(net->forward(t1));
     for (int r = 0; r < 500; ++r) {
@@ -143,14 +151,14 @@ int main(int argc, char** argv) {
     }
     for (int r = 0; r < 20; ++r) {
       const auto t0 = Clock::now();
-      wc::RotationFrom6DTorch(net->forward(t512));
+      wc::RotationFrom6DTorch(net->forward(tbatch));
       tt.push_back(Seconds(t0, Clock::now()));
     }
     const char* train_kind = trainer.fast_path() ? "ours (fused)" : "ours (libtorch grad)";
     std::printf("%-8d %-22s %12.3f %16.4f %16.0f\n", threads, train_kind, ours.epoch_s, ours.single_ms,
                 ours.windows_per_s);
     std::printf("%-8d %-22s %12.3f %16.4f %16.0f\n", threads, "libtorch (autograd)", MedianOf(ep_autograd),
-                1e3 * MedianOf(tl), 512 / MedianOf(tt));
+                1e3 * MedianOf(tl), batch / MedianOf(tt));
     const std::string py = RunPython(tmpl, threads, repeats);
     if (py.empty()) {
       std::printf("%-8d %-22s  (could not run /usr/bin/python3 with torch)\n", threads, "PyTorch");

@@ -132,7 +132,7 @@ def bench(args):
             rotation_from_6d(net(batch))
             thr.append(time.perf_counter() - t0)
     print(json.dumps({"epoch_s": median(epochs), "single_window_ms": 1e3 * median(single),
-                      "windows_per_s": 512 / median(thr), "torch": torch.__version__,
+                      "windows_per_s": len(batch) / median(thr), "torch": torch.__version__,
                       "threads": args.threads}))
 
 

@@ -40,7 +40,9 @@ class JointSource {
           track[i] = hand.joints[j];
           has[i] = hand.present && hand.joints[j].allFinite();
         }
-        const std::vector<Vec3> s = SmoothTrackRts(times, track, has, options.smoothing);
+        const std::vector<Vec3> s = options.causal
+                                        ? FilterTrackKalman(times, track, has, options.smoothing)
+                                        : SmoothTrackRts(times, track, has, options.smoothing);
         for (size_t i = 0; i < n; ++i) smoothed_[i * per_frame + h * joints_per_hand_ + j] = s[i];
       }
     }

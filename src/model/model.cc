@@ -207,7 +207,10 @@ std::vector<std::optional<Mat3>> Model::Predict(const Sequence& seq,
   std::vector<std::optional<Mat3>> out(seq.frames.size());
   if (spread_deg)
     spread_deg->assign(seq.frames.size(), std::numeric_limits<double>::quiet_NaN());
-  const VideoFeatures vf = ExtractVideoFeatures(seq, impl_->config.features);
+  if (empty()) return out;
+  FeatureOptions features = impl_->config.features;
+  features.causal = options.causal;
+  const VideoFeatures vf = ExtractVideoFeatures(seq, features);
   if (vf.frames.empty()) return out;
   const int K = ensemble_size();
   std::vector<std::vector<Mat3>> per(K);

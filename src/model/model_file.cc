@@ -184,6 +184,7 @@ bool Model::Load(const std::string& path, Model* model, std::string* error) {
   } catch (const std::exception& e) {
     return fail(std::string("malformed header: ") + e.what());
   }
+  if (m.members.empty()) return fail("the model has no ensemble member (no weights)");
   std::string why;
   if (!m.Prepare(&why)) return fail(why);
   *model = std::move(loaded);

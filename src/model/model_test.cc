@@ -421,6 +421,37 @@ TEST(Online, MlpStreamsAndSmoothedFeaturesAreRefused) {
   ASSERT_TRUE(Train(d, c, p, &smoothed, nullptr, &err)) << err;
   EXPECT_FALSE(OnlinePredictor::Create(smoothed, options, &err));
   EXPECT_NE(err.find("smooths its features"), std::string::npos) << err;
+  // Causal prediction of a smoothing model uses no later frame (the RTS
+  // smoother over the whole video did).
+  c.arch = Arch::kMlp;
+  ASSERT_TRUE(Train(d, c, p, &smoothed, nullptr, &err)) << err;
+  Sequence head = d.sequences[0];
+  head.frames.resize(20);
+  const auto whole = smoothed.Predict(d.sequences[0], nullptr, options);
+  const auto part = smoothed.Predict(head, nullptr, options);
+  for (size_t i = 0; i < head.frames.size(); ++i) {
+    ASSERT_EQ(whole[i].has_value(), part[i].has_value()) << i;
+    if (whole[i]) EXPECT_LT(GeodesicDistanceDeg(*whole[i], *part[i]), 1e-9) << "frame " << i;
+  }
+  const auto offline = smoothed.Predict(d.sequences[0]);
+  const auto offline_head = smoothed.Predict(head);
+  EXPECT_GT(GeodesicDistanceDeg(*offline[15], *offline_head[15]), 1e-6) << "RTS looks ahead";
+}
+
+TEST(Online, AnEmptyModelPredictsNothingAndIsRefused) {
+  const Model empty;
+  EXPECT_TRUE(empty.empty());
+  const Dataset d = RotatingCameraData(1, 20, 1);
+  for (const auto& r : empty.Predict(d.sequences[0])) EXPECT_FALSE(r.has_value());
+  std::string err;
+  EXPECT_FALSE(OnlinePredictor::Create(empty, PredictOptions(), &err));
+  EXPECT_NE(err.find("the model is empty"), std::string::npos) << err;
+  const std::string path = ::testing::TempDir() + "/empty_model.wcm";
+  if (empty.Save(path, &err)) {  // whatever Save does with it, Load refuses it
+    Model back;
+    EXPECT_FALSE(Model::Load(path, &back, &err));
+    EXPECT_NE(err.find("no ensemble member"), std::string::npos) << err;
+  }
 }
 
 TEST(Ensemble, MeanAndSpread) {

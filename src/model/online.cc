@@ -24,7 +24,7 @@ OnlinePredictor::~OnlinePredictor() = default;
 std::unique_ptr<OnlinePredictor> OnlinePredictor::Create(const Model& model,
                                                          const PredictOptions& options,
                                                          std::string* error) {
-  if (!model.impl()) {
+  if (model.empty()) {
     *error = "online prediction: the model is empty";
     return nullptr;
   }

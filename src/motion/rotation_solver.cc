@@ -3,6 +3,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 
 namespace wc::motion {
@@ -50,7 +51,11 @@ bool FitRotationRansac(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
   std::vector<uint8_t> best, trial;
   int best_n = -1;
   std::vector<Vec3> sa(2), sb(2);
-  for (int it = 0; it < iterations; ++it) {
+  // Adaptive stopping: after the best hypothesis has a fraction w of inliers,
+  // log(1 - 0.999) / log(1 - w^2) samples find an all-inlier pair with
+  // probability 0.999; `iterations` is the ceiling.
+  int needed = iterations;
+  for (int it = 0; it < needed; ++it) {
     const int i = pick(*rng);
     int j = pick(*rng);
     if (j == i) j = (i + 1) % n;
@@ -61,6 +66,11 @@ bool FitRotationRansac(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
     if (m > best_n) {
       best_n = m;
       best.swap(trial);
+      const double w = static_cast<double>(m) / n;
+      if (w >= 1) break;
+      if (w > 0.05)
+        needed = std::min(iterations, static_cast<int>(std::ceil(std::log(1e-3) /
+                                                                 std::log(1 - w * w))));
     }
   }
   if (best_n < 3) return false;

@@ -45,7 +45,8 @@ class KltVisualRotation : public VisualRotation {
   std::mt19937_64 rng_;
   Intrinsics k_;
   double scale_ = 1;
-  cv::Mat grey_, prev_grey_, mask_, static_mask_;
+  cv::Mat grey_, mask_, static_mask_;
+  std::vector<cv::Mat> pyramid_, prev_pyramid_;  // KLT pyramids, built once per frame
   bool have_key_ = false;
   Mat3 world_R_key_ = Mat3::Identity(), world_R_prev_ = Mat3::Identity();
   std::vector<Vec3> key_bearings_;      // of the keyframe's surviving corners
@@ -65,6 +66,7 @@ bool KltVisualRotation::Prepare(const ImageView& image, const std::vector<HandOb
     return Fail("the frame size changed", error);
   cv::Mat grey;
   cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+  grey_ = cv::Mat();  // a fresh buffer: the previous frame's pyramid may share the old one
   if (scale_ < 1)
     cv::resize(grey, grey_, size, 0, 0, cv::INTER_AREA);
   else
@@ -131,6 +133,8 @@ bool KltVisualRotation::Process(const ImageView& image, const Intrinsics& k,
   out->time = time;
   k_ = k;
   if (!Prepare(image, hands, error)) return false;
+  const cv::Size window(o_.klt_window, o_.klt_window);
+  cv::buildOpticalFlowPyramid(grey_, pyramid_, window, o_.klt_levels);
   motion::RotationFit fit;
   std::vector<cv::Point2f> moved;
   std::vector<Vec3> a, b;
@@ -138,8 +142,8 @@ bool KltVisualRotation::Process(const ImageView& image, const Intrinsics& k,
   if (have_key_ && !points_.empty()) {
     std::vector<uchar> ok;
     std::vector<float> err;
-    cv::calcOpticalFlowPyrLK(prev_grey_, grey_, points_, moved, ok, err,
-                             cv::Size(o_.klt_window, o_.klt_window), o_.klt_levels);
+    cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid_, points_, moved, ok, err, window,
+                             o_.klt_levels);
     for (size_t i = 0; i < moved.size(); ++i) {
       const cv::Point p(cvRound(moved[i].x), cvRound(moved[i].y));
       if (!ok[i] || p.x < 0 || p.y < 0 || p.x >= mask_.cols || p.y >= mask_.rows ||
@@ -183,7 +187,7 @@ bool KltVisualRotation::Process(const ImageView& image, const Intrinsics& k,
       out->keyframe = true;
     }
   }
-  std::swap(prev_grey_, grey_);
+  std::swap(prev_pyramid_, pyramid_);
   last_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                  .count();
   return true;

@@ -15,17 +15,18 @@ void MaskHand(const HandObservation& hand, double scale, cv::Mat* mask) {
   const double length = (knuckle - wrist).norm();
   const double width = scale * (hand.image[5] - hand.image[17]).norm();
   const int margin = std::max(4, cvRound(0.35 * std::max(length, width)));
-  cv::Mat one = cv::Mat::zeros(mask->size(), CV_8U);
-  cv::fillConvexPoly(one, hull, 255);
+  // Dilating by a disc of radius `margin` is drawing with a round pen of that
+  // radius: the hull filled and its outline stroked 2 * margin wide, the
+  // forearm stroked 2 * margin wider (no morphology pass over the image).
+  const cv::Scalar zero(0);
+  cv::fillConvexPoly(*mask, hull, zero);
+  cv::polylines(*mask, hull, true, zero, 2 * margin + 1, cv::LINE_8);
   if (length > 1) {
     const Eigen::Vector2d elbow = wrist + 3.0 * (wrist - knuckle);
-    cv::line(one, cv::Point(cvRound(wrist.x()), cvRound(wrist.y())),
-             cv::Point(cvRound(elbow.x()), cvRound(elbow.y())), 255,
-             std::max(2, cvRound(1.2 * std::max(width, 0.6 * length))));
+    cv::line(*mask, cv::Point(cvRound(wrist.x()), cvRound(wrist.y())),
+             cv::Point(cvRound(elbow.x()), cvRound(elbow.y())), zero,
+             std::max(2, cvRound(1.2 * std::max(width, 0.6 * length))) + 2 * margin);
   }
-  cv::dilate(one, one, cv::getStructuringElement(cv::MORPH_ELLIPSE,
-                                                 cv::Size(2 * margin + 1, 2 * margin + 1)));
-  mask->setTo(0, one);
 }
 
 }  // namespace wc

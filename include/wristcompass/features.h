@@ -34,6 +34,9 @@ struct FeatureOptions {
   // default: the paper finds it hurts sparse detections).
   bool smooth = false;
   KalmanParams smoothing;
+  // With smooth: the forward Kalman filter alone (frame t uses frames 0..t),
+  // for causal prediction. Not saved with a model; Predict sets it.
+  bool causal = false;
 };
 
 // The valid frames of one video and their raw features.

@@ -131,6 +131,9 @@ class Model {
   const ModelConfig& config() const;
   const FeatureStats& stats() const;
   int ensemble_size() const;
+  // True for a default-constructed Model (nothing trained or loaded): it
+  // predicts nothing, and OnlinePredictor::Create refuses it.
+  bool empty() const { return ensemble_size() == 0; }
   size_t NumParameters() const;  // of one member
 
   // The model file: a versioned binary with a JSON header (configuration,
@@ -142,7 +145,9 @@ class Model {
   // world_R_cam for every frame of `seq` that is valid for the features;
   // nullopt elsewhere. With an ensemble, the chordal mean of the members and,
   // if `spread_deg` is given, the median geodesic distance of the members from
-  // it (NaN where no prediction).
+  // it (NaN where no prediction). Causal prediction of a model that smooths
+  // its features uses the forward Kalman filter, never later frames. An empty()
+  // model gives no prediction at all.
   std::vector<std::optional<Mat3>> Predict(const Sequence& seq,
                                            std::vector<double>* spread_deg = nullptr,
                                            const PredictOptions& options = {}) const;

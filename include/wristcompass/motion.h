@@ -126,15 +126,17 @@ bool ReadVisualCsv(const std::string& path, std::vector<VisualTrack>* out, std::
 // ---- Fusion ----------------------------------------------------------------
 
 struct FusionOptions {
+  // The defaults were chosen on the dev blocks of the real-footage benchmark
+  // (scripts/hands_and_eyes; README "Hands and eyes").
   // The hand model's orientation error per frame (its median on real clips is
   // 5-15 deg, and it is correlated over seconds: keep this large). A frame's
   // `hand_spread_deg`, when given, adds in quadrature.
-  double hand_sigma_deg = 15;
+  double hand_sigma_deg = 20;
   // Noise of one confident visual increment; a less confident one has
   // visual_sigma_deg / confidence.
   double visual_sigma_deg = 0.1;
   // Process noise of a frame on which vision is blind (the head may turn).
-  double blind_sigma_deg = 6;
+  double blind_sigma_deg = 1;
   // Uncertainty of the first frame's orientation before any measurement.
   double prior_sigma_deg = 30;
   // Hand measurements further than this many sigmas from the filter's
@@ -155,8 +157,8 @@ struct FusionStats {
 // Fuses the hand model's predictions of one video (`hands`: world_R_cam on the
 // frames it predicts, matched by frame index; may have none) with the visual
 // track of the same video. Output: every frame of the track, world_R_cam in
-// the hand model's world (or the first camera's when there is no hand
-// measurement). `hand_spread_deg`, when not empty, is aligned with
+// the hand model's world offline, in the first camera's frame when causal or
+// when there is no hand measurement (one rotation apart; eval aligns it). `hand_spread_deg`, when not empty, is aligned with
 // hands.frames. False when the track is empty or has non-increasing indices.
 bool FuseRotations(const Sequence& hands, const std::vector<double>& hand_spread_deg,
                    const VisualTrack& visual, const FusionOptions& options, Sequence* out,

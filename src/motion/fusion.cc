@@ -86,15 +86,20 @@ bool InitialOrientation(const VisualTrack& visual, const Measurements& m, Mat3* 
   return true;
 }
 
-// The forward filter. Offline, the first frame starts from InitialOrientation;
-// causally, from the identity until the first hand measurement, which is
-// taken whole. The gate applies once the filter holds an orientation.
+// The forward filter. Offline, the state is in the hand model's world and the
+// first frame starts from InitialOrientation. Causally (nothing later is
+// known), the state is in the first camera's frame, which is exact at frame 0:
+// each hand measurement G_t enters as world_R_cam0^T G_t, with world_R_cam0
+// the running chordal mean of G_t x_t^T over the hand frames so far, so that
+// an early, noisy guess of the hand model's world never moves the output.
 std::vector<Slice> Forward(const VisualTrack& visual, const Measurements& m,
                            const FusionOptions& o, FusionStats* stats) {
   std::vector<Slice> x(visual.steps.size());
-  const double prior = DegToRad(o.prior_sigma_deg);
   Mat3 start = Mat3::Identity();
-  bool locked = !o.causal && InitialOrientation(visual, m, &start);
+  const bool offline_start = !o.causal && InitialOrientation(visual, m, &start);
+  const double prior = DegToRad(o.causal ? 1e-3 : o.prior_sigma_deg);
+  Mat3 offsets = Mat3::Zero();  // causal: sum of G_t x_t^T
+  int measured = 0;
   for (size_t t = 0; t < x.size(); ++t) {
     const VisualStep& s = visual.steps[t];
     if (t == 0) {
@@ -112,11 +117,17 @@ std::vector<Slice> Forward(const VisualTrack& visual, const Measurements& m,
     x[t].P = x[t].P_pred;
     stats->visual_valid += t > 0 && s.valid;
     if (!m.R[t]) continue;
-    if (Update(*m.R[t], m.sigma_rad[t], locked ? o.gate_sigmas : HUGE_VAL, &x[t]))
+    Mat3 G = *m.R[t];
+    if (o.causal) {
+      offsets += G * x[t].R_pred.transpose();
+      G = ProjectToSO3(offsets).transpose() * G;
+    }
+    const bool gated = offline_start || measured > 0;
+    if (Update(G, m.sigma_rad[t], gated ? o.gate_sigmas : HUGE_VAL, &x[t]))
       ++stats->hand_used;
     else
       ++stats->hand_gated;
-    locked = true;
+    ++measured;
   }
   return x;
 }

@@ -452,7 +452,14 @@ TEST(Fusion, TheHandModelsWorldMayBeFarFromTheFirstCamera) {
     std::string error;
     ASSERT_TRUE(FuseRotations(s.hands, {}, s.visual, options, &fused, &stats, &error)) << error;
     EXPECT_GE(stats.hand_used, 140) << "causal " << causal;
-    EXPECT_LT(MedianErrorDeg(fused, s.truth, 20, 300), 5) << "causal " << causal;
+    EXPECT_LT(AlignedMedianDeg(fused, s.truth), 3) << "causal " << causal;
+    // Offline the output is in the hand model's world; causally in the first
+    // camera's (exact at frame 0, so an early noisy hand guess cannot move it).
+    const Mat3 world_R_first = causal ? far : Mat3::Identity();
+    if (!causal) EXPECT_LT(MedianErrorDeg(fused, s.truth, 20, 300), 3);
+    if (causal)
+      EXPECT_LT(GeodesicDistanceDeg(world_R_first * *fused.frames[0].world_R_cam,
+                                    *s.truth.frames[0].world_R_cam), 1e-6);
   }
 }
 

@@ -1,7 +1,7 @@
 // wristcompass-vision-bench: milliseconds per frame of each stage of the hand
 // front end (decode, palm, landmark, PnP, GRU batch and online, the visual
 // rotation) on one and two threads, and the end-to-end frames per second with
-// tracking (and with the visual rotation in the same pass, as `run --fuse`),
+// tracking (and with the visual rotation in the same pass, as `run` does),
 // on a 1080p video. The first line names the CPU and its vector extensions.
 //
 // Usage: wristcompass-vision-bench [VIDEO] [--model full|lite] [--repeats N]

@@ -278,7 +278,7 @@ TEST(Cli, LabelExtractJoinPredictEvalOnARealAriaClip) {
 }
 
 // Hands and eyes on a real clip: extract with the visual track in the same
-// pass, predict fused with it, fuse alone, run --fuse; every frame gets a
+// pass, predict fused with it, fuse alone, run (fused by default); every frame gets a
 // rotation that eval reads, against COLMAP's labels of the clip.
 TEST(Cli, VisualTrackAndFusionOnARealAriaClip) {
   const std::string shared = WC_SHARED_DIR;
@@ -324,22 +324,29 @@ TEST(Cli, VisualTrackAndFusionOnARealAriaClip) {
   EXPECT_LT(fused, 2.0) << "hands " << hands << ", vision " << vision;
   EXPECT_LT(fused, 0.5 * hands) << "hands " << hands << ", vision " << vision;
 
-  CliRun r = Exec("run " + clip + camera + " --fuse -o " + d + "/run.csv --visual-out " + d +
+  CliRun r = Exec("run " + clip + camera + " -o " + d + "/run.csv --visual-out " + d +
                   "/run_visual.csv");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("150 of 150 frames predicted"), std::string::npos) << r.err;
   double run_coverage;
   EXPECT_LT(median(d + "/run.csv", &run_coverage), 2.0);
   EXPECT_EQ(run_coverage, 1.0);
-  CliRun causal = Exec("run " + clip + camera + " --fuse --causal -o " + d + "/causal.csv");
+  CliRun causal = Exec("run " + clip + camera + " --causal -o " + d + "/causal.csv");
   ASSERT_EQ(causal.code, 0) << causal.err;
+  double causal_coverage;
+  EXPECT_LT(median(d + "/causal.csv", &causal_coverage), 2.5);
+  CliRun alone = Exec("run " + clip + " --camera " + calib + " --hands-only -o " + d + "/alone.csv");
+  ASSERT_EQ(alone.code, 0) << alone.err;
+  double alone_coverage;
+  median(d + "/alone.csv", &alone_coverage);
+  EXPECT_LT(alone_coverage, 0.9) << "the hand model alone predicts only frames with both hands";
 
   // Options that cannot apply are refused; a bad visual track names its line.
   CliRun no = Exec("extract " + clip + " --inlier-deg 1 -o " + d + "/never.csv");
   EXPECT_NE(no.code, 0);
   EXPECT_NE(no.err.find("--inlier-deg needs --visual-out"), std::string::npos) << no.err;
-  no = Exec("run " + clip + " --blind-sigma 3 -o " + d + "/never.csv");
-  EXPECT_NE(no.err.find("--blind-sigma needs --fuse"), std::string::npos) << no.err;
+  no = Exec("run " + clip + " --hands-only --blind-sigma 3 -o " + d + "/never.csv");
+  EXPECT_NE(no.err.find("--blind-sigma does not apply with --hands-only"), std::string::npos) << no.err;
   no = Exec("predict " + d + "/data.csv --hand-sigma 3 -o " + d + "/never.csv");
   EXPECT_NE(no.err.find("--hand-sigma needs --visual"), std::string::npos) << no.err;
   no = Exec("visual " + clip + " --solver magic -o " + d + "/never.csv");

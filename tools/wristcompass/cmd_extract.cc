@@ -62,7 +62,7 @@ std::function<int()> Setup(CLI::App* app) {
       return Fail("extract", "--overlay and --video take a single input");
     if (o->jobs < 1) return Fail("extract", "--jobs must be at least 1");
     VisualOptions visual;
-    if (!OnlyWith(!o->visual_out.empty(), o->visual_flags, "--visual-out", &error) ||
+    if (!OnlyWith(!o->visual_out.empty(), o->visual_flags, "needs --visual-out", &error) ||
         (!o->visual_out.empty() && !ToVisualOptions(o->visual, options, &visual, &error)))
       return Fail("extract", error);
     if (!CheckUniqueVideoIds(inputs, &error)) return Fail("extract", error);

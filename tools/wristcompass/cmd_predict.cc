@@ -114,7 +114,7 @@ std::function<int()> Setup(CLI::App* app) {
       options.output = out;
     }
     if (!(o->prior_frames >= 0)) return Fail("predict", "--prior-frames must be >= 0");
-    if (!OnlyWith(!o->visual.empty(), o->fusion_flags, "--visual", &err))
+    if (!OnlyWith(!o->visual.empty(), o->fusion_flags, "needs --visual", &err))
       return Fail("predict", err);
     std::vector<VisualTrack> tracks;
     if (!o->visual.empty() && !ReadVisualCsv(o->visual, &tracks, &err)) return Fail("predict", err);

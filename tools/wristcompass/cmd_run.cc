@@ -1,6 +1,8 @@
 // wristcompass run: a video -> camera rotations in one pass: the hand front end
-// (as `extract`) then a trained model (as `predict`). Frames stream through;
-// only the keypoints are kept until the model predicts the whole video.
+// (as `extract`) and the visual rotation on the same frames, then a trained
+// model (as `predict`) fused with the visual track (as `fuse`), unless
+// --hands-only. Frames stream through; only the keypoints and the visual
+// increments are kept until the model predicts the whole video.
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -19,7 +21,7 @@ namespace {
 struct Opts {
   VideoOptions video_options;
   std::string model, output, format = "csv", tracks, visual_out;
-  bool causal = false, fuse = false;
+  bool causal = false, hands_only = false;
   VisualCliOptions visual;
   FusionOptions fusion;
   std::vector<CLI::Option*> visual_flags, fusion_flags;
@@ -53,7 +55,7 @@ bool WriteRotationsCsv(const std::string& path, const Dataset& data, std::string
 
 std::function<int()> Setup(CLI::App* app) {
   auto o = std::make_shared<Opts>();
-  app->description("Video -> camera rotations: hand keypoints (as extract), then a model");
+  app->description("Video -> camera rotations: hand keypoints (as extract) and the camera rotation seen in the background (as visual), then a model fused with it (as fuse); --hands-only for the model alone");
   AddVideoOptions(app, "--hand-model", false, &o->video_options);
   app->add_option("--model", o->model,
                   "model file from `wristcompass train` (default: the shipped " +
@@ -65,12 +67,13 @@ std::function<int()> Setup(CLI::App* app) {
   app->add_option("--tracks", o->tracks, "also write the hand keypoints (WristCompass CSV)");
   app->add_flag("--causal", o->causal,
                 "online: centre frame t with the mean of frames 0..t only (no look-ahead)");
-  app->add_flag("--fuse", o->fuse,
-                "fuse the hand model with the camera rotation seen in the background (every "
-                "frame gets a rotation; see `visual` and `fuse`)");
+  app->add_flag("--hands-only", o->hands_only,
+                "the hand model alone: no camera rotation from the background (faster; frames "
+                "without both hands get no rotation). By default both are fused (see `visual` "
+                "and `fuse`) and every frame gets a rotation");
   o->visual_flags = AddVisualOptions(app, false, &o->visual);
   o->visual_flags.push_back(
-      app->add_option("--visual-out", o->visual_out, "with --fuse: also write the visual track"));
+      app->add_option("--visual-out", o->visual_out, "also write the visual track"));
   o->fusion_flags = AddFusionOptions(app, &o->fusion);
   return [o]() {
     std::string error;
@@ -82,15 +85,16 @@ std::function<int()> Setup(CLI::App* app) {
     ExtractOptions options;
     if (!ToExtractOptions(o->video_options, "--hand-model", &options, &error))
       return Fail("run", error);
+    const bool fuse = !o->hands_only;
     std::vector<CLI::Option*> fuse_only = o->visual_flags;
     fuse_only.insert(fuse_only.end(), o->fusion_flags.begin(), o->fusion_flags.end());
     VisualOptions visual;
-    if (!OnlyWith(o->fuse, fuse_only, "--fuse", &error) ||
-        (o->fuse && !ToVisualOptions(o->visual, options, &visual, &error)))
+    if (!OnlyWith(fuse, fuse_only, "does not apply with --hands-only", &error) ||
+        (fuse && !ToVisualOptions(o->visual, options, &visual, &error)))
       return Fail("run", error);
     o->fusion.causal = o->causal;
     std::unique_ptr<VisualRotation> rotation;
-    if (o->fuse && !(rotation = VisualRotation::Create(visual, &error))) return Fail("run", error);
+    if (fuse && !(rotation = VisualRotation::Create(visual, &error))) return Fail("run", error);
     VisualTrack track;
     track.video = VideoIdOf(o->video_options.inputs.at(0));
     FrameObserver observer;
@@ -126,7 +130,7 @@ std::function<int()> Setup(CLI::App* app) {
     std::vector<double> spread;
     Dataset pred = PredictDataset(model, data, model.ensemble_size() > 1 ? &spread : nullptr,
                                   predict_options);
-    if (o->fuse) {
+    if (fuse) {
       FusionStats fused;
       Sequence out;
       if (!FuseRotations(pred.sequences[0], spread, track, o->fusion, &out, &fused, &error) ||

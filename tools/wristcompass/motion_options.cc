@@ -64,12 +64,12 @@ std::vector<CLI::Option*> AddFusionOptions(CLI::App* app, FusionOptions* o) {
   };
 }
 
-bool OnlyWith(bool enabled, const std::vector<CLI::Option*>& options, const std::string& flag,
+bool OnlyWith(bool enabled, const std::vector<CLI::Option*>& options, const std::string& reason,
               std::string* error) {
   if (enabled) return true;
   for (const CLI::Option* option : options)
     if (option->count() > 0) {
-      *error = option->get_name() + " needs " + flag;
+      *error = option->get_name() + " " + reason;
       return false;
     }
   return true;

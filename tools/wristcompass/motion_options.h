@@ -25,9 +25,10 @@ bool ToVisualOptions(const VisualCliOptions& o, const ExtractOptions& video, Vis
 
 std::vector<CLI::Option*> AddFusionOptions(CLI::App* app, FusionOptions* o);
 
-// False naming the first of `options` that was given when `enabled` is false
-// ("--inlier-deg needs --visual-out"): an option that cannot apply is refused.
-bool OnlyWith(bool enabled, const std::vector<CLI::Option*>& options, const std::string& flag,
+// False naming the first of `options` that was given when `enabled` is false,
+// then `reason` ("--inlier-deg needs --visual-out"): an option that cannot
+// apply is refused.
+bool OnlyWith(bool enabled, const std::vector<CLI::Option*>& options, const std::string& reason,
               std::string* error);
 
 }  // namespace wc::cli

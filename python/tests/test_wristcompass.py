@@ -10,6 +10,13 @@ import wristcompass as wc
 
 SHARED = os.environ.get("WC_SHARED_DIR", os.path.join(os.path.dirname(__file__), "../../../shared"))
 HOT3D_ARIA = os.path.join(SHARED, "data/hot3d_sample/Aria/P0003_c701bd11")
+# WC_REQUIRE_DATA=1 (CI): missing data, models or tools fail the tests instead of skipping them.
+REQUIRE = os.environ.get("WC_REQUIRE_DATA") == "1"
+
+
+def needs(present, why):
+    """Skip unless `present`; under WC_REQUIRE_DATA=1 run anyway (and fail)."""
+    return unittest.skipUnless(present or REQUIRE, why)
 
 
 def rot_x(deg):
@@ -119,7 +126,7 @@ class EvaluateTest(unittest.TestCase):
 
 
 class PredictTest(unittest.TestCase):
-    @unittest.skipUnless(os.environ.get("WC_CLI"), "WC_CLI (the wristcompass binary) not set")
+    @needs(os.environ.get("WC_CLI"), "WC_CLI (the wristcompass binary) not set")
     def test_causal_prediction_does_not_look_ahead(self):
         cli = os.environ["WC_CLI"]
         with tempfile.TemporaryDirectory() as d:
@@ -159,7 +166,7 @@ class PredictTest(unittest.TestCase):
             with self.assertRaisesRegex(ValueError, "model.wcm"):
                 wc.predict(path, make_arrays())
 
-    @unittest.skipUnless(os.environ.get("WC_CLI"), "WC_CLI (the wristcompass binary) not set")
+    @needs(os.environ.get("WC_CLI"), "WC_CLI (the wristcompass binary) not set")
     def test_constant_model_predicts_one_rotation_on_valid_frames(self):
         arrays = make_arrays()
         with tempfile.TemporaryDirectory() as d:
@@ -190,7 +197,7 @@ class FormatsTest(unittest.TestCase):
         np.testing.assert_array_equal(back["frame"], arrays["frame"][keep])
 
     def test_hot3d_aria_sample(self):
-        if not os.path.isdir(HOT3D_ARIA):
+        if not os.path.isdir(HOT3D_ARIA) and not REQUIRE:
             self.skipTest("HOT3D sample absent: " + HOT3D_ARIA)
         a = wc.read_format("hot3d", [HOT3D_ARIA])
         self.assertEqual(len(a["frame"]), 34)
@@ -209,7 +216,7 @@ PHOTO = os.path.join(CACHE, "images/2009_004587.jpg")
 MODELS = os.path.join(CACHE, "models/hand_landmark_full.tflite")
 
 
-@unittest.skipUnless(os.path.exists(PHOTO) and os.path.exists(MODELS),
+@needs(os.path.exists(PHOTO) and os.path.exists(MODELS),
                      "photo or models missing: run scripts/fetch_test_images, fetch_models")
 class VisionTest(unittest.TestCase):
     # 2009_004587.jpg: the man's right hand on his hip, wrist at about
@@ -276,7 +283,7 @@ ARIA_CALIBRATION = os.path.join(HOT3D_ARIA, "mps/slam/online_calibration.jsonl")
 LABELS = os.path.join(os.path.dirname(__file__), "../../src/motion/testdata/clip-001907_colmap.csv")
 
 
-@unittest.skipUnless(os.path.exists(CLIP) and os.path.exists(ARIA_CALIBRATION),
+@needs(os.path.exists(CLIP) and os.path.exists(ARIA_CALIBRATION),
                      "real Aria clip or calibration missing (../shared/data)")
 class MotionTest(unittest.TestCase):
     def test_visual_track_and_fusion_of_a_real_clip(self):

@@ -119,6 +119,34 @@ TEST(Cli, BadInputGivesOneLineErrorAndNoOutput) {
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
 }
 
+// Options that would be silently ignored or clamped are refused, one line each.
+TEST(Cli, OptionsThatCannotApplyAreRefused) {
+  const std::string d = Dir() + "/refused";
+  fs::create_directories(d);
+  ASSERT_EQ(Exec("simulate --preset taco --seed 3 --subjects 2 --videos 2 -o " + d + "/s.csv").code, 0);
+  const struct {
+    std::string args, expect;
+  } cases[] = {
+      {"train " + d + "/s.csv --arch mlp --window 8 -o " + d + "/x.wcm", "--window applies to --arch gru only"},
+      {"train " + d + "/s.csv --epochs 0 -o " + d + "/x.wcm", "--epochs must be at least 1"},
+      {"train " + d + "/s.csv --patience 0 -o " + d + "/x.wcm", "--patience must be at least 1"},
+      {"train " + d + "/s.csv --lr 0 -o " + d + "/x.wcm", "--lr must be positive"},
+      {"simulate --preset taco --max-seconds 2 -o " + d + "/x.csv",
+       "--max-seconds 2 is below --min-seconds 2.5 (one is the preset's)"},
+      {"simulate --preset taco --min-seconds 0 -o " + d + "/x.csv", "--min-seconds must be positive"},
+      {"predict " + d + "/s.csv --prior-frames 10 -o " + d + "/x.csv",
+       "--prior-frames applies with --causal only"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = Exec(c.args);
+    EXPECT_NE(r.code, 0) << c.args;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(r.err.find("error:"), r.err.rfind("error:")) << "one error line: " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(d + "/x.wcm"));
+  EXPECT_FALSE(fs::exists(d + "/x.csv"));
+}
+
 // The video front end through the real binary, on a real photograph: an
 // image folder of 14 copies of 2009_004587.jpg (two hands) with one corrupt
 // file among them, then `run` with a small model to TUM rotations.

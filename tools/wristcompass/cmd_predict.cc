@@ -65,7 +65,7 @@ std::function<int()> Setup(CLI::App* app) {
       ->capture_default_str();
   app->add_flag("--causal", o->causal,
                 "online: centre frame t with the mean of frames 0..t only (no look-ahead)");
-  app->add_option("--prior-frames", o->prior_frames,
+  CLI::Option* prior_frames_option = app->add_option("--prior-frames", o->prior_frames,
                   "with --causal: start the running mean from this many frames of the "
                   "training mean")
       ->capture_default_str();
@@ -76,7 +76,7 @@ std::function<int()> Setup(CLI::App* app) {
                   "fuse with these visual tracks (`visual`, `extract --visual-out`): every frame "
                   "of a track gets a rotation");
   o->fusion_flags = AddFusionOptions(app, &o->fusion);
-  return [o]() {
+  return [o, prior_frames_option]() {
     std::string err;
     if (o->format != "csv" && o->format != "tum")
       return Fail("predict", "unknown --format '" + o->format + "'");
@@ -114,6 +114,8 @@ std::function<int()> Setup(CLI::App* app) {
       options.output = out;
     }
     if (!(o->prior_frames >= 0)) return Fail("predict", "--prior-frames must be >= 0");
+    if (prior_frames_option->count() > 0 && !o->causal)
+      return Fail("predict", "--prior-frames applies with --causal only");
     if (!OnlyWith(!o->visual.empty(), o->fusion_flags, "needs --visual", &err))
       return Fail("predict", err);
     std::vector<VisualTrack> tracks;

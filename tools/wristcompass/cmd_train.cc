@@ -57,6 +57,9 @@ std::function<int()> Setup(CLI::App* app) {
       return Fail("train", "unknown --features '" + o->features + "'");
     if (!ParseTargetMode(o->target, &c.target))
       return Fail("train", "unknown --target '" + o->target + "'");
+    if (c.arch != Arch::kGru && app->count("--window") > 0)
+      return Fail("train", "--window applies to --arch gru only (" + o->arch +
+                               " reads one frame at a time)");
     c.window = c.arch == Arch::kGru ? o->window : 1;
     c.features.smooth = o->smooth;
     Model init;
@@ -71,6 +74,16 @@ std::function<int()> Setup(CLI::App* app) {
     }
     c.output = {o->output_smoothing, o->output_gain};
     if (!c.output.IsValid(&err)) return Fail("train", "--output-smoothing/--output-gain: " + err);
+    for (const char* flag : {"--epochs", "--patience", "--batch", "--ensemble"}) {
+      const int value = std::string(flag) == "--epochs"     ? o->epochs
+                        : std::string(flag) == "--patience" ? o->patience
+                        : std::string(flag) == "--batch"    ? o->batch
+                                                            : o->ensemble;
+      if (app->count(flag) > 0 && value < 1)
+        return Fail("train", std::string(flag) + " must be at least 1, got " + std::to_string(value));
+    }
+    if (app->count("--lr") > 0 && !(o->lr > 0))
+      return Fail("train", "--lr must be positive, got " + std::to_string(o->lr));
     if (o->epochs > 0) p.max_epochs = o->epochs;
     if (o->patience > 0) p.patience = o->patience;
     if (o->batch > 0) p.batch_size = o->batch;

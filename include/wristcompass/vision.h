@@ -141,13 +141,21 @@ class HandTracker {
   virtual const StageTimes& times() const = 0;
   // Forgets the tracks (e.g. at a cut).
   virtual void Reset() = 0;
+  // What Create() noticed and a user should know, one line each: a model file
+  // that is not the pinned package's (its sha256 differs) is used as given.
+  virtual const std::vector<std::string>& notes() const = 0;
 };
 
 // ---- Video in, overlay out -------------------------------------------------
 
 // Frames of a video file (OpenCV videoio, FFmpeg) or of a folder of images
-// (sorted by name; .jpg .jpeg .png .bmp .tif .tiff .webp), decoded ahead on a
+// (.jpg .jpeg .png .bmp .tif .tiff .webp), decoded ahead on a
 // background thread. Frames that fail to decode are skipped and counted.
+// A video's frames are numbered from 0 in stream order. An image's frame
+// number is the number in its file name when every name in the folder has one
+// and no two share it (EPIC-KITCHENS' frame_0000000001.jpg is frame 1, the
+// number EPIC Fields' poses and WiLoR's outputs use; frames go in that order);
+// otherwise its position in name order, from 0.
 class FrameReader {
  public:
   struct Info {
@@ -217,6 +225,7 @@ struct ExtractStats {
   double seconds = 0;            // wall clock, end to end
   double decode_ms = 0, palm_ms = 0, landmark_ms = 0, lift_ms = 0;  // totals
   Intrinsics intrinsics;         // as used
+  std::vector<std::string> notes;  // the tracker's notes (HandTracker::notes)
 };
 
 // Called after each frame with the stats so far and the source's frame count.

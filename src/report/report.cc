@@ -14,7 +14,7 @@
 #include "report/figures.h"
 #include "report/inputs.h"
 #include "report/series.h"
-#include "report/sha256.h"
+#include "data/sha256.h"
 #include "report/svg.h"
 #include "wristcompass/model.h"
 #include "wristcompass/report.h"

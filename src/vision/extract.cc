@@ -60,6 +60,7 @@ bool ExtractSequence(const std::string& input, const ExtractOptions& options,
   *stats = ExtractStats();
   auto tracker = HandTracker::Create(options.tracker, error);
   if (!tracker) return false;
+  stats->notes = tracker->notes();
   auto reader = FrameReader::Open(input, options.image_fps, error);
   if (!reader) return false;
   const FrameReader::Info& info = reader->info();

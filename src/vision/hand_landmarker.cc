@@ -1,6 +1,7 @@
 // Hand landmarks as in mediapipe/modules/hand_landmark/hand_landmark_cpu.pbtxt.
 #include "vision/hand_landmarker.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -54,6 +55,7 @@ bool HandLandmarker::Create(std::shared_ptr<const Model> model, const ThreadPool
   }
   std::unique_ptr<HandLandmarker> landmarker(new HandLandmarker());
   landmarker->size_ = in[1];
+  landmarker->source_ = model->source;
   if (!CreateXnnExecutor(std::move(model), pool, &landmarker->executor_, error)) return false;
   *out = std::move(landmarker);
   return true;
@@ -67,6 +69,15 @@ bool HandLandmarker::Run(const cv::Mat& bgr, const RotatedRect& roi, HandLandmar
   out->presence = executor_->output(1)[0];
   out->right_unmirrored = executor_->output(2)[0];
   const float* world = executor_->output(3);
+  auto finite = [](const float* v, int n) {
+    return std::all_of(v, v + n, [](float x) { return std::isfinite(x); });
+  };
+  if (!finite(screen, 63) || !finite(world, 63) || !std::isfinite(out->presence) ||
+      !std::isfinite(out->right_unmirrored)) {
+    *error = source_ + ": hand landmarks gave a non-finite value (NaN or infinity); is the "
+             "model file corrupt?";
+    return false;
+  }
   const double c = std::cos(roi.rotation), s = std::sin(roi.rotation);
   for (int i = 0; i < 21; ++i) {
     out->image[i] = CropPointToImage(roi, size_, screen[3 * i], screen[3 * i + 1]);

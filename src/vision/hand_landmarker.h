@@ -45,6 +45,7 @@ class HandLandmarker {
   HandLandmarker() = default;
   std::unique_ptr<Executor> executor_;
   int size_ = 224;
+  std::string source_;  // the model file, for messages
   cv::Mat scratch_;
 };
 

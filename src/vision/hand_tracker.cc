@@ -53,6 +53,7 @@ class HandTrackerImpl : public HandTracker {
   const std::vector<HandObservation>& observations() const override { return observations_; }
   const StageTimes& times() const override { return times_; }
   void Reset() override { tracks_.clear(); }
+  const std::vector<std::string>& notes() const override { return notes_; }
 
  private:
   // Runs the landmark model on `roi`; false on an executor error.
@@ -71,6 +72,7 @@ class HandTrackerImpl : public HandTracker {
   std::vector<Track> tracks_;
   std::vector<HandObservation> observations_;
   StageTimes times_;
+  std::vector<std::string> notes_;
 };
 
 bool HandTrackerImpl::Init(const HandTrackerOptions& options, std::string* error) {
@@ -86,7 +88,14 @@ bool HandTrackerImpl::Init(const HandTrackerOptions& options, std::string* error
       return false;
     }
     *model = std::make_shared<vision::Model>();
-    return vision::LoadTfliteModel(path, model->get(), error);
+    if (!vision::LoadTfliteModel(path, model->get(), error)) return false;
+    const std::string pinned = vision::PinnedModelSha256(name + "_" + variant);
+    if ((*model)->sha256 != pinned)
+      notes_.push_back(path + ": not the model of the pinned " +
+                       std::string(vision::kPinnedHandsPackage) + " (sha256 " +
+                       (*model)->sha256.substr(0, 12) + "..., expected " +
+                       pinned.substr(0, 12) + "...); using it as given");
+    return true;
   };
   std::shared_ptr<vision::Model> palm, landmark;
   if (!load("palm_detection", &palm) || !load("hand_landmark", &landmark) ||

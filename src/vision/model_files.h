@@ -10,6 +10,11 @@ namespace wc::vision {
 std::string CacheDir();
 // <cache>/models/<name>.tflite, e.g. name "palm_detection_full".
 std::string ModelFilePath(const std::string& name);
+// The package the models come from (scripts/fetch_models pins it) and the
+// sha256 of each of its models by name ("palm_detection_full", ...), the same
+// digests the script checks; "" for a name the package does not have.
+extern const char kPinnedHandsPackage[];
+std::string PinnedModelSha256(const std::string& name);
 // <cache>/images/<file>, e.g. "messi5.jpg".
 std::string TestImagePath(const std::string& file);
 

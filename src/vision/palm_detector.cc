@@ -47,13 +47,17 @@ std::vector<PalmDetection> WeightedNms(std::vector<PalmDetection> detections,
                    [](const PalmDetection& a, const PalmDetection& b) { return a.score > b.score; });
   std::vector<PalmDetection> kept;
   while (!detections.empty()) {
+    // The leader is always in its own group (even when its IoU with itself
+    // is 0 or NaN, as for a box of negative size), so that every round
+    // removes at least one detection.
     const PalmDetection leader = detections.front();
     std::vector<PalmDetection> rest;
-    double total = 0;
-    Box box = Box::Zero();
+    double total = leader.score;
+    Box box = leader.score * leader.box;
     std::array<Eigen::Vector2d, 7> keypoints;
-    for (auto& k : keypoints) k.setZero();
-    for (const PalmDetection& d : detections) {
+    for (int k = 0; k < kNumKeypoints; ++k) keypoints[k] = leader.score * leader.keypoints[k];
+    for (size_t i = 1; i < detections.size(); ++i) {
+      const PalmDetection& d = detections[i];
       if (BoxIou(leader.box, d.box) > iou_threshold) {
         total += d.score;
         box += d.score * d.box;
@@ -94,6 +98,7 @@ bool PalmDetector::Create(std::shared_ptr<const Model> model, const ThreadPool* 
   }
   std::unique_ptr<PalmDetector> detector(new PalmDetector());
   detector->size_ = in[1];
+  detector->source_ = model->source;
   detector->anchors_ = PalmAnchors(in[1]);
   const auto& boxes = model->tensors[model->outputs[0]].shape;
   const auto& scores = model->tensors[model->outputs[1]].shape;
@@ -122,9 +127,17 @@ bool PalmDetector::Detect(const cv::Mat& bgr, double min_score,
   const double min_logit = std::log(min_score / (1 - min_score));
   std::vector<PalmDetection> candidates;
   for (size_t i = 0; i < anchors_.size(); ++i) {
+    const float* r = raw_boxes + i * kNumCoords;
+    // A sound model never gives NaN or infinity; a corrupt one must not turn
+    // them into boxes (NaN boxes once made NMS loop for ever).
+    if (!std::isfinite(raw_scores[i]) ||
+        !std::all_of(r, r + kNumCoords, [](float v) { return std::isfinite(v); })) {
+      *error = source_ + ": palm detection gave a non-finite value (NaN or infinity) at "
+               "anchor " + std::to_string(i) + "; is the model file corrupt?";
+      return false;
+    }
     const double logit = std::clamp<double>(raw_scores[i], -kScoreClip, kScoreClip);
     if (logit < min_logit) continue;
-    const float* r = raw_boxes + i * kNumCoords;
     // reverse_output_order: x, y, w, h, then (x, y) per keypoint, in input pixels.
     const Eigen::Vector2d& anchor = anchors_[i];
     auto to_image = [&](double x, double y) {
@@ -134,6 +147,7 @@ bool PalmDetector::Detect(const cv::Mat& bgr, double min_score,
     const Eigen::Vector2d centre = to_image(r[0], r[1]);
     const double scale = whole.width / size_;
     const double w = r[2] * scale, h = r[3] * scale;
+    if (!(w > 0 && h > 0)) continue;  // not a box (a corrupt model's output)
     PalmDetection d;
     d.score = 1.0 / (1.0 + std::exp(-logit));
     d.box = {centre.x() - w / 2, centre.y() - h / 2, centre.x() + w / 2, centre.y() + h / 2};

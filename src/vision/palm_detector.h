@@ -50,6 +50,7 @@ class PalmDetector {
   std::unique_ptr<Executor> executor_;
   std::vector<Eigen::Vector2d> anchors_;
   int size_ = 192;
+  std::string source_;  // the model file, for messages
   cv::Mat scratch_;
 };
 

@@ -6,10 +6,14 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
+#include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "vision/hand_landmarker.h"
@@ -51,6 +55,16 @@ TEST(PalmNms, MergesOverlapsByScoreAndKeepsSeparateBoxes) {
   EXPECT_NEAR(kept[0].box[0], (0.9 * 0 + 0.6 * 2) / 1.5, 1e-12);
   EXPECT_NEAR(kept[0].keypoints[3].x(), 0.8, 1e-12);
   EXPECT_DOUBLE_EQ(kept[1].box[0], 100);
+  // Boxes of negative size or of NaNs overlap nothing, not even themselves:
+  // each is kept once and the suppression ends (it once looped for ever on a
+  // corrupt model's output).
+  const auto odd_kept = vision::WeightedNms(
+      {make(0.95, 0, 0, -10), make(0.9, NAN, 0, 10), make(0.8, 0, 0, 10), make(0.7, 1, 0, 10)},
+      0.3);
+  ASSERT_EQ(odd_kept.size(), 3u);
+  EXPECT_DOUBLE_EQ(odd_kept[0].box[2], -10);
+  EXPECT_TRUE(std::isnan(odd_kept[1].box[0]));
+  EXPECT_NEAR(odd_kept[2].box[0], 0.7 / 1.5, 1e-12);
 }
 
 TEST(Roi, TransformShiftsAlongTheRotatedAxesAndSquares) {
@@ -574,6 +588,73 @@ TEST(HandTracker, MissingModelFolderIsAClearError) {
   EXPECT_EQ(error,
             "/nonexistent/models/palm_detection_full.tflite: model file missing (run "
             "scripts/fetch_models)");
+}
+
+// A copy of the models folder with `name`.tflite replaced by `bytes`.
+std::string ModelFolderWith(const std::string& tag, const std::string& name,
+                            const std::string& bytes) {
+  const std::string dir = ::testing::TempDir() + "/wc_models_" + tag;
+  std::filesystem::create_directories(dir);
+  for (const char* m : {"palm_detection_full", "palm_detection_lite", "hand_landmark_full",
+                        "hand_landmark_lite"})
+    std::filesystem::copy_file(vision::ModelFilePath(m), dir + "/" + m + ".tflite",
+                               std::filesystem::copy_options::overwrite_existing);
+  std::ofstream(dir + "/" + name + ".tflite", std::ios::binary | std::ios::trunc) << bytes;
+  return dir;
+}
+
+std::string ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+TEST(HandTracker, SaysWhenAModelIsNotThePinnedPackages) {
+  if (!ModelsPresent()) GTEST_SKIP() << "models missing: run scripts/fetch_models";
+  HandTrackerOptions options;
+  std::string error;
+  auto pinned = HandTracker::Create(options, &error);
+  ASSERT_TRUE(pinned) << error;
+  EXPECT_TRUE(pinned->notes().empty()) << pinned->notes().front();
+  // One mantissa bit of one weight: the model still loads and runs.
+  std::string bytes = ReadBytes(vision::ModelFilePath("palm_detection_full"));
+  ASSERT_GT(bytes.size(), 477599u);
+  bytes[477599] ^= 1;
+  options.model_dir = ModelFolderWith("onebit", "palm_detection_full", bytes);
+  auto changed = HandTracker::Create(options, &error);
+  ASSERT_TRUE(changed) << error;
+  ASSERT_EQ(changed->notes().size(), 1u);
+  EXPECT_NE(changed->notes()[0].find("palm_detection_full.tflite: not the model of the pinned "
+                                     "@mediapipe/hands@0.4.1675469240 (sha256 "),
+            std::string::npos)
+      << changed->notes()[0];
+}
+
+// ../shared/data/fuzz: the pinned palm model with 6 weight bytes changed.
+// On the first frame of a real Aria clip it gives boxes of negative size,
+// which made NMS loop for ever (extract on one image ran for minutes): now
+// the frame ends at once, with no hand, and the changed model is named.
+TEST(HandTracker, ACorruptPalmModelEndsAtOnceAndIsNamed) {
+  const std::string hang = std::string(WC_SHARED_DIR) + "/data/fuzz/palm_detection_full.hang.tflite";
+  const std::string clip = std::string(WC_SHARED_DIR) + "/data/hot3d_clips/clip-001907.mp4";
+  if (!ModelsPresent() || !std::filesystem::exists(hang) || !std::filesystem::exists(clip))
+    GTEST_SKIP() << "models, " << hang << " or " << clip << " missing";
+  HandTrackerOptions options;
+  options.model_dir = ModelFolderWith("hang", "palm_detection_full", ReadBytes(hang));
+  std::string error;
+  auto tracker = HandTracker::Create(options, &error);
+  ASSERT_TRUE(tracker) << error;
+  ASSERT_EQ(tracker->notes().size(), 1u);
+  EXPECT_NE(tracker->notes()[0].find("palm_detection_full.tflite: not the model of the pinned"),
+            std::string::npos);
+  cv::VideoCapture video(clip);
+  cv::Mat img;
+  ASSERT_TRUE(video.read(img));
+  Frame frame;
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_TRUE(tracker->Process(View(img), IntrinsicsFromFov(90, img.cols, img.rows), &frame,
+                               &error)) << error;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10);
+  EXPECT_FALSE(frame.right.present || frame.left.present);
 }
 
 }  // namespace

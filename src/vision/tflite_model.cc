@@ -1,5 +1,6 @@
 // Reads a TensorFlow Lite flatbuffer with flatbuffers' low-level Table API
 // (fields by vtable slot, every access verified) into a checked float32 Model.
+#include "data/sha256.h"
 #include "vision/tflite_model.h"
 
 #include <flatbuffers/flatbuffers.h>
@@ -716,7 +717,11 @@ bool LoadTfliteModel(const std::string& path, Model* model, std::string* error) 
   }
   std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
                              std::istreambuf_iterator<char>());
-  return ParseTfliteModel(bytes.data(), bytes.size(), path, model, error);
+  if (!ParseTfliteModel(bytes.data(), bytes.size(), path, model, error)) return false;
+  Sha256 digest;
+  digest.Update(bytes.data(), bytes.size());
+  model->sha256 = digest.HexDigest();
+  return true;
 }
 
 }  // namespace wc::vision

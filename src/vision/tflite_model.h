@@ -63,6 +63,7 @@ struct Op {
 
 struct Model {
   std::string source;  // file name, for messages
+  std::string sha256;  // of the file's bytes (LoadTfliteModel; lower-case hex)
   std::vector<Tensor> tensors;
   std::vector<int> inputs, outputs;
   std::vector<Op> ops;  // in execution order

@@ -98,6 +98,7 @@ std::function<int()> Setup(CLI::App* app) {
                ExtractSequence(inputs[i], options, on_frame, observer, &r.sequence, &r.stats,
                                &r.error);
         if (!r.ok) failed = true;
+        PrintNotes("extract", r.stats);
         std::lock_guard<std::mutex> lock(print);
         progress.Done();
         ++finished;

@@ -114,6 +114,7 @@ std::function<int()> Setup(CLI::App* app) {
         [&](const ExtractStats& s, int64_t total) { progress.Update(s, total); }, observer,
         &data.sequences[0], &stats, &error);
     progress.Done();
+    PrintNotes("run", stats);
     if (!ok) return Fail("run", error);
     std::fprintf(stderr, "run: %" PRId64 " frames in %.1f s (%.1f fps), both hands in %" PRId64
                  "\n", stats.frames, stats.seconds, stats.frames / std::max(stats.seconds, 1e-9),

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <mutex>
+#include <set>
 #include <thread>
 
 namespace wc::cli {
@@ -101,6 +103,14 @@ bool CheckUniqueVideoIds(const std::vector<std::string>& inputs, std::string* er
     }
   }
   return true;
+}
+
+void PrintNotes(const std::string& cmd, const ExtractStats& stats) {
+  static std::mutex mutex;
+  static std::set<std::string> printed;
+  std::lock_guard<std::mutex> lock(mutex);
+  for (const std::string& note : stats.notes)
+    if (printed.insert(note).second) std::fprintf(stderr, "%s: note: %s\n", cmd.c_str(), note.c_str());
 }
 
 VideoProgress::VideoProgress(std::string cmd, bool quiet)

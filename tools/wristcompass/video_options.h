@@ -39,6 +39,10 @@ bool CheckUniqueVideoIds(const std::vector<std::string>& inputs, std::string* er
 
 // "<cmd>: frame N/TOTAL (P%), F fps": every half second on a terminal
 // (rewritten in place), every ten seconds otherwise; nothing when quiet.
+// Prints each of the tracker's notes ("<cmd>: note: ...") once per process,
+// whichever video or thread gives it first; even with -q.
+void PrintNotes(const std::string& cmd, const ExtractStats& stats);
+
 class VideoProgress {
  public:
   VideoProgress(std::string cmd, bool quiet);

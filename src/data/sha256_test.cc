@@ -1,7 +1,7 @@
 // SHA-256 against the NIST FIPS 180-4 example vectors, the padding boundaries
 // (55/56/63/64/65/119/120 bytes, checked with an independent implementation),
 // incremental updates, and files.
-#include "report/sha256.h"
+#include "data/sha256.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

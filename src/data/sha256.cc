@@ -1,6 +1,6 @@
 // SHA-256 after FIPS 180-4, section 6.2: 64-byte blocks, 64 rounds, big-endian
 // length padding.
-#include "report/sha256.h"
+#include "data/sha256.h"
 
 #include <algorithm>
 #include <cerrno>

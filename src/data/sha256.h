@@ -1,5 +1,6 @@
-// SHA-256 (FIPS 180-4) of byte strings and files, for the report's record of
-// which input files a run read. Small, dependency-free, tested on NIST vectors.
+// SHA-256 (FIPS 180-4) of byte strings and files: the report's record of the
+// inputs a run read, and the check of the hand models against the pinned
+// package. Small, dependency-free, tested on NIST vectors.
 #pragma once
 
 #include <cstdint>

@@ -63,7 +63,7 @@ py::dict ToArrays(const Dataset& data) {
     for (const Frame& f : seq.frames) {
       video.push_back(seq.video);
       subject.push_back(seq.subject);
-      activity.push_back(seq.activity);
+      activity.push_back(seq.ActivityOf(f));
       fr(i) = f.index;
       ti(i) = f.time;
       for (int j = 0; j < joints; ++j)
@@ -150,6 +150,7 @@ Dataset FromArrays(const py::dict& d) {
     Frame f;
     f.index = frame.at(i);
     f.time = time.at(i);
+    if (activity[i] != data.sequences[it->second].activity) f.activity = activity[i];
     for (int h = 0; h < 2; ++h) {
       const auto& src = h == 0 ? right : left;
       Hand& hand = h == 0 ? f.right : f.left;

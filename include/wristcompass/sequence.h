@@ -33,6 +33,9 @@ struct Frame {
   double time = 0.0;   // seconds from the video's start
   Hand right, left;
   std::optional<Mat3> world_R_cam;  // ground truth or prediction
+  // This frame's own activity label where it differs from its video's
+  // (Sequence::activity): long videos carry one label per action segment.
+  std::optional<std::string> activity;
   // Columns the reader did not recognise, kept verbatim (aligned with
   // Dataset::extra_columns) so that tools pass user data through.
   std::vector<std::string> extras;
@@ -41,8 +44,12 @@ struct Frame {
 struct Sequence {
   std::string video;     // unique within a Dataset
   std::string subject;   // may be empty
-  std::string activity;  // may be empty
+  std::string activity;  // may be empty; the first frame's label
   std::vector<Frame> frames;
+  // The label of frame f of this video: its own, else the video's.
+  const std::string& ActivityOf(const Frame& f) const {
+    return f.activity ? *f.activity : activity;
+  }
 };
 
 struct Dataset {

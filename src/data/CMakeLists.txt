@@ -1,4 +1,5 @@
-wc_component(data SOURCES atomic_file.cc csv.cc sequence.cc splits.cc DEPS wc_geometry)
+wc_component(data SOURCES atomic_file.cc csv.cc file_names.cc sha256.cc sequence.cc splits.cc DEPS wc_geometry)
 wc_test(atomic_file_test SOURCES atomic_file_test.cc DEPS wc_data)
 wc_test(csv_test SOURCES csv_test.cc DEPS wc_data)
 wc_test(splits_test SOURCES splits_test.cc DEPS wc_data)
+wc_test(sha256_test SOURCES sha256_test.cc DEPS wc_data)

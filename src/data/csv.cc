@@ -16,6 +16,7 @@
 #include <unordered_map>
 
 #include "data/atomic_file.h"
+#include "data/file_names.h"
 #include "wristcompass/sequence.h"
 
 namespace wc {
@@ -217,14 +218,6 @@ class FileText {
   std::string copy_;
 };
 
-std::string FileStem(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
-  const size_t dot = name.find_last_of('.');
-  if (dot != std::string::npos && dot > 0) name.resize(dot);
-  return name;
-}
-
 // Where each known column sits in a row (-1: absent).
 struct Layout {
   int video = -1, frame = -1, time = -1, subject = -1, activity = -1;
@@ -393,12 +386,10 @@ bool ReadSequenceCsv(const std::string& path, Dataset* out, std::string* error) 
         return fail(L.subject, Quoted(fields[L.subject]) + " differs from " + Quoted(seq.subject) +
                                    " given for video " + Quoted(video) + " on line " +
                                    std::to_string(state.first_line));
-      if (L.activity >= 0 && fields[L.activity] != seq.activity)
-        return fail(L.activity, Quoted(fields[L.activity]) + " differs from " +
-                                    Quoted(seq.activity) + " given for video " + Quoted(video) +
-                                    " on line " + std::to_string(state.first_line));
     }
     Frame frame;
+    if (L.activity >= 0 && fields[L.activity] != seq.activity)
+      frame.activity.emplace(fields[L.activity]);
     // Frame index: an integer (an integral float such as 12.0 is accepted).
     {
       const std::string_view s = Trim(fields[L.frame]);
@@ -597,7 +588,7 @@ bool WriteSequenceCsv(const std::string& path, const Dataset& data,
       buf.push_back(',');
       AppendString(&buf, seq.subject);
       buf.push_back(',');
-      AppendString(&buf, seq.activity);
+      AppendString(&buf, seq.ActivityOf(f));
       for (const Hand* hand : {&f.right, &f.left}) {
         for (int j = 0; j < joints; ++j) {
           for (int a = 0; a < 3; ++a) {

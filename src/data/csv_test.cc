@@ -401,6 +401,30 @@ TEST(Csv, QuotedFieldsBomCrlfAndBlankLines) {
   EXPECT_EQ(d.sequences[0].frames.size(), 2u);
 }
 
+TEST(Csv, ActivityMayChangeWithinAVideoAndRoundTrips) {
+  // EPIC-style: one label per action segment of a long video.
+  const std::string text =
+      "video,frame,time,subject,activity,r0_x,r0_y,r0_z,l0_x,l0_y,l0_z\n"
+      "v,0,0,S1,wash/sponge/plate,1,2,3,4,5,6\n"
+      "v,1,0.1,S1,read/hand/recipe,1,2,3,4,5,6\n"
+      "v,2,0.2,S1,,1,2,3,4,5,6\n"
+      "v,3,0.3,S1,wash/sponge/plate,1,2,3,4,5,6\n";
+  Dataset d;
+  ASSERT_EQ(ReadError("activities", text, &d), "");
+  const Sequence& s = d.sequences.at(0);
+  EXPECT_EQ(s.activity, "wash/sponge/plate");
+  const std::vector<std::string> want = {"wash/sponge/plate", "read/hand/recipe", "",
+                                         "wash/sponge/plate"};
+  for (size_t i = 0; i < want.size(); ++i) EXPECT_EQ(s.ActivityOf(s.frames[i]), want[i]) << i;
+  const std::string path = TempPath("activities_back");
+  std::string error;
+  ASSERT_TRUE(WriteSequenceCsv(path, d, &error)) << error;
+  Dataset back;
+  ASSERT_TRUE(ReadSequenceCsv(path, &back, &error)) << error;
+  for (size_t i = 0; i < want.size(); ++i)
+    EXPECT_EQ(back.sequences[0].ActivityOf(back.sequences[0].frames[i]), want[i]) << i;
+}
+
 TEST(Csv, IntegralFloatFrameIndexIsAccepted) {
   Dataset d;
   ASSERT_EQ(ReadError("floatframe", std::string(kWristHeader) + "v,12.0,0,,,1,2,3,4,5,6,,,,\n", &d), "");
@@ -437,8 +461,6 @@ TEST(Csv, RejectsBadInputNamingLineAndColumn) {
        ":4: column 'subject': 'S2' differs from 'S1' given for video 'v' on line 2"},
       {"subjectempty", h + ok1 + "v,1,0.1,,a,1,2,3,4,5,6,1,0,0,0\n",
        ":3: column 'subject': '' differs from 'S1'"},
-      {"activity", h + ok1 + "v,1,0.1,S1,b,1,2,3,4,5,6,1,0,0,0\n",
-       ":3: column 'activity': 'b' differs from 'a' given for video 'v' on line 2"},
       {"partialhand", h + ok1 + "v,1,0.1,S1,a,1,,3,4,5,6,1,0,0,0\n",
        ":3: column 'r0_y': right hand partially given: empty here but column 'r0_x' has a value"},
       {"partialleft", h + ok1 + "v,1,0.1,S1,a,1,2,3,nan,nan,6,1,0,0,0\n",

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <sstream>
@@ -79,6 +80,7 @@ bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report,
     v.activity = ts.activity;
     std::vector<Mat3> P, T, T_all;
     std::vector<const Mat3*> P_all;  // nullptr where no prediction
+    std::vector<const std::string*> activity;  // each evaluated frame's own label
     for (const Frame& f : ts.frames) {
       if (!f.world_R_cam) continue;
       T_all.push_back(*f.world_R_cam);
@@ -87,6 +89,7 @@ bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report,
       if (it == pred_by_index.end()) continue;
       P.push_back(*it->second->world_R_cam);
       T.push_back(*f.world_R_cam);
+      activity.push_back(&ts.ActivityOf(f));
       v.frame_index.push_back(static_cast<int>(f.index));
     }
     v.gt_frames = static_cast<int>(T_all.size());
@@ -115,11 +118,19 @@ bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report,
       const std::vector<double> be = AlignedErrors(B, T_all, &Gb);
       v.blended_median_deg = Median(be);
       blended_all.insert(blended_all.end(), be.begin(), be.end());
-      for (Pooled* g : {&all, &by_activity[ts.activity], &by_subject[ts.subject]}) {
+      for (Pooled* g : {&all, &by_subject[ts.subject]}) {
         g->err.insert(g->err.end(), v.error_deg.begin(), v.error_deg.end());
         g->constant.insert(g->constant.end(), v.constant_error_deg.begin(),
                            v.constant_error_deg.end());
         ++g->videos;
+      }
+      // Activities count frames by their own label (a video may hold several).
+      std::set<std::string> video_activities;
+      for (size_t i = 0; i < P.size(); ++i) {
+        Pooled& g = by_activity[*activity[i]];
+        g.err.push_back(v.error_deg[i]);
+        g.constant.push_back(v.constant_error_deg[i]);
+        if (video_activities.insert(*activity[i]).second) ++g.videos;
       }
       yaw_all.insert(yaw_all.end(), v.yaw_deg.begin(), v.yaw_deg.end());
       pitch_all.insert(pitch_all.end(), v.pitch_deg.begin(), v.pitch_deg.end());

@@ -130,6 +130,18 @@ TEST(Evaluate, GroupsAndJsonKeys) {
   EXPECT_NE(EvalReportText(r).find("per activity"), std::string::npos);
 }
 
+TEST(Evaluate, ActivitiesCountFramesByTheirOwnLabel) {
+  Dataset gt = SweepVideo("a", "s1", "stir", 60);
+  for (int i = 40; i < 60; ++i) gt.sequences[0].frames[i].activity = "pour";
+  EvalReport r;
+  std::string err;
+  ASSERT_TRUE(Evaluate(gt, gt, &r, &err)) << err;
+  ASSERT_EQ(r.per_activity.size(), 2u);
+  EXPECT_EQ(r.per_activity.at("stir").frames, 40);
+  EXPECT_EQ(r.per_activity.at("pour").frames, 20);
+  EXPECT_EQ(r.per_activity.at("pour").videos, 1);
+}
+
 TEST(Evaluate, PoolsVideosByHeadMotion) {
   Dataset gt = SweepVideo("sweep", "s1", "stir", 200);  // +-30 deg yaw: rich
   Sequence still = SweepVideo("still", "s1", "stir", 100).sequences[0];

@@ -389,12 +389,6 @@ std::string BaseName(const std::string& path) {
   return s == std::string::npos ? p : p.substr(s + 1);
 }
 
-std::string Stem(const std::string& path) {
-  const std::string b = BaseName(path);
-  const size_t d = b.find_last_of('.');
-  return d == std::string::npos || d == 0 ? b : b.substr(0, d);
-}
-
 std::string ParentName(const std::string& path, int levels) {
   std::string p = path;
   for (int i = 0; i < levels; ++i) {
@@ -404,17 +398,6 @@ std::string ParentName(const std::string& path, int levels) {
     p = p.substr(0, s);
   }
   return BaseName(p);
-}
-
-bool TrailingInteger(const std::string& name, int64_t* v) {
-  const std::string s = Stem(name);
-  size_t e = s.size();
-  while (e > 0 && !std::isdigit(static_cast<unsigned char>(s[e - 1]))) --e;
-  size_t b = e;
-  while (b > 0 && std::isdigit(static_cast<unsigned char>(s[b - 1]))) --b;
-  if (b == e || e - b > 18) return false;
-  *v = std::stoll(s.substr(b, e - b));
-  return true;
 }
 
 bool IsDirectory(const std::string& path) {

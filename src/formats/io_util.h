@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "data/file_names.h"
 #include "wristcompass/geometry.h"
 
 namespace wc::formats {
@@ -94,11 +95,10 @@ struct Rigid {
 bool QuatFromFile(double w, double x, double y, double z,
                   const std::string& where, Mat3* R, std::string* error);
 
-// Last run of decimal digits in the base name without extension
-// ("frame_0000000123.jpg" -> 123). False when there is none.
-bool TrailingInteger(const std::string& name, int64_t* v);
+// Frame numbers and stems of file names: data/file_names.h.
+using wc::TrailingInteger;
+inline std::string Stem(const std::string& path) { return FileStem(path); }
 std::string BaseName(const std::string& path);
-std::string Stem(const std::string& path);  // base name without extension
 std::string ParentName(const std::string& path, int levels = 1);
 bool IsDirectory(const std::string& path);
 bool IsRegularFile(const std::string& path);

@@ -10,7 +10,7 @@ wc_component(vision
   SOURCES model_files.cc tflite_model.cc xnn_executor.cc roi.cc palm_detector.cc
           hand_landmarker.cc camera.cc lifting.cc hand_tracker.cc frame_io.cc extract.cc
           hand_sides.cc hand_mask.cc
-  DEPS wc_geometry nlohmann_json::nlohmann_json ${OpenCV_LIBS} ${XNNPACK_LIBRARY} ${PTHREADPOOL_LIBRARY} Threads::Threads)
+  DEPS wc_data wc_geometry nlohmann_json::nlohmann_json ${OpenCV_LIBS} ${XNNPACK_LIBRARY} ${PTHREADPOOL_LIBRARY} Threads::Threads)
 target_include_directories(wc_vision PRIVATE ${XNNPACK_INCLUDE_DIR})
 # flatbuffers is header-only here (the low-level Table API).
 target_include_directories(wc_vision PRIVATE

@@ -14,6 +14,7 @@
 #include <mutex>
 #include <thread>
 
+#include "data/file_names.h"
 #include "wristcompass/vision.h"
 
 namespace wc {
@@ -50,7 +51,6 @@ class ReaderImpl : public FrameReader {
         for (const auto& entry : fs::directory_iterator(path, ec))
           if (entry.is_regular_file() && IsImageFile(entry.path()))
             files_.push_back(entry.path().string());
-        std::sort(files_.begin(), files_.end());
       } else {
         files_.push_back(path);
       }
@@ -58,6 +58,7 @@ class ReaderImpl : public FrameReader {
         *error = path + ": no image files (.jpg .jpeg .png .bmp .tif .tiff .webp)";
         return false;
       }
+      NumberImages();
       if (!(image_fps > 0)) {
         *error = "the frame rate for images must be positive";
         return false;
@@ -128,6 +129,31 @@ class ReaderImpl : public FrameReader {
   // Tolerated run of undecodable video frames before the stream counts as ended.
   static constexpr int kMaxBadRun = 16;
 
+  // A frame's index is the number in its file name when every name has one
+  // and no two share it (EPIC's frame_0000000001.jpg is frame 1, as EPIC
+  // Fields' poses say; frame_9 comes before frame_10); otherwise its
+  // position in name order. Sorts files_ accordingly.
+  void NumberImages() {
+    std::vector<std::pair<int64_t, std::string>> numbered;
+    for (const std::string& f : files_) {
+      int64_t n = 0;
+      if (!TrailingInteger(f, &n)) break;
+      numbered.emplace_back(n, f);
+    }
+    std::sort(numbered.begin(), numbered.end());
+    bool distinct = numbered.size() == files_.size();
+    for (size_t i = 1; distinct && i < numbered.size(); ++i)
+      distinct = numbered[i].first != numbered[i - 1].first;
+    if (!distinct) {
+      std::sort(files_.begin(), files_.end());
+      return;
+    }
+    for (size_t i = 0; i < numbered.size(); ++i) {
+      files_[i] = numbered[i].second;
+      numbers_.push_back(numbered[i].first);
+    }
+  }
+
   // Decodes the next good frame; false at the end.
   bool Decode(Item* item) {
     const auto start = std::chrono::steady_clock::now();
@@ -142,7 +168,7 @@ class ReaderImpl : public FrameReader {
           last_skip_reason_ = files_[i] + ": cannot be decoded";
           continue;
         }
-        item->index = i;
+        item->index = numbers_.empty() ? i : numbers_[i];
         ok = true;
       }
     } else {
@@ -195,6 +221,7 @@ class ReaderImpl : public FrameReader {
   Info info_;
   cv::VideoCapture capture_;
   std::vector<std::string> files_;
+  std::vector<int64_t> numbers_;  // frame index of each file; empty: by position
   int64_t next_ = 0;  // decoder thread only (and Open)
   std::atomic<int64_t> skipped_{0};
   std::atomic<int64_t> decode_ns_{0};

@@ -2,11 +2,13 @@
 // predict -> eval on the embedded default, and the CLI contract on bad input
 // (one-line error naming the file, non-zero exit, no half-written output).
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -117,6 +119,91 @@ TEST(Cli, BadInputGivesOneLineErrorAndNoOutput) {
   // Nothing temporary left behind.
   for (const auto& e : fs::directory_iterator(d))
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+// Starts the CLI in the background, lets it run `ms` milliseconds, then
+// SIGKILLs it; true when it was still running (killed midway).
+bool KillMidway(const std::string& args, int ms) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string cmd = "exec " + std::string(WC_CLI) + " " + args + " >/dev/null 2>&1";
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  usleep(ms * 1000);
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A SIGKILL midway through train, extract or convert leaves the previous
+// output as it was (outputs are written beside and renamed into place).
+TEST(Cli, KilledMidwayLeavesThePreviousOutputIntact) {
+  const std::string d = Dir() + "/killed";
+  fs::create_directories(d);
+  ASSERT_EQ(Exec("simulate --preset taco --seed 2 --subjects 4 -o " + d + "/sim.csv").code, 0);
+  const std::string before = "the previous output\n";
+  for (const char* out : {"m.wcm", "tracks.csv", "images.txt"})
+    std::ofstream(d + "/" + out) << before;
+  EXPECT_TRUE(KillMidway("train " + d + "/sim.csv -o " + d + "/m.wcm --epochs 200", 2500));
+  EXPECT_EQ(Slurp(d + "/m.wcm"), before);
+  const std::string clip = std::string(WC_SHARED_DIR) + "/data/hot3d_clips/clip-001907.mp4";
+  if (fs::exists(clip) && fs::exists(wc::vision::ModelFilePath("hand_landmark_full"))) {
+    EXPECT_TRUE(KillMidway("extract " + clip + " -o " + d + "/tracks.csv --threads 1", 2500));
+    EXPECT_EQ(Slurp(d + "/tracks.csv"), before);
+  } else if (std::getenv("WC_REQUIRE_DATA")) {
+    ADD_FAILURE() << clip << " or the hand models missing";
+  }
+  // convert of a big file (12 copies of the videos under other ids): killed
+  // while it reads or writes.
+  {
+    std::ifstream sim(d + "/sim.csv");
+    std::ofstream big(d + "/big.csv");
+    std::string header, line;
+    std::getline(sim, header);
+    big << header << "\n";
+    std::vector<std::string> rows;
+    while (std::getline(sim, line)) rows.push_back(line);
+    for (int copy = 0; copy < 12; ++copy)
+      for (const std::string& r : rows) big << "c" << copy << "_" << r << "\n";
+  }
+  EXPECT_TRUE(KillMidway("convert --from wristcompass --to colmap " + d + "/big.csv -o " + d +
+                             "/images.txt", 400));
+  EXPECT_EQ(Slurp(d + "/images.txt"), before);
+}
+
+// A full disk is one line naming the output, and nothing is left on it.
+TEST(Cli, FullDiskIsAClearErrorAndLeavesNothing) {
+  const std::string d = Dir() + "/full";
+  fs::create_directories(d + "/tiny");
+  if (geteuid() != 0 ||
+      std::system(("mount -t tmpfs -o size=64k tmpfs " + d + "/tiny 2>/dev/null").c_str()) != 0) {
+    if (std::getenv("WC_REQUIRE_DATA")) FAIL() << "cannot mount a tmpfs (needs root)";
+    GTEST_SKIP() << "cannot mount a tmpfs (needs root)";
+  }
+  CliRun s = Exec("simulate --preset taco --seed 2 --subjects 2 -o " + d + "/tiny/sim.csv");
+  CliRun t = Exec("simulate --preset taco --seed 2 --subjects 2 -o " + d + "/sim.csv");
+  CliRun m = Exec("train " + d + "/sim.csv --epochs 1 -o " + d + "/tiny/m.wcm");
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(d + "/tiny")) left.push_back(e.path().string());
+  EXPECT_EQ(std::system(("umount " + d + "/tiny").c_str()), 0);
+  EXPECT_NE(s.code, 0);
+  EXPECT_NE(s.err.find(d + "/tiny/sim.csv: write failed (No space left on device)"),
+            std::string::npos) << s.err;
+  EXPECT_EQ(std::count(s.err.begin(), s.err.end(), '\n'), 1) << s.err;
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(m.code, 0);
+  EXPECT_NE(m.err.find(d + "/tiny/m.wcm: write failed (No space left on device)"),
+            std::string::npos) << m.err;
+  EXPECT_TRUE(left.empty()) << left.front();
 }
 
 // Options that would be silently ignored or clamped are refused, one line each.
@@ -254,6 +341,49 @@ TEST(Cli, ExtractAndRunOnARealPhotoWithABadFrame) {
   EXPECT_NE(l.err.find("--distortion: fisheye takes 4 values"), std::string::npos) << l.err;
   EXPECT_FALSE(fs::exists(d + "/never.csv"));
   EXPECT_FALSE(fs::exists(d + "/never.txt"));
+}
+
+// An EPIC-KITCHENS frame folder numbers its frames from 1 in the file names,
+// and EPIC Fields' poses name the same files: extract's frame numbers must be
+// those numbers, so that the poses join the tracks frame for frame.
+TEST(Cli, EpicFrameFolderKeepsTheFileNumbersAndJoinsEpicPoses) {
+  const std::string photo = wc::vision::TestImagePath("2009_004587.jpg");
+  if (!fs::exists(photo) || !fs::exists(wc::vision::ModelFilePath("hand_landmark_full")))
+    GTEST_SKIP() << "photo or models missing: run scripts/fetch_test_images, fetch_models";
+  const std::string d = Dir() + "/epic";
+  fs::create_directories(d + "/P01_01");
+  std::ofstream poses(d + "/P01_01.json");
+  poses << "{\"camera\": {\"id\": 1, \"model\": \"PINHOLE\"}, \"images\": {";
+  // Frames 8..11: frame_0000000010 sorts after frame_0000000009 by number.
+  for (int i = 8; i <= 11; ++i) {
+    char name[40];
+    std::snprintf(name, sizeof name, "frame_%010d.jpg", i);
+    fs::copy_file(photo, d + "/P01_01/" + name, fs::copy_options::overwrite_existing);
+    const double half = 0.5 * 0.3 * (i - 8);  // turning 17 deg per frame about y
+    poses << (i > 8 ? ", " : "") << "\"" << name << "\": [" << std::cos(half) << ", 0, "
+          << std::sin(half) << ", 0, 0, 0, 0]";
+  }
+  poses << "}}";
+  poses.close();
+  CliRun e = Exec("extract " + d + "/P01_01 -o " + d + "/tracks.csv --fov 60 -q");
+  ASSERT_EQ(e.code, 0) << e.err;
+  CliRun c = Exec("convert --from epic-fields " + d + "/P01_01.json " + d + "/tracks.csv -o " +
+                  d + "/data.csv");
+  ASSERT_EQ(c.code, 0) << c.err;
+  std::ifstream data(d + "/data.csv");
+  std::string header, row;
+  std::getline(data, header);
+  std::vector<std::string> frames;
+  int with_hands_and_pose = 0;
+  while (std::getline(data, row)) {
+    std::vector<std::string> f;
+    std::stringstream in(row);
+    for (std::string x; std::getline(in, x, ',');) f.push_back(x);
+    frames.push_back(f.at(1));
+    with_hands_and_pose += !f.at(5).empty() && !f.back().empty();
+  }
+  EXPECT_EQ(frames, (std::vector<std::string>{"8", "9", "10", "11"}));
+  EXPECT_EQ(with_hands_and_pose, 4) << header;
 }
 
 }  // namespace

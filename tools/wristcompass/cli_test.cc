@@ -62,6 +62,13 @@ TEST(Cli, HelpAndVersion) {
     EXPECT_NE(h.out.find("--"), std::string::npos) << c;
   }
   EXPECT_EQ(Exec("--version").code, 0);
+  for (const char* args : {"nosuch", "nosuch --help"}) {
+    CliRun u = Exec(args);
+    EXPECT_EQ(u.code, 2) << args;
+    EXPECT_NE(u.err.find("wristcompass: error: unknown subcommand 'nosuch' (known: extract, run, "),
+              std::string::npos) << u.err;
+    EXPECT_TRUE(u.out.empty()) << u.out;
+  }
 }
 
 TEST(Cli, SimulateTrainPredictEval) {

@@ -38,6 +38,17 @@ int main(int argc, char** argv) {
     CLI::App* sub = app.add_subcommand(c.name, "");
     runs[sub] = c.setup(sub);
   }
+  // The first word that is not an option names the subcommand: an unknown
+  // one is named as unknown (CLI11 would say "a subcommand is required", and
+  // `nosuch --help` would print the main help and exit 0).
+  const auto named = [&](const Command& c) { return argc > 1 && c.name == argv[1]; };
+  if (argc > 1 && argv[1][0] != '-' && std::none_of(commands.begin(), commands.end(), named)) {
+    std::string known;
+    for (const auto& c : commands) known += (known.empty() ? "" : ", ") + c.name;
+    std::fprintf(stderr, "wristcompass: error: unknown subcommand '%s' (known: %s)\n", argv[1],
+                 known.c_str());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

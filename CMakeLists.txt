@@ -22,6 +22,26 @@ if(WC_NATIVE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
 
+# Sanitizers for every target of this build folder (scripts/test_sanitized:
+# WC_SANITIZE=address,undefined). Any report aborts the test that made it.
+set(WC_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
+if(WC_SANITIZE)
+  add_compile_options(-fsanitize=${WC_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${WC_SANITIZE})
+endif()
+# libFuzzer targets in fuzz/ (scripts/fuzz; needs clang): every component is
+# built with coverage instrumentation, address and undefined sanitizers.
+option(WC_FUZZ "Build the libFuzzer targets of fuzz/ (clang only)" OFF)
+if(WC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "WC_FUZZ needs clang (CXX=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all -Wno-unknown-warning-option)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -80,8 +100,24 @@ target_link_libraries(wristcompass
   PUBLIC ${_components})
 add_dependencies(wristcompass ${_components})
 
-foreach(front tools/wristcompass bench python)
+set(_fronts tools/wristcompass bench python)
+if(WC_FUZZ)
+  set(_fronts fuzz)
+elseif(WC_SANITIZE)
+  # A sanitized extension module cannot load into an uninstrumented python.
+  set(_fronts tools/wristcompass bench)
+endif()
+foreach(front ${_fronts})
   if(EXISTS ${PROJECT_SOURCE_DIR}/${front}/CMakeLists.txt)
     add_subdirectory(${front})
   endif()
 endforeach()
+
+include(cmake/install.cmake)
+# An outside program built against the installed package (CMake and pkg-config);
+# not in sanitized builds, whose library only loads into instrumented programs.
+if(NOT WC_SANITIZE AND NOT WC_FUZZ)
+  add_test(NAME install_consumer
+    COMMAND bash ${PROJECT_SOURCE_DIR}/examples/consumer/test_install.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+endif()

@@ -160,8 +160,10 @@ class Model {
 };
 
 // The model `run` and `predict` use when none is given: $WRISTCOMPASS_MODEL
-// when set, else models/default.wcm of the source tree this library was
-// built from (trained on real footage; models/README.md says how).
+// when set, else the installed copy beside an installed library
+// (<prefix>/share/wristcompass/default.wcm), else models/default.wcm of the
+// source tree this library was built from (trained on real footage;
+// models/README.md says how).
 std::string DefaultModelPath();
 
 // Trains on `data` (frames with ground truth), holding out a frame-level

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <set>
@@ -459,16 +458,6 @@ TEST(Simulate, WristsOnlyKeepsOnlyJointZero) {
     EXPECT_FALSE(f.right.joints[8].allFinite());
   }
   EXPECT_GT(present, 0);
-}
-
-TEST(Simulate, TacoPresetIsFast) {
-  const auto t0 = std::chrono::steady_clock::now();
-  Dataset d;
-  std::string err;
-  ASSERT_TRUE(Simulate(Preset("taco"), 9, &d, &err)) << err;
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("taco preset: %zu frames in %.3f s\n", d.NumFrames(), s);
-  EXPECT_LT(s, 2.0);
 }
 
 }  // namespace

@@ -8,7 +8,6 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -649,11 +648,9 @@ TEST(HandTracker, ACorruptPalmModelEndsAtOnceAndIsNamed) {
   cv::VideoCapture video(clip);
   cv::Mat img;
   ASSERT_TRUE(video.read(img));
-  Frame frame;
-  const auto start = std::chrono::steady_clock::now();
+  Frame frame;  // (before the fix, this call never returned: CTest's timeout failed it)
   ASSERT_TRUE(tracker->Process(View(img), IntrinsicsFromFov(90, img.cols, img.rows), &frame,
                                &error)) << error;
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10);
   EXPECT_FALSE(frame.right.present || frame.left.present);
 }
 

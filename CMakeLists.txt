@@ -102,7 +102,7 @@ add_dependencies(wristcompass ${_components})
 
 set(_fronts tools/wristcompass bench python)
 if(WC_FUZZ)
-  set(_fronts fuzz)
+  set(_fronts tools/wristcompass fuzz)  # only the fuzz targets are built there
 elseif(WC_SANITIZE)
   # A sanitized extension module cannot load into an uninstrumented python.
   set(_fronts tools/wristcompass bench)

@@ -138,6 +138,8 @@ TEST(EpicFields, MalformedFilesNameFileAndJsonPath) {
          "images[0][0..3]: quaternion norm 2");
   expect(R"({"frames": []})", "V.json: missing field 'images'");
   expect(R"({"images": [)", "V.json: invalid JSON at byte");
+  // A number JSON cannot hold is an error, not an exception out of the reader.
+  expect(R"({"images": [[1e999, 0, 0, 0, 0, 0, 0, "frame_1.jpg"]]})", "V.json: invalid JSON");
 }
 
 const std::string kTaco = std::string(WC_SOURCE_DIR) +
@@ -201,6 +203,16 @@ TEST(Taco, BadArraysAreRejected) {
               std::string(2 * 12 * 8, '\0'));
   EXPECT_FALSE(ReadTaco({d.path() + "/bad/shape"}, "", FormatOptions(), &data, &error));
   EXPECT_NE(error.find("shape must be (N, 4, 4)"), std::string::npos) << error;
+  // Found by fuzz/npy_fuzz.cc: a dimension too large for an integer threw out
+  // of the reader (std::stoll), and products of large ones overflowed.
+  for (const char* shape : {"(666666666666666666666666666666, 4, 4)", "(4294967296, 4294967296, 4)"}) {
+    d.Write("bad/huge/egocentric_frame_extrinsic.npy",
+            header(std::string("{'descr': '<f8', 'fortran_order': False, 'shape': ") + shape +
+                   ", }") + std::string(16 * 8, '\0'));
+    EXPECT_FALSE(ReadTaco({d.path() + "/bad/huge"}, "", FormatOptions(), &data, &error));
+    EXPECT_NE(error.find("egocentric_frame_extrinsic.npy: data truncated (shape"),
+              std::string::npos) << error;
+  }
   d.Write("bad/int/egocentric_frame_extrinsic.npy",
           header("{'descr': '<i8', 'fortran_order': False, 'shape': (1, 4, 4), }") +
               std::string(16 * 8, '\0'));

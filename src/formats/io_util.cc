@@ -190,6 +190,9 @@ bool ParseJsonText(const std::string& text, const std::string& where,
   } catch (const Json::parse_error& e) {
     *error = where + ": invalid JSON at byte " + std::to_string(e.byte);
     return false;
+  } catch (const Json::exception& e) {  // e.g. a number out of range
+    *error = where + ": invalid JSON (" + e.what() + ")";
+    return false;
   }
   return true;
 }
@@ -338,22 +341,25 @@ bool ReadNpy(const std::string& path, NpyArray* out, std::string* error) {
     return false;
   }
   out->shape.clear();
+  // Every dimension, and their product, at most what the file can hold.
+  const size_t data_at = offset + header_len;
+  const int64_t capacity = static_cast<int64_t>((bytes.size() - data_at) / item);
   int64_t count = 1;
   std::string num;
   for (char c : shape.substr(1)) {
     if (std::isdigit(static_cast<unsigned char>(c))) {
       num += c;
     } else if (!num.empty()) {
-      out->shape.push_back(std::stoll(num));
-      count *= out->shape.back();
+      const int64_t dim = num.size() <= 12 ? std::stoll(num) : capacity + 1;
+      if (dim > capacity || (dim > 0 && count > capacity / dim)) {
+        *error = path + ": data truncated (shape " + shape + " needs more values than the " +
+                 std::to_string(capacity) + " the file holds)";
+        return false;
+      }
+      out->shape.push_back(dim);
+      count *= dim;
       num.clear();
     }
-  }
-  const size_t data_at = offset + header_len;
-  if (bytes.size() - data_at < static_cast<size_t>(count) * item) {
-    *error = path + ": data truncated (" + std::to_string(count) +
-             " values expected)";
-    return false;
   }
   out->data.resize(count);
   for (int64_t i = 0; i < count; ++i) {

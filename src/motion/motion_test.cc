@@ -324,6 +324,19 @@ TEST(VisualCsv, BadRowsAreRefusedWithTheLine) {
     EXPECT_NE(error.find(c.expect), std::string::npos) << error;
     EXPECT_TRUE(out.empty());
   }
+  // Found by fuzz/visual_csv_fuzz.cc: numbers too large for their integers
+  // (undefined behaviour when converted).
+  const std::string head =
+      "video,frame,time,valid,qw,qx,qy,qz,keyframe,tracked,inliers,residual_deg,spread,confidence\n";
+  for (const auto& [row, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"v,0,0,1,1,0,0,0,1,1e105,0,0,0,0", ":2: column 'tracked': not a count"},
+           {"v,0,0,1,1,0,0,0,1,5,-3,0,0,0", ":2: column 'inliers': not a count"},
+           {"v,1e300,0,1,1,0,0,0,1,5,3,0,0,0", ":2: column 'frame': not a non-negative integer"}}) {
+    std::ofstream(path) << head << row << "\n";
+    std::vector<VisualTrack> none;
+    EXPECT_FALSE(ReadVisualCsv(path, &none, &error)) << row;
+    EXPECT_NE(error.find(expect), std::string::npos) << error;
+  }
   std::ofstream(path) << "video,frame,time\nv,1,0\n";
   std::vector<VisualTrack> out;
   EXPECT_FALSE(ReadVisualCsv(path, &out, &error));

@@ -67,7 +67,7 @@ bool ParseRow(const std::vector<std::string>& f, const int col[kNumColumns], Vis
       *what = std::string("column '") + kColumns[c] + "': not a finite number: '" + f[col[c]] + "'";
       return false;
     }
-  if (v[1] != std::floor(v[1]) || v[1] < 0) {
+  if (v[1] != std::floor(v[1]) || v[1] < 0 || v[1] > 9e18) {
     *what = "column 'frame': not a non-negative integer";
     return false;
   }
@@ -81,6 +81,12 @@ bool ParseRow(const std::vector<std::string>& f, const int col[kNumColumns], Vis
   }
   step->prev_R_cam = QuatToMatrix(q);
   step->keyframe = v[8] != 0;
+  for (int c : {9, 10})
+    if (v[c] != std::floor(v[c]) || v[c] < 0 || v[c] > 1e9) {
+      *what = std::string("column '") + (c == 9 ? "tracked" : "inliers") +
+              "': not a count (an integer from 0 to 1e9)";
+      return false;
+    }
   step->tracked = static_cast<int>(v[9]);
   step->inliers = static_cast<int>(v[10]);
   step->residual_deg = v[11];

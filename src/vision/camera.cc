@@ -217,6 +217,9 @@ bool ReadJsonCamera(const std::string& path, const std::string& text,
     } catch (const nlohmann::json::parse_error& e) {
       *error = path + ": invalid JSON at byte " + std::to_string(e.byte);
       return false;
+    } catch (const nlohmann::json::exception& e) {  // e.g. a number out of range
+      *error = path + ": invalid JSON (" + e.what() + ")";
+      return false;
     }
   }
   if (doc.is_object() && doc.contains("CameraCalibrations") && doc["CameraCalibrations"].is_array())

@@ -296,6 +296,11 @@ TEST(CameraFile, ReadsColmapCamerasTxtAndNamesBadLines) {
   EXPECT_NE(error.find("PINHOLE takes 4 parameters, got 3"), std::string::npos) << error;
   EXPECT_FALSE(ReadCameraFile(WriteTemp("nocam.json", R"({"images": {}})"), &camera, &error));
   EXPECT_NE(error.find("missing field 'camera'"), std::string::npos) << error;
+  // Found by fuzz/camera_file_fuzz.cc: a number JSON cannot hold threw
+  // out of the reader (std::terminate) instead of being an error.
+  EXPECT_FALSE(ReadCameraFile(WriteTemp("huge.jsonl", "{\"camera\": 1e999}\n{}\n"), &camera,
+                              &error));
+  EXPECT_NE(error.find("huge.jsonl: invalid JSON"), std::string::npos) << error;
   EXPECT_FALSE(ReadCameraFile("/nonexistent/cameras.txt", &camera, &error));
   EXPECT_NE(error.find("cannot open"), std::string::npos);
 }

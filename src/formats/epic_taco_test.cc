@@ -213,6 +213,12 @@ TEST(Taco, BadArraysAreRejected) {
     EXPECT_NE(error.find("egocentric_frame_extrinsic.npy: data truncated (shape"),
               std::string::npos) << error;
   }
+  // Shape () is one value: the data's length is checked for it too.
+  d.Write("bad/scalar/egocentric_frame_extrinsic.npy",
+          header("{'descr': '<f8', 'fortran_order': False, 'shape': (), }"));
+  EXPECT_FALSE(ReadTaco({d.path() + "/bad/scalar"}, "", FormatOptions(), &data, &error));
+  EXPECT_NE(error.find("data truncated (1 values expected, the file holds 0)"), std::string::npos)
+      << error;
   d.Write("bad/int/egocentric_frame_extrinsic.npy",
           header("{'descr': '<i8', 'fortran_order': False, 'shape': (1, 4, 4), }") +
               std::string(16 * 8, '\0'));

@@ -340,6 +340,10 @@ bool ReadNpy(const std::string& path, NpyArray* out, std::string* error) {
     *error = path + ": header field 'shape' missing";
     return false;
   }
+  if (shape.front() != '(' || shape.back() != ')') {
+    *error = path + ": header field 'shape': not a tuple: " + shape;
+    return false;
+  }
   out->shape.clear();
   // Every dimension, and their product, at most what the file can hold.
   const size_t data_at = offset + header_len;
@@ -360,6 +364,11 @@ bool ReadNpy(const std::string& path, NpyArray* out, std::string* error) {
       count *= dim;
       num.clear();
     }
+  }
+  if (count > capacity) {  // e.g. shape () is one value
+    *error = path + ": data truncated (" + std::to_string(count) + " values expected, the file holds " +
+             std::to_string(capacity) + ")";
+    return false;
   }
   out->data.resize(count);
   for (int64_t i = 0; i < count; ++i) {

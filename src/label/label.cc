@@ -190,18 +190,28 @@ bool LabelVideo(const std::string& input, const LabelOptions& options,
   const auto colmap_start = std::chrono::steady_clock::now();
   std::vector<label::ColmapModel> models;
   auto stage = [&](const std::string& s) { if (progress) progress(s, stats->frames); };
-  if (!label::RunSequentialSfm(job, stage, error) || !label::ReadColmapModels(job, &models, error)) {
-    *error = input + ": " + *error + (temporary ? "; --keep-workdir DIR keeps the log" : "");
-    return false;
+  // COLMAP 3.8 is not deterministic (its worker threads seed their random
+  // generators from the clock, whatever --random_seed says): on a marginal
+  // clip one run may split the keyframes into two models. Run it again, up to
+  // kSfmRuns times, before refusing the clip.
+  constexpr int kSfmRuns = 3;
+  for (int run = 1;; ++run) {
+    if (!label::RunSequentialSfm(job, stage, error) ||
+        !label::ReadColmapModels(job, &models, error)) {
+      *error = input + ": " + *error + (temporary ? "; --keep-workdir DIR keeps the log" : "");
+      return false;
+    }
+    stats->models = static_cast<int>(models.size());
+    stats->registered = models.empty() ? 0 : static_cast<int64_t>(models[0].cam_R_world.size());
+    stats->points = models.empty() ? 0 : models[0].points;
+    stats->mean_reprojection_px = models.empty() ? 0 : models[0].mean_reprojection_px;
+    if (stats->registered_fraction() >= options.min_registered || run == kSfmRuns) break;
+    stage("only " + std::to_string(stats->registered) + " of " + std::to_string(stats->keyframes) +
+          " keyframes registered; COLMAP again (run " + std::to_string(run + 1) + " of " +
+          std::to_string(kSfmRuns) + ")");
   }
   stats->colmap_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - colmap_start).count();
-  stats->models = static_cast<int>(models.size());
-  if (!models.empty()) {
-    stats->registered = static_cast<int64_t>(models[0].cam_R_world.size());
-    stats->points = models[0].points;
-    stats->mean_reprojection_px = models[0].mean_reprojection_px;
-  }
   stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (stats->registered_fraction() < options.min_registered) {
     char why[200];

@@ -192,23 +192,30 @@ bool LabelVideo(const std::string& input, const LabelOptions& options,
   auto stage = [&](const std::string& s) { if (progress) progress(s, stats->frames); };
   // COLMAP 3.8 is not deterministic (its worker threads seed their random
   // generators from the clock, whatever --random_seed says): on a marginal
-  // clip one run may split the keyframes into two models. Run it again, up to
-  // kSfmRuns times, before refusing the clip.
+  // clip one run may split the keyframes into two models. Until every
+  // keyframe registers, run it again, up to kSfmRuns times, keeping the best.
   constexpr int kSfmRuns = 3;
+  auto registered = [](const std::vector<label::ColmapModel>& m) {
+    return m.empty() ? int64_t{0} : static_cast<int64_t>(m[0].cam_R_world.size());
+  };
+  std::vector<label::ColmapModel> run_models;
   for (int run = 1;; ++run) {
     if (!label::RunSequentialSfm(job, stage, error) ||
-        !label::ReadColmapModels(job, &models, error)) {
+        !label::ReadColmapModels(job, &run_models, error)) {
       *error = input + ": " + *error + (temporary ? "; --keep-workdir DIR keeps the log" : "");
       return false;
     }
-    stats->models = static_cast<int>(models.size());
-    stats->registered = models.empty() ? 0 : static_cast<int64_t>(models[0].cam_R_world.size());
-    stats->points = models.empty() ? 0 : models[0].points;
-    stats->mean_reprojection_px = models.empty() ? 0 : models[0].mean_reprojection_px;
-    if (stats->registered_fraction() >= options.min_registered || run == kSfmRuns) break;
-    stage("only " + std::to_string(stats->registered) + " of " + std::to_string(stats->keyframes) +
-          " keyframes registered; COLMAP again (run " + std::to_string(run + 1) + " of " +
-          std::to_string(kSfmRuns) + ")");
+    if (run == 1 || registered(run_models) > registered(models)) models = std::move(run_models);
+    if (registered(models) == stats->keyframes || run == kSfmRuns) break;
+    stage("only " + std::to_string(registered(models)) + " of " +
+          std::to_string(stats->keyframes) + " keyframes registered; COLMAP again (run " +
+          std::to_string(run + 1) + " of " + std::to_string(kSfmRuns) + ")");
+  }
+  stats->models = static_cast<int>(models.size());
+  stats->registered = registered(models);
+  if (!models.empty()) {
+    stats->points = models[0].points;
+    stats->mean_reprojection_px = models[0].mean_reprojection_px;
   }
   stats->colmap_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - colmap_start).count();

@@ -79,7 +79,7 @@ wc_component(version SOURCES src/version.cc)
 target_compile_definitions(wc_version PRIVATE WC_VERSION="${PROJECT_VERSION}")
 
 # Concerns, in dependency order. A folder that does not exist yet is skipped.
-foreach(concern geometry data features sim model eval formats vision motion label report)
+foreach(concern geometry data features sim model eval formats vision motion label report batch)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${concern}/CMakeLists.txt)
     add_subdirectory(src/${concern})
   endif()

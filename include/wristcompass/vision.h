@@ -177,6 +177,11 @@ class FrameReader {
   virtual double decode_ms() const = 0;          // total decoding time so far
 };
 
+// The number of frames of a video (from the container's header: nothing is
+// decoded) or of an image folder (its image files); -1 when the container
+// does not say or the input cannot be opened.
+int64_t ProbeFrameCount(const std::string& path);
+
 // Draws the hands over frames for a person to check: a video (.mp4, .avi,
 // .mkv, .mov) or, for any other path, a folder of numbered JPEG files.
 class OverlayWriter {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "wristcompass/ablate.h"
+#include "wristcompass/batch.h"
 #include "wristcompass/eval.h"
 #include "wristcompass/features.h"
 #include "wristcompass/formats.h"

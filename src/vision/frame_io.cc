@@ -322,6 +322,21 @@ class OverlayImpl : public OverlayWriter {
 
 }  // namespace
 
+int64_t ProbeFrameCount(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    int64_t n = 0;
+    for (const auto& entry : fs::directory_iterator(path, ec))
+      n += entry.is_regular_file() && IsImageFile(entry.path());
+    return ec ? -1 : n;
+  }
+  if (fs::is_regular_file(path, ec) && IsImageFile(path)) return 1;
+  cv::VideoCapture capture;
+  if (!fs::is_regular_file(path, ec) || !capture.open(path, cv::CAP_FFMPEG)) return -1;
+  const double count = capture.get(cv::CAP_PROP_FRAME_COUNT);
+  return count > 0 ? static_cast<int64_t>(count) : -1;
+}
+
 std::unique_ptr<FrameReader> FrameReader::Open(const std::string& path, double image_fps,
                                                std::string* error) {
   auto reader = std::make_unique<ReaderImpl>();

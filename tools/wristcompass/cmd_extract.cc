@@ -22,6 +22,7 @@ struct Opts {
   VisualCliOptions visual;
   std::vector<CLI::Option*> visual_flags;
   int jobs = 1;
+  bool check = false;
 };
 
 // What one input gave.
@@ -51,6 +52,8 @@ std::function<int()> Setup(CLI::App* app) {
   app->add_option("--visual-out", o->visual_out,
                   "also write the visual rotation track (as `visual` does, in the same pass)");
   o->visual_flags = AddVisualOptions(app, false, &o->visual);
+  app->add_flag("--check", o->check, "check the options and the camera file, then stop (exit 0 "
+                                     "when they are good; nothing is decoded)");
   return [o]() {
     const std::vector<std::string>& inputs = o->video_options.inputs;
     const size_t n = inputs.size();
@@ -66,6 +69,7 @@ std::function<int()> Setup(CLI::App* app) {
         (!o->visual_out.empty() && !ToVisualOptions(o->visual, options, &visual, &error)))
       return Fail("extract", error);
     if (!CheckUniqueVideoIds(inputs, &error)) return Fail("extract", error);
+    if (o->check) return 0;
     options.overlay = o->overlay;
     const int jobs = static_cast<int>(std::min<size_t>(o->jobs, n));
     if (jobs > 1) options.tracker.threads = 1;

@@ -21,7 +21,7 @@ namespace {
 struct Opts {
   VideoOptions video_options;
   std::string model, output, format = "csv", tracks, visual_out;
-  bool causal = false, hands_only = false;
+  bool causal = false, hands_only = false, check = false;
   VisualCliOptions visual;
   FusionOptions fusion;
   std::vector<CLI::Option*> visual_flags, fusion_flags;
@@ -75,6 +75,8 @@ std::function<int()> Setup(CLI::App* app) {
   o->visual_flags.push_back(
       app->add_option("--visual-out", o->visual_out, "also write the visual track"));
   o->fusion_flags = AddFusionOptions(app, &o->fusion);
+  app->add_flag("--check", o->check, "check the options and the model file, then stop (exit 0 "
+                                     "when they are good; nothing is decoded)");
   return [o]() {
     std::string error;
     if (o->format != "csv" && o->format != "tum")
@@ -95,6 +97,7 @@ std::function<int()> Setup(CLI::App* app) {
     o->fusion.causal = o->causal;
     std::unique_ptr<VisualRotation> rotation;
     if (fuse && !(rotation = VisualRotation::Create(visual, &error))) return Fail("run", error);
+    if (o->check) return 0;
     VisualTrack track;
     track.video = VideoIdOf(o->video_options.inputs.at(0));
     FrameObserver observer;

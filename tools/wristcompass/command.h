@@ -16,7 +16,13 @@ struct Command {
   // Adds the subcommand's options to `sub` and returns the function to run.
   std::function<std::function<int()>(CLI::App* sub)> setup;
   int order = 100;  // position in --help
+  // Takes the words after a "--" as they are (PassThroughArgs()), e.g. the
+  // options `batch plan` gives each video's command.
+  bool passthrough = false;
 };
+
+// The words after the first "--" of a passthrough command's line.
+std::vector<std::string>& PassThroughArgs();
 
 // Registers at static-initialisation time:  static Registrar r{{"eval", ...}};
 struct Registrar {

@@ -15,6 +15,11 @@ std::vector<Command>& Commands() {
   return commands;
 }
 
+std::vector<std::string>& PassThroughArgs() {
+  static std::vector<std::string> args;
+  return args;
+}
+
 Registrar::Registrar(Command c) { Commands().push_back(std::move(c)); }
 
 int Fail(const std::string& cmd, const std::string& message) {
@@ -48,6 +53,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "wristcompass: error: unknown subcommand '%s' (known: %s)\n", argv[1],
                  known.c_str());
     return 2;
+  }
+  // A passthrough command's words after "--" are its own, not CLI11's.
+  const auto passthrough = [&](const Command& c) { return named(c) && c.passthrough; };
+  if (std::any_of(commands.begin(), commands.end(), passthrough)) {
+    for (int i = 2; i < argc; ++i) {
+      if (std::string(argv[i]) != "--") continue;
+      PassThroughArgs().assign(argv + i + 1, argv + argc);
+      argc = i;
+      break;
+    }
   }
   try {
     app.parse(argc, argv);

@@ -58,9 +58,10 @@ struct BatchPlan {
   std::vector<int64_t> ShardFrames() const;  // known frames per shard
 };
 
-// The memory an array task asks for (MB) at `threads` hand-model threads:
-// a measured per-process base plus a per-thread figure (see batch/plan.cc).
-int64_t BatchMemoryMb(int threads);
+// The memory an array task asks for (MB) at `threads` hand-model threads for
+// videos of up to `frames` frames: measured per-process, per-thread and
+// per-frame figures with a margin (see batch/plan.cc).
+int64_t BatchMemoryMb(int threads, int64_t frames);
 
 // Plans `inputs` (videos or image folders) into options.shards shards
 // balanced by frame count (largest first onto the lightest shard). `dir` must

@@ -21,12 +21,12 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// Peak RSS of `wristcompass extract` on the 1080p bench video and on the
-// 480x480 Aria clips (GNU time, Xeon with AVX-512, 2 cores): 1 thread 262 MB,
-// 2 threads 279 MB. Asked with a margin for the decoder's buffers and longer
-// videos (the keypoints are kept: ~1.2 KB a frame, 130 MB an hour).
-constexpr int64_t kBaseMb = 600;
-constexpr int64_t kPerThreadMb = 100;
+// Peak RSS (GNU time, Xeon with AVX-512, 2 cores): `extract` of the 300-frame
+// 1080p bench video 327 MB at 1 thread, 384 MB at 2 (`run`: 337, 393); of a
+// 150-frame 480x480 Aria clip 261 MB, of the same looped to 6000 frames
+// 276 MB: the keypoints kept, ~2.6 KB a frame (280 MB an hour at 30 fps).
+// A task asks for that with a quarter more, in steps of 100 MB.
+constexpr int64_t kBaseMb = 300, kPerThreadMb = 60, kPerFrameBytes = 3000;
 
 int64_t InputSize(const std::string& path) {
   std::error_code ec;
@@ -87,6 +87,14 @@ std::string SbatchScript(const BatchPlan& plan) {
   return s;
 }
 
+// nlohmann's what() without its "[json.exception.type.N] " prefix.
+std::string JsonError(const std::exception& e) {
+  const std::string what = e.what();
+  const size_t end =
+      what.rfind("[json.exception.", 0) == 0 ? what.find("] ") : std::string::npos;
+  return end == std::string::npos ? what : what.substr(end + 2);
+}
+
 bool Fail(std::string* error, const std::string& message) {
   *error = message;
   return false;
@@ -108,7 +116,11 @@ bool BatchPlanOptions::IsValid(std::string* error) const {
   return true;
 }
 
-int64_t BatchMemoryMb(int threads) { return kBaseMb + kPerThreadMb * std::max(threads, 1); }
+int64_t BatchMemoryMb(int threads, int64_t frames) {
+  const int64_t mb = kBaseMb + kPerThreadMb * std::max(threads, 1) +
+                     std::max<int64_t>(frames, 0) * kPerFrameBytes / 1000000;
+  return (mb * 5 / 4 + 99) / 100 * 100;
+}
 
 std::vector<int64_t> BatchPlan::ShardFrames() const {
   std::vector<int64_t> frames(options.shards, 0);
@@ -133,7 +145,6 @@ bool PlanBatch(const std::vector<std::string>& inputs, const BatchPlanOptions& o
   if (fs::exists(PlanFile(plan->dir), ec))
     return Fail(error, dir + ": already holds a plan (plan.json); choose another folder");
   plan->options = options;
-  plan->mem_mb = BatchMemoryMb(options.threads_per_task);
   plan->videos.clear();
   std::set<std::string> ids;
   for (const std::string& input : inputs) {
@@ -156,6 +167,9 @@ bool PlanBatch(const std::vector<std::string>& inputs, const BatchPlanOptions& o
     plan->videos.push_back(std::move(v));
   }
   AssignShards(options.shards, &plan->videos);
+  int64_t longest = 0;
+  for (const BatchVideo& v : plan->videos) longest = std::max(longest, v.frames);
+  plan->mem_mb = BatchMemoryMb(options.threads_per_task, longest);
   return true;
 }
 
@@ -203,7 +217,7 @@ bool ReadBatchPlan(const std::string& dir, BatchPlan* plan, std::string* error) 
     plan->mem_mb = j.at("mem_mb").get<int64_t>();
     num_videos = j.at("videos").get<size_t>();
   } catch (const std::exception& e) {
-    return Fail(error, plan_file + ": " + e.what());
+    return Fail(error, plan_file + ": " + JsonError(e));
   }
   if (!plan->options.IsValid(error)) return Fail(error, plan_file + ": " + *error);
   std::ifstream m(manifest_file);
@@ -224,7 +238,7 @@ bool ReadBatchPlan(const std::string& dir, BatchPlan* plan, std::string* error) 
       v.output = j.at("output").get<std::string>();
       v.argv = j.at("argv").get<std::vector<std::string>>();
     } catch (const std::exception& e) {
-      return Fail(error, where + e.what());
+      return Fail(error, where + JsonError(e));
     }
     if (v.index != n - 1) return Fail(error, where + "index " + std::to_string(v.index) +
                                                  ", expected " + std::to_string(n - 1));

@@ -10,3 +10,10 @@ wc_test(cli_test SOURCES cli_test.cc DEPS wc_vision nlohmann_json::nlohmann_json
 target_compile_definitions(cli_test PRIVATE WC_CLI="$<TARGET_FILE:wristcompass_cli>"
   WC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test wristcompass_cli)
+
+# batch end to end, a real single-node Slurm cluster among them (serial: it
+# schedules onto every core).
+wc_test(batch_test SOURCES batch_test.cc DEPS wc_vision nlohmann_json::nlohmann_json
+  PROPERTIES RUN_SERIAL TRUE TIMEOUT 1200)
+target_compile_definitions(batch_test PRIVATE WC_CLI="$<TARGET_FILE:wristcompass_cli>")
+add_dependencies(batch_test wristcompass_cli)

@@ -17,39 +17,13 @@
 #include <sstream>
 #include <string>
 
+#include "cli_exec.h"
 #include "vision/model_files.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-CliRun Exec(const std::string& args) {
-  static int n = 0;
-  const std::string base = ::testing::TempDir() + "/wc_cli_" + std::to_string(getpid()) + "_" +
-                           std::to_string(n++);
-  const std::string cmd = std::string(WC_CLI) + " " + args + " >" + base + ".out 2>" + base + ".err </dev/null";
-  CliRun r;
-  const int status = std::system(cmd.c_str());
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream o(base + ".out"), e(base + ".err");
-  std::stringstream so, se;
-  so << o.rdbuf();
-  se << e.rdbuf();
-  r.out = so.str();
-  r.err = se.str();
-  return r;
-}
-
-std::string Dir() {
-  const std::string d = ::testing::TempDir() + "/wc_cli_e2e_" + std::to_string(getpid());
-  fs::create_directories(d);
-  return d;
-}
+using namespace wc::test;
 
 TEST(Cli, HelpAndVersion) {
   CliRun r = Exec("--help");
@@ -144,12 +118,6 @@ bool KillMidway(const std::string& args, int ms) {
   return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
 }
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // A SIGKILL midway through train, extract or convert leaves the previous
 // output as it was (outputs are written beside and renamed into place).

@@ -67,6 +67,29 @@ void AbsoluteFiles(std::vector<std::string>* args) {
   }
 }
 
+// Runs `fn` with stderr going to a temporary file, whose text it returns.
+int CaptureStderr(const std::function<int()>& fn, std::string* text) {
+  std::fflush(stderr);
+  FILE* tmp = std::tmpfile();
+  const int saved = tmp ? dup(2) : -1;
+  if (saved < 0) return fn();
+  dup2(fileno(tmp), 2);
+  int rc = 1;
+  try {
+    rc = fn();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+  }
+  std::fflush(stderr);
+  dup2(saved, 2);
+  close(saved);
+  std::rewind(tmp);
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, tmp)) > 0;) text->append(buf, n);
+  std::fclose(tmp);
+  return rc;
+}
+
 // The options each video's command gets: refused when batch owns them, then
 // checked by the command itself (`--check`, in this process).
 bool CheckCommandArgs(const Opts& o, const std::vector<std::string>& args, std::string* error) {
@@ -99,11 +122,16 @@ bool CheckCommandArgs(const Opts& o, const std::vector<std::string>& args, std::
     *error = "after --: " + o.command + " refuses the options: " + e.what();
     return false;
   }
-  if (run() != 0) {
-    *error = "after --: " + o.command + " refuses the options (its error is above)";
-    return false;
+  std::string said;
+  if (CaptureStderr(run, &said) == 0) {
+    std::fputs(said.c_str(), stderr);  // e.g. the fit of a camera file's lens
+    return true;
   }
-  return true;
+  const size_t at = said.rfind("error: ");
+  *error = "after --: " + o.command + " refuses the options: " +
+           (at == std::string::npos ? said : said.substr(at + 7));
+  while (!error->empty() && error->back() == '\n') error->pop_back();
+  return false;
 }
 
 int Plan(Opts& o) {

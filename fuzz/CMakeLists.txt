@@ -19,6 +19,7 @@ wc_fuzz(tflite SOURCES tflite_fuzz.cc DEPS wc_vision)
 wc_fuzz(camera_file SOURCES camera_file_fuzz.cc DEPS wc_vision)
 wc_fuzz(visual_csv SOURCES visual_csv_fuzz.cc DEPS wc_motion)
 wc_fuzz(npy SOURCES npy_fuzz.cc DEPS wc_formats)
+wc_fuzz(batch_plan SOURCES batch_plan_fuzz.cc DEPS wc_batch)
 
 # The `convert --from` readers: format name, the files an input splits into,
 # and what is passed to the reader ("" = the folder holding them).

@@ -304,12 +304,13 @@ HandTrackerOptions TrackerOptions(const std::string& hand_model, int threads, bo
                                   bool tracking) {
   if (hand_model != "full" && hand_model != "lite")
     Raise("hand_model: expected full or lite, got '" + hand_model + "'");
-  if (threads < 1) Raise("threads must be at least 1");
   HandTrackerOptions o;
   o.lite = hand_model == "lite";
   o.threads = threads;
   o.mirrored = mirrored;
   o.tracking = tracking;
+  std::string error;
+  if (!o.IsValid(&error)) Raise(error);
   return o;
 }
 
@@ -320,13 +321,13 @@ py::tuple ExtractPy(const std::string& input, const std::optional<std::vector<do
   ExtractOptions options;
   options.tracker = TrackerOptions(hand_model, threads, mirrored, tracking);
   CameraOptions(intrinsics, distortion, camera, &options);
-  if (!(fov > 1 && fov < 179)) Raise("fov must be in (1, 179) degrees");
   options.fov_deg = fov;
   options.image_fps = fps;
+  std::string error;
+  if (!options.IsValid(&error)) Raise(error);
   Dataset data;
   data.sequences.emplace_back();
   ExtractStats stats;
-  std::string error;
   bool ok;
   {
     py::gil_scoped_release release;
@@ -353,8 +354,9 @@ py::dict VisualPy(const std::string& input, const std::optional<std::vector<doub
   ExtractOptions video;
   video.tracker = TrackerOptions("full", threads, false, true);
   CameraOptions(intrinsics, distortion, camera, &video);
-  if (!(fov > 1 && fov < 179)) Raise("fov must be in (1, 179) degrees");
   video.fov_deg = fov;
+  std::string error;
+  if (!video.IsValid(&error)) Raise(error);
   VisualOptions options;
   if (solver != "rotation" && solver != "essential")
     Raise("solver: expected 'rotation' or 'essential', got '" + solver + "'");
@@ -364,7 +366,6 @@ py::dict VisualPy(const std::string& input, const std::optional<std::vector<doub
   options.mask_hands = mask_hands;
   UseLensLimit(video, &options);
   VisualTrack track;
-  std::string error;
   bool ok;
   {
     py::gil_scoped_release release;
@@ -490,12 +491,11 @@ class PyHandTracker {
       Raise("image: expected an (H, W, 3) uint8 BGR array");
     ExtractOptions camera;
     CameraOptions(intrinsics, distortion, std::nullopt, &camera);
-    if (!camera.has_intrinsics && !(fov > 1 && fov < 179))
-      Raise("fov must be in (1, 179) degrees");
     camera.fov_deg = fov;
+    std::string error;
+    if (!camera.IsValid(&error)) Raise(error);
     const int w = static_cast<int>(image.shape(1)), h = static_cast<int>(image.shape(0));
     Intrinsics k;
-    std::string error;
     if (!FrameIntrinsics(camera, w, h, &k, &error)) Raise(error);
     const ImageView view{image.data(), w, h, static_cast<size_t>(3 * w)};
     Frame frame;

@@ -38,6 +38,10 @@ struct AblationParams {
   // Adds a row fine-tuned from this model (e.g. one trained on simulation).
   const Model* init = nullptr;
   bool progress = true;
+  // seeds >= 1, folds 0 or >= 2, windows each in 1..512, jobs >= 0, and the
+  // training parameters and output filters valid. RunAblation refuses what
+  // fails it.
+  bool IsValid(std::string* error) const;
 };
 AblationParams DefaultAblationParams();
 

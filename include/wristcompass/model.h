@@ -73,6 +73,9 @@ struct TrainParams {
   // normalise with its feature statistics. Its arch, features, window, size
   // and target must be the configuration's. Null: fresh weights.
   const Model* init = nullptr;
+  // learning_rate > 0, batch_size, max_epochs, patience, ensemble >= 1,
+  // val_fraction in (0, 1), threads >= 0; messages name the CLI flags.
+  bool IsValid(std::string* error) const;
 };
 TrainParams DefaultTrainParams();
 

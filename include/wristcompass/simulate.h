@@ -62,6 +62,10 @@ struct SimParams {
   // video_prefix + subject + "_" + two-digit count within the subject.
   std::string subject_prefix = "S";
   std::string video_prefix = "";
+  // Every count, rate, probability and scale in its range and the activities
+  // known; messages name the CLI flag where there is one. Simulate() refuses
+  // what fails it.
+  bool IsValid(std::string* error) const;
 };
 
 // Presets: "taco" (17 subjects x 15 activities, helmet, near-complete

@@ -106,6 +106,9 @@ struct HandTrackerOptions {
   // on every frame (unrelated images).
   bool tracking = true;
   bool mirrored = false;  // frames are mirrored (a selfie preview)
+  // threads >= 1, max_hands 1 or 2, confidences in [0, 1]; the message names
+  // the CLI flag where there is one (Python: the same name, underscores).
+  bool IsValid(std::string* error) const;
 };
 
 // One hand found in a frame: what the overlay draws and tests inspect.
@@ -211,6 +214,10 @@ struct ExtractOptions {
   double fov_deg = kDefaultHorizontalFovDeg;
   double image_fps = 30.0;       // for a folder of images
   std::string overlay;           // empty: none
+  // The tracker's options, fov_deg in (1, 179), image_fps > 0, finite
+  // positive focal lengths and finite principal point when has_intrinsics,
+  // image sizes >= 0. ExtractSequence refuses what fails it.
+  bool IsValid(std::string* error) const;
 };
 
 // The intrinsics of a width x height frame under `options`: the given ones

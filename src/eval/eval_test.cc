@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "wristcompass/ablate.h"
 #include "wristcompass/eval.h"
 
 namespace wc {
@@ -176,3 +177,22 @@ TEST(Evaluate, NoMatchingVideoIsAnError) {
 
 }  // namespace
 }  // namespace wc
+
+TEST(AblationParams, IsValidNamesTheFlagAndRunAblationRefusesIt) {
+  std::string error;
+  EXPECT_TRUE(wc::DefaultAblationParams().IsValid(&error)) << error;
+  wc::AblationParams p = wc::DefaultAblationParams();
+  p.folds = 1;
+  EXPECT_FALSE(p.IsValid(&error));
+  EXPECT_EQ(error, "--folds must be 0 (none) or at least 2, got 1");
+  p = wc::DefaultAblationParams();
+  p.windows = {12, 0};
+  EXPECT_FALSE(p.IsValid(&error));
+  EXPECT_EQ(error, "--windows: 0 is not in 1..512");
+  p = wc::DefaultAblationParams();
+  p.train.max_epochs = 0;
+  wc::Dataset data;
+  wc::AblationReport report;
+  EXPECT_FALSE(wc::RunAblation(data, nullptr, p, &report, &error));
+  EXPECT_EQ(error, "--epochs must be at least 1, got 0");
+}

@@ -42,6 +42,23 @@ bool ParseTargetMode(const std::string& s, TargetMode* t) {
 ModelConfig DefaultModelConfig() { return ModelConfig(); }
 TrainParams DefaultTrainParams() { return TrainParams(); }
 
+bool TrainParams::IsValid(std::string* error) const {
+  const auto fail = [&](const std::string& m) { return (*error = m, false); };
+  const std::pair<const char*, int> counts[] = {
+      {"--epochs", max_epochs}, {"--patience", patience}, {"--batch", batch_size},
+      {"--ensemble", ensemble}};
+  for (const auto& [flag, value] : counts)
+    if (value < 1)
+      return fail(std::string(flag) + " must be at least 1, got " + std::to_string(value));
+  char lr[64];
+  std::snprintf(lr, sizeof lr, "%g", learning_rate);
+  if (!(learning_rate > 0 && std::isfinite(learning_rate)))
+    return fail(std::string("--lr must be positive, got ") + lr);
+  if (!(val_fraction > 0 && val_fraction < 1)) return fail("val_fraction must be in (0, 1)");
+  if (threads < 0) return fail("--threads must be >= 0 (0: all cores)");
+  return true;
+}
+
 bool ModelConfig::IsValid(std::string* error) const {
   if (arch == Arch::kGru && (window < 1 || window > 512)) {
     *error = "window must be in 1..512, got " + std::to_string(window);

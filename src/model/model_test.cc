@@ -495,3 +495,19 @@ TEST(Train, RejectsBadConfigurations) {
 
 }  // namespace
 }  // namespace wc
+
+TEST(TrainParams, IsValidNamesTheFlag) {
+  std::string error;
+  EXPECT_TRUE(wc::DefaultTrainParams().IsValid(&error)) << error;
+  wc::TrainParams p;
+  p.patience = 0;
+  EXPECT_FALSE(p.IsValid(&error));
+  EXPECT_EQ(error, "--patience must be at least 1, got 0");
+  p = wc::TrainParams();
+  p.learning_rate = -1e-3;
+  EXPECT_FALSE(p.IsValid(&error));
+  EXPECT_EQ(error, "--lr must be positive, got -0.001");
+  p = wc::TrainParams();
+  p.val_fraction = 1;
+  EXPECT_FALSE(p.IsValid(&error));
+}

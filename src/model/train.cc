@@ -191,10 +191,7 @@ bool TrainOnSplit(const Dataset& data, const std::vector<FrameRef>& train,
     *error = "126d features need all 21 joints, but the data holds wrists only";
     return false;
   }
-  if (params.ensemble < 1 || params.max_epochs < 1 || params.batch_size < 1) {
-    *error = "ensemble, epochs and batch size must be at least 1";
-    return false;
-  }
+  if (!params.IsValid(error)) return false;
   const auto t0 = std::chrono::steady_clock::now();
   PinLibraryThreads();
   if (params.init && !InitFits(*params.init, config, error)) return false;

@@ -462,3 +462,23 @@ TEST(Simulate, WristsOnlyKeepsOnlyJointZero) {
 
 }  // namespace
 }  // namespace wc
+
+TEST(SimParams, IsValidNamesTheBadOptionAndSimulateRefusesIt) {
+  wc::SimParams p;
+  std::string error;
+  ASSERT_TRUE(wc::SimPreset("taco", &p));
+  EXPECT_TRUE(p.IsValid(&error)) << error;
+  wc::SimParams short_max = p;
+  short_max.max_seconds = 1;
+  EXPECT_FALSE(short_max.IsValid(&error));
+  EXPECT_EQ(error, "--max-seconds 1 is below --min-seconds 2.5");  // taco: 2.5-3.5 s
+  wc::SimParams no_subjects = p;
+  no_subjects.subjects = 0;
+  EXPECT_FALSE(no_subjects.IsValid(&error));
+  EXPECT_EQ(error, "--subjects must be positive, got 0");
+  wc::SimParams odd = p;
+  odd.activities = {"juggling"};
+  wc::Dataset d;
+  EXPECT_FALSE(wc::Simulate(odd, 1, &d, &error));
+  EXPECT_NE(error.find("unknown activity 'juggling'"), std::string::npos) << error;
+}

@@ -34,13 +34,16 @@ std::string TwoDigits(int i) {
 
 bool InUnit(double x) { return x >= 0.0 && x <= 1.0; }
 
-bool Validate(const SimParams& p, std::string* error) {
+}  // namespace
+
+bool SimParams::IsValid(std::string* error) const {
+  const SimParams& p = *this;
   auto fail = [&](const std::string& m) {
-    if (error) *error = "simulate: " + m;
+    if (error) *error = m;
     return false;
   };
-  if (p.subjects < 1) return fail("subjects must be >= 1");
-  if (p.videos < 0) return fail("videos must be >= 0");
+  if (p.subjects < 1) return fail("--subjects must be positive, got " + std::to_string(p.subjects));
+  if (p.videos < 0) return fail("--videos must not be negative");
   for (const std::string& a : p.activities) {
     if (!sim::FindActivity(a)) {
       std::string known;
@@ -49,9 +52,12 @@ bool Validate(const SimParams& p, std::string* error) {
     }
   }
   if (!(p.fps > 0 && p.fps <= 1000)) return fail("fps must be in (0, 1000]");
-  if (!(p.min_seconds > 0 && p.max_seconds >= p.min_seconds && p.max_seconds <= 3600)) {
-    return fail("need 0 < min_seconds <= max_seconds <= 3600");
-  }
+  char why[160];
+  std::snprintf(why, sizeof why, "--max-seconds %g is below --min-seconds %g", p.max_seconds,
+                p.min_seconds);
+  if (!(p.min_seconds > 0)) return fail("--min-seconds must be positive");
+  if (!(p.max_seconds >= p.min_seconds)) return fail(why);
+  if (!(p.max_seconds <= 3600)) return fail("--max-seconds must be at most 3600");
   if (!InUnit(p.detect_prob)) return fail("detect_prob must be in [0, 1]");
   if (!(p.dropout_burst_frames >= 1)) return fail("dropout_burst_frames must be >= 1");
   if (!(p.pixel_sigma >= 0) || !(p.depth_sigma_rel >= 0)) {
@@ -69,8 +75,6 @@ bool Validate(const SimParams& p, std::string* error) {
   }
   return true;
 }
-
-}  // namespace
 
 std::vector<std::string> SimPresetNames() { return {"taco", "epic"}; }
 
@@ -131,7 +135,7 @@ std::string SimActivityKind(const std::string& activity) {
 namespace sim {
 
 bool PlanSimulation(const SimParams& p, uint64_t seed, SimPlan* plan, std::string* error) {
-  if (!Validate(p, error)) return false;
+  if (!p.IsValid(error)) return false;
   const std::vector<std::string>& activities =
       p.activities.empty() ? TacoActivities() : p.activities;
   *plan = SimPlan();

@@ -1,6 +1,8 @@
 // ExtractSequence: frames -> HandTracker -> one Sequence, with an optional
 // overlay; the loop behind `wristcompass extract` and `run`.
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "wristcompass/vision.h"
@@ -47,6 +49,23 @@ std::string VideoIdOf(const std::string& input) {
   return id.empty() ? "video" : id;
 }
 
+bool ExtractOptions::IsValid(std::string* error) const {
+  const auto fail = [&](const std::string& m) { return (*error = m, false); };
+  if (!tracker.IsValid(error)) return false;
+  char got[64];
+  std::snprintf(got, sizeof got, ", got %g", fov_deg);
+  if (!(fov_deg > 1 && fov_deg < 179))
+    return fail(std::string("--fov must be in (1, 179) degrees") + got);
+  if (!(image_fps > 0 && std::isfinite(image_fps))) return fail("--fps must be positive");
+  const Intrinsics& k = intrinsics;
+  if (has_intrinsics && !(std::isfinite(k.fx) && std::isfinite(k.fy) && k.fx > 0 && k.fy > 0 &&
+                          std::isfinite(k.cx) && std::isfinite(k.cy)))
+    return fail("--intrinsics: expected finite fx, fy > 0 and a finite cx, cy");
+  if (intrinsics_width < 0 || intrinsics_height < 0)
+    return fail("the calibration's image size must not be negative");
+  return true;
+}
+
 bool ExtractSequence(const std::string& input, const ExtractOptions& options,
                      const ExtractProgress& progress, Sequence* out, ExtractStats* stats,
                      std::string* error) {
@@ -58,6 +77,7 @@ bool ExtractSequence(const std::string& input, const ExtractOptions& options,
                      Sequence* out, ExtractStats* stats, std::string* error) {
   const auto start = std::chrono::steady_clock::now();
   *stats = ExtractStats();
+  if (!options.IsValid(error)) return false;
   auto tracker = HandTracker::Create(options.tracker, error);
   if (!tracker) return false;
   stats->notes = tracker->notes();

@@ -5,7 +5,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 
 #include "vision/model_files.h"
@@ -114,4 +116,38 @@ TEST(ExtractSequence, TracksBothHandsThroughAVideoAndDrawsThem) {
 }
 
 }  // namespace
+}  // namespace wc
+
+namespace wc {
+
+// Validation lives once, here; the CLI and Python report its messages.
+TEST(ExtractOptions, IsValidNamesTheBadOption) {
+  std::string error;
+  ExtractOptions o;
+  EXPECT_TRUE(o.IsValid(&error)) << error;
+  const std::pair<std::function<void(ExtractOptions*)>, std::string> cases[] = {
+      {[](ExtractOptions* e) { e->fov_deg = 500; }, "--fov must be in (1, 179) degrees, got 500"},
+      {[](ExtractOptions* e) { e->fov_deg = std::nan(""); }, "--fov must be in (1, 179)"},
+      {[](ExtractOptions* e) { e->tracker.threads = 0; }, "--threads must be at least 1, got 0"},
+      {[](ExtractOptions* e) { e->tracker.max_hands = 3; }, "max_hands must be 1 or 2"},
+      {[](ExtractOptions* e) { e->tracker.min_tracking_confidence = 2; }, "in [0, 1]"},
+      {[](ExtractOptions* e) { e->image_fps = 0; }, "--fps must be positive"},
+      {[](ExtractOptions* e) { e->has_intrinsics = true; }, "--intrinsics: expected finite"},
+  };
+  for (const auto& [spoil, expect] : cases) {
+    ExtractOptions bad;
+    bad.intrinsics.fx = 0;
+    spoil(&bad);
+    error.clear();
+    EXPECT_FALSE(bad.IsValid(&error)) << expect;
+    EXPECT_NE(error.find(expect), std::string::npos) << error;
+  }
+  ExtractOptions threads;
+  threads.tracker.threads = 0;
+  Sequence seq;
+  ExtractStats stats;
+  EXPECT_FALSE(ExtractSequence("/nonexistent.mp4", threads, nullptr, &seq, &stats, &error));
+  EXPECT_NE(error.find("--threads must be at least 1"), std::string::npos) << error;
+}
+
 }  // namespace wc

@@ -233,12 +233,20 @@ bool HandTrackerImpl::Process(const ImageView& image, const Intrinsics& intrinsi
 
 }  // namespace
 
+bool HandTrackerOptions::IsValid(std::string* error) const {
+  const auto fail = [&](const std::string& m) { return (*error = m, false); };
+  if (threads < 1) return fail("--threads must be at least 1, got " + std::to_string(threads));
+  if (max_hands < 1 || max_hands > 2)
+    return fail("max_hands must be 1 or 2, got " + std::to_string(max_hands));
+  if (!(min_detection_confidence >= 0 && min_detection_confidence <= 1) ||
+      !(min_tracking_confidence >= 0 && min_tracking_confidence <= 1))
+    return fail("min_detection_confidence and min_tracking_confidence must be in [0, 1]");
+  return true;
+}
+
 std::unique_ptr<HandTracker> HandTracker::Create(const HandTrackerOptions& options,
                                                  std::string* error) {
-  if (options.max_hands < 1 || options.max_hands > 2 || options.threads < 1) {
-    *error = "max_hands must be 1 or 2 and threads at least 1";
-    return nullptr;
-  }
+  if (!options.IsValid(error)) return nullptr;
   auto tracker = std::make_unique<HandTrackerImpl>();
   if (!tracker->Init(options, error)) return nullptr;
   return tracker;

@@ -42,12 +42,8 @@ std::function<int()> Setup(CLI::App* app) {
   app->add_option("--seed", o->seed, "first seed (also deals the folds)")->capture_default_str();
   app->add_flag("--no-paper-protocol", o->no_paper, "skip the frame-level 80/20 protocol");
   app->add_option("--json", o->json, "write the tables as JSON");
-  return [o]() {
+  return [o, app]() {
     std::string err;
-    Dataset data, test, extra;
-    if (!ReadSequenceCsv(o->data, &data, &err)) return Fail("ablate", err);
-    if (!o->extra.empty() && !ReadSequenceCsv(o->extra, &extra, &err)) return Fail("ablate", err);
-    if (!o->test.empty() && !ReadSequenceCsv(o->test, &test, &err)) return Fail("ablate", err);
     AblationParams p = DefaultAblationParams();
     p.seeds = o->seeds;
     p.folds = o->folds;
@@ -55,12 +51,8 @@ std::function<int()> Setup(CLI::App* app) {
     p.jobs = o->jobs;
     p.seed = o->seed;
     p.paper_protocol = !o->no_paper;
-    if (!o->extra.empty()) p.extra_train = &extra;
-    Model init;
-    if (!o->init.empty()) {
-      if (!Model::Load(o->init, &init, &err)) return Fail("ablate", err);
-      p.init = &init;
-    }
+    if (app->count("--epochs") > 0) p.train.max_epochs = o->epochs;
+    if (app->count("--patience") > 0) p.train.patience = o->patience;
     for (const std::string& text : o->outputs) {
       OutputOptions out;
       char tail = 0;
@@ -70,8 +62,17 @@ std::function<int()> Setup(CLI::App* app) {
                                   (err.empty() ? "" : " (" + err + ")"));
       p.outputs.push_back(out);
     }
-    if (o->epochs > 0) p.train.max_epochs = o->epochs;
-    if (o->patience > 0) p.train.patience = o->patience;
+    if (!p.IsValid(&err)) return Fail("ablate", err);
+    Dataset data, test, extra;
+    if (!ReadSequenceCsv(o->data, &data, &err)) return Fail("ablate", err);
+    if (!o->extra.empty() && !ReadSequenceCsv(o->extra, &extra, &err)) return Fail("ablate", err);
+    if (!o->test.empty() && !ReadSequenceCsv(o->test, &test, &err)) return Fail("ablate", err);
+    if (!o->extra.empty()) p.extra_train = &extra;
+    Model init;
+    if (!o->init.empty()) {
+      if (!Model::Load(o->init, &init, &err)) return Fail("ablate", err);
+      p.init = &init;
+    }
     AblationReport r;
     if (!RunAblation(data, o->test.empty() ? nullptr : &test, p, &r, &err)) return Fail("ablate", err);
     std::fputs(AblationText(r).c_str(), stdout);

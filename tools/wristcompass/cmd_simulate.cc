@@ -29,28 +29,18 @@ std::function<int()> Setup(CLI::App* app) {
   return [o, app]() {
     SimParams p;
     if (!SimPreset(o->preset, &p)) return Fail("simulate", "unknown preset '" + o->preset + "'");
-    for (const char* flag : {"--min-seconds", "--max-seconds", "--subjects", "--videos"}) {
-      const std::string f = flag;
-      const double value = f == "--min-seconds"   ? o->min_s
-                           : f == "--max-seconds" ? o->max_s
-                           : f == "--subjects"    ? o->subjects
-                                                  : o->videos;
-      if (app->count(flag) > 0 && !(value > 0))
-        return Fail("simulate", f + " must be positive");
-    }
-    if (o->min_s > 0) p.min_seconds = o->min_s;
-    if (o->max_s > 0) p.max_seconds = o->max_s;
-    if (p.max_seconds < p.min_seconds) {
-      char why[160];
-      std::snprintf(why, sizeof why, "--max-seconds %g is below --min-seconds %g%s", p.max_seconds,
-                    p.min_seconds, o->min_s > 0 && o->max_s > 0 ? "" : " (one is the preset's)");
-      return Fail("simulate", why);
-    }
-    if (o->subjects > 0) p.subjects = o->subjects;
-    if (o->videos > 0) p.videos = o->videos;
+    if (app->count("--min-seconds") > 0) p.min_seconds = o->min_s;
+    if (app->count("--max-seconds") > 0) p.max_seconds = o->max_s;
+    if (app->count("--subjects") > 0) p.subjects = o->subjects;
+    if (app->count("--videos") > 0) p.videos = o->videos;
     p.wrists_only = o->wrists_only;
     Dataset d;
     std::string err;
+    if (!p.IsValid(&err)) {
+      const bool both = app->count("--min-seconds") > 0 && app->count("--max-seconds") > 0;
+      if (err.rfind("--max-seconds", 0) == 0 && !both) err += " (one is the preset's)";
+      return Fail("simulate", err);
+    }
     if (!Simulate(p, o->seed, &d, &err)) return Fail("simulate", err);
     if (!WriteSequenceCsv(o->out, d, &err)) return Fail("simulate", err);
     std::fprintf(stderr, "simulate: %s preset, seed %llu: %zu videos, %zu frames -> %s\n",

@@ -74,23 +74,14 @@ std::function<int()> Setup(CLI::App* app) {
     }
     c.output = {o->output_smoothing, o->output_gain};
     if (!c.output.IsValid(&err)) return Fail("train", "--output-smoothing/--output-gain: " + err);
-    for (const char* flag : {"--epochs", "--patience", "--batch", "--ensemble"}) {
-      const int value = std::string(flag) == "--epochs"     ? o->epochs
-                        : std::string(flag) == "--patience" ? o->patience
-                        : std::string(flag) == "--batch"    ? o->batch
-                                                            : o->ensemble;
-      if (app->count(flag) > 0 && value < 1)
-        return Fail("train", std::string(flag) + " must be at least 1, got " + std::to_string(value));
-    }
-    if (app->count("--lr") > 0 && !(o->lr > 0))
-      return Fail("train", "--lr must be positive, got " + std::to_string(o->lr));
-    if (o->epochs > 0) p.max_epochs = o->epochs;
-    if (o->patience > 0) p.patience = o->patience;
-    if (o->batch > 0) p.batch_size = o->batch;
-    if (o->lr > 0) p.learning_rate = o->lr;
+    if (app->count("--epochs") > 0) p.max_epochs = o->epochs;
+    if (app->count("--patience") > 0) p.patience = o->patience;
+    if (app->count("--batch") > 0) p.batch_size = o->batch;
+    if (app->count("--lr") > 0) p.learning_rate = o->lr;
     p.seed = o->seed;
     p.ensemble = o->ensemble;
     p.threads = o->threads;
+    if (!p.IsValid(&err)) return Fail("train", err);
     Dataset data;
     for (const std::string& path : o->data) {
       Dataset one;

@@ -52,18 +52,6 @@ bool ToExtractOptions(const VideoOptions& o, const std::string& hand_model_flag,
     *error = hand_model_flag + ": expected full or lite, got '" + o.hand_model + "'";
     return false;
   }
-  if (o.threads < 1) {
-    *error = "--threads must be at least 1";
-    return false;
-  }
-  if (!(o.fov > 1 && o.fov < 179)) {
-    *error = "--fov must be in (1, 179) degrees";
-    return false;
-  }
-  if (!(o.fps > 0)) {
-    *error = "--fps must be positive";
-    return false;
-  }
   *out = ExtractOptions();
   if (!o.camera.empty() && (!o.intrinsics.empty() || !o.distortion.empty())) {
     *error = "--camera replaces --intrinsics and --distortion: give one or the other";
@@ -90,7 +78,7 @@ bool ToExtractOptions(const VideoOptions& o, const std::string& hand_model_flag,
   out->tracker.model_dir = o.models_dir;
   out->tracker.tracking = !o.no_tracking;
   out->tracker.mirrored = o.mirrored;
-  return true;
+  return out->IsValid(error);
 }
 
 bool CheckUniqueVideoIds(const std::vector<std::string>& inputs, std::string* error) {

@@ -20,6 +20,7 @@
 #include "wristcompass/model.h"
 #include "wristcompass/motion.h"
 #include "wristcompass/sequence.h"
+#include "wristcompass/simulate.h"
 #include "wristcompass/version.h"
 #include "wristcompass/vision.h"
 
@@ -242,18 +243,9 @@ py::array_t<double> Features(const py::dict& arrays, const std::string& kind, bo
   return out;
 }
 
-py::array_t<double> Predict(const std::string& model_path, const py::dict& arrays, bool causal,
-                            double prior_frames) {
-  Model model;
-  std::string error;
-  if (!Model::Load(model_path, &model, &error)) Raise(error);
-  if (!(prior_frames >= 0)) Raise("prior_frames must be >= 0");
-  const Dataset data = FromArrays(arrays);
-  PredictOptions options;
-  options.causal = causal;
-  options.prior_frames = prior_frames;
-  const Dataset pred = PredictDataset(model, data, nullptr, options);
-  auto out = Zeros({static_cast<py::ssize_t>(data.NumFrames()), 3, 3}, kNaN);
+// (N, 3, 3) rotations in dataset order, NaN where none.
+py::array_t<double> RotationArray(const Dataset& pred) {
+  auto out = Zeros({static_cast<py::ssize_t>(pred.NumFrames()), 3, 3}, kNaN);
   auto o = out.mutable_unchecked<3>();
   py::ssize_t i = 0;
   for (const Sequence& seq : pred.sequences)
@@ -264,6 +256,145 @@ py::array_t<double> Predict(const std::string& model_path, const py::dict& array
       ++i;
     }
   return out;
+}
+
+// A loaded model: load once, predict many times (the GIL released meanwhile).
+class PyModel {
+ public:
+  explicit PyModel(const std::optional<std::string>& path) {
+    path_ = path ? *path : DefaultModelPath();
+    std::string error;
+    if (!Model::Load(path_, &model_, &error)) Raise(error);
+  }
+  explicit PyModel(Model&& model) : model_(std::move(model)) {}
+
+  // (rotations (N, 3, 3), spread_deg (N,) or None for a single model).
+  py::tuple Predict(const py::dict& arrays, bool causal, double prior_frames) const {
+    if (!(prior_frames >= 0)) Raise("prior_frames must be >= 0");
+    const Dataset data = FromArrays(arrays);
+    PredictOptions options;
+    options.causal = causal;
+    options.prior_frames = prior_frames;
+    std::vector<double> spread;
+    const bool ensemble = model_.ensemble_size() > 1;
+    Dataset pred;
+    {
+      py::gil_scoped_release release;
+      pred = PredictDataset(model_, data, ensemble ? &spread : nullptr, options);
+    }
+    py::object spread_out = py::none();
+    if (ensemble) spread_out = py::array_t<double>(spread.size(), spread.data());
+    return py::make_tuple(RotationArray(pred), spread_out);
+  }
+
+  void Save(const std::string& path) const {
+    std::string error;
+    if (!model_.Save(path, &error)) Raise(error);
+  }
+
+  py::dict Config() const {
+    const ModelConfig& c = model_.config();
+    py::dict d;
+    d["arch"] = ArchName(c.arch);
+    d["features"] = FeatureName(c.features.kind);
+    d["smooth"] = c.features.smooth;
+    d["window"] = c.window;
+    d["hidden"] = c.hidden;
+    d["layers"] = c.layers;
+    d["target"] = TargetModeName(c.target);
+    d["output_smoothing"] = c.output.smoothing_s;
+    d["output_gain"] = c.output.gain;
+    return d;
+  }
+
+  int ensemble_size() const { return model_.ensemble_size(); }
+  size_t parameters() const { return model_.NumParameters(); }
+  const std::string& path() const { return path_; }
+
+ private:
+  Model model_;
+  std::string path_;
+};
+
+py::array_t<double> Predict(const std::string& model_path, const py::dict& arrays, bool causal,
+                            double prior_frames) {
+  return PyModel(model_path).Predict(arrays, causal, prior_frames)[0].cast<py::array_t<double>>();
+}
+
+// train(...) -> (Model, summary dict): the CLI's `train`, the same checks.
+py::tuple TrainPy(const py::object& arrays, const std::string& arch, const std::string& features,
+                  int window, std::optional<int> epochs, std::optional<int> patience,
+                  std::optional<int> batch, std::optional<double> lr, uint64_t seed,
+                  int ensemble, int threads, const std::string& target, bool smooth,
+                  double output_smoothing, double output_gain, bool progress) {
+  Dataset data;
+  std::string error;
+  std::vector<py::dict> parts;
+  if (py::isinstance<py::dict>(arrays)) parts.push_back(arrays.cast<py::dict>());
+  else for (const py::handle& h : arrays) parts.push_back(h.cast<py::dict>());
+  for (const py::dict& part : parts)
+    if (!AppendDataset(FromArrays(part), &data, &error)) Raise(error);
+  ModelConfig c = DefaultModelConfig();
+  if (!ParseArch(arch, &c.arch)) Raise("arch: expected gru, mlp, nn or constant, got '" + arch + "'");
+  if (!ParseFeatureKind(features, &c.features.kind))
+    Raise("features: expected 4d or 126d, got '" + features + "'");
+  if (!ParseTargetMode(target, &c.target))
+    Raise("target: expected relative or absolute, got '" + target + "'");
+  c.window = c.arch == Arch::kGru ? window : 1;
+  c.features.smooth = smooth;
+  c.output = {output_smoothing, output_gain};
+  TrainParams p = DefaultTrainParams();
+  if (epochs) p.max_epochs = *epochs;
+  if (patience) p.patience = *patience;
+  if (batch) p.batch_size = *batch;
+  if (lr) p.learning_rate = *lr;
+  p.seed = seed;
+  p.ensemble = ensemble;
+  p.threads = threads;
+  p.progress = progress;
+  if (!c.IsValid(&error) || !p.IsValid(&error)) Raise(error);
+  Model model;
+  TrainSummary s;
+  bool ok;
+  {
+    py::gil_scoped_release release;
+    ok = Train(data, c, p, &model, &s, &error);
+  }
+  if (!ok) Raise(error);
+  py::dict summary;
+  summary["train_windows"] = s.train_windows;
+  summary["val_windows"] = s.val_windows;
+  summary["parameters"] = s.parameters;
+  summary["epochs_run"] = s.epochs_run;
+  summary["best_epoch"] = s.best_epoch;
+  summary["best_val_deg"] = s.best_val_deg;
+  summary["seconds"] = s.seconds;
+  summary["train_loss_deg"] = s.train_loss_deg;
+  summary["val_deg"] = s.val_deg;
+  return py::make_tuple(PyModel(std::move(model)), summary);
+}
+
+// simulate(...) -> frame arrays with ground truth: the CLI's `simulate`.
+py::dict SimulatePy(const std::string& preset, uint64_t seed, std::optional<int> subjects,
+                    std::optional<int> videos, std::optional<double> min_seconds,
+                    std::optional<double> max_seconds, bool wrists_only) {
+  SimParams p;
+  if (!SimPreset(preset, &p)) Raise("preset: unknown '" + preset + "' (taco or epic)");
+  if (subjects) p.subjects = *subjects;
+  if (videos) p.videos = *videos;
+  if (min_seconds) p.min_seconds = *min_seconds;
+  if (max_seconds) p.max_seconds = *max_seconds;
+  p.wrists_only = wrists_only;
+  std::string error;
+  if (!p.IsValid(&error)) Raise(error);
+  Dataset d;
+  bool ok;
+  {
+    py::gil_scoped_release release;
+    ok = Simulate(p, seed, &d, &error);
+  }
+  if (!ok) Raise(error);
+  return ToArrays(d);
 }
 
 py::object EvaluatePy(const py::dict& truth, const py::dict& pred, bool per_frame) {
@@ -823,6 +954,75 @@ ndarray (N, 3, 3)
 
   m.def("read_image", &ReadImage, py::arg("path"),
         R"(Decode one image file to an (H, W, 3) uint8 BGR array (OpenCV).)");
+
+  py::class_<PyModel>(m, "Model", R"(A trained model, loaded once and used for many predictions.
+
+Model(path=None) loads a model file written by `wristcompass train` (or
+`Model.save`); None loads the shipped default (`default_model_path()`).)")
+      .def(py::init<const std::optional<std::string>&>(), py::arg("path") = py::none())
+      .def("predict", &PyModel::Predict, py::arg("arrays"), py::arg("causal") = false,
+           py::arg("prior_frames") = PredictOptions().prior_frames,
+           R"(Predict world_R_cam (the GIL is released while it runs).
+
+Parameters
+----------
+arrays : dict
+    Frame arrays (hands; any world_R_cam is ignored).
+causal, prior_frames
+    As for the module-level `predict`.
+
+Returns
+-------
+(rotations, spread_deg)
+    rotations: ndarray (N, 3, 3), NaN where no prediction; spread_deg:
+    ndarray (N,) of the ensemble members' median distance from their mean
+    (degrees; NaN where no prediction), or None for a single model.)")
+      .def("save", &PyModel::Save, py::arg("path"), "Write the model file, atomically.")
+      .def_property_readonly("config", &PyModel::Config,
+                             "dict: arch, features, smooth, window, hidden, layers, target, "
+                             "output_smoothing, output_gain")
+      .def_property_readonly("ensemble_size", &PyModel::ensemble_size)
+      .def_property_readonly("parameters", &PyModel::parameters, "parameters of one member")
+      .def_property_readonly("path", &PyModel::path, "the file it was loaded from ('' if trained)");
+
+  m.def("default_model_path", &DefaultModelPath,
+        "The model `run` and `predict` use when none is given.");
+
+  m.def("train", &TrainPy, py::arg("arrays"), py::arg("arch") = "gru", py::arg("features") = "4d",
+        py::arg("window") = 12, py::arg("epochs") = py::none(), py::arg("patience") = py::none(),
+        py::arg("batch") = py::none(), py::arg("lr") = py::none(), py::arg("seed") = 0,
+        py::arg("ensemble") = 1, py::arg("threads") = 0, py::arg("target") = "relative",
+        py::arg("smooth") = false, py::arg("output_smoothing") = 0.0,
+        py::arg("output_gain") = 1.0, py::arg("progress") = false,
+        R"(Train a model, as `wristcompass train` (the same defaults and checks).
+
+Parameters
+----------
+arrays : dict or list of dict
+    Frame arrays with world_R_cam (several are one training set).
+arch, features, window, epochs, patience, batch, lr, seed, ensemble, threads,
+target, smooth, output_smoothing, output_gain
+    As the CLI flags of the same names (None: the default).
+progress : bool, optional
+    One line per epoch on stderr.
+
+Returns
+-------
+(Model, dict)
+    The model and a summary: train_windows, val_windows, parameters,
+    epochs_run, best_epoch, best_val_deg, seconds, and per epoch
+    train_loss_deg and val_deg (the learning curve).)");
+
+  m.def("simulate", &SimulatePy, py::arg("preset") = "taco", py::arg("seed") = 0,
+        py::arg("subjects") = py::none(), py::arg("videos") = py::none(),
+        py::arg("min_seconds") = py::none(), py::arg("max_seconds") = py::none(),
+        py::arg("wrists_only") = false,
+        R"(Simulated videos with ground truth, as `wristcompass simulate`.
+
+Returns
+-------
+dict
+    Frame arrays (with world_R_cam) as `read_csv` returns them.)");
 
   py::class_<PyHandTracker>(m, "HandTracker", R"(The video front end one frame at a time, for
 frames decoded elsewhere. Frames must be BGR, uint8, (H, W, 3).)")

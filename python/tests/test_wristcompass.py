@@ -185,6 +185,88 @@ class PredictTest(unittest.TestCase):
             self.assertLess(geodesic_deg(R, first), 1e-6)
 
 
+class ModelApiTest(unittest.TestCase):
+    """simulate -> train -> Model.predict -> evaluate, all in Python, as the CLI does it."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.train_data = wc.simulate("taco", seed=3, subjects=4, min_seconds=2, max_seconds=2)
+        cls.test_data = wc.simulate("taco", seed=4, subjects=2, videos=3, min_seconds=2,
+                                    max_seconds=2)
+        cls.model, cls.summary = wc.train(cls.train_data, epochs=2, seed=1, ensemble=2,
+                                          threads=1)
+
+    def test_simulate_gives_ground_truth(self):
+        d = self.test_data
+        self.assertEqual(len(set(d["video"])), 3)
+        R = d["world_R_cam"]
+        self.assertTrue(np.isfinite(R).all())
+        self.assertLess(np.abs(R[0] @ R[0].T - np.eye(3)).max(), 1e-9)
+
+    def test_train_reports_the_learning_curve(self):
+        s = self.summary
+        self.assertEqual(s["epochs_run"], 2)
+        self.assertEqual(len(s["train_loss_deg"]), 2)
+        self.assertEqual(len(s["val_deg"]), 2)
+        self.assertGreater(s["train_windows"], s["val_windows"])
+        self.assertEqual(self.model.ensemble_size, 2)
+        self.assertEqual(self.model.config["arch"], "gru")
+        self.assertEqual(self.model.config["window"], 12)
+
+    def test_predict_many_with_spread_save_and_reload(self):
+        R, spread = self.model.predict(self.test_data)
+        n = len(self.test_data["frame"])
+        self.assertEqual(R.shape, (n, 3, 3))
+        self.assertEqual(spread.shape, (n,))
+        ok = np.isfinite(R).all(axis=(1, 2))
+        self.assertGreater(ok.mean(), 0.5)
+        np.testing.assert_array_equal(np.isfinite(spread), ok)
+        self.assertLess(np.abs(R[ok][0] @ R[ok][0].T - np.eye(3)).max(), 1e-6)
+        R2, _ = self.model.predict(self.test_data)
+        np.testing.assert_array_equal(R, R2)
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "m.wcm")
+            self.model.save(path)
+            loaded = wc.Model(path)
+            self.assertEqual(loaded.path, path)
+            np.testing.assert_array_equal(loaded.predict(self.test_data)[0], R)
+            np.testing.assert_array_equal(wc.predict(path, self.test_data), R)
+
+    @needs(os.environ.get("WC_CLI"), "WC_CLI (the wristcompass binary) not set")
+    def test_evaluate_is_the_dict_of_eval_json(self):
+        R, _ = self.model.predict(self.test_data)
+        pred = dict(self.test_data, world_R_cam=R)
+        report = wc.evaluate(self.test_data, pred)
+        with tempfile.TemporaryDirectory() as d:
+            truth_csv, pred_csv, out = (os.path.join(d, n) for n in ("t.csv", "p.csv", "e.json"))
+            wc.write_csv(truth_csv, self.test_data)
+            wc.write_csv(pred_csv, pred)
+            subprocess.run([os.environ["WC_CLI"], "eval", truth_csv, pred_csv, "--json", out],
+                           check=True, capture_output=True)
+            import json
+            with open(out) as f:
+                cli = json.load(f)
+        self.assertEqual(sorted(report), sorted(cli))
+        self.assertAlmostEqual(report["median_deg"], cli["median_deg"], places=6)
+
+    def test_default_model_and_bad_parameters(self):
+        default = wc.Model()
+        self.assertEqual(default.path, wc.default_model_path())
+        self.assertEqual(default.config["features"], "4d")
+        _, spread = default.predict(self.test_data)
+        self.assertEqual(spread is None, default.ensemble_size == 1)
+        with self.assertRaisesRegex(ValueError, "--epochs must be at least 1, got 0"):
+            wc.train(self.train_data, epochs=0)
+        with self.assertRaisesRegex(ValueError, "arch: expected gru"):
+            wc.train(self.train_data, arch="transformer")
+        with self.assertRaisesRegex(ValueError, "--subjects must be positive"):
+            wc.simulate(subjects=0)
+        with self.assertRaisesRegex(ValueError, "preset: unknown"):
+            wc.simulate("nosuch")
+        with self.assertRaisesRegex(ValueError, "no such file|cannot open"):
+            wc.Model("/nonexistent.wcm")
+
+
 class FormatsTest(unittest.TestCase):
     def test_tum_round_trip(self):
         arrays = make_arrays(videos=("a",))

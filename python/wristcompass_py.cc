@@ -8,6 +8,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -59,9 +60,12 @@ py::dict ToArrays(const Dataset& data) {
   auto l = left.mutable_unchecked<3>();
   auto R = rot.mutable_unchecked<3>();
   const int joints = data.wrists_only ? 1 : kJointsPerHand;
+  std::vector<std::vector<std::string>> extras(data.extra_columns.size());
   py::ssize_t i = 0;
   for (const Sequence& seq : data.sequences) {
     for (const Frame& f : seq.frames) {
+      for (size_t e = 0; e < extras.size(); ++e)
+        extras[e].push_back(e < f.extras.size() ? f.extras[e] : "");
       video.push_back(seq.video);
       subject.push_back(seq.subject);
       activity.push_back(seq.ActivityOf(f));
@@ -88,6 +92,10 @@ py::dict ToArrays(const Dataset& data) {
   d["left"] = left;
   d["world_R_cam"] = rot;
   d["wrists_only"] = data.wrists_only;
+  py::dict extra;
+  for (size_t e = 0; e < extras.size(); ++e)
+    extra[py::str(data.extra_columns[e])] = StrArray(extras[e]);
+  d["extras"] = extra;
   return d;
 }
 
@@ -137,6 +145,14 @@ Dataset FromArrays(const py::dict& d) {
   py::array_t<double, py::array::c_style | py::array::forcecast> rot;
   if (has_rot) rot = Field<double>(d, "world_R_cam", {3, 3}, n);
   Dataset data;
+  std::vector<std::vector<std::string>> extras;
+  if (d.contains("extras")) {
+    const py::dict columns = d["extras"].cast<py::dict>();
+    for (const auto& item : columns) {
+      data.extra_columns.push_back(py::str(item.first));
+      extras.push_back(Strings(columns, data.extra_columns.back().c_str(), n));
+    }
+  }
   bool fingers_missing = false;
   std::map<std::string, size_t> index;
   for (py::ssize_t i = 0; i < n; ++i) {
@@ -151,6 +167,7 @@ Dataset FromArrays(const py::dict& d) {
     Frame f;
     f.index = frame.at(i);
     f.time = time.at(i);
+    for (const auto& column : extras) f.extras.push_back(column[i]);
     if (activity[i] != data.sequences[it->second].activity) f.activity = activity[i];
     for (int h = 0; h < 2; ++h) {
       const auto& src = h == 0 ? right : left;
@@ -201,9 +218,20 @@ void WriteCsv(const std::string& path, const py::dict& arrays, bool ground_truth
 
 py::dict ReadFormatPy(const std::string& name, const std::vector<std::string>& inputs,
                       double fps, const std::string& video, bool upright,
-                      double min_pose_coverage, double min_constant_baseline_deg) {
+                      double min_pose_coverage, double min_constant_baseline_deg,
+                      const std::string& camera, const std::string& stream,
+                      const std::string& hands,
+                      const std::optional<std::array<double, 3>>& mano_j0_left,
+                      const std::optional<std::array<double, 3>>& mano_j0_right,
+                      double max_join_gap) {
   FormatOptions o = Options(fps, video);
   o.upright = upright;
+  o.camera = camera;
+  o.stream = stream;
+  o.hot3d_hands = hands;
+  if (mano_j0_left) o.mano_j0_left = *mano_j0_left;
+  if (mano_j0_right) o.mano_j0_right = *mano_j0_right;
+  o.max_join_gap_s = max_join_gap;
   o.min_pose_coverage = min_pose_coverage;
   o.min_constant_baseline_deg = min_constant_baseline_deg;
   Dataset data;
@@ -737,7 +765,9 @@ right, left : ndarray of float64, shape (N, 21, 3)
 world_R_cam : ndarray of float64, shape (N, 3, 3)
     Camera-to-world rotation, NaN where unknown.
 wrists_only : bool
-    Only joint 0 of each hand is known.)";
+    Only joint 0 of each hand is known.
+extras : dict of str -> ndarray of str, shape (N,)
+    The CSV's extra columns, kept as text and written back by `write_csv`.)";
   m.attr("__version__") = wc::Version();
 
   m.def("read_csv", &ReadCsv, py::arg("path"), R"(Read a WristCompass sequence CSV.
@@ -773,6 +803,9 @@ ground_truth : bool, optional
   m.def("read_format", &ReadFormatPy, py::arg("name"), py::arg("inputs"),
         py::arg("fps") = 30.0, py::arg("video") = "", py::arg("upright") = true,
         py::arg("min_pose_coverage") = 0.7, py::arg("min_constant_baseline_deg") = 10.0,
+        py::arg("camera") = "", py::arg("stream") = "", py::arg("hands") = "umetrack",
+        py::arg("mano_j0_left") = py::none(), py::arg("mano_j0_right") = py::none(),
+        py::arg("max_join_gap") = FormatOptions().max_join_gap_s,
         R"(Read any registered input format (`wristcompass convert --list`).
 
 Parameters
@@ -789,6 +822,12 @@ upright : bool, optional
     HOT3D / Aria: use the upright camera frame (default True).
 min_pose_coverage, min_constant_baseline_deg : float, optional
     EPIC Fields video filters (0 disables).
+camera, stream : str, optional
+    HOT3D / Aria camera label and HOT3D image stream id ('' = the default).
+hands : {'umetrack', 'mano'}, optional
+    HOT3D hand model; 'mano' needs mano_j0_left and mano_j0_right (x, y, z m).
+max_join_gap : float, optional
+    Aria MPS: largest hands-to-trajectory time gap, seconds.
 
 Returns
 -------

@@ -74,6 +74,19 @@ class CsvTest(unittest.TestCase):
         np.testing.assert_allclose(back["world_R_cam"][8], arrays["world_R_cam"][8], atol=1e-9)
         self.assertFalse(back["wrists_only"])
 
+    def test_extra_columns_are_kept(self):
+        a = make_arrays()
+        n = len(a["frame"])
+        a["extras"] = {"note": np.array(["n%d" % i for i in range(n)]), "lab": np.repeat("x", n)}
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "extra.csv")
+            wc.write_csv(path, a)
+            with open(path) as f:
+                self.assertTrue(f.readline().rstrip().endswith(",note,lab"))
+            b = wc.read_csv(path)
+        self.assertEqual(sorted(b["extras"]), ["lab", "note"])
+        np.testing.assert_array_equal(b["extras"]["note"], a["extras"]["note"])
+
     def test_bad_input_raises_value_error_with_the_place(self):
         arrays = make_arrays()
         arrays["frame"][3] = arrays["frame"][2]

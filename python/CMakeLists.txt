@@ -24,3 +24,14 @@ set_tests_properties(python_unittest PROPERTIES
 if(TARGET wristcompass_cli)
   set_property(TEST python_unittest APPEND PROPERTY ENVIRONMENT "WC_CLI=$<TARGET_FILE:wristcompass_cli>")
 endif()
+
+# The README's example: a real Aria clip to a plot (needs python3-matplotlib). On
+# clip-001907 the camera turns about 176 degrees (COLMAP): the yaw must span 150-209.
+add_test(NAME python_example_video_to_plot
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/video_to_plot.py
+          ${PROJECT_SOURCE_DIR}/../shared/data/hot3d_clips/clip-001907.mp4
+          ${CMAKE_BINARY_DIR}/python/clip-001907_rotation.png --fov 100)
+set_tests_properties(python_example_video_to_plot PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
+  PASS_REGULAR_EXPRESSION "150 frames; yaw, pitch, roll span (1[5-9][0-9]|20[0-9])[.]"
+  TIMEOUT 300)

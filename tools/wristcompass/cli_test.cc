@@ -308,9 +308,13 @@ TEST(Cli, ExtractAndRunOnARealPhotoWithABadFrame) {
   CliRun b = Exec("run " + d + "/frames --model " + d + "/sim.csv -o " + d + "/never.txt");
   EXPECT_NE(b.code, 0);
   EXPECT_NE(b.err.find("sim.csv"), std::string::npos) << b.err;
-  CliRun f = Exec("extract " + d + "/frames -o " + d + "/never.csv --model huge");
+  CliRun f = Exec("extract " + d + "/frames -o " + d + "/never.csv --hand-model huge");
   EXPECT_NE(f.code, 0);
-  EXPECT_NE(f.err.find("--model: expected full or lite"), std::string::npos) << f.err;
+  EXPECT_NE(f.err.find("--hand-model: expected full or lite"), std::string::npos) << f.err;
+  CliRun old = Exec("extract " + d + "/frames -o " + d + "/never.csv --model lite");
+  EXPECT_NE(old.code, 0);
+  EXPECT_NE(old.err.find("the hand models are --hand-model full|lite"), std::string::npos)
+      << old.err;
   CliRun l = Exec("extract " + d + "/frames -o " + d + "/never.csv --distortion fisheye:0.1");
   EXPECT_NE(l.code, 0);
   EXPECT_NE(l.err.find("--distortion: fisheye takes 4 values"), std::string::npos) << l.err;

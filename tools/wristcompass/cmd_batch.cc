@@ -145,8 +145,8 @@ int Plan(Opts& o) {
   options.args = PassThroughArgs();
   if (!o.camera.empty()) options.args.insert(options.args.end(), {"--camera", o.camera});
   if (!o.model.empty() && o.command != "run")
-    return Fail("batch plan", "--model is run's rotation model; extract's hand model (full or "
-                              "lite) goes after --: -- --model lite");
+    return Fail("batch plan", "--model is run's rotation model; extract's hand models go after "
+                              "--: -- --hand-model lite");
   if (o.command == "run" && !HasOption(options.args, "--model"))
     options.args.insert(options.args.end(),
                         {"--model", o.model.empty() ? DefaultModelPath() : o.model});

@@ -23,6 +23,7 @@ struct Opts {
   std::vector<CLI::Option*> visual_flags;
   int jobs = 1;
   bool check = false;
+  std::string model;  // refused: --model is a rotation model, extract has none
 };
 
 // What one input gave.
@@ -40,7 +41,9 @@ std::function<int()> Setup(CLI::App* app) {
       "Hand keypoints from videos or image folders: both hands' 21 joints in the camera "
       "frame (MediaPipe Hands models, run scripts/fetch_models once); several inputs give one "
       "CSV with a video each");
-  AddVideoOptions(app, "--model", true, &o->video_options);
+  AddVideoOptions(app, true, &o->video_options);
+  app->add_option("--model", o->model, "(refused: the hand models are --hand-model)")
+      ->group("");
   app->add_option("-o,--output", o->output, "output WristCompass CSV")->required();
   app->add_option("--overlay", o->overlay,
                   "draw the hands (one input): OUT.mp4 (.avi .mkv .mov) or a folder for JPEG "
@@ -59,7 +62,10 @@ std::function<int()> Setup(CLI::App* app) {
     const size_t n = inputs.size();
     ExtractOptions options;
     std::string error;
-    if (!ToExtractOptions(o->video_options, "--model", &options, &error))
+    if (!o->model.empty())
+      return Fail("extract", "--model is a rotation model (run, predict) and extract has none; "
+                             "the hand models are --hand-model full|lite");
+    if (!ToExtractOptions(o->video_options, &options, &error))
       return Fail("extract", error);
     if (n > 1 && (!o->overlay.empty() || !o->video.empty()))
       return Fail("extract", "--overlay and --video take a single input");

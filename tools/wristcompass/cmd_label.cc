@@ -50,7 +50,7 @@ nlohmann::json StatsJson(const std::string& input, const Result& r) {
 }
 
 void AddOptions(CLI::App* app, Opts* o) {
-  AddVideoOptions(app, "--hand-model", true, &o->video);
+  AddVideoOptions(app, true, &o->video);
   app->add_option("-o,--output", o->output, "output WristCompass CSV of world_R_cam")->required();
   LabelOptions& l = o->label;
   app->add_option("--step", l.step, "structure-from-motion on every N-th frame")
@@ -82,7 +82,7 @@ int Run(Opts& o) {
   const size_t n = inputs.size();
   std::string error;
   LabelOptions base = o.label;
-  if (!ToExtractOptions(o.video, "--hand-model", &base.video, &error)) return Fail("label", error);
+  if (!ToExtractOptions(o.video, &base.video, &error)) return Fail("label", error);
   base.mask_hands = !o.no_hand_mask;
   if (o.jobs < 1) return Fail("label", "--jobs must be at least 1");
   const int jobs = static_cast<int>(std::min<size_t>(o.jobs, n));

@@ -56,7 +56,7 @@ bool WriteRotationsCsv(const std::string& path, const Dataset& data, std::string
 std::function<int()> Setup(CLI::App* app) {
   auto o = std::make_shared<Opts>();
   app->description("Video -> camera rotations: hand keypoints (as extract) and the camera rotation seen in the background (as visual), then a model fused with it (as fuse); --hands-only for the model alone");
-  AddVideoOptions(app, "--hand-model", false, &o->video_options);
+  AddVideoOptions(app, false, &o->video_options);
   app->add_option("--model", o->model,
                   "model file from `wristcompass train` (default: the shipped " +
                       DefaultModelPath() + ", trained on 98 real HOT3D Aria clips; see models/README.md)");
@@ -85,7 +85,7 @@ std::function<int()> Setup(CLI::App* app) {
     if (o->model.empty()) o->model = DefaultModelPath();
     if (!Model::Load(o->model, &model, &error)) return Fail("run", error);
     ExtractOptions options;
-    if (!ToExtractOptions(o->video_options, "--hand-model", &options, &error))
+    if (!ToExtractOptions(o->video_options, &options, &error))
       return Fail("run", error);
     const bool fuse = !o->hands_only;
     std::vector<CLI::Option*> fuse_only = o->visual_flags;

@@ -48,7 +48,7 @@ int Run(Opts& o) {
   std::string error;
   ExtractOptions video;
   VisualOptions visual;
-  if (!ToExtractOptions(o.video, "--hand-model", &video, &error) ||
+  if (!ToExtractOptions(o.video, &video, &error) ||
       !ToVisualOptions(o.visual, video, &visual, &error))
     return Fail("visual", error);
   if (o.jobs < 1) return Fail("visual", "--jobs must be at least 1");
@@ -91,7 +91,7 @@ std::function<int()> Setup(CLI::App* app) {
       "bearings through the lens, RANSAC rotation; writes the visual track CSV (per frame: "
       "rotation from the previous frame, inliers, confidence) that `fuse` and `predict "
       "--visual` read");
-  AddVideoOptions(app, "--hand-model", true, &o->video);
+  AddVideoOptions(app, true, &o->video);
   AddVisualOptions(app, true, &o->visual);
   app->add_option("-o,--output", o->output, "output visual track CSV")->required();
   app->add_option("--jobs", o->jobs, "videos processed at once")->capture_default_str();

@@ -15,8 +15,7 @@ int DefaultThreads() {
   return std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 2);
 }
 
-void AddVideoOptions(CLI::App* app, const std::string& hand_model_flag, bool many,
-                     VideoOptions* o) {
+void AddVideoOptions(CLI::App* app, bool many, VideoOptions* o) {
   app->add_option("input", o->inputs,
                   many ? "video files (anything FFmpeg decodes) or image folders, one video each"
                        : "video file (anything FFmpeg decodes) or image folder")
@@ -32,7 +31,7 @@ void AddVideoOptions(CLI::App* app, const std::string& hand_model_flag, bool man
   app->add_option("--fov", o->fov,
                   "horizontal field of view in degrees, used when --intrinsics is not given")
       ->capture_default_str();
-  app->add_option(hand_model_flag, o->hand_model, "MediaPipe hand models: full or lite")
+  app->add_option("--hand-model", o->hand_model, "MediaPipe hand models: full or lite")
       ->capture_default_str();
   app->add_option("--threads", o->threads,
                   "inference threads; with 2+, two tracked hands run at once (decoding runs "
@@ -46,10 +45,9 @@ void AddVideoOptions(CLI::App* app, const std::string& hand_model_flag, bool man
   app->add_flag("-q,--quiet", o->quiet, "no progress output");
 }
 
-bool ToExtractOptions(const VideoOptions& o, const std::string& hand_model_flag,
-                      ExtractOptions* out, std::string* error) {
+bool ToExtractOptions(const VideoOptions& o, ExtractOptions* out, std::string* error) {
   if (o.hand_model != "full" && o.hand_model != "lite") {
-    *error = hand_model_flag + ": expected full or lite, got '" + o.hand_model + "'";
+    *error = "--hand-model: expected full or lite, got '" + o.hand_model + "'";
     return false;
   }
   *out = ExtractOptions();

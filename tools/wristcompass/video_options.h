@@ -24,14 +24,12 @@ struct VideoOptions {
 };
 
 // Adds the positional input(s) (one, or several when `many`) and the shared
-// options; the hand-model choice is called `hand_model_flag` (extract:
-// --model, run: --hand-model).
-void AddVideoOptions(CLI::App* app, const std::string& hand_model_flag, bool many,
-                     VideoOptions* o);
+// options; the hand models are --hand-model everywhere (--model is always a
+// rotation model).
+void AddVideoOptions(CLI::App* app, bool many, VideoOptions* o);
 
 // Checks the values and fills `out`; false with a message naming the option.
-bool ToExtractOptions(const VideoOptions& o, const std::string& hand_model_flag,
-                      ExtractOptions* out, std::string* error);
+bool ToExtractOptions(const VideoOptions& o, ExtractOptions* out, std::string* error);
 
 // False naming two inputs that give one video id (VideoIdOf), checked before
 // any work so that one output CSV has one video per input.

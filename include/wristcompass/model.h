@@ -86,7 +86,15 @@ struct TrainSummary {
   double best_val_deg = 0;      // median geodesic error on validation windows
   double seconds = 0, seconds_per_epoch = 0;
   std::vector<double> train_loss_deg, val_deg;  // per epoch (member 0)
+  std::string label;            // e.g. "gru 4d W=12" (set by TrainSummaryJson's reader)
 };
+
+// `train --json`: the summary with the configuration and one entry per epoch
+// {"epoch", "train_loss_deg", "val_deg"} (the learning curve; `report` draws it).
+std::string TrainSummaryJson(const TrainSummary& summary, const ModelConfig& config,
+                             const TrainParams& params);
+// Reads it back; false naming the file and the JSON path of a bad field.
+bool ReadTrainSummaryJson(const std::string& path, TrainSummary* summary, std::string* error);
 
 // A trained model: configuration, normalisation statistics and weights.
 // Invariant: a Model obtained from Train() or Load() is complete and usable.

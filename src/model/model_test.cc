@@ -511,3 +511,30 @@ TEST(TrainParams, IsValidNamesTheFlag) {
   p.val_fraction = 1;
   EXPECT_FALSE(p.IsValid(&error));
 }
+
+TEST(TrainSummaryJson, RoundTripsTheLearningCurve) {
+  wc::TrainSummary s;
+  s.train_windows = 900;
+  s.val_windows = 200;
+  s.parameters = 1234;
+  s.epochs_run = 3;
+  s.best_epoch = 2;
+  s.best_val_deg = 7.5;
+  s.train_loss_deg = {20.0, 12.5, 11.0};
+  s.val_deg = {15.0, 7.5, NAN};
+  const std::string path = ::testing::TempDir() + "/train_summary.json";
+  std::ofstream(path) << wc::TrainSummaryJson(s, wc::DefaultModelConfig(),
+                                              wc::DefaultTrainParams());
+  wc::TrainSummary back;
+  std::string error;
+  ASSERT_TRUE(wc::ReadTrainSummaryJson(path, &back, &error)) << error;
+  EXPECT_EQ(back.label, "gru 4d W=12");
+  EXPECT_EQ(back.train_loss_deg, s.train_loss_deg);
+  ASSERT_EQ(back.val_deg.size(), 3u);
+  EXPECT_EQ(back.val_deg[1], 7.5);
+  EXPECT_TRUE(std::isnan(back.val_deg[2]));
+  EXPECT_EQ(back.best_epoch, 2);
+  std::ofstream(path) << "{\"kind\": \"train summary\", \"label\": 3}";
+  EXPECT_FALSE(wc::ReadTrainSummaryJson(path, &back, &error));
+  EXPECT_NE(error.find("'label'"), std::string::npos) << error;
+}

@@ -51,9 +51,21 @@ TEST(Cli, SimulateTrainPredictEval) {
   ASSERT_EQ(s.code, 0) << s.err;
   CliRun s2 = Exec("simulate --preset taco --seed 4 --subjects 2 --min-seconds 2 --max-seconds 2 -o " + d + "/test.csv");
   ASSERT_EQ(s2.code, 0) << s2.err;
-  CliRun t = Exec("train " + d + "/train.csv -o " + d + "/m.wcm --epochs 3 --seed 1");
+  CliRun t = Exec("train " + d + "/train.csv -o " + d + "/m.wcm --epochs 3 --seed 1 --json " + d +
+                  "/train.json");
   ASSERT_EQ(t.code, 0) << t.err;
   EXPECT_NE(t.err.find("epoch"), std::string::npos) << "progress on stderr";
+  {  // the learning curve: one entry per epoch run, the best one's error as reported
+    std::ifstream in(d + "/train.json");
+    const auto summary = nlohmann::json::parse(in);
+    const auto& epochs = summary.at("epochs");
+    ASSERT_EQ(epochs.size(), summary.at("epochs_run").get<size_t>());
+    const int best = summary.at("best_epoch").get<int>();
+    ASSERT_GE(best, 1);
+    EXPECT_EQ(epochs.at(best - 1).at("val_deg").get<double>(),
+              summary.at("best_val_deg").get<double>());
+    EXPECT_GT(epochs.at(0).at("train_loss_deg").get<double>(), 0);
+  }
   CliRun p = Exec("predict " + d + "/m.wcm " + d + "/test.csv -o " + d + "/pred.csv");
   ASSERT_EQ(p.code, 0) << p.err;
   CliRun e = Exec("eval " + d + "/test.csv " + d + "/pred.csv --json " + d + "/eval.json");

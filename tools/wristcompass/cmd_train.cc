@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "command.h"
+#include "data/atomic_file.h"
 #include "wristcompass/model.h"
 
 namespace wc::cli {
@@ -9,7 +10,7 @@ namespace {
 
 struct Opts {
   std::vector<std::string> data;
-  std::string out, init, arch = "gru", features = "4d", target = "relative";
+  std::string out, init, json, arch = "gru", features = "4d", target = "relative";
   int window = 12, epochs = -1, ensemble = 1, threads = 0, patience = -1, batch = -1;
   uint64_t seed = 0;
   double lr = -1, output_smoothing = 0, output_gain = 1;
@@ -24,6 +25,9 @@ std::function<int()> Setup(CLI::App* app) {
                   "training sequence CSV(s); several are one training set (unique video ids)")
       ->required();
   app->add_option("-o,--output", o->out, "output model file")->required();
+  app->add_option("--json", o->json,
+                  "also write the summary: configuration, windows, best epoch and per epoch "
+                  "the training loss and validation error (the learning curve `report` draws)");
   app->add_option("--arch", o->arch, "gru | mlp | nn | constant")->capture_default_str();
   app->add_option("--features", o->features, "4d | 126d")->capture_default_str();
   app->add_option("--target", o->target, "relative (to each video's mean) | absolute (the paper's)")
@@ -91,7 +95,9 @@ std::function<int()> Setup(CLI::App* app) {
     Model model;
     TrainSummary s;
     if (!Train(data, c, p, &model, &s, &err)) return Fail("train", o->data[0] + ": " + err);
-    if (!model.Save(o->out, &err)) return Fail("train", err);
+    if (!model.Save(o->out, &err) ||
+        (!o->json.empty() && !WriteFileAtomic(o->json, TrainSummaryJson(s, c, p), &err)))
+      return Fail("train", err);
     std::fprintf(stderr,
                  "train: %s %s W=%d, %zu parameters, %zu train / %zu val windows, best val median %.2f deg "
                  "at epoch %d of %d, %.1f s (%.2f s/epoch) -> %s\n",

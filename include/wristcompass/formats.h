@@ -99,6 +99,8 @@
 
 #include <array>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -160,6 +162,26 @@ bool ReadColmapImages(const std::string& path, const FormatOptions& options,
 // ---- Writers (atomic; frames without world_R_cam are skipped) -------------
 bool WriteTum(const std::string& path, const Sequence& sequence,
               std::string* error);
+
+// Rotations written as they come, for streams (`run`): memory does not grow
+// with the rows. "csv": video,frame,time,qw,qx,qy,qz (world_R_cam, scalar
+// first; empty where a frame has none); "tum": as WriteTum (frames without a
+// rotation left out). Atomic as every writer: nothing at `path` until Commit.
+class RotationWriter {
+ public:
+  // Null (with the reason) for a format other than csv or tum.
+  static std::unique_ptr<RotationWriter> Create(const std::string& path,
+                                                const std::string& format,
+                                                const std::string& video, std::string* error);
+  ~RotationWriter();
+  void Write(int64_t frame, double time, const std::optional<Mat3>& world_R_cam);
+  bool Commit(std::string* error);
+
+ private:
+  RotationWriter();
+  struct State;
+  std::unique_ptr<State> state_;
+};
 bool WriteColmapImages(const std::string& path, const Dataset& data,
                        std::string* error);
 bool WriteEpicFieldsJson(const std::string& path, const Sequence& sequence,

@@ -202,8 +202,9 @@ class OnlinePredictor {
                                                  std::string* error);
   ~OnlinePredictor();
   // world_R_cam of this frame (in the model's frame, as Predict), or nullopt
-  // when the frame is not valid for the model's features.
-  std::optional<Mat3> Push(const Frame& frame);
+  // when the frame is not valid for the model's features; `spread_deg`, if
+  // given, gets the ensemble's spread as Predict gives it (NaN: no prediction).
+  std::optional<Mat3> Push(const Frame& frame, double* spread_deg = nullptr);
   // Starts a new video.
   void Reset();
 

@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -163,6 +164,28 @@ struct FusionStats {
 bool FuseRotations(const Sequence& hands, const std::vector<double>& hand_spread_deg,
                    const VisualTrack& visual, const FusionOptions& options, Sequence* out,
                    FusionStats* stats, std::string* error);
+
+// FuseRotations(causal) one frame at a time, for streams: each frame's visual
+// step and the hand model's rotation of it (if any) give its world_R_cam at
+// once, in the first camera's frame; the same rotations as FuseRotations with
+// options.causal on the frames so far. Memory does not grow with the stream.
+class CausalFusion {
+ public:
+  // Null (with the reason) when the options are not valid; causal is implied.
+  static std::unique_ptr<CausalFusion> Create(const FusionOptions& options,
+                                              std::string* error);
+  ~CausalFusion();
+  // `hand_spread_deg`: the ensemble's spread of `hand`, NaN when none. False
+  // when the frame index does not follow the previous one.
+  bool Push(const VisualStep& step, const std::optional<Mat3>& hand, double hand_spread_deg,
+            Mat3* world_R_cam, std::string* error);
+  const FusionStats& stats() const;
+
+ private:
+  CausalFusion();
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 // Every video of `visual` fused with the same video's hand predictions in
 // `hands` (none: vision alone). `spread_deg`, when given, is aligned with

@@ -262,7 +262,8 @@ bool ExtractSequence(const std::string& input, const ExtractOptions& options,
                      const ExtractProgress& progress, Sequence* out, ExtractStats* stats,
                      std::string* error);
 // The same, with `observer` seeing every frame (e.g. VisualRotation, which then
-// shares the decoding and the hands).
+// shares the decoding and the hands). With `out` null the frames are not kept:
+// memory does not grow with the video (the observer streams them).
 bool ExtractSequence(const std::string& input, const ExtractOptions& options,
                      const ExtractProgress& progress, const FrameObserver& observer,
                      Sequence* out, ExtractStats* stats, std::string* error);

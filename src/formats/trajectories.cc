@@ -37,21 +37,84 @@ std::string FrameName(int64_t index) {
   return name;
 }
 
+
+std::string TumHeader(const std::string& video) {
+  return "# WristCompass camera orientation, video " + video +
+         "\n# timestamp tx ty tz qx qy qz qw  (world_R_cam; rotation only: t = 0)\n";
+}
+
+std::string TumRow(double time, const Mat3& world_R_cam) {
+  const QuatWxyz q = MatrixToQuat(world_R_cam);
+  return formats::FormatDouble(time) + " 0 0 0 " + formats::FormatDouble(q.x) + " " +
+         formats::FormatDouble(q.y) + " " + formats::FormatDouble(q.z) + " " +
+         formats::FormatDouble(q.w) + "\n";
+}
+
+// A CSV field: as it is, or quoted with inner quotes doubled when it holds a
+// comma, a quote or a line break (as the CSV reader expects).
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 }  // namespace
 
 bool WriteTum(const std::string& path, const Sequence& sequence, std::string* error) {
-  std::string s =
-      "# WristCompass camera orientation, video " + sequence.video +
-      "\n# timestamp tx ty tz qx qy qz qw  (world_R_cam; rotation only: t = 0)\n";
-  for (const Frame& f : sequence.frames) {
-    if (!f.world_R_cam) continue;
-    const QuatWxyz q = MatrixToQuat(*f.world_R_cam);
-    s += formats::FormatDouble(f.time) + " 0 0 0 " + formats::FormatDouble(q.x) + " " +
-         formats::FormatDouble(q.y) + " " + formats::FormatDouble(q.z) + " " +
-         formats::FormatDouble(q.w) + "\n";
-  }
+  std::string s = TumHeader(sequence.video);
+  for (const Frame& f : sequence.frames)
+    if (f.world_R_cam) s += TumRow(f.time, *f.world_R_cam);
   return WriteFileAtomic(path, s, error);
 }
+
+struct RotationWriter::State {
+  explicit State(const std::string& path) : file(path) {}
+  AtomicFile file;
+  bool tum = false;
+  std::string video;  // as a CSV field
+};
+
+RotationWriter::RotationWriter() = default;
+RotationWriter::~RotationWriter() = default;
+
+std::unique_ptr<RotationWriter> RotationWriter::Create(const std::string& path,
+                                                       const std::string& format,
+                                                       const std::string& video,
+                                                       std::string* error) {
+  if (format != "csv" && format != "tum") {
+    *error = "--format: expected csv or tum, got '" + format + "'";
+    return nullptr;
+  }
+  std::unique_ptr<RotationWriter> w(new RotationWriter());
+  w->state_ = std::make_unique<State>(path);
+  w->state_->tum = format == "tum";
+  w->state_->video = CsvField(video);
+  w->state_->file.stream() << (w->state_->tum ? TumHeader(video)
+                                              : "video,frame,time,qw,qx,qy,qz\n");
+  return w;
+}
+
+void RotationWriter::Write(int64_t frame, double time, const std::optional<Mat3>& world_R_cam) {
+  std::ostream& out = state_->file.stream();
+  if (state_->tum) {
+    if (world_R_cam) out << TumRow(time, *world_R_cam);
+    return;
+  }
+  char buf[192];
+  std::snprintf(buf, sizeof(buf), ",%lld,%.6f", static_cast<long long>(frame), time);
+  out << state_->video << buf;
+  if (!world_R_cam) {
+    out << ",,,,\n";
+    return;
+  }
+  const QuatWxyz q = MatrixToQuat(*world_R_cam);
+  std::snprintf(buf, sizeof(buf), ",%.9f,%.9f,%.9f,%.9f\n", q.w, q.x, q.y, q.z);
+  out << buf;
+}
+
+bool RotationWriter::Commit(std::string* error) { return state_->file.Commit(error); }
+
 
 bool ReadTum(const std::string& path, const FormatOptions& options, Dataset* out,
              std::string* error) {

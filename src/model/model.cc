@@ -218,6 +218,17 @@ void Model::Impl::RunMember(int m, const Eigen::MatrixXf& x_in, std::vector<Mat3
   }
 }
 
+double EnsembleSpreadDeg(const Mat3& mean, const std::vector<Mat3>& members) {
+  const size_t K = members.size();
+  if (K < 2) return 0.0;
+  std::vector<double> d(K);
+  for (size_t m = 0; m < K; ++m) d[m] = GeodesicDistanceDeg(mean, members[m]);
+  std::nth_element(d.begin(), d.begin() + K / 2, d.end());
+  double med = d[K / 2];
+  if (K % 2 == 0) med = 0.5 * (med + *std::max_element(d.begin(), d.begin() + K / 2));
+  return med;
+}
+
 std::vector<std::optional<Mat3>> Model::Predict(const Sequence& seq,
                                                 std::vector<double>* spread_deg,
                                                 const PredictOptions& options) const {
@@ -254,14 +265,7 @@ std::vector<std::optional<Mat3>> Model::Predict(const Sequence& seq,
       std::vector<Mat3> rs(K);
       for (int m = 0; m < K; ++m) rs[m] = per[m][i];
       R = ChordalMean(rs);
-      if (spread_deg) {
-        std::vector<double> d(K);
-        for (int m = 0; m < K; ++m) d[m] = GeodesicDistanceDeg(R, rs[m]);
-        std::nth_element(d.begin(), d.begin() + K / 2, d.end());
-        double med = d[K / 2];
-        if (K % 2 == 0) med = 0.5 * (med + *std::max_element(d.begin(), d.begin() + K / 2));
-        (*spread_deg)[vf.frames[i]] = med;
-      }
+      if (spread_deg) (*spread_deg)[vf.frames[i]] = EnsembleSpreadDeg(R, rs);
     }
     if (spread_deg && K == 1) (*spread_deg)[vf.frames[i]] = 0.0;
     out[vf.frames[i]] = R;

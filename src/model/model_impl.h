@@ -30,4 +30,8 @@ struct Model::Impl {
 // Number of scalar parameters of one member of `config` (for reports).
 size_t CountParameters(const Member& member);
 
+// The median geodesic distance (degrees) of an ensemble's members from their
+// chordal mean `mean`; 0 for a single member.
+double EnsembleSpreadDeg(const Mat3& mean, const std::vector<Mat3>& members);
+
 }  // namespace wc

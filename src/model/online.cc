@@ -2,6 +2,7 @@
 // running sum of the z-scored features and the last W valid rows, and runs
 // one window per frame; model_test checks it against Predict(causal).
 #include <deque>
+#include <limits>
 
 #include "model/model_impl.h"
 #include "wristcompass/model.h"
@@ -53,7 +54,8 @@ void OnlinePredictor::Reset() {
   s.filter->Reset();
 }
 
-std::optional<Mat3> OnlinePredictor::Push(const Frame& frame) {
+std::optional<Mat3> OnlinePredictor::Push(const Frame& frame, double* spread_deg) {
+  if (spread_deg) *spread_deg = std::numeric_limits<double>::quiet_NaN();
   State& s = *state_;
   const Model::Impl& impl = *s.model->impl();
   const int dim = FeatureDim(impl.config.features.kind);
@@ -94,7 +96,9 @@ std::optional<Mat3> OnlinePredictor::Push(const Frame& frame) {
       members[m] = one[0];
     }
   }
-  return s.filter->Push(frame.time, members.size() == 1 ? members[0] : ChordalMean(members));
+  const Mat3 R = members.size() == 1 ? members[0] : ChordalMean(members);
+  if (spread_deg) *spread_deg = EnsembleSpreadDeg(R, members);
+  return s.filter->Push(frame.time, R);
 }
 
 }  // namespace wc

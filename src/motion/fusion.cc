@@ -86,49 +86,67 @@ bool InitialOrientation(const VisualTrack& visual, const Measurements& m, Mat3* 
   return true;
 }
 
-// The forward filter. Offline, the state is in the hand model's world and the
-// first frame starts from InitialOrientation. Causally (nothing later is
-// known), the state is in the first camera's frame, which is exact at frame 0:
-// each hand measurement G_t enters as world_R_cam0^T G_t, with world_R_cam0
-// the running chordal mean of G_t x_t^T over the hand frames so far, so that
-// an early, noisy guess of the hand model's world never moves the output.
-std::vector<Slice> Forward(const VisualTrack& visual, const Measurements& m,
-                           const FusionOptions& o, FusionStats* stats) {
-  std::vector<Slice> x(visual.steps.size());
-  Mat3 start = Mat3::Identity();
-  const bool offline_start = !o.causal && InitialOrientation(visual, m, &start);
-  const double prior = DegToRad(o.causal ? 1e-3 : o.prior_sigma_deg);
-  Mat3 offsets = Mat3::Zero();  // causal: sum of G_t x_t^T
-  int measured = 0;
-  for (size_t t = 0; t < x.size(); ++t) {
-    const VisualStep& s = visual.steps[t];
-    if (t == 0) {
-      x[t].F = Mat3::Identity();
-      x[t].R_pred = start;
-      x[t].P_pred = prior * prior * Mat3::Identity();
-    } else {
-      const Mat3 D = s.valid ? s.prev_R_cam : Mat3::Identity();
-      const double q = ProcessSigma(s, o);
-      x[t].F = D.transpose();
-      x[t].R_pred = ProjectToSO3(x[t - 1].R * D);
-      x[t].P_pred = x[t].F * x[t - 1].P * x[t].F.transpose() + q * q * Mat3::Identity();
-    }
-    x[t].R = x[t].R_pred;
-    x[t].P = x[t].P_pred;
-    stats->visual_valid += t > 0 && s.valid;
-    if (!m.R[t]) continue;
-    Mat3 G = *m.R[t];
+// The forward filter's state between frames. Offline, the state is in the
+// hand model's world and the first frame starts from InitialOrientation.
+// Causally (nothing later is known), the state is in the first camera's frame,
+// which is exact at frame 0: each hand measurement G_t enters as
+// world_R_cam0^T G_t, with world_R_cam0 the running chordal mean of G_t x_t^T
+// over the hand frames so far, so that an early, noisy guess of the hand
+// model's world never moves the output.
+struct ForwardState {
+  Slice last;                      // the previous frame's slice
+  bool started = false;            // a frame was filtered
+  Mat3 start = Mat3::Identity();   // the first frame's predicted orientation
+  bool offline_start = false;      // `start` came from InitialOrientation
+  Mat3 offsets = Mat3::Zero();     // causal: sum of G_t x_t^T
+  int measured = 0;                // hand measurements seen
+};
+
+// One frame of the forward filter: the visual step and the hand measurement
+// `hand` (null: none) with its sigma in radians.
+Slice ForwardStep(const VisualStep& s, const Mat3* hand, double sigma_rad,
+                  const FusionOptions& o, ForwardState* st, FusionStats* stats) {
+  Slice x;
+  if (!st->started) {
+    const double prior = DegToRad(o.causal ? 1e-3 : o.prior_sigma_deg);
+    x.F = Mat3::Identity();
+    x.R_pred = st->start;
+    x.P_pred = prior * prior * Mat3::Identity();
+  } else {
+    const Mat3 D = s.valid ? s.prev_R_cam : Mat3::Identity();
+    const double q = ProcessSigma(s, o);
+    x.F = D.transpose();
+    x.R_pred = ProjectToSO3(st->last.R * D);
+    x.P_pred = x.F * st->last.P * x.F.transpose() + q * q * Mat3::Identity();
+  }
+  x.R = x.R_pred;
+  x.P = x.P_pred;
+  stats->visual_valid += st->started && s.valid;
+  st->started = true;
+  if (hand) {
+    Mat3 G = *hand;
     if (o.causal) {
-      offsets += G * x[t].R_pred.transpose();
-      G = ProjectToSO3(offsets).transpose() * G;
+      st->offsets += G * x.R_pred.transpose();
+      G = ProjectToSO3(st->offsets).transpose() * G;
     }
-    const bool gated = offline_start || measured > 0;
-    if (Update(G, m.sigma_rad[t], gated ? o.gate_sigmas : HUGE_VAL, &x[t]))
+    const bool gated = st->offline_start || st->measured > 0;
+    if (Update(G, sigma_rad, gated ? o.gate_sigmas : HUGE_VAL, &x))
       ++stats->hand_used;
     else
       ++stats->hand_gated;
-    ++measured;
+    ++st->measured;
   }
+  st->last = x;
+  return x;
+}
+
+std::vector<Slice> Forward(const VisualTrack& visual, const Measurements& m,
+                           const FusionOptions& o, FusionStats* stats) {
+  std::vector<Slice> x(visual.steps.size());
+  ForwardState st;
+  st.offline_start = !o.causal && InitialOrientation(visual, m, &st.start);
+  for (size_t t = 0; t < x.size(); ++t)
+    x[t] = ForwardStep(visual.steps[t], m.R[t], m.sigma_rad[t], o, &st, stats);
   return x;
 }
 
@@ -220,5 +238,42 @@ bool FuseDataset(const Dataset& hands, const std::vector<double>* spread_deg,
   *out = std::move(fused);
   return true;
 }
+
+struct CausalFusion::State {
+  FusionOptions options;
+  ForwardState filter;
+  FusionStats stats;
+  int64_t last_index = 0;
+};
+
+std::unique_ptr<CausalFusion> CausalFusion::Create(const FusionOptions& options,
+                                                   std::string* error) {
+  if (!options.IsValid(error)) return nullptr;
+  std::unique_ptr<CausalFusion> fusion(new CausalFusion());
+  fusion->state_->options = options;
+  fusion->state_->options.causal = true;
+  return fusion;
+}
+
+CausalFusion::CausalFusion() : state_(std::make_unique<State>()) {}
+CausalFusion::~CausalFusion() = default;
+
+bool CausalFusion::Push(const VisualStep& step, const std::optional<Mat3>& hand,
+                        double hand_spread_deg, Mat3* world_R_cam, std::string* error) {
+  State& s = *state_;
+  if (s.filter.started && step.index <= s.last_index)
+    return Fail("visual track frame " + std::to_string(step.index) + " does not follow frame " +
+                    std::to_string(s.last_index), error);
+  s.last_index = step.index;
+  double sigma = s.options.hand_sigma_deg;
+  if (std::isfinite(hand_spread_deg)) sigma = std::hypot(sigma, hand_spread_deg);
+  const Slice x = ForwardStep(step, hand ? &*hand : nullptr, DegToRad(sigma), s.options,
+                              &s.filter, &s.stats);
+  *world_R_cam = x.R;
+  ++s.stats.frames;
+  return true;
+}
+
+const FusionStats& CausalFusion::stats() const { return state_->stats; }
 
 }  // namespace wc

@@ -505,3 +505,45 @@ TEST(Fusion, GrossHandErrorsAreGatedAndBadInputRefused) {
 
 }  // namespace
 }  // namespace wc
+
+namespace wc {
+namespace {
+
+// The streaming filter is FuseRotations(causal), frame by frame, bit for bit.
+TEST(Fusion, CausalFusionStreamsWhatFuseRotationsGives) {
+  const Scenario s = MakeScenario(9);
+  FusionOptions options;
+  options.causal = true;
+  Sequence batch;
+  FusionStats batch_stats;
+  std::string error;
+  std::vector<double> spread(s.hands.frames.size(), NAN);
+  for (size_t i = 0; i < spread.size(); i += 3) spread[i] = 4.0;
+  ASSERT_TRUE(FuseRotations(s.hands, spread, s.visual, options, &batch, &batch_stats, &error));
+  options.causal = false;  // Create implies causal
+  auto stream = CausalFusion::Create(options, &error);
+  ASSERT_TRUE(stream) << error;
+  size_t h = 0;
+  for (size_t t = 0; t < s.visual.steps.size(); ++t) {
+    std::optional<Mat3> hand;
+    double hand_spread = NAN;
+    if (h < s.hands.frames.size() && s.hands.frames[h].index == s.visual.steps[t].index) {
+      hand = s.hands.frames[h].world_R_cam;
+      hand_spread = spread[h++];
+    }
+    Mat3 R;
+    ASSERT_TRUE(stream->Push(s.visual.steps[t], hand, hand_spread, &R, &error)) << error;
+    EXPECT_EQ(R, *batch.frames[t].world_R_cam) << "frame " << t;
+  }
+  EXPECT_EQ(stream->stats().frames, batch_stats.frames);
+  EXPECT_EQ(stream->stats().hand_used, batch_stats.hand_used);
+  EXPECT_EQ(stream->stats().visual_valid, batch_stats.visual_valid);
+  Mat3 R;
+  EXPECT_FALSE(stream->Push(s.visual.steps[3], std::nullopt, NAN, &R, &error));
+  EXPECT_NE(error.find("does not follow frame 299"), std::string::npos) << error;
+  options.gate_sigmas = 0;
+  EXPECT_FALSE(CausalFusion::Create(options, &error));
+}
+
+}  // namespace
+}  // namespace wc

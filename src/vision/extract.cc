@@ -122,7 +122,7 @@ bool ExtractSequence(const std::string& input, const ExtractOptions& options,
       *error = input + ": frame " + std::to_string(index) + ": " + *error;
       return false;
     }
-    seq.frames.push_back(std::move(frame));
+    if (out) seq.frames.push_back(std::move(frame));
     stats->skipped = reader->skipped();
     stats->decode_ms = reader->decode_ms();
     stats->seconds =
@@ -133,11 +133,11 @@ bool ExtractSequence(const std::string& input, const ExtractOptions& options,
   stats->decode_ms = reader->decode_ms();
   if (overlay && !overlay->Close(error)) return false;
   stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (seq.frames.empty()) {
+  if (stats->frames == 0) {
     *error = input + ": no frame could be decoded";
     return false;
   }
-  *out = std::move(seq);
+  if (out) *out = std::move(seq);
   return true;
 }
 

@@ -1,8 +1,10 @@
 // wristcompass run: a video -> camera rotations in one pass: the hand front end
 // (as `extract`) and the visual rotation on the same frames, then a trained
 // model (as `predict`) fused with the visual track (as `fuse`), unless
-// --hands-only. Frames stream through; only the keypoints and the visual
-// increments are kept until the model predicts the whole video.
+// --hands-only. Offline, the keypoints and the visual increments are kept
+// until the model predicts the whole video (centred with its mean). With
+// --causal every frame goes through OnlinePredictor and CausalFusion as it is
+// decoded and its row is written at once: memory does not grow with the video.
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -27,30 +29,141 @@ struct Opts {
   std::vector<CLI::Option*> visual_flags, fusion_flags;
 };
 
-// video,frame,time,qw,qx,qy,qz (world_R_cam, scalar first; empty: none).
-bool WriteRotationsCsv(const std::string& path, const Dataset& data, std::string* error) {
-  std::string out = "video,frame,time,qw,qx,qy,qz\n";
-  char buf[192];
-  for (const Sequence& s : data.sequences)
-    for (const Frame& f : s.frames) {
-      if (s.video.find_first_of(",\"\n") == std::string::npos) {
-        out += s.video;
-      } else {  // quoted, inner quotes doubled, as the CSV reader expects
-        out += '"';
-        for (char c : s.video) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-        out += '"';
-      }
-      std::snprintf(buf, sizeof(buf), ",%" PRId64 ",%.6f", f.index, f.time);
-      out += buf;
-      if (f.world_R_cam) {
-        const QuatWxyz q = MatrixToQuat(*f.world_R_cam);
-        std::snprintf(buf, sizeof(buf), ",%.9f,%.9f,%.9f,%.9f\n", q.w, q.x, q.y, q.z);
-        out += buf;
-      } else {
-        out += ",,,,\n";
-      }
+// What both ways of running need, checked before any work.
+struct Prepared {
+  Model model;
+  ExtractOptions extract;
+  std::unique_ptr<VisualRotation> rotation;  // null with --hands-only
+  std::unique_ptr<RotationWriter> writer;
+  std::string video;
+};
+
+void PrintExtractStats(const ExtractStats& stats) {
+  std::fprintf(stderr, "run: %" PRId64 " frames in %.1f s (%.1f fps), both hands in %" PRId64
+               "\n", stats.frames, stats.seconds, stats.frames / std::max(stats.seconds, 1e-9),
+               stats.with_both);
+  if (stats.skipped > 0)
+    std::fprintf(stderr, "run: skipped %" PRId64 " undecodable frame(s)\n", stats.skipped);
+}
+
+void PrintFusionStats(const FusionStats& fused) {
+  std::fprintf(stderr, "run: fused %lld frames: %lld with a visual increment, %lld hand "
+               "measurements used, %lld gated\n", static_cast<long long>(fused.frames),
+               static_cast<long long>(fused.visual_valid),
+               static_cast<long long>(fused.hand_used),
+               static_cast<long long>(fused.hand_gated));
+}
+
+// The whole video's keypoints and visual track first, then the prediction
+// (centred with the video's mean) and the RTS-smoothed fusion.
+int RunOffline(Opts& o, Prepared& p) {
+  std::string error;
+  VisualTrack track;
+  track.video = p.video;
+  FrameObserver observer;
+  if (p.rotation)
+    observer = [&](const ImageView& image, const Intrinsics& k, const Frame& frame,
+                   const std::vector<HandObservation>& hands, std::string* err) {
+      track.steps.emplace_back();
+      return p.rotation->Process(image, k, hands, frame.index, frame.time, &track.steps.back(),
+                                 err);
+    };
+  Dataset data;
+  data.sequences.emplace_back();
+  ExtractStats stats;
+  VideoProgress progress("run", o.video_options.quiet);
+  const bool ok = ExtractSequence(
+      o.video_options.inputs.at(0), p.extract,
+      [&](const ExtractStats& s, int64_t total) { progress.Update(s, total); }, observer,
+      &data.sequences[0], &stats, &error);
+  progress.Done();
+  PrintNotes("run", stats);
+  if (!ok) return Fail("run", error);
+  PrintExtractStats(stats);
+  if (!o.tracks.empty()) {
+    CsvWriteOptions csv;
+    csv.write_ground_truth = false;
+    if (!WriteSequenceCsv(o.tracks, data, csv, &error)) return Fail("run", error);
+  }
+  std::vector<double> spread;
+  Dataset pred = PredictDataset(p.model, data, p.model.ensemble_size() > 1 ? &spread : nullptr,
+                                PredictOptions());
+  if (p.rotation) {
+    FusionStats fused;
+    Sequence out;
+    if (!FuseRotations(pred.sequences[0], spread, track, o.fusion, &out, &fused, &error) ||
+        (!o.visual_out.empty() && !WriteVisualCsv(o.visual_out, {track}, &error)))
+      return Fail("run", error);
+    PrintFusionStats(fused);
+    pred.sequences[0].frames = std::move(out.frames);
+  }
+  size_t n = 0;
+  for (const Frame& f : pred.sequences[0].frames) {
+    n += f.world_R_cam.has_value();
+    p.writer->Write(f.index, f.time, f.world_R_cam);
+  }
+  if (!p.writer->Commit(&error)) return Fail("run", error);
+  std::fprintf(stderr, "run: %zu of %zu frames predicted -> %s (%s)\n", n,
+               pred.sequences[0].frames.size(), o.output.c_str(), o.format.c_str());
+  return 0;
+}
+
+// Frame by frame: OnlinePredictor, then CausalFusion, and the row written at
+// once. Only --tracks and --visual-out keep their rows until the end.
+int RunCausal(Opts& o, Prepared& p) {
+  std::string error;
+  PredictOptions predict;
+  predict.causal = true;
+  auto online = OnlinePredictor::Create(p.model, predict, &error);
+  std::unique_ptr<CausalFusion> fusion;
+  if (!online || (p.rotation && !(fusion = CausalFusion::Create(o.fusion, &error))))
+    return Fail("run", error);
+  Dataset tracks;
+  tracks.sequences.emplace_back();
+  tracks.sequences[0].video = p.video;
+  VisualTrack track;
+  track.video = p.video;
+  size_t n = 0, frames = 0;
+  FrameObserver observer = [&](const ImageView& image, const Intrinsics& k, const Frame& frame,
+                               const std::vector<HandObservation>& hands, std::string* err) {
+    double spread = NAN;
+    std::optional<Mat3> R = online->Push(frame, &spread);
+    if (p.model.ensemble_size() == 1) spread = NAN;
+    if (fusion) {
+      VisualStep step;
+      Mat3 fused;
+      if (!p.rotation->Process(image, k, hands, frame.index, frame.time, &step, err) ||
+          !fusion->Push(step, R, spread, &fused, err))
+        return false;
+      R = fused;
+      if (!o.visual_out.empty()) track.steps.push_back(step);
     }
-  return WriteFileAtomic(path, out, error);
+    if (!o.tracks.empty()) tracks.sequences[0].frames.push_back(frame);
+    p.writer->Write(frame.index, frame.time, R);
+    n += R.has_value();
+    ++frames;
+    return true;
+  };
+  ExtractStats stats;
+  VideoProgress progress("run", o.video_options.quiet);
+  const bool ok = ExtractSequence(
+      o.video_options.inputs.at(0), p.extract,
+      [&](const ExtractStats& s, int64_t total) { progress.Update(s, total); }, observer,
+      nullptr, &stats, &error);
+  progress.Done();
+  PrintNotes("run", stats);
+  if (!ok) return Fail("run", error);
+  PrintExtractStats(stats);
+  if (fusion) PrintFusionStats(fusion->stats());
+  CsvWriteOptions csv;
+  csv.write_ground_truth = false;
+  if ((!o.tracks.empty() && !WriteSequenceCsv(o.tracks, tracks, csv, &error)) ||
+      (!o.visual_out.empty() && !WriteVisualCsv(o.visual_out, {track}, &error)) ||
+      !p.writer->Commit(&error))
+    return Fail("run", error);
+  std::fprintf(stderr, "run: %zu of %zu frames predicted, streamed -> %s (%s)\n", n, frames,
+               o.output.c_str(), o.format.c_str());
+  return 0;
 }
 
 std::function<int()> Setup(CLI::App* app) {
@@ -79,84 +192,26 @@ std::function<int()> Setup(CLI::App* app) {
                                      "when they are good; nothing is decoded)");
   return [o]() {
     std::string error;
-    if (o->format != "csv" && o->format != "tum")
-      return Fail("run", "--format: expected csv or tum, got '" + o->format + "'");
-    Model model;
+    Prepared p;
     if (o->model.empty()) o->model = DefaultModelPath();
-    if (!Model::Load(o->model, &model, &error)) return Fail("run", error);
-    ExtractOptions options;
-    if (!ToExtractOptions(o->video_options, &options, &error))
-      return Fail("run", error);
+    if (!Model::Load(o->model, &p.model, &error)) return Fail("run", error);
+    if (!ToExtractOptions(o->video_options, &p.extract, &error)) return Fail("run", error);
     const bool fuse = !o->hands_only;
     std::vector<CLI::Option*> fuse_only = o->visual_flags;
     fuse_only.insert(fuse_only.end(), o->fusion_flags.begin(), o->fusion_flags.end());
     VisualOptions visual;
     if (!OnlyWith(fuse, fuse_only, "does not apply with --hands-only", &error) ||
-        (fuse && !ToVisualOptions(o->visual, options, &visual, &error)))
+        (fuse && !ToVisualOptions(o->visual, p.extract, &visual, &error)))
       return Fail("run", error);
     o->fusion.causal = o->causal;
-    std::unique_ptr<VisualRotation> rotation;
-    if (fuse && !(rotation = VisualRotation::Create(visual, &error))) return Fail("run", error);
+    if (fuse && !(p.rotation = VisualRotation::Create(visual, &error))) return Fail("run", error);
+    p.video = VideoIdOf(o->video_options.inputs.at(0));
+    if (o->format != "csv" && o->format != "tum")
+      return Fail("run", "--format: expected csv or tum, got '" + o->format + "'");
     if (o->check) return 0;
-    VisualTrack track;
-    track.video = VideoIdOf(o->video_options.inputs.at(0));
-    FrameObserver observer;
-    if (rotation)
-      observer = [&](const ImageView& image, const Intrinsics& k, const Frame& frame,
-                     const std::vector<HandObservation>& hands, std::string* err) {
-        track.steps.emplace_back();
-        return rotation->Process(image, k, hands, frame.index, frame.time, &track.steps.back(),
-                                 err);
-      };
-    Dataset data;
-    data.sequences.emplace_back();
-    ExtractStats stats;
-    VideoProgress progress("run", o->video_options.quiet);
-    const bool ok = ExtractSequence(
-        o->video_options.inputs.at(0), options,
-        [&](const ExtractStats& s, int64_t total) { progress.Update(s, total); }, observer,
-        &data.sequences[0], &stats, &error);
-    progress.Done();
-    PrintNotes("run", stats);
-    if (!ok) return Fail("run", error);
-    std::fprintf(stderr, "run: %" PRId64 " frames in %.1f s (%.1f fps), both hands in %" PRId64
-                 "\n", stats.frames, stats.seconds, stats.frames / std::max(stats.seconds, 1e-9),
-                 stats.with_both);
-    if (stats.skipped > 0)
-      std::fprintf(stderr, "run: skipped %" PRId64 " undecodable frame(s)\n", stats.skipped);
-    if (!o->tracks.empty()) {
-      CsvWriteOptions csv;
-      csv.write_ground_truth = false;
-      if (!WriteSequenceCsv(o->tracks, data, csv, &error)) return Fail("run", error);
-    }
-    PredictOptions predict_options;
-    predict_options.causal = o->causal;
-    std::vector<double> spread;
-    Dataset pred = PredictDataset(model, data, model.ensemble_size() > 1 ? &spread : nullptr,
-                                  predict_options);
-    if (fuse) {
-      FusionStats fused;
-      Sequence out;
-      if (!FuseRotations(pred.sequences[0], spread, track, o->fusion, &out, &fused, &error) ||
-          (!o->visual_out.empty() && !WriteVisualCsv(o->visual_out, {track}, &error)))
-        return Fail("run", error);
-      std::fprintf(stderr, "run: fused %lld frames: %lld with a visual increment, %lld hand "
-                   "measurements used, %lld gated\n", static_cast<long long>(fused.frames),
-                   static_cast<long long>(fused.visual_valid),
-                   static_cast<long long>(fused.hand_used),
-                   static_cast<long long>(fused.hand_gated));
-      pred.sequences[0].frames = std::move(out.frames);
-    }
-    size_t n = 0;
-    for (const Frame& f : pred.sequences[0].frames) n += f.world_R_cam.has_value();
-    if (o->format == "tum") {
-      if (!WriteFormat("tum", o->output, pred, FormatOptions(), &error)) return Fail("run", error);
-    } else if (!WriteRotationsCsv(o->output, pred, &error)) {
+    if (!(p.writer = RotationWriter::Create(o->output, o->format, p.video, &error)))
       return Fail("run", error);
-    }
-    std::fprintf(stderr, "run: %zu of %zu frames predicted -> %s (%s)\n", n,
-                 pred.sequences[0].frames.size(), o->output.c_str(), o->format.c_str());
-    return 0;
+    return o->causal ? RunCausal(*o, p) : RunOffline(*o, p);
   };
 }
 

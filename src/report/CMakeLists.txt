@@ -1,7 +1,8 @@
 # The run report: the project's own SVG writer, SHA-256, the decoupling
 # detector, spread-vs-error statistics, and the self-contained HTML report.
 wc_component(report
-  SOURCES svg.cc inputs.cc series.cc figures.cc decoupling.cc uncertainty.cc held_out.cc report.cc
+  SOURCES svg.cc inputs.cc series.cc figures.cc decoupling.cc uncertainty.cc held_out.cc
+          report_data.cc report_sections.cc report.cc
   DEPS wc_formats wc_eval wc_model wc_features wc_data wc_geometry wc_version nlohmann_json::nlohmann_json)
 wc_test(svg_test SOURCES svg_test.cc DEPS wc_report)
 wc_test(decoupling_test SOURCES decoupling_test.cc DEPS wc_report)

@@ -156,7 +156,7 @@ Figure AblationFigure(const AblationReport& a) {
     p->SetX(0, xt.hi, "pooled median geodesic error (deg)");
     for (size_t i = 0; i < rows.size(); ++i) {
       const AblationRow& r = *rows[i];
-      const bool beats = r.mean_deg < r.constant_deg;
+      const bool beats = BeatsConstant(r.mean_deg, r.constant_deg);
       if (r.config.arch == Arch::kConstant)
         p->Rect(0, i - 0.32, r.mean_deg, i + 0.32, FillStyle("#bdbdbd", 1, kGrey));
       else
@@ -213,8 +213,9 @@ Figure ParticipantFigure(const std::map<std::string, GroupEval>& per_subject,
   p->Segment(0, 0, t.hi, t.hi, diag);
   std::vector<double> bx, by, ax, ay;
   for (size_t i = 0; i < xs.size(); ++i) {
-    (ys[i] < xs[i] ? bx : ax).push_back(xs[i]);
-    (ys[i] < xs[i] ? by : ay).push_back(ys[i]);
+    const bool beats = BeatsConstant(ys[i], xs[i]);
+    (beats ? bx : ax).push_back(xs[i]);
+    (beats ? by : ay).push_back(ys[i]);
   }
   Style below = MarkerStyle(kBlue, Marker::kCircle, true);
   below.marker_size = 4.5;
@@ -294,7 +295,7 @@ Figure ActivityFigure(const std::vector<ActivityBar>& in) {
   constant.marker_size = 4;
   for (size_t i = 0; i < bars.size(); ++i) {
     const ActivityBar& b = bars[i];
-    const bool ok = b.median_deg < b.constant_deg;
+    const bool ok = BeatsConstant(b.median_deg, b.constant_deg);
     beats += ok;
     p->Rect(i - 0.36, 0, i + 0.36, b.median_deg,
             FillStyle(ok ? std::string(kBlue) : hatch, 1, ok ? kBlue : kVermillion));

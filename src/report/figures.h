@@ -14,6 +14,13 @@
 
 namespace wc {
 
+// Whether a median error beats the constant-rotation baseline's on the same
+// frames: strictly below it (NaN on either side does not). The figures'
+// colours and the tables' "beats constant" column both ask this.
+inline bool BeatsConstant(double error_deg, double constant_deg) {
+  return error_deg < constant_deg;
+}
+
 // Teaser: (b) the 4D features over time, (c) predicted against ground-truth
 // yaw with the spread band.
 svg::Figure TeaserFigure(const VideoSeries& v);

@@ -21,6 +21,13 @@ std::string F(double v, int decimals = 2) {
   return std::isfinite(v) ? svg::Fmt(v, decimals) : "n/a";
 }
 
+// The per-seed column of a table: every seed's value, comma-separated.
+std::string SeedList(const std::vector<double>& deg) {
+  std::string seeds;
+  for (double v : deg) seeds += (seeds.empty() ? "" : ", ") + F(v);
+  return seeds;
+}
+
 // An HTML table built row by row; the first column is left-aligned text.
 class Table {
  public:
@@ -267,12 +274,9 @@ std::string AblationSection(const ReportData& d, FigureSink* figures) {
        "</figcaption></figure>\n";
   Table t({"method", "protocol", "mean (deg)", "std", "per seed (deg)", "video-median mean",
            "constant-R", "frames"});
-  for (const AblationRow& r : ablation.rows) {
-    std::string seeds;
-    for (double v : r.seed_median_deg) seeds += (seeds.empty() ? "" : ", ") + F(v);
-    t.Row({r.method, r.protocol, F(r.mean_deg), F(r.std_deg), seeds, F(r.video_mean_deg),
-           F(r.constant_deg), std::to_string(r.frames)});
-  }
+  for (const AblationRow& r : ablation.rows)
+    t.Row({r.method, r.protocol, F(r.mean_deg), F(r.std_deg), SeedList(r.seed_median_deg),
+           F(r.video_mean_deg), F(r.constant_deg), std::to_string(r.frames)});
   h << t.Html("Table 1: ablation");
   if (!ablation.folds.empty()) {
     Table fo({"fold", "subjects", "frames", "GRU 4D (deg)", "GRU 126D (deg)", "delta"});
@@ -300,7 +304,8 @@ std::string ParticipantSection(const ReportData& d, FigureSink* figures) {
            "beats constant"});
   for (const auto& [name, g] : d.eval.per_subject)
     t.Row({name, std::to_string(g.videos), std::to_string(g.frames), F(g.median_deg),
-           F(g.constant_median_deg), g.median_deg < g.constant_median_deg ? "yes" : "no"});
+           F(g.constant_median_deg),
+           BeatsConstant(g.median_deg, g.constant_median_deg) ? "yes" : "no"});
   h << t.Html("Per participant");
   return h.str();
 }
@@ -318,12 +323,10 @@ std::string ActivitySection(const ReportData& d, FigureSink* figures) {
        "</figcaption></figure>\n";
   Table t({"activity", "frames", "median over seeds (deg)", "Q1", "Q3", "per seed (deg)",
            "constant-R", "beats constant"});
-  for (const ActivityBar& b : d.bars) {
-    std::string seeds;
-    for (double v : b.seed_median_deg) seeds += (seeds.empty() ? "" : ", ") + F(v);
-    t.Row({b.activity, std::to_string(b.frames), F(b.median_deg), F(b.q1_deg), F(b.q3_deg), seeds,
-           F(b.constant_deg), b.median_deg < b.constant_deg ? "yes" : "no"});
-  }
+  for (const ActivityBar& b : d.bars)
+    t.Row({b.activity, std::to_string(b.frames), F(b.median_deg), F(b.q1_deg), F(b.q3_deg),
+           SeedList(b.seed_median_deg), F(b.constant_deg),
+           BeatsConstant(b.median_deg, b.constant_deg) ? "yes" : "no"});
   h << t.Html("Per activity");
   return h.str();
 }

@@ -88,6 +88,17 @@ struct RawTensor {
   size_t num_bytes = 0;
 };
 
+// What every op's conversion starts from: its tensors, its builtin options and
+// the text that names it in messages ("op 7", then "op 7 (CONV_2D)").
+struct OpArgs {
+  std::vector<int> in;  // input tensor indices; -1 = absent optional input
+  int y = -1;           // the one output tensor
+  int options_type = 0;
+  const Table* options = nullptr;
+  std::string where;
+  std::string* name = nullptr;  // gets the op's name
+};
+
 class Reader {
  public:
   Reader(const uint8_t* data, size_t size, const std::string& source)
@@ -161,8 +172,40 @@ class Reader {
   }
 
   bool ReadTensors(const Table* subgraph, const Vector<Offset<Table>>* buffers);
+  // Appends op `index` (builtin `code`) to the model, or folds it into a
+  // constant (DEQUANTIZE); reads its arguments and dispatches on `code`.
   bool ConvertOp(int index, int code, const Table* op, std::string* name);
+  // The op's inputs, its one output (in range), its options.
+  bool ReadOpArgs(int index, const Table* op, std::string* name, OpArgs* a);
+  // Calls the conversion of `code` below; fails on an unsupported builtin.
+  bool ConvertBuiltin(int code, OpArgs* a, Op* o);
+  // One conversion per builtin (CONV_2D and DEPTHWISE_CONV_2D share one):
+  // each checks the op's tensors and options and fills `o` with its type,
+  // inputs and parameters, or fails naming the op.
+  bool ConvertConv(OpArgs* a, bool depthwise, Op* o);
+  bool ConvertFullyConnected(OpArgs* a, Op* o);
+  bool ConvertAdd(OpArgs* a, Op* o);
+  bool ConvertPRelu(OpArgs* a, Op* o);
+  bool ConvertMaxPool2D(OpArgs* a, Op* o);
+  bool ConvertReshape(OpArgs* a, Op* o);
+  bool ConvertPad(OpArgs* a, Op* o);
+  bool ConvertResizeBilinear(OpArgs* a, Op* o);
+  bool ConvertConcatenation(OpArgs* a, Op* o);
+  bool ConvertLogistic(OpArgs* a, Op* o);
+  bool ConvertMean(OpArgs* a, Op* o);
+  // Writes the float32 values of a constant float16 input into the output.
+  bool ConvertDequantize(OpArgs* a);
   // Helpers for op conversion.
+  // Names the op (`name`, and `where` for messages).
+  void Named(OpArgs* a, const char* op_name);
+  // Names the op and requires builtin options of union type `type`.
+  bool NeedOptions(OpArgs* a, int type, const char* op_name);
+  // Between `lo` and `hi` inputs, each a tensor index or -1.
+  bool NeedInputs(const OpArgs& a, size_t lo, size_t hi);
+  // The output channels of a convolution's filter `ws` on input `xs`
+  // (and, depthwise, the depth multiplier).
+  bool ConvFilter(const std::vector<int>& xs, const std::vector<int>& ws, bool depthwise,
+                  const std::string& where, Op* o, int* channels_out);
   bool Float(int t, const std::string& where);
   bool Const(int t, const std::string& where);
   bool Ints(int t, const std::string& where, std::vector<int>* values);
@@ -299,312 +342,378 @@ bool Reader::ReadTensors(const Table* subgraph, const Vector<Offset<Table>>* buf
   return true;
 }
 
-bool Reader::ConvertOp(int index, int code, const Table* op, std::string* name) {
-  std::vector<int> in, outs;
-  if (!IntList(op, schema::kOperatorInputs, &in) || !IntList(op, schema::kOperatorOutputs, &outs))
+bool Reader::ReadOpArgs(int index, const Table* op, std::string* name, OpArgs* a) {
+  std::vector<int> outs;
+  if (!IntList(op, schema::kOperatorInputs, &a->in) ||
+      !IntList(op, schema::kOperatorOutputs, &outs))
     return false;
-  const int options_type = Scalar<uint8_t>(op, schema::kOperatorOptionsType, 0);
-  const Table* options = Child(op, schema::kOperatorOptions);
+  a->options_type = Scalar<uint8_t>(op, schema::kOperatorOptionsType, 0);
+  a->options = Child(op, schema::kOperatorOptions);
   if (!error_.empty()) return false;
-  std::string where = "op " + std::to_string(index);
+  a->where = "op " + std::to_string(index);
+  a->name = name;
   const int num_tensors = static_cast<int>(model_->tensors.size());
   for (int t : outs)
-    if (t < 0 || t >= num_tensors) return Fail(where + ": output index out of range");
-  if (outs.size() != 1) return Fail(where + ": expected one output");
+    if (t < 0 || t >= num_tensors) return Fail(a->where + ": output index out of range");
+  if (outs.size() != 1) return Fail(a->where + ": expected one output");
+  a->y = outs[0];
+  return true;
+}
+
+void Reader::Named(OpArgs* a, const char* op_name) {
+  *a->name = op_name;
+  a->where += " (" + std::string(op_name) + ")";
+}
+
+bool Reader::NeedOptions(OpArgs* a, int type, const char* op_name) {
+  Named(a, op_name);
+  if (a->options_type != type || !a->options)
+    return Fail(a->where + ": missing or wrong builtin options (type " +
+                std::to_string(a->options_type) + ")");
+  return true;
+}
+
+bool Reader::NeedInputs(const OpArgs& a, size_t lo, size_t hi) {
+  if (a.in.size() < lo || a.in.size() > hi)
+    return Fail(a.where + ": " + std::to_string(a.in.size()) + " inputs");
+  const int num_tensors = static_cast<int>(model_->tensors.size());
+  for (int t : a.in)
+    if (t < -1 || t >= num_tensors) return Fail(a.where + ": input index out of range");
+  return true;
+}
+
+bool Reader::ConvertDequantize(OpArgs* a) {
+  Named(a, "DEQUANTIZE");
+  if (!NeedInputs(*a, 1, 1)) return false;
   auto& T = model_->tensors;
-  const int y = outs[0];
-  auto need_options = [&](int type, const char* op_name) {
-    *name = op_name;
-    where += " (" + std::string(op_name) + ")";
-    if (options_type != type || !options)
-      return Fail(where + ": missing or wrong builtin options (type " +
-                  std::to_string(options_type) + ")");
-    return true;
-  };
-  auto need_inputs = [&](size_t lo, size_t hi) {
-    if (in.size() < lo || in.size() > hi)
-      return Fail(where + ": " + std::to_string(in.size()) + " inputs");
-    for (int t : in)
-      if (t < -1 || t >= num_tensors) return Fail(where + ": input index out of range");
-    return true;
-  };
-  Op o;
-  o.outputs = {y};
-
-  if (code == schema::kDequantize) {
-    *name = "DEQUANTIZE";
-    where += " (DEQUANTIZE)";
-    if (!need_inputs(1, 1)) return false;
-    const int x = in[0];
-    if (x < 0 || raw_[x].type != schema::kFloat16 || !raw_[x].bytes)
-      return Fail(where + ": only constant float16 inputs are supported");
-    if (T[x].shape != T[y].shape) return CheckShape(y, T[x].shape, where);
-    T[y].data.resize(T[y].NumElements());
-    for (size_t i = 0; i < T[y].data.size(); ++i) {
-      uint16_t h;
-      std::memcpy(&h, raw_[x].bytes + 2 * i, 2);
-      T[y].data[i] = HalfToFloat(h);
-    }
-    T[y].is_constant = true;
-    raw_[y].type = schema::kFloat32;
-    return true;
+  const int x = a->in[0], y = a->y;
+  if (x < 0 || raw_[x].type != schema::kFloat16 || !raw_[x].bytes)
+    return Fail(a->where + ": only constant float16 inputs are supported");
+  if (T[x].shape != T[y].shape) return CheckShape(y, T[x].shape, a->where);
+  T[y].data.resize(T[y].NumElements());
+  for (size_t i = 0; i < T[y].data.size(); ++i) {
+    uint16_t h;
+    std::memcpy(&h, raw_[x].bytes + 2 * i, 2);
+    T[y].data[i] = HalfToFloat(h);
   }
-
-  switch (code) {
-    case schema::kConv2D:
-    case schema::kDepthwiseConv2D: {
-      const bool depthwise = code == schema::kDepthwiseConv2D;
-      if (!need_options(depthwise ? schema::kOptDepthwiseConv2D : schema::kOptConv2D,
-                        depthwise ? "DEPTHWISE_CONV_2D" : "CONV_2D") ||
-          !need_inputs(2, 3))
-        return false;
-      o.type = depthwise ? OpType::kDepthwiseConv2D : OpType::kConv2D;
-      const int x = in[0], w = in[1], b = in.size() > 2 ? in[2] : -1;
-      if (!Float(x, where) || !Const(w, where) || (b >= 0 && !Const(b, where))) return false;
-      const auto& xs = T[x].shape;
-      const auto& ws = T[w].shape;
-      if (xs.size() != 4 || ws.size() != 4) return Fail(where + ": expected 4D input and filter");
-      // Conv2DOptions: padding, stride_w, stride_h, activation, dilation_w, dilation_h.
-      // DepthwiseConv2DOptions: the same with depth_multiplier before activation.
-      const int shift = depthwise ? 1 : 0;
-      const int padding = Scalar<int8_t>(options, 0, 0);
-      o.stride_w = Scalar<int32_t>(options, 1, 1);
-      o.stride_h = Scalar<int32_t>(options, 2, 1);
-      if (!Activation(Scalar<int8_t>(options, 3 + shift, 0), &o.clamp, where)) return false;
-      o.dilation_w = Scalar<int32_t>(options, 4 + shift, 1);
-      o.dilation_h = Scalar<int32_t>(options, 5 + shift, 1);
-      o.kernel_h = ws[1];
-      o.kernel_w = ws[2];
-      int channels_out;
-      if (depthwise) {
-        if (ws[0] != 1 || ws[3] % xs[3] != 0)
-          return Fail(where + ": filter " + ShapeString(ws) + " does not fit input " +
-                      ShapeString(xs));
-        channels_out = ws[3];
-        o.depth_multiplier = ws[3] / xs[3];
-      } else {
-        if (ws[3] != xs[3])
-          return Fail(where + ": filter " + ShapeString(ws) + " does not fit input " +
-                      ShapeString(xs));
-        channels_out = ws[0];
-      }
-      if (b >= 0 && T[b].NumElements() != static_cast<size_t>(channels_out))
-        return Fail(where + ": bias size does not match the output channels");
-      int oh, ow;
-      if (!Padding(padding, xs[1], o.kernel_h, o.stride_h, o.dilation_h, &oh, &o.pad_top,
-                   &o.pad_bottom, where) ||
-          !Padding(padding, xs[2], o.kernel_w, o.stride_w, o.dilation_w, &ow, &o.pad_left,
-                   &o.pad_right, where) ||
-          !CheckShape(y, {xs[0], oh, ow, channels_out}, where))
-        return false;
-      o.inputs = {x, w, b};
-      break;
-    }
-    case schema::kFullyConnected: {
-      if (!need_options(schema::kOptFullyConnected, "FULLY_CONNECTED") || !need_inputs(2, 3))
-        return false;
-      o.type = OpType::kFullyConnected;
-      const int x = in[0], w = in[1], b = in.size() > 2 ? in[2] : -1;
-      if (!Float(x, where) || !Const(w, where) || (b >= 0 && !Const(b, where))) return false;
-      // FullyConnectedOptions: activation, weights_format, keep_num_dims.
-      if (!Activation(Scalar<int8_t>(options, 0, 0), &o.clamp, where)) return false;
-      if (Scalar<int8_t>(options, 1, 0) != 0) return Fail(where + ": shuffled weights format");
-      const bool keep_dims = Scalar<uint8_t>(options, 2, 0) != 0;
-      const auto& ws = T[w].shape;
-      if (ws.size() != 2) return Fail(where + ": expected a 2D weight matrix");
-      const size_t n = T[x].NumElements();
-      if (n % ws[1] != 0) return Fail(where + ": input size not a multiple of the weight rows");
-      if (b >= 0 && T[b].NumElements() != static_cast<size_t>(ws[0]))
-        return Fail(where + ": bias size does not match the outputs");
-      std::vector<int> expected;
-      if (keep_dims) {
-        expected = T[x].shape;
-        if (expected.back() != ws[1]) return Fail(where + ": input depth does not match weights");
-        expected.back() = ws[0];
-      } else {
-        expected = {static_cast<int>(n / ws[1]), ws[0]};
-      }
-      if (!CheckShape(y, expected, where)) return false;
-      o.inputs = {x, w, b};
-      break;
-    }
-    case schema::kAdd: {
-      if (!need_options(schema::kOptAdd, "ADD") || !need_inputs(2, 2)) return false;
-      o.type = OpType::kAdd;
-      if (!Float(in[0], where) || !Float(in[1], where) ||
-          !Activation(Scalar<int8_t>(options, 0, 0), &o.clamp, where))
-        return false;
-      // Numpy broadcasting, aligned at the last dimension.
-      const auto& a = T[in[0]].shape;
-      const auto& c = T[in[1]].shape;
-      std::vector<int> expected(std::max(a.size(), c.size()));
-      for (size_t i = 0; i < expected.size(); ++i) {
-        const int da = i < a.size() ? a[a.size() - 1 - i] : 1;
-        const int dc = i < c.size() ? c[c.size() - 1 - i] : 1;
-        if (da != dc && da != 1 && dc != 1)
-          return Fail(where + ": shapes " + ShapeString(a) + " and " + ShapeString(c) +
-                      " do not broadcast");
-        expected[expected.size() - 1 - i] = std::max(da, dc);
-      }
-      if (!CheckShape(y, expected, where)) return false;
-      o.inputs = {in[0], in[1]};
-      break;
-    }
-    case schema::kPRelu: {
-      *name = "PRELU";
-      where += " (PRELU)";
-      if (!need_inputs(2, 2)) return false;
-      o.type = OpType::kPRelu;
-      const int x = in[0], alpha = in[1];
-      if (!Float(x, where) || !Const(alpha, where)) return false;
-      const auto& xs = T[x].shape;
-      const auto& as = T[alpha].shape;
-      bool per_channel = xs.size() == 4 && !as.empty() && as.back() == xs[3] &&
-                         T[alpha].NumElements() == static_cast<size_t>(xs[3]);
-      if (!per_channel)
-        return Fail(where + ": slope " + ShapeString(as) + " is not per channel of " +
-                    ShapeString(xs));
-      if (!CheckShape(y, xs, where)) return false;
-      o.inputs = {x, alpha};
-      break;
-    }
-    case schema::kMaxPool2D: {
-      if (!need_options(schema::kOptPool2D, "MAX_POOL_2D") || !need_inputs(1, 1)) return false;
-      o.type = OpType::kMaxPool2D;
-      const int x = in[0];
-      if (!Float(x, where)) return false;
-      const auto& xs = T[x].shape;
-      if (xs.size() != 4) return Fail(where + ": expected a 4D input");
-      // Pool2DOptions: padding, stride_w, stride_h, filter_width, filter_height, activation.
-      const int padding = Scalar<int8_t>(options, 0, 0);
-      o.stride_w = Scalar<int32_t>(options, 1, 1);
-      o.stride_h = Scalar<int32_t>(options, 2, 1);
-      o.kernel_w = Scalar<int32_t>(options, 3, 1);
-      o.kernel_h = Scalar<int32_t>(options, 4, 1);
-      if (!Activation(Scalar<int8_t>(options, 5, 0), &o.clamp, where)) return false;
-      int oh, ow;
-      if (!Padding(padding, xs[1], o.kernel_h, o.stride_h, 1, &oh, &o.pad_top, &o.pad_bottom,
-                   where) ||
-          !Padding(padding, xs[2], o.kernel_w, o.stride_w, 1, &ow, &o.pad_left, &o.pad_right,
-                   where) ||
-          !CheckShape(y, {xs[0], oh, ow, xs[3]}, where))
-        return false;
-      o.inputs = {x};
-      break;
-    }
-    case schema::kReshape: {
-      *name = "RESHAPE";
-      where += " (RESHAPE)";
-      if (!need_inputs(1, 2)) return false;
-      o.type = OpType::kReshape;
-      if (!Float(in[0], where)) return false;
-      if (T[in[0]].NumElements() != T[y].NumElements())
-        return Fail(where + ": " + ShapeString(T[in[0]].shape) + " cannot become " +
-                    ShapeString(T[y].shape));
-      o.inputs = {in[0]};
-      break;
-    }
-    case schema::kPad: {
-      *name = "PAD";
-      where += " (PAD)";
-      if (!need_inputs(2, 2)) return false;
-      o.type = OpType::kPad;
-      std::vector<int> pads;
-      if (!Float(in[0], where) || !Ints(in[1], where, &pads)) return false;
-      const auto& xs = T[in[0]].shape;
-      if (pads.size() != 2 * xs.size()) return Fail(where + ": paddings do not match the rank");
-      std::vector<int> expected = xs;
-      for (size_t d = 0; d < xs.size(); ++d) {
-        if (pads[2 * d] < 0 || pads[2 * d + 1] < 0) return Fail(where + ": negative padding");
-        o.pad_before.push_back(pads[2 * d]);
-        o.pad_after.push_back(pads[2 * d + 1]);
-        expected[d] += pads[2 * d] + pads[2 * d + 1];
-      }
-      if (!CheckShape(y, expected, where)) return false;
-      o.inputs = {in[0]};
-      break;
-    }
-    case schema::kResizeBilinear: {
-      if (!need_options(schema::kOptResizeBilinear, "RESIZE_BILINEAR") || !need_inputs(2, 2))
-        return false;
-      o.type = OpType::kResizeBilinear;
-      std::vector<int> size;
-      if (!Float(in[0], where) || !Ints(in[1], where, &size)) return false;
-      // ResizeBilinearOptions: new_height, new_width (deprecated), align_corners,
-      // half_pixel_centers.
-      o.align_corners = Scalar<uint8_t>(options, 2, 0) != 0;
-      o.half_pixel_centers = Scalar<uint8_t>(options, 3, 0) != 0;
-      if (o.align_corners && o.half_pixel_centers)
-        return Fail(where + ": align_corners with half_pixel_centers");
-      const auto& xs = T[in[0]].shape;
-      if (xs.size() != 4 || size.size() != 2) return Fail(where + ": expected a 4D input");
-      if (!CheckShape(y, {xs[0], size[0], size[1], xs[3]}, where)) return false;
-      o.inputs = {in[0]};
-      break;
-    }
-    case schema::kConcatenation: {
-      if (!need_options(schema::kOptConcatenation, "CONCATENATION") || !need_inputs(1, 64))
-        return false;
-      o.type = OpType::kConcatenation;
-      if (!Activation(Scalar<int8_t>(options, 1, 0), &o.clamp, where)) return false;
-      if (o.clamp.min != -std::numeric_limits<float>::infinity() ||
-          o.clamp.max != std::numeric_limits<float>::infinity())
-        return Fail(where + ": fused activation on a concatenation (unsupported)");
-      const int rank = static_cast<int>(T[y].shape.size());
-      int axis = Scalar<int32_t>(options, 0, 0);
-      if (axis < 0) axis += rank;
-      if (axis < 0 || axis >= rank) return Fail(where + ": axis out of range");
-      o.axis = axis;
-      std::vector<int> expected;
-      for (int t : in) {
-        if (t < 0 || !Float(t, where)) return Fail(where + ": bad input");
-        const auto& s = T[t].shape;
-        if (static_cast<int>(s.size()) != rank) return Fail(where + ": inputs differ in rank");
-        if (expected.empty()) {
-          expected = s;
-          continue;
-        }
-        for (int d = 0; d < rank; ++d)
-          if (d != axis && s[d] != expected[d])
-            return Fail(where + ": input shapes do not concatenate");
-        expected[axis] += s[axis];
-      }
-      if (!CheckShape(y, expected, where)) return false;
-      o.inputs = in;
-      break;
-    }
-    case schema::kLogistic: {
-      *name = "LOGISTIC";
-      where += " (LOGISTIC)";
-      if (!need_inputs(1, 1) || !Float(in[0], where) || !CheckShape(y, T[in[0]].shape, where))
-        return false;
-      o.type = OpType::kLogistic;
-      o.inputs = {in[0]};
-      break;
-    }
-    case schema::kMean: {
-      if (!need_options(schema::kOptReducer, "MEAN") || !need_inputs(2, 2)) return false;
-      o.type = OpType::kMean;
-      std::vector<int> axes;
-      if (!Float(in[0], where) || !Ints(in[1], where, &axes)) return false;
-      const auto& xs = T[in[0]].shape;
-      std::sort(axes.begin(), axes.end());
-      if (xs.size() != 4 || axes != std::vector<int>{1, 2})
-        return Fail(where + ": only the spatial mean of a 4D tensor is supported");
-      const bool keep_dims = Scalar<uint8_t>(options, 0, 0) != 0;
-      if (!CheckShape(y, keep_dims ? std::vector<int>{xs[0], 1, 1, xs[3]}
-                                   : std::vector<int>{xs[0], xs[3]},
-                      where))
-        return false;
-      o.inputs = {in[0]};
-      break;
-    }
-    default:
-      return Fail(where + ": unsupported builtin operator " + std::to_string(code));
-  }
-  if (!error_.empty()) return false;
-  if (T[y].is_constant) return Fail(where + ": writes a constant tensor");
+  T[y].is_constant = true;
   raw_[y].type = schema::kFloat32;
+  return true;
+}
+
+bool Reader::ConvFilter(const std::vector<int>& xs, const std::vector<int>& ws, bool depthwise,
+                        const std::string& where, Op* o, int* channels_out) {
+  if (depthwise) {
+    if (ws[0] != 1 || ws[3] % xs[3] != 0)
+      return Fail(where + ": filter " + ShapeString(ws) + " does not fit input " +
+                  ShapeString(xs));
+    *channels_out = ws[3];
+    o->depth_multiplier = ws[3] / xs[3];
+  } else {
+    if (ws[3] != xs[3])
+      return Fail(where + ": filter " + ShapeString(ws) + " does not fit input " +
+                  ShapeString(xs));
+    *channels_out = ws[0];
+  }
+  return true;
+}
+
+bool Reader::ConvertConv(OpArgs* a, bool depthwise, Op* o) {
+  if (!NeedOptions(a, depthwise ? schema::kOptDepthwiseConv2D : schema::kOptConv2D,
+                   depthwise ? "DEPTHWISE_CONV_2D" : "CONV_2D") ||
+      !NeedInputs(*a, 2, 3))
+    return false;
+  o->type = depthwise ? OpType::kDepthwiseConv2D : OpType::kConv2D;
+  const auto& T = model_->tensors;
+  const std::string& where = a->where;
+  const Table* options = a->options;
+  const int x = a->in[0], w = a->in[1], b = a->in.size() > 2 ? a->in[2] : -1;
+  if (!Float(x, where) || !Const(w, where) || (b >= 0 && !Const(b, where))) return false;
+  const auto& xs = T[x].shape;
+  const auto& ws = T[w].shape;
+  if (xs.size() != 4 || ws.size() != 4) return Fail(where + ": expected 4D input and filter");
+  // Conv2DOptions: padding, stride_w, stride_h, activation, dilation_w, dilation_h.
+  // DepthwiseConv2DOptions: the same with depth_multiplier before activation.
+  const int shift = depthwise ? 1 : 0;
+  const int padding = Scalar<int8_t>(options, 0, 0);
+  o->stride_w = Scalar<int32_t>(options, 1, 1);
+  o->stride_h = Scalar<int32_t>(options, 2, 1);
+  if (!Activation(Scalar<int8_t>(options, 3 + shift, 0), &o->clamp, where)) return false;
+  o->dilation_w = Scalar<int32_t>(options, 4 + shift, 1);
+  o->dilation_h = Scalar<int32_t>(options, 5 + shift, 1);
+  o->kernel_h = ws[1];
+  o->kernel_w = ws[2];
+  int channels_out;
+  if (!ConvFilter(xs, ws, depthwise, where, o, &channels_out)) return false;
+  if (b >= 0 && T[b].NumElements() != static_cast<size_t>(channels_out))
+    return Fail(where + ": bias size does not match the output channels");
+  int oh, ow;
+  if (!Padding(padding, xs[1], o->kernel_h, o->stride_h, o->dilation_h, &oh, &o->pad_top,
+               &o->pad_bottom, where) ||
+      !Padding(padding, xs[2], o->kernel_w, o->stride_w, o->dilation_w, &ow, &o->pad_left,
+               &o->pad_right, where) ||
+      !CheckShape(a->y, {xs[0], oh, ow, channels_out}, where))
+    return false;
+  o->inputs = {x, w, b};
+  return true;
+}
+
+bool Reader::ConvertFullyConnected(OpArgs* a, Op* o) {
+  if (!NeedOptions(a, schema::kOptFullyConnected, "FULLY_CONNECTED") || !NeedInputs(*a, 2, 3))
+    return false;
+  o->type = OpType::kFullyConnected;
+  const auto& T = model_->tensors;
+  const std::string& where = a->where;
+  const Table* options = a->options;
+  const int x = a->in[0], w = a->in[1], b = a->in.size() > 2 ? a->in[2] : -1;
+  if (!Float(x, where) || !Const(w, where) || (b >= 0 && !Const(b, where))) return false;
+  // FullyConnectedOptions: activation, weights_format, keep_num_dims.
+  if (!Activation(Scalar<int8_t>(options, 0, 0), &o->clamp, where)) return false;
+  if (Scalar<int8_t>(options, 1, 0) != 0) return Fail(where + ": shuffled weights format");
+  const bool keep_dims = Scalar<uint8_t>(options, 2, 0) != 0;
+  const auto& ws = T[w].shape;
+  if (ws.size() != 2) return Fail(where + ": expected a 2D weight matrix");
+  const size_t n = T[x].NumElements();
+  if (n % ws[1] != 0) return Fail(where + ": input size not a multiple of the weight rows");
+  if (b >= 0 && T[b].NumElements() != static_cast<size_t>(ws[0]))
+    return Fail(where + ": bias size does not match the outputs");
+  std::vector<int> expected;
+  if (keep_dims) {
+    expected = T[x].shape;
+    if (expected.back() != ws[1]) return Fail(where + ": input depth does not match weights");
+    expected.back() = ws[0];
+  } else {
+    expected = {static_cast<int>(n / ws[1]), ws[0]};
+  }
+  if (!CheckShape(a->y, expected, where)) return false;
+  o->inputs = {x, w, b};
+  return true;
+}
+
+bool Reader::ConvertAdd(OpArgs* a, Op* o) {
+  if (!NeedOptions(a, schema::kOptAdd, "ADD") || !NeedInputs(*a, 2, 2)) return false;
+  o->type = OpType::kAdd;
+  const auto& T = model_->tensors;
+  const std::string& where = a->where;
+  const std::vector<int>& in = a->in;
+  if (!Float(in[0], where) || !Float(in[1], where) ||
+      !Activation(Scalar<int8_t>(a->options, 0, 0), &o->clamp, where))
+    return false;
+  // Numpy broadcasting, aligned at the last dimension.
+  const auto& sa = T[in[0]].shape;
+  const auto& sc = T[in[1]].shape;
+  std::vector<int> expected(std::max(sa.size(), sc.size()));
+  for (size_t i = 0; i < expected.size(); ++i) {
+    const int da = i < sa.size() ? sa[sa.size() - 1 - i] : 1;
+    const int dc = i < sc.size() ? sc[sc.size() - 1 - i] : 1;
+    if (da != dc && da != 1 && dc != 1)
+      return Fail(where + ": shapes " + ShapeString(sa) + " and " + ShapeString(sc) +
+                  " do not broadcast");
+    expected[expected.size() - 1 - i] = std::max(da, dc);
+  }
+  if (!CheckShape(a->y, expected, where)) return false;
+  o->inputs = {in[0], in[1]};
+  return true;
+}
+
+bool Reader::ConvertPRelu(OpArgs* a, Op* o) {
+  Named(a, "PRELU");
+  if (!NeedInputs(*a, 2, 2)) return false;
+  o->type = OpType::kPRelu;
+  const auto& T = model_->tensors;
+  const std::string& where = a->where;
+  const int x = a->in[0], alpha = a->in[1];
+  if (!Float(x, where) || !Const(alpha, where)) return false;
+  const auto& xs = T[x].shape;
+  const auto& as = T[alpha].shape;
+  bool per_channel = xs.size() == 4 && !as.empty() && as.back() == xs[3] &&
+                     T[alpha].NumElements() == static_cast<size_t>(xs[3]);
+  if (!per_channel)
+    return Fail(where + ": slope " + ShapeString(as) + " is not per channel of " +
+                ShapeString(xs));
+  if (!CheckShape(a->y, xs, where)) return false;
+  o->inputs = {x, alpha};
+  return true;
+}
+
+bool Reader::ConvertMaxPool2D(OpArgs* a, Op* o) {
+  if (!NeedOptions(a, schema::kOptPool2D, "MAX_POOL_2D") || !NeedInputs(*a, 1, 1)) return false;
+  o->type = OpType::kMaxPool2D;
+  const std::string& where = a->where;
+  const Table* options = a->options;
+  const int x = a->in[0];
+  if (!Float(x, where)) return false;
+  const auto& xs = model_->tensors[x].shape;
+  if (xs.size() != 4) return Fail(where + ": expected a 4D input");
+  // Pool2DOptions: padding, stride_w, stride_h, filter_width, filter_height, activation.
+  const int padding = Scalar<int8_t>(options, 0, 0);
+  o->stride_w = Scalar<int32_t>(options, 1, 1);
+  o->stride_h = Scalar<int32_t>(options, 2, 1);
+  o->kernel_w = Scalar<int32_t>(options, 3, 1);
+  o->kernel_h = Scalar<int32_t>(options, 4, 1);
+  if (!Activation(Scalar<int8_t>(options, 5, 0), &o->clamp, where)) return false;
+  int oh, ow;
+  if (!Padding(padding, xs[1], o->kernel_h, o->stride_h, 1, &oh, &o->pad_top, &o->pad_bottom,
+               where) ||
+      !Padding(padding, xs[2], o->kernel_w, o->stride_w, 1, &ow, &o->pad_left, &o->pad_right,
+               where) ||
+      !CheckShape(a->y, {xs[0], oh, ow, xs[3]}, where))
+    return false;
+  o->inputs = {x};
+  return true;
+}
+
+bool Reader::ConvertReshape(OpArgs* a, Op* o) {
+  Named(a, "RESHAPE");
+  if (!NeedInputs(*a, 1, 2)) return false;
+  o->type = OpType::kReshape;
+  const auto& T = model_->tensors;
+  const int x = a->in[0];
+  if (!Float(x, a->where)) return false;
+  if (T[x].NumElements() != T[a->y].NumElements())
+    return Fail(a->where + ": " + ShapeString(T[x].shape) + " cannot become " +
+                ShapeString(T[a->y].shape));
+  o->inputs = {x};
+  return true;
+}
+
+bool Reader::ConvertPad(OpArgs* a, Op* o) {
+  Named(a, "PAD");
+  if (!NeedInputs(*a, 2, 2)) return false;
+  o->type = OpType::kPad;
+  const std::string& where = a->where;
+  const int x = a->in[0];
+  std::vector<int> pads;
+  if (!Float(x, where) || !Ints(a->in[1], where, &pads)) return false;
+  const auto& xs = model_->tensors[x].shape;
+  if (pads.size() != 2 * xs.size()) return Fail(where + ": paddings do not match the rank");
+  std::vector<int> expected = xs;
+  for (size_t d = 0; d < xs.size(); ++d) {
+    if (pads[2 * d] < 0 || pads[2 * d + 1] < 0) return Fail(where + ": negative padding");
+    o->pad_before.push_back(pads[2 * d]);
+    o->pad_after.push_back(pads[2 * d + 1]);
+    expected[d] += pads[2 * d] + pads[2 * d + 1];
+  }
+  if (!CheckShape(a->y, expected, where)) return false;
+  o->inputs = {x};
+  return true;
+}
+
+bool Reader::ConvertResizeBilinear(OpArgs* a, Op* o) {
+  if (!NeedOptions(a, schema::kOptResizeBilinear, "RESIZE_BILINEAR") || !NeedInputs(*a, 2, 2))
+    return false;
+  o->type = OpType::kResizeBilinear;
+  const std::string& where = a->where;
+  const int x = a->in[0];
+  std::vector<int> size;
+  if (!Float(x, where) || !Ints(a->in[1], where, &size)) return false;
+  // ResizeBilinearOptions: new_height, new_width (deprecated), align_corners,
+  // half_pixel_centers.
+  o->align_corners = Scalar<uint8_t>(a->options, 2, 0) != 0;
+  o->half_pixel_centers = Scalar<uint8_t>(a->options, 3, 0) != 0;
+  if (o->align_corners && o->half_pixel_centers)
+    return Fail(where + ": align_corners with half_pixel_centers");
+  const auto& xs = model_->tensors[x].shape;
+  if (xs.size() != 4 || size.size() != 2) return Fail(where + ": expected a 4D input");
+  if (!CheckShape(a->y, {xs[0], size[0], size[1], xs[3]}, where)) return false;
+  o->inputs = {x};
+  return true;
+}
+
+bool Reader::ConvertConcatenation(OpArgs* a, Op* o) {
+  if (!NeedOptions(a, schema::kOptConcatenation, "CONCATENATION") || !NeedInputs(*a, 1, 64))
+    return false;
+  o->type = OpType::kConcatenation;
+  const auto& T = model_->tensors;
+  const std::string& where = a->where;
+  if (!Activation(Scalar<int8_t>(a->options, 1, 0), &o->clamp, where)) return false;
+  if (o->clamp.min != -std::numeric_limits<float>::infinity() ||
+      o->clamp.max != std::numeric_limits<float>::infinity())
+    return Fail(where + ": fused activation on a concatenation (unsupported)");
+  const int rank = static_cast<int>(T[a->y].shape.size());
+  int axis = Scalar<int32_t>(a->options, 0, 0);
+  if (axis < 0) axis += rank;
+  if (axis < 0 || axis >= rank) return Fail(where + ": axis out of range");
+  o->axis = axis;
+  std::vector<int> expected;
+  for (int t : a->in) {
+    if (t < 0 || !Float(t, where)) return Fail(where + ": bad input");
+    const auto& s = T[t].shape;
+    if (static_cast<int>(s.size()) != rank) return Fail(where + ": inputs differ in rank");
+    if (expected.empty()) {
+      expected = s;
+      continue;
+    }
+    for (int d = 0; d < rank; ++d)
+      if (d != axis && s[d] != expected[d])
+        return Fail(where + ": input shapes do not concatenate");
+    expected[axis] += s[axis];
+  }
+  if (!CheckShape(a->y, expected, where)) return false;
+  o->inputs = a->in;
+  return true;
+}
+
+bool Reader::ConvertLogistic(OpArgs* a, Op* o) {
+  Named(a, "LOGISTIC");
+  if (!NeedInputs(*a, 1, 1) || !Float(a->in[0], a->where) ||
+      !CheckShape(a->y, model_->tensors[a->in[0]].shape, a->where))
+    return false;
+  o->type = OpType::kLogistic;
+  o->inputs = {a->in[0]};
+  return true;
+}
+
+bool Reader::ConvertMean(OpArgs* a, Op* o) {
+  if (!NeedOptions(a, schema::kOptReducer, "MEAN") || !NeedInputs(*a, 2, 2)) return false;
+  o->type = OpType::kMean;
+  const std::string& where = a->where;
+  const int x = a->in[0];
+  std::vector<int> axes;
+  if (!Float(x, where) || !Ints(a->in[1], where, &axes)) return false;
+  const auto& xs = model_->tensors[x].shape;
+  std::sort(axes.begin(), axes.end());
+  if (xs.size() != 4 || axes != std::vector<int>{1, 2})
+    return Fail(where + ": only the spatial mean of a 4D tensor is supported");
+  const bool keep_dims = Scalar<uint8_t>(a->options, 0, 0) != 0;
+  if (!CheckShape(a->y, keep_dims ? std::vector<int>{xs[0], 1, 1, xs[3]}
+                                  : std::vector<int>{xs[0], xs[3]},
+                  where))
+    return false;
+  o->inputs = {x};
+  return true;
+}
+
+bool Reader::ConvertBuiltin(int code, OpArgs* a, Op* o) {
+  switch (code) {
+    case schema::kConv2D: return ConvertConv(a, false, o);
+    case schema::kDepthwiseConv2D: return ConvertConv(a, true, o);
+    case schema::kFullyConnected: return ConvertFullyConnected(a, o);
+    case schema::kAdd: return ConvertAdd(a, o);
+    case schema::kPRelu: return ConvertPRelu(a, o);
+    case schema::kMaxPool2D: return ConvertMaxPool2D(a, o);
+    case schema::kReshape: return ConvertReshape(a, o);
+    case schema::kPad: return ConvertPad(a, o);
+    case schema::kResizeBilinear: return ConvertResizeBilinear(a, o);
+    case schema::kConcatenation: return ConvertConcatenation(a, o);
+    case schema::kLogistic: return ConvertLogistic(a, o);
+    case schema::kMean: return ConvertMean(a, o);
+    default: return Fail(a->where + ": unsupported builtin operator " + std::to_string(code));
+  }
+}
+
+bool Reader::ConvertOp(int index, int code, const Table* op, std::string* name) {
+  OpArgs a;
+  if (!ReadOpArgs(index, op, name, &a)) return false;
+  // DEQUANTIZE adds no op: it turns a float16 constant into a float32 one.
+  if (code == schema::kDequantize) return ConvertDequantize(&a);
+  Op o;
+  o.outputs = {a.y};
+  if (!ConvertBuiltin(code, &a, &o)) return false;
+  // A malformed options table fails an accessor without stopping the op.
+  if (!error_.empty()) return false;
+  if (model_->tensors[a.y].is_constant) return Fail(a.where + ": writes a constant tensor");
+  raw_[a.y].type = schema::kFloat32;
   model_->ops.push_back(std::move(o));
   return true;
 }

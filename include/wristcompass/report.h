@@ -136,6 +136,7 @@ struct ReportInputs {
   std::string ablation_json;               // `wristcompass ablate --json`
   std::vector<std::string> seed_eval_json;  // same data, other seeds
   std::string model;                       // model file, for the configuration
+  std::vector<std::string> train_json;     // `train --json` summaries: learning curves
   std::string command_line;                // recorded verbatim
 };
 struct ReportOptions {

@@ -369,6 +369,30 @@ Figure FailureFigure(const VideoSeries& v, const std::vector<Stretch>& stretches
   return f;
 }
 
+Figure LearningCurveFigure(const std::vector<TrainSummary>& runs) {
+  Figure f("fig-learning-curve", kWidth, 20 + 240 + 50,
+           "Learning curves: training loss and validation error per epoch");
+  Panel* p = f.AddPanel(kLeft, 16, kPlotW, 240);
+  p->LabelX("epoch");
+  p->LabelY("geodesic error (deg)");
+  p->IncludeY(0);
+  static const char* colour[] = {kBlue, kVermillion, kGreen, kPurple, kOrange, kBlack};
+  for (size_t r = 0; r < runs.size(); ++r) {
+    const TrainSummary& s = runs[r];
+    const char* c = colour[r % (sizeof colour / sizeof *colour)];
+    std::vector<double> epochs;
+    for (size_t e = 0; e < s.train_loss_deg.size(); ++e) epochs.push_back(e + 1.0);
+    const std::string name = s.label + (runs.size() > 1 ? " #" + std::to_string(r + 1) : "");
+    p->Polyline(epochs, s.train_loss_deg, LineStyle(c, "5 3", 1.4));
+    p->Polyline(epochs, s.val_deg, LineStyle(c, "", 1.8));
+    f.AddLegend(name + ": training loss", LineStyle(c, "5 3", 1.4));
+    f.AddLegend(name + ": validation", LineStyle(c, "", 1.8));
+    if (s.best_epoch >= 1)
+      p->Markers({double(s.best_epoch)}, {s.best_val_deg}, MarkerStyle(c, Marker::kDiamond));
+  }
+  return f;
+}
+
 Figure UncertaintyFigure(const std::vector<double>& spread, const std::vector<double>& err,
                          const SpreadErrorStats& st) {
   Figure f("fig-uncertainty", kWidth, 20 + 260 + 50,

@@ -53,6 +53,10 @@ svg::Figure ActivityFigure(const std::vector<ActivityBar>& bars);
 svg::Figure FailureFigure(const VideoSeries& v, const std::vector<Stretch>& stretches,
                           const DecouplingThresholds& thresholds, const DecouplingParams& params);
 
+// Per epoch, each run's training loss (dashed) and validation error (solid),
+// its best epoch marked: the learning curves of `train --json` summaries.
+svg::Figure LearningCurveFigure(const std::vector<TrainSummary>& runs);
+
 // Spread against aligned error per frame, and the median error per spread
 // quartile with inter-quartile bars.
 svg::Figure UncertaintyFigure(const std::vector<double>& spread_deg,

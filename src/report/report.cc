@@ -23,6 +23,7 @@ std::string RenderPage(const ReportData& d, const ReportInputs& in, const Report
   h += ParticipantSection(d, figures);
   h += ActivitySection(d, figures);
   h += FailureSection(d, opt.decoupling, figures);
+  h += TrainingSection(d, figures);
   h += UncertaintySection(d, figures);
   h += VideoSection(d, opt.max_videos, figures, videos_plotted);
   h += ProvenanceSection(d, in.command_line, opt.decoupling);

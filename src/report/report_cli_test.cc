@@ -79,7 +79,8 @@ TEST(ReportCli, SmallRunToHtmlInHeadlessChromium) {
   const std::string data = d + "/data.csv";
   Result r = Cli("simulate --preset taco --seed 11 --subjects 4 --min-seconds 2 --max-seconds 2 -o " + data, d);
   ASSERT_EQ(r.code, 0) << r.err;
-  r = Cli("train " + data + " -o " + d + "/ens.wcm --epochs 2 --ensemble 2 --seed 0 --threads 1", d);
+  r = Cli("train " + data + " -o " + d + "/ens.wcm --epochs 2 --ensemble 2 --seed 0 --threads 1 --json " +
+              d + "/ens_train.json", d);
   ASSERT_EQ(r.code, 0) << r.err;
   r = Cli("train " + data + " -o " + d + "/s2.wcm --epochs 2 --seed 2 --threads 1", d);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -98,23 +99,23 @@ TEST(ReportCli, SmallRunToHtmlInHeadlessChromium) {
   const std::string html = d + "/report.html";
   r = Cli("report " + d + "/eval.json " + d + "/pred.csv " + data + " -o " + html + " --ablation " + d +
               "/ablation.json --seeds-eval " + d + "/eval2.json --model " + d + "/ens.wcm --svg-dir " + d +
-              "/svg",
+              "/svg --train-json " + d + "/ens_train.json",
           d);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("Spearman"), std::string::npos) << "the ensemble's spread is measured: " << r.err;
 
   // Every figure: teaser, ablation, participants, activities, failure,
-  // uncertainty, and one per video.
+  // learning curve, uncertainty, and one per video.
   wc::Dataset ds;
   std::string err;
   ASSERT_TRUE(wc::ReadSequenceCsv(data, &ds, &err)) << err;
   const int videos = static_cast<int>(ds.sequences.size());
   ASSERT_GE(videos, 4);
-  const int figures = 6 + videos;
+  const int figures = 7 + videos;
   const std::string page = Slurp(html);
   EXPECT_EQ(Count(page, "<svg"), figures);
   for (const char* id : {"fig-teaser", "fig-ablation", "fig-participants", "fig-activities", "fig-failure",
-                         "fig-uncertainty", "fig-video-000"})
+                         "fig-uncertainty", "fig-learning-curve", "fig-video-000"})
     EXPECT_NE(page.find(std::string("id=\"") + id + "\""), std::string::npos) << id;
   // Self-contained: no scripts, nothing fetched; the only URL is SVG's namespace.
   EXPECT_EQ(page.find("<script"), std::string::npos);

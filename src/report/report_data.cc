@@ -238,12 +238,18 @@ void BuildActivityBars(const std::vector<EvalReport>& reports,
   }
 }
 
-// ABLATION.json and the model, each when given.
+// ABLATION.json, the training summaries and the model, each when given.
 bool ReadAblationAndModel(const ReportInputs& in, ReportData* d, std::string* error) {
   d->has_ablation = !in.ablation_json.empty();
   if (d->has_ablation) {
     if (!Record("ablation (ABLATION.json)", in.ablation_json, d, error)) return false;
     if (!ReadAblationJson(in.ablation_json, &d->ablation, error)) return false;
+  }
+  for (const std::string& path : in.train_json) {
+    d->training.emplace_back();
+    if (!Record("training summary (train --json)", path, d, error) ||
+        !ReadTrainSummaryJson(path, &d->training.back(), error))
+      return false;
   }
   d->has_model = !in.model.empty();
   if (d->has_model) {

@@ -55,6 +55,7 @@ struct ReportData {
   AblationReport ablation;
   bool has_model = false;
   Model model;
+  std::vector<TrainSummary> training;  // the `train --json` summaries, in the order given
 };
 
 // Reads and hashes `in`'s files, checks that the predictions reproduce

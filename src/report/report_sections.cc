@@ -203,6 +203,7 @@ std::string Introduction(const EvalReport& eval, const std::string& title) {
        "<li><a href=\"#participants\">Per participant (Fig. 4)</a></li>"
        "<li><a href=\"#activities\">Per activity (Fig. 5)</a></li>"
        "<li><a href=\"#failure\">Failure case (supp. D)</a></li>"
+       "<li><a href=\"#training\">Training (learning curves)</a></li>"
        "<li><a href=\"#uncertainty\">Uncertainty</a></li><li><a href=\"#videos\">Per video</a></li>"
        "<li><a href=\"#provenance\">Configuration, files, version</a></li></ul></nav>\n";
   return h.str();
@@ -342,6 +343,29 @@ std::string FailureSection(const ReportData& d, const DecouplingParams& params,
   h << figures->Emit(FailureFigure(*d.worst, d.stretches, d.thresholds, params), "failure.svg")
     << FailureCaption(d, params) << StretchTable(*d.worst, d.stretches, params)
     << DecoupledTimeTable(d);
+  return h.str();
+}
+
+std::string TrainingSection(const ReportData& d, FigureSink* figures) {
+  std::ostringstream h;
+  h << "<h2 id=\"training\">Training: learning curves</h2>\n";
+  if (d.training.empty()) {
+    h << "<p class=\"note\">Not drawn: no training summary given (<code>train --json "
+         "SUMMARY.json</code>, then <code>report --train-json SUMMARY.json</code>).</p>\n";
+    return h.str();
+  }
+  h << figures->Emit(LearningCurveFigure(d.training), "learning_curve.svg")
+    << "<figcaption>Per epoch, the training loss (dashed; geodesic, degrees, averaged over the "
+       "epoch's batches) and the median geodesic error on the validation windows (solid) of the "
+       "first member; the diamond marks the epoch early stopping kept.</figcaption></figure>\n";
+  Table t({"run", "parameters", "train / val windows", "epochs run", "best epoch",
+           "best validation (deg)", "seconds per epoch"});
+  for (const TrainSummary& s : d.training)
+    t.Row({s.label, std::to_string(s.parameters),
+           std::to_string(s.train_windows) + " / " + std::to_string(s.val_windows),
+           std::to_string(s.epochs_run), std::to_string(s.best_epoch), F(s.best_val_deg),
+           F(s.seconds_per_epoch)});
+  h << t.Html("Training runs");
   return h.str();
 }
 

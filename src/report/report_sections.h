@@ -48,6 +48,8 @@ std::string ActivitySection(const ReportData& d, FigureSink* figures);
 // time of every activity.
 std::string FailureSection(const ReportData& d, const DecouplingParams& params,
                            FigureSink* figures);
+// The learning curves of the given `train --json` summaries, and a table.
+std::string TrainingSection(const ReportData& d, FigureSink* figures);
 // Spread against error, when the predictions carry a spread.
 std::string UncertaintySection(const ReportData& d, FigureSink* figures);
 // One figure per video (at most `max_videos` of them when it is positive;

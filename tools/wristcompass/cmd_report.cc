@@ -10,7 +10,7 @@ namespace {
 
 struct Opts {
   std::string eval, out, ablation, svg_dir, model, title = "WristCompass report";
-  std::vector<std::string> pairs, seeds;
+  std::vector<std::string> pairs, seeds, train_json;
   int max_videos = 0;
   std::string wrist_measure = "inter-wrist";
   DecouplingParams decoupling;
@@ -35,6 +35,8 @@ std::function<int()> Setup(CLI::App* app) {
                   "EVAL.json files of other seeds on the same data (per-activity IQR)");
   app->add_option("--svg-dir", o->svg_dir, "also write every figure as a standalone SVG here");
   app->add_option("--model", o->model, "the model file, for the configuration table");
+  app->add_option("--train-json", o->train_json,
+                  "`train --json` summaries: their learning curves (repeatable)");
   app->add_option("--max-videos", o->max_videos, "draw at most this many per-video figures (0 = all)")
       ->capture_default_str();
   app->add_option("--title", o->title, "page title")->capture_default_str();
@@ -64,6 +66,7 @@ std::function<int()> Setup(CLI::App* app) {
     in.ablation_json = o->ablation;
     in.seed_eval_json = o->seeds;
     in.model = o->model;
+    in.train_json = o->train_json;
     in.command_line = "wristcompass report " + Quote(o->eval);
     for (const std::string& p : o->pairs) in.command_line += " " + Quote(p);
     in.command_line += " -o " + Quote(o->out);

@@ -389,16 +389,8 @@ py::tuple TrainPy(const py::object& arrays, const std::string& arch, const std::
     ok = Train(data, c, p, &model, &s, &error);
   }
   if (!ok) Raise(error);
-  py::dict summary;
-  summary["train_windows"] = s.train_windows;
-  summary["val_windows"] = s.val_windows;
-  summary["parameters"] = s.parameters;
-  summary["epochs_run"] = s.epochs_run;
-  summary["best_epoch"] = s.best_epoch;
-  summary["best_val_deg"] = s.best_val_deg;
-  summary["seconds"] = s.seconds;
-  summary["train_loss_deg"] = s.train_loss_deg;
-  summary["val_deg"] = s.val_deg;
+  const py::object summary =
+      py::module_::import("json").attr("loads")(TrainSummaryJson(s, c, p));  // = train --json
   return py::make_tuple(PyModel(std::move(model)), summary);
 }
 
@@ -1048,8 +1040,9 @@ progress : bool, optional
 Returns
 -------
 (Model, dict)
-    The model and a summary: train_windows, val_windows, parameters,
-    epochs_run, best_epoch, best_val_deg, seconds, and per epoch
+    The model and its summary, the dict `train --json` writes: the
+    configuration, train_windows, val_windows, parameters, epochs_run,
+    best_epoch, best_val_deg, seconds, and "epochs", per epoch a dict of
     train_loss_deg and val_deg (the learning curve).)");
 
   m.def("simulate", &SimulatePy, py::arg("preset") = "taco", py::arg("seed") = 0,

@@ -219,8 +219,9 @@ class ModelApiTest(unittest.TestCase):
     def test_train_reports_the_learning_curve(self):
         s = self.summary
         self.assertEqual(s["epochs_run"], 2)
-        self.assertEqual(len(s["train_loss_deg"]), 2)
-        self.assertEqual(len(s["val_deg"]), 2)
+        self.assertEqual(len(s["epochs"]), 2)
+        self.assertEqual(s["epochs"][s["best_epoch"] - 1]["val_deg"], s["best_val_deg"])
+        self.assertEqual(s["label"], "gru 4d W=12")
         self.assertGreater(s["train_windows"], s["val_windows"])
         self.assertEqual(self.model.ensemble_size, 2)
         self.assertEqual(self.model.config["arch"], "gru")

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,12 +21,18 @@ namespace wc {
 
 constexpr int kJointsPerHand = 21;  // MediaPipe / OpenPose order, 0 = wrist
 
-// One hand in one frame, camera frame, metres. Invariant: when `present` is
-// false the joints are meaningless (readers fill NaN).
+// One hand in one frame, camera frame, metres. Invariant: a joint nobody set
+// is NaN (by construction), so a hand that is not `present`, or a joint a
+// format does not carry, never reads as a position.
 struct Hand {
   bool present = false;
-  std::array<Vec3, kJointsPerHand> joints;
+  std::array<Vec3, kJointsPerHand> joints = NaNJoints();
   const Vec3& wrist() const { return joints[0]; }
+  static std::array<Vec3, kJointsPerHand> NaNJoints() {
+    std::array<Vec3, kJointsPerHand> joints;
+    joints.fill(Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+    return joints;
+  }
 };
 
 struct Frame {

@@ -16,6 +16,7 @@
 #include <unordered_map>
 
 #include "data/atomic_file.h"
+#include "data/csv_field.h"
 #include "data/file_names.h"
 #include "wristcompass/sequence.h"
 
@@ -506,7 +507,9 @@ bool NeedsQuotes(std::string_view s) {
   return s.find_first_of(",\"\r\n") != std::string_view::npos;
 }
 
-void AppendString(std::string* out, std::string_view s) {
+}  // namespace
+
+void AppendCsvField(std::string* out, std::string_view s) {
   if (!NeedsQuotes(s)) {
     out->append(s);
     return;
@@ -518,6 +521,8 @@ void AppendString(std::string* out, std::string_view s) {
   }
   out->push_back('"');
 }
+
+namespace {
 
 // 10 significant digits (as %.10g), locale-independent; NaN -> empty field.
 void AppendNumber(std::string* out, double v) {
@@ -574,21 +579,21 @@ bool WriteSequenceCsv(const std::string& path, const Dataset& data,
   buf.reserve(1 << 20);
   for (size_t i = 0; i < header.size(); ++i) {
     if (i) buf.push_back(',');
-    AppendString(&buf, header[i]);
+    AppendCsvField(&buf, header[i]);
   }
   buf.push_back('\n');
   size_t row = 0;
   for (const Sequence& seq : data.sequences) {
     for (const Frame& f : seq.frames) {
-      AppendString(&buf, seq.video);
+      AppendCsvField(&buf, seq.video);
       buf.push_back(',');
       AppendInt(&buf, f.index);
       buf.push_back(',');
       AppendNumber(&buf, f.time);
       buf.push_back(',');
-      AppendString(&buf, seq.subject);
+      AppendCsvField(&buf, seq.subject);
       buf.push_back(',');
-      AppendString(&buf, seq.ActivityOf(f));
+      AppendCsvField(&buf, seq.ActivityOf(f));
       for (const Hand* hand : {&f.right, &f.left}) {
         for (int j = 0; j < joints; ++j) {
           for (int a = 0; a < 3; ++a) {
@@ -611,7 +616,7 @@ bool WriteSequenceCsv(const std::string& path, const Dataset& data,
       if (options.write_extras) {
         for (const std::string& e : f.extras) {
           buf.push_back(',');
-          AppendString(&buf, e);
+          AppendCsvField(&buf, e);
         }
       }
       for (const auto& column : options.appended) {

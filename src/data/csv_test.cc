@@ -327,6 +327,22 @@ TEST(Csv, MissingHandsAndGroundTruth) {
   EXPECT_EQ(d.sequences[0].subject, "");
 }
 
+// Hand's invariant: every joint nobody set is NaN, so a hand that is absent,
+// or a joint a wrists-only file does not carry, never reads as a position.
+TEST(Csv, UnsetJointsAreNaNByConstruction) {
+  const Hand fresh;
+  EXPECT_FALSE(fresh.present);
+  for (const Vec3& j : fresh.joints) EXPECT_TRUE(j.array().isNaN().all());
+  Dataset d;
+  ASSERT_EQ(ReadError("nan_joints", std::string(kWristHeader) + "v,0,0.0,,,0.1,0.2,0.3,,,,,,,\n",
+                      &d), "");
+  const Frame& f = d.sequences[0].frames[0];
+  ASSERT_TRUE(f.right.present);
+  for (int j = 1; j < kJointsPerHand; ++j)
+    EXPECT_TRUE(f.right.joints[j].array().isNaN().all()) << "joint " << j;
+  for (const Vec3& j : f.left.joints) EXPECT_TRUE(j.array().isNaN().all());
+}
+
 TEST(Csv, FullHandsWithoutGroundTruthColumns) {
   Dataset d = RandomDataset(false, 8);
   CsvWriteOptions opt;

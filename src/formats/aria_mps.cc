@@ -166,7 +166,6 @@ bool ReadAriaMps(const std::vector<std::string>& files, const FormatOptions& opt
         *p = cam_T_device * Vec3(v[0], v[1], v[2]);
         return true;
       };
-      for (auto& j : hand.joints) j = Vec3::Constant(std::nan(""));
       if (!landmarks) {
         if (!point("wrist", &hand.joints[0])) return false;
         continue;

@@ -61,8 +61,6 @@ Sequence JoinPoses(const std::map<int64_t, Mat3>& cam_R_world,
     Frame f;
     f.index = index;
     f.time = index / fps;
-    for (Hand* h : {&f.right, &f.left})
-      for (auto& j : h->joints) j = Vec3::Constant(std::nan(""));
     f.world_R_cam = R.transpose();
     seq.frames.push_back(std::move(f));
   }

@@ -38,8 +38,6 @@ Frame EmptyFrame(int64_t index, double fps) {
   Frame f;
   f.index = index;
   f.time = index / fps;
-  for (Hand* h : {&f.right, &f.left})
-    for (auto& j : h->joints) j = Vec3::Constant(std::nan(""));
   return f;
 }
 

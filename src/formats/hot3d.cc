@@ -225,7 +225,6 @@ bool ReadHot3d(const std::string& dir, const FormatOptions& options, Dataset* ou
       if (!ReadXform((*poses)[side], hw, &world_T_wrist, error)) return false;
       Hand& hand = right ? row.right : row.left;
       hand.present = true;
-      for (auto& j : hand.joints) j = Vec3::Constant(std::nan(""));
       if (mano) {
         const auto& j0 = right ? options.mano_j0_right : options.mano_j0_left;
         hand.joints[0] = cam_T_world * (world_T_wrist.t + Vec3(j0[0], j0[1], j0[2]));

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "data/atomic_file.h"
+#include "data/csv_field.h"
 #include "formats/io_util.h"
 #include "wristcompass/formats.h"
 
@@ -25,8 +26,6 @@ Frame GtFrame(int64_t index, double time, const Mat3& world_R_cam) {
   Frame f;
   f.index = index;
   f.time = time;
-  for (Hand* h : {&f.right, &f.left})
-    for (auto& j : h->joints) j = Vec3::Constant(std::nan(""));
   f.world_R_cam = world_R_cam;
   return f;
 }
@@ -48,15 +47,6 @@ std::string TumRow(double time, const Mat3& world_R_cam) {
   return formats::FormatDouble(time) + " 0 0 0 " + formats::FormatDouble(q.x) + " " +
          formats::FormatDouble(q.y) + " " + formats::FormatDouble(q.z) + " " +
          formats::FormatDouble(q.w) + "\n";
-}
-
-// A CSV field: as it is, or quoted with inner quotes doubled when it holds a
-// comma, a quote or a line break (as the CSV reader expects).
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
 }
 
 }  // namespace
@@ -89,7 +79,7 @@ std::unique_ptr<RotationWriter> RotationWriter::Create(const std::string& path,
   std::unique_ptr<RotationWriter> w(new RotationWriter());
   w->state_ = std::make_unique<State>(path);
   w->state_->tum = format == "tum";
-  w->state_->video = CsvField(video);
+  AppendCsvField(&w->state_->video, video);
   w->state_->file.stream() << (w->state_->tum ? TumHeader(video)
                                               : "video,frame,time,qw,qx,qy,qz\n");
   return w;

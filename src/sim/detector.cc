@@ -21,13 +21,6 @@ struct HandNoise {
   double du = 0, dv = 0, dz = 0;  // AR(1): pixels, pixels, relative depth
 };
 
-Hand MissingHand() {
-  Hand h;
-  h.present = false;
-  h.joints.fill(Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
-  return h;
-}
-
 }  // namespace
 
 bool HandInView(const std::array<Vec3, 21>& cam, const SimParams& p) {
@@ -92,7 +85,7 @@ std::vector<Frame> ObserveVideo(const std::vector<TruthFrame>& truth,
         e = Vec3(rng.Normal(), rng.Normal(), rng.Normal());
       }
       if (n.dropped || !HandInView(cam, p)) {
-        observed[h] = MissingHand();
+        observed[h] = Hand();
         continue;
       }
       // Depth/scale ambiguity: the whole hand scales about the camera centre
@@ -112,7 +105,7 @@ std::vector<Frame> ObserveVideo(const std::vector<TruthFrame>& truth,
         if (!(x.z() > 0.01)) valid = false;  // an estimator never reports this
         out.joints[j] = x;
       }
-      observed[h] = valid ? out : MissingHand();
+      observed[h] = valid ? out : Hand();
     }
     // Rare left/right swaps, in short bursts.
     if (swap_left > 0) {

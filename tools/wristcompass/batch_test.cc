@@ -172,6 +172,7 @@ TEST(BatchCli, BadPlansAreRefusedInOneLine) {
        "extract refuses the options: --fov must be in (1, 179) degrees"},
       {"batch plan " + d + "/w" + p + " --command run -- --format tum", "--format tum"},
       {"batch plan " + d + "/w" + p + " --model m.wcm", "--model is run's rotation model"},
+      {"batch plan " + d + "/w" + p + " --command label", "--command must be extract or run"},
       {"batch plan --list " + d + "/nolist" + p, d + "/nolist: cannot open the list"},
       {"batch status " + d + "/w", d + "/w/plan.json: cannot open"},
       {"batch task " + d + "/w", d + "/w/plan.json: cannot open"},

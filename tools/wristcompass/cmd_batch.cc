@@ -138,11 +138,14 @@ int Plan(Opts& o) {
   std::string error;
   if (!o.list.empty() && !ReadList(o.list, &o.videos, &error)) return Fail("batch plan", error);
   if (o.videos.empty()) return Fail("batch plan", "no videos: give them or --list FILE");
-  if (o.command != "extract" && o.command != "run")
-    return Fail("batch plan", "--command: expected extract or run, got '" + o.command + "'");
   BatchPlanOptions options;
   options.command = o.command;
   options.args = PassThroughArgs();
+  options.shards = o.shards;
+  options.threads_per_task = o.threads;
+  options.executable = SelfExecutable();
+  options.sbatch_options = o.sbatch;
+  if (!options.IsValid(&error)) return Fail("batch plan", error);
   if (!o.camera.empty()) options.args.insert(options.args.end(), {"--camera", o.camera});
   if (!o.model.empty() && o.command != "run")
     return Fail("batch plan", "--model is run's rotation model; extract's hand models go after "
@@ -151,12 +154,8 @@ int Plan(Opts& o) {
     options.args.insert(options.args.end(),
                         {"--model", o.model.empty() ? DefaultModelPath() : o.model});
   AbsoluteFiles(&options.args);
-  options.shards = o.shards;
-  options.threads_per_task = o.threads;
-  options.executable = SelfExecutable();
-  options.sbatch_options = o.sbatch;
   BatchPlan plan;
-  if (!options.IsValid(&error) || !CheckCommandArgs(o, options.args, &error) ||
+  if (!CheckCommandArgs(o, options.args, &error) ||
       !PlanBatch(o.videos, options, o.dir, &plan, &error) || !WriteBatchPlan(plan, &error))
     return Fail("batch plan", error);
   const std::vector<int64_t> frames = plan.ShardFrames();

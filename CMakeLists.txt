@@ -16,10 +16,18 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
-option(WC_NATIVE "Tune for this CPU (-march=native)" ON)
-if(WC_NATIVE)
-  add_compile_options(-march=native)
+# The instruction set our own code is compiled for. Empty (the default): the
+# compiler's baseline, so a build runs on any CPU of its architecture and gives
+# the same floats on all of them. "native" tunes for the building machine (its
+# binaries may not start on another CPU, and its floats differ in the last
+# digits); any other value is passed as -march (e.g. x86-64-v3 for AVX2 and
+# FMA). XNNPACK, OpenCV, OpenBLAS and libtorch pick their kernels at run time
+# whatever this says.
+set(WC_ARCH "" CACHE STRING "-march for our code: empty = portable (default), native, x86-64-v3, ...")
+if(WC_ARCH)
+  add_compile_options(-march=${WC_ARCH})
 endif()
+message(STATUS "WristCompass: -march=${WC_ARCH} (empty: portable)")
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
 
 # Sanitizers for every target of this build folder (scripts/test_sanitized:
@@ -76,7 +84,13 @@ function(wc_test name)
 endfunction()
 
 wc_component(version SOURCES src/version.cc)
-target_compile_definitions(wc_version PRIVATE WC_VERSION="${PROJECT_VERSION}")
+if(WC_ARCH)
+  set(WC_BUILD_ARCH "-march=${WC_ARCH}")
+else()
+  set(WC_BUILD_ARCH "portable")
+endif()
+target_compile_definitions(wc_version PRIVATE WC_VERSION="${PROJECT_VERSION}"
+                                              WC_BUILD_ARCH="${WC_BUILD_ARCH}")
 
 # Concerns, in dependency order. A folder that does not exist yet is skipped.
 foreach(concern geometry data features sim model eval formats vision motion label report batch)

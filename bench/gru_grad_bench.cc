@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_cpu.h"
 #include "model/gru_grad.h"
 #include "model/torch_nets.h"
 
@@ -77,6 +78,7 @@ int main(int argc, char** argv) {
   }
   for (auto& g : grads) grad_ptrs.push_back(g.data());
 
+  std::printf("CPU: %s\n", wc::bench::CpuAndBuild().c_str());
   std::printf("GRU %d layers, hidden %d, W=%d, D=%d, %d windows, batch %d: seconds per epoch of\n"
               "loss + gradient (no optimiser step), medians of %d runs (wall times in brackets);\n"
               "cpu = the process's CPU time, all threads (libtorch's OpenMP threads spin)\n",

@@ -12,6 +12,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "bench_cpu.h"
 #include "model/model_impl.h"
 #include "model/torch_nets.h"
 #include "model/trainer.h"
@@ -88,6 +89,7 @@ int main(int argc, char** argv) {
     out.write(reinterpret_cast<const char*>(x.data()), x.size() * sizeof(float));
     out.write(reinterpret_cast<const char*>(y.data()), y.size() * sizeof(float));
   }
+  std::printf("CPU: %s\n", wc::bench::CpuAndBuild().c_str());
   std::printf("WristCompass GRU (2 layers, hidden 128, W=12, 4D), %zu windows, batch 64, Adam; medians of %d\n",
               n, repeats);
   const std::string throughput = "windows/s (" + std::to_string(batch) + ")";

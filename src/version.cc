@@ -3,4 +3,5 @@
 
 namespace wc {
 const char* Version() { return WC_VERSION; }
+const char* BuildArch() { return WC_BUILD_ARCH; }
 }  // namespace wc

@@ -185,7 +185,8 @@ std::string PageHead(const std::string& title) {
        "content=\"default-src 'none'; style-src 'unsafe-inline'\">"
        "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
        "<meta name=\"generator\" content=\"wristcompass "
-    << Escape(Version()) << "\"><title>" << Escape(title) << "</title><style>" << kCss
+    << Escape(std::string(Version()) + " (build: " + BuildArch() + ")") << "\"><title>"
+    << Escape(title) << "</title><style>" << kCss
     << "</style></head><body>\n";
   return h.str();
 }

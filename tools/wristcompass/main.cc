@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   using namespace wc::cli;
   CLI::App app{"WristCompass: egocentric camera orientation from wrist motion"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string(wc::Version()));
+  app.set_version_flag("--version", std::string(wc::Version()) + " (build: " + wc::BuildArch() + ")");
   auto commands = Commands();
   std::stable_sort(commands.begin(), commands.end(),
                    [](const Command& a, const Command& b) { return a.order < b.order; });

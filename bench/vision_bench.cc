@@ -22,6 +22,7 @@
 #include <string>
 #include <thread>
 
+#include "bench_cpu.h"
 #include "vision/hand_landmarker.h"
 #include "vision/model_files.h"
 #include "vision/palm_detector.h"
@@ -64,21 +65,6 @@ bool MakeVideo(const std::string& path) {
   return std::system(cmd.c_str()) == 0;
 }
 
-// "model name (AVX2, no AVX-512)" from /proc/cpuinfo.
-std::string CpuDescription() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line, model = "unknown CPU", flags;
-  while (std::getline(in, line)) {
-    const auto value = [&] { return line.substr(line.find(':') + 2); };
-    if (line.rfind("model name", 0) == 0 && model == "unknown CPU") model = value();
-    if (line.rfind("flags", 0) == 0 && flags.empty()) flags = " " + value() + " ";
-  }
-  const bool avx2 = flags.find(" avx2 ") != std::string::npos;
-  const bool avx512 = flags.find(" avx512f ") != std::string::npos;
-  return model + " (" + (avx2 ? "AVX2" : "no AVX2") + (avx512 ? ", AVX-512" : ", no AVX-512") +
-         ", " + std::to_string(std::thread::hardware_concurrency()) + " cores)";
-}
-
 double Median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -94,18 +80,64 @@ struct Row {
   double cpu_main = 0, cpu_process = 0, cpu_palm = 0, cpu_landmark = 0;
 };
 
+// See main(): the palm_every policy against MediaPipe's rule, frames
+// alternating between the two trackers.
+bool PalmPolicy(const std::string& video, const std::string& variant, int palm_every,
+                std::string* error) {
+  std::unique_ptr<wc::HandTracker> trackers[2];
+  for (int m = 0; m < 2; ++m) {
+    wc::HandTrackerOptions options;
+    options.threads = 2;
+    options.lite = variant == "lite";
+    options.palm_every = m == 0 ? 1 : palm_every;
+    trackers[m] = wc::HandTracker::Create(options, error);
+    if (!trackers[m]) return false;
+  }
+  cv::VideoCapture cap(video, cv::CAP_FFMPEG);
+  cv::Mat image;
+  double total_ms[2] = {0, 0};
+  int palm_calls[2] = {0, 0}, hands[2] = {0, 0}, fewer = 0, frames = 0;
+  wc::Frame frame[2];
+  while (cap.read(image)) {
+    const wc::ImageView view{image.data, image.cols, image.rows, image.step[0]};
+    const wc::Intrinsics k = wc::IntrinsicsFromFov(90, image.cols, image.rows);
+    for (int m = 0; m < 2; ++m) {
+      const auto t0 = Clock::now();
+      if (!trackers[m]->Process(view, k, &frame[m], error)) return false;
+      total_ms[m] += MsSince(t0);
+      palm_calls[m] += trackers[m]->times().palm_ms > 0;
+      hands[m] += frame[m].right.present + frame[m].left.present;
+    }
+    fewer += frame[1].right.present + frame[1].left.present <
+             frame[0].right.present + frame[0].left.present;
+    ++frames;
+  }
+  if (frames == 0) return (*error = video + ": no frames", false);
+  std::printf("\npalm detection policy, 2 threads, %d frames alternating (decode excluded):\n",
+              frames);
+  for (int m = 0; m < 2; ++m)
+    std::printf("palm every %-3d %7.2f ms/frame mean  x%.2f  palm on %5.1f%% of frames, "
+                "%.2f hands per frame\n",
+                m == 0 ? 1 : palm_every, total_ms[m] / frames, total_ms[0] / total_ms[m],
+                100.0 * palm_calls[m] / frames, double(hands[m]) / frames);
+  std::printf("frames where palm every %d has fewer hands: %d (%.2f%%)\n", palm_every, fewer,
+              100.0 * fewer / frames);
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string video, variant = "full";
-  int repeats = 30;
+  int repeats = 30, palm_every = 5;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--model" && i + 1 < argc) variant = argv[++i];
     else if (arg == "--repeats" && i + 1 < argc) repeats = std::atoi(argv[++i]);
+    else if (arg == "--palm-every" && i + 1 < argc) palm_every = std::atoi(argv[++i]);
     else if (!arg.empty() && arg[0] != '-') video = arg;
     else {
-      std::fprintf(stderr, "usage: %s [VIDEO] [--model full|lite] [--repeats N]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [VIDEO] [--model full|lite] [--repeats N] [--palm-every K]\n", argv[0]);
       return 2;
     }
   }
@@ -154,7 +186,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   const int frames_total = static_cast<int>(probe.get(cv::CAP_PROP_FRAME_COUNT));
-  std::printf("CPU: %s\n", CpuDescription().c_str());
+  std::printf("CPU: %s\n", wc::bench::CpuAndBuild().c_str());
   std::printf("video %s: %dx%d, %d frames; models %s; %d repeats per stage\n", video.c_str(),
               first.cols, first.rows, frames_total, variant.c_str(), repeats);
 
@@ -342,6 +374,16 @@ int main(int argc, char** argv) {
     for (int mode = 0; mode < kModes; ++mode)
       std::printf("%-44s %7.2f ms/frame  x%.2f  (both hands on %d)\n", names[mode], median[mode],
                   median[2] / median[mode], both[mode]);
+  }
+  // The palm detection policy, side by side in one loop: every frame of the
+  // video goes through a tracker with palm_every 1 (MediaPipe's rule) and one
+  // with palm_every K, alternately, at 2 threads; mean wall ms per frame
+  // (palm detection makes the per-frame cost bimodal, so the mean is what
+  // sets the rate), palm calls, and frames where the K tracker has fewer
+  // hands (re-acquisitions it missed or delayed).
+  if (!PalmPolicy(video, variant, palm_every, &error)) {
+    std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
+    return 1;
   }
   double load_avg[1] = {0};
   if (getloadavg(load_avg, 1) == 1)

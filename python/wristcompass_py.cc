@@ -452,7 +452,7 @@ void CameraOptions(const std::optional<std::vector<double>>& intrinsics,
 }
 
 HandTrackerOptions TrackerOptions(const std::string& hand_model, int threads, bool mirrored,
-                                  bool tracking) {
+                                  bool tracking, int palm_every = 1) {
   if (hand_model != "full" && hand_model != "lite")
     Raise("hand_model: expected full or lite, got '" + hand_model + "'");
   HandTrackerOptions o;
@@ -460,6 +460,7 @@ HandTrackerOptions TrackerOptions(const std::string& hand_model, int threads, bo
   o.threads = threads;
   o.mirrored = mirrored;
   o.tracking = tracking;
+  o.palm_every = palm_every;
   std::string error;
   if (!o.IsValid(&error)) Raise(error);
   return o;
@@ -468,9 +469,9 @@ HandTrackerOptions TrackerOptions(const std::string& hand_model, int threads, bo
 py::tuple ExtractPy(const std::string& input, const std::optional<std::vector<double>>& intrinsics,
                     double fov, const std::optional<std::string>& distortion,
                     const std::string& hand_model, int threads, bool mirrored, bool tracking,
-                    double fps, const std::optional<std::string>& camera) {
+                    double fps, const std::optional<std::string>& camera, int palm_every) {
   ExtractOptions options;
-  options.tracker = TrackerOptions(hand_model, threads, mirrored, tracking);
+  options.tracker = TrackerOptions(hand_model, threads, mirrored, tracking, palm_every);
   CameraOptions(intrinsics, distortion, camera, &options);
   options.fov_deg = fov;
   options.image_fps = fps;
@@ -629,9 +630,11 @@ py::array_t<uint8_t> ReadImage(const std::string& path) {
 // Per-frame access to the front end for frames decoded elsewhere.
 class PyHandTracker {
  public:
-  PyHandTracker(const std::string& hand_model, int threads, bool mirrored, bool tracking) {
+  PyHandTracker(const std::string& hand_model, int threads, bool mirrored, bool tracking,
+                int palm_every) {
     std::string error;
-    tracker_ = HandTracker::Create(TrackerOptions(hand_model, threads, mirrored, tracking), &error);
+    tracker_ = HandTracker::Create(
+        TrackerOptions(hand_model, threads, mirrored, tracking, palm_every), &error);
     if (!tracker_) Raise(error);
   }
 
@@ -904,6 +907,7 @@ dict
         py::arg("fov") = kDefaultHorizontalFovDeg, py::arg("distortion") = py::none(),
         py::arg("hand_model") = "full", py::arg("threads") = 2, py::arg("mirrored") = false,
         py::arg("tracking") = true, py::arg("fps") = 30.0, py::arg("camera") = py::none(),
+        py::arg("palm_every") = 1,
         R"(Both hands' 21 joints in the camera frame from a video or image folder
 (as `wristcompass extract`; MediaPipe Hands models from scripts/fetch_models).
 
@@ -930,6 +934,9 @@ fps : float, optional
 camera : str, optional
     A calibrated camera file (EPIC Fields JSON or COLMAP cameras.txt),
     rescaled to the frames; replaces intrinsics and distortion.
+palm_every : int, optional
+    With one of two hands tracked, detect palms on one frame in this many
+    (default 1, MediaPipe's rule; a lost hand is looked for at once).
 
 Returns
 -------
@@ -1058,8 +1065,9 @@ dict
 
   py::class_<PyHandTracker>(m, "HandTracker", R"(The video front end one frame at a time, for
 frames decoded elsewhere. Frames must be BGR, uint8, (H, W, 3).)")
-      .def(py::init<const std::string&, int, bool, bool>(), py::arg("hand_model") = "full",
-           py::arg("threads") = 2, py::arg("mirrored") = false, py::arg("tracking") = true)
+      .def(py::init<const std::string&, int, bool, bool, int>(), py::arg("hand_model") = "full",
+           py::arg("threads") = 2, py::arg("mirrored") = false, py::arg("tracking") = true,
+           py::arg("palm_every") = 1)
       .def("process", &PyHandTracker::Process, py::arg("image"),
            py::arg("intrinsics") = py::none(), py::arg("fov") = kDefaultHorizontalFovDeg,
            py::arg("distortion") = py::none(),

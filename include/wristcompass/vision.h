@@ -105,9 +105,15 @@ struct HandTrackerOptions {
   // palm detection only while fewer than max_hands are tracked); false: detect
   // on every frame (unrelated images).
   bool tracking = true;
+  // While some but fewer than max_hands are tracked, palm detection (the
+  // costliest model) runs on one frame in `palm_every` (1: every such frame,
+  // MediaPipe's rule); with no hand tracked, and on the first frame after a
+  // tracked hand is lost, it runs at once. Needs `tracking`.
+  int palm_every = 1;
   bool mirrored = false;  // frames are mirrored (a selfie preview)
-  // threads >= 1, max_hands 1 or 2, confidences in [0, 1]; the message names
-  // the CLI flag where there is one (Python: the same name, underscores).
+  // threads >= 1, max_hands 1 or 2, confidences in [0, 1], palm_every in
+  // [1, 1000] and 1 without tracking; the message names the CLI flag where
+  // there is one (Python: the same name, underscores).
   bool IsValid(std::string* error) const;
 };
 

@@ -372,6 +372,10 @@ class VisionTest(unittest.TestCase):
             wc.HandTracker().process(np.zeros((10, 10), np.uint8))
         with self.assertRaisesRegex(ValueError, "fisheye takes 4 values"):
             wc.HandTracker().process(np.zeros((10, 10, 3), np.uint8), distortion="fisheye:1")
+        with self.assertRaisesRegex(ValueError, "--palm-every needs tracking"):
+            wc.HandTracker(tracking=False, palm_every=3)
+        with self.assertRaisesRegex(ValueError, r"--palm-every must be in \[1, 1000\]"):
+            wc.extract(PHOTO, palm_every=0)
 
 
 CLIP = os.path.join(SHARED, "data/hot3d_clips/clip-001907.mp4")

@@ -52,7 +52,11 @@ class HandTrackerImpl : public HandTracker {
                std::string* error) override;
   const std::vector<HandObservation>& observations() const override { return observations_; }
   const StageTimes& times() const override { return times_; }
-  void Reset() override { tracks_.clear(); }
+  void Reset() override {
+    tracks_.clear();
+    tracks_before_ = 0;
+    palm_wait_ = 0;
+  }
   const std::vector<std::string>& notes() const override { return notes_; }
 
  private:
@@ -61,6 +65,8 @@ class HandTrackerImpl : public HandTracker {
                  std::string* error);
   void AddObservation(const Track& track, bool right, const Intrinsics& intrinsics,
                       Hand* hand);
+  // Whether this frame runs palm detection (HandTrackerOptions::palm_every).
+  bool PalmDue();
 
   HandTrackerOptions options_;
   std::unique_ptr<vision::ThreadPool> pool_;
@@ -70,6 +76,8 @@ class HandTrackerImpl : public HandTracker {
   // that two hands run at once (better than splitting each inference).
   std::unique_ptr<vision::HandLandmarker> pair_[2];
   std::vector<Track> tracks_;
+  size_t tracks_before_ = 0;  // tracks after the previous frame
+  int palm_wait_ = 0;         // frames since palm detection last ran
   std::vector<HandObservation> observations_;
   StageTimes times_;
   std::vector<std::string> notes_;
@@ -134,6 +142,17 @@ void HandTrackerImpl::AddObservation(const Track& track, bool right,
   observations_.push_back(o);
 }
 
+bool HandTrackerImpl::PalmDue() {
+  const size_t tracked = tracks_.size();
+  const bool lost = tracked < tracks_before_;
+  if (static_cast<int>(tracked) >= options_.max_hands) return false;
+  if (tracked == 0 || lost || ++palm_wait_ >= options_.palm_every) {
+    palm_wait_ = 0;
+    return true;
+  }
+  return false;
+}
+
 bool HandTrackerImpl::Process(const ImageView& image, const Intrinsics& intrinsics,
                               Frame* frame, std::string* error) {
   times_ = StageTimes();
@@ -173,8 +192,9 @@ bool HandTrackerImpl::Process(const ImageView& image, const Intrinsics& intrinsi
     if (t.landmarks.presence >= options_.min_tracking_confidence) kept.push_back(t);
   tracks_ = std::move(kept);
 
-  // 2. Detect palms while fewer than max_hands are tracked.
-  if (static_cast<int>(tracks_.size()) < options_.max_hands) {
+  // 2. Detect palms while fewer than max_hands are tracked (one frame in
+  // palm_every while some are).
+  if (PalmDue()) {
     const auto start = std::chrono::steady_clock::now();
     std::vector<vision::PalmDetection> palms;
     const bool ok = palm_->Detect(bgr, options_.min_detection_confidence, &palms, error);
@@ -222,6 +242,8 @@ bool HandTrackerImpl::Process(const ImageView& image, const Intrinsics& intrinsi
   }
   tracks_ = std::move(kept);
 
+  tracks_before_ = tracks_.size();
+
   // 4. Sides, then lifting.
   std::vector<double> scores;
   for (const Track& t : tracks_) scores.push_back(t.right_score());
@@ -241,6 +263,10 @@ bool HandTrackerOptions::IsValid(std::string* error) const {
   if (!(min_detection_confidence >= 0 && min_detection_confidence <= 1) ||
       !(min_tracking_confidence >= 0 && min_tracking_confidence <= 1))
     return fail("min_detection_confidence and min_tracking_confidence must be in [0, 1]");
+  if (palm_every < 1 || palm_every > 1000)
+    return fail("--palm-every must be in [1, 1000], got " + std::to_string(palm_every));
+  if (!tracking && palm_every != 1)
+    return fail("--palm-every needs tracking: --no-tracking detects palms on every frame");
   return true;
 }
 

@@ -541,6 +541,51 @@ TEST(HandTracker, TracksWithoutPalmDetectionOnceBothHandsAreFound) {
   EXPECT_GT(tracker->times().palm_ms, 0.0);
 }
 
+// palm_every: with one of two hands tracked, palm detection runs on one frame
+// in K; with none tracked, and on the frame a tracked hand is lost, at once.
+TEST(HandTracker, PalmEveryDetectsOnOneFrameInKAndAtOnceAfterALoss) {
+  REQUIRE_PHOTO(img, "2009_004587.jpg");
+  // The man's right hand (on his hip) painted out: one hand left to track.
+  cv::Mat one = img.clone();
+  cv::circle(one, cv::Point(kManRightWrist.x() + 10, kManRightWrist.y() + 20), 70,
+             cv::Scalar(90, 90, 90), cv::FILLED);
+  std::string error;
+  HandTrackerOptions options;
+  options.palm_every = 3;
+  auto tracker = HandTracker::Create(options, &error);
+  ASSERT_TRUE(tracker) << error;
+  const Intrinsics k = IntrinsicsFromFov(60, img.cols, img.rows);
+  std::string palms;  // P: palm detection ran on the frame, '.': it did not
+  Frame frame;
+  const cv::Mat* sequence[] = {&img, &img, &one, &one, &one, &one, &one, &one, &one};
+  for (const cv::Mat* image : sequence) {
+    ASSERT_TRUE(tracker->Process(View(*image), k, &frame, &error)) << error;
+    palms += tracker->times().palm_ms > 0 ? 'P' : '.';
+    if (image == &one) EXPECT_EQ(frame.right.present + frame.left.present, 1);
+  }
+  // Both found at once; tracked; the right hand lost (detect at once); then
+  // one frame in three.
+  EXPECT_EQ(palms, "P.P..P..P");
+  // MediaPipe's rule (palm_every 1): every frame with one hand tracked.
+  options.palm_every = 1;
+  tracker = HandTracker::Create(options, &error);
+  ASSERT_TRUE(tracker) << error;
+  palms.clear();
+  for (const cv::Mat* image : sequence) {
+    ASSERT_TRUE(tracker->Process(View(*image), k, &frame, &error)) << error;
+    palms += tracker->times().palm_ms > 0 ? 'P' : '.';
+  }
+  EXPECT_EQ(palms, "P.PPPPPPP");
+  // What cannot apply is refused.
+  options.palm_every = 0;
+  EXPECT_FALSE(HandTracker::Create(options, &error));
+  EXPECT_NE(error.find("--palm-every must be in [1, 1000], got 0"), std::string::npos) << error;
+  options.palm_every = 4;
+  options.tracking = false;
+  EXPECT_FALSE(HandTracker::Create(options, &error));
+  EXPECT_NE(error.find("--palm-every needs tracking"), std::string::npos) << error;
+}
+
 // With two threads the two tracked hands run at once on their own
 // landmarkers: the hands must be the ones a single thread finds.
 TEST(HandTracker, TwoHandsAtOnceGiveWhatOneThreadGives) {

@@ -210,6 +210,9 @@ TEST(Cli, OptionsThatCannotApplyAreRefused) {
       {"simulate --preset taco --min-seconds 0 -o " + d + "/x.csv", "--min-seconds must be positive"},
       {"predict " + d + "/s.csv --prior-frames 10 -o " + d + "/x.csv",
        "--prior-frames applies with --causal only"},
+      {"extract " + d + " --no-tracking --palm-every 3 -o " + d + "/x.csv",
+       "--palm-every needs tracking"},
+      {"run " + d + " --palm-every 0 -o " + d + "/x.csv", "--palm-every must be in [1, 1000]"},
   };
   for (const auto& c : cases) {
     const CliRun r = Exec(c.args);

@@ -2,6 +2,7 @@
 // CSV of both hands' 21 joints in the camera frame, via MediaPipe Hands.
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <map>
 #include <mutex>
@@ -120,6 +121,7 @@ std::function<int()> Setup(CLI::App* app) {
                        static_cast<long long>(r.stats.with_both));
       }
     };
+    const auto wall_start = std::chrono::steady_clock::now();
     std::vector<std::thread> workers;
     for (int j = 1; j < jobs; ++j) workers.emplace_back(work);
     work();
@@ -156,8 +158,11 @@ std::function<int()> Setup(CLI::App* app) {
                    total.frames / std::max(total.seconds, 1e-9), k.fx, k.fy, k.cx, k.cy,
                    options.has_intrinsics ? "" : " (from --fov)");
     } else {
-      std::fprintf(stderr, "extract: %zu videos, %lld frames\n", n,
-                   static_cast<long long>(total.frames));
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                        wall_start).count();
+      std::fprintf(stderr, "extract: %zu videos, %lld frames in %.1f s (%.1f fps, %d jobs)\n", n,
+                   static_cast<long long>(total.frames), wall,
+                   total.frames / std::max(wall, 1e-9), jobs);
     }
     const int64_t none = total.frames - total.with_right - total.with_left + total.with_both;
     std::fprintf(stderr,

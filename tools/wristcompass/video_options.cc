@@ -41,6 +41,10 @@ void AddVideoOptions(CLI::App* app, bool many, VideoOptions* o) {
   app->add_option("--models", o->models_dir, "folder of the .tflite models (default: the cache)");
   app->add_flag("--no-tracking", o->no_tracking,
                 "detect palms on every frame (unrelated images) instead of tracking");
+  app->add_option("--palm-every", o->palm_every,
+                  "with one of two hands tracked, detect palms on one frame in K (1: every "
+                  "frame, MediaPipe's rule; a lost hand is looked for at once)")
+      ->capture_default_str();
   app->add_flag("--mirrored", o->mirrored, "the frames are mirrored (a selfie preview)");
   app->add_flag("-q,--quiet", o->quiet, "no progress output");
 }
@@ -76,6 +80,7 @@ bool ToExtractOptions(const VideoOptions& o, ExtractOptions* out, std::string* e
   out->tracker.model_dir = o.models_dir;
   out->tracker.tracking = !o.no_tracking;
   out->tracker.mirrored = o.mirrored;
+  out->tracker.palm_every = o.palm_every;
   return out->IsValid(error);
 }
 

@@ -20,6 +20,7 @@ struct VideoOptions {
   std::string intrinsics, distortion, camera, hand_model = "full", models_dir;
   double fov = kDefaultHorizontalFovDeg, fps = 30.0;
   int threads = DefaultThreads();  // min(2, cores): two hands at once
+  int palm_every = 1;
   bool no_tracking = false, mirrored = false, quiet = false;
 };
 

@@ -9,7 +9,7 @@ find_library(PTHREADPOOL_LIBRARY NAMES pthreadpool REQUIRED)
 wc_component(vision
   SOURCES model_files.cc tflite_model.cc xnn_executor.cc roi.cc palm_detector.cc
           hand_landmarker.cc camera.cc lifting.cc hand_tracker.cc frame_io.cc extract.cc
-          hand_sides.cc hand_mask.cc
+          hand_sides.cc hand_mask.cc int8.cc landmark_agreement.cc
   DEPS wc_data wc_geometry nlohmann_json::nlohmann_json ${OpenCV_LIBS} ${XNNPACK_LIBRARY} ${PTHREADPOOL_LIBRARY} Threads::Threads)
 target_include_directories(wc_vision PRIVATE ${XNNPACK_INCLUDE_DIR})
 # flatbuffers is header-only here (the low-level Table API).
@@ -19,6 +19,7 @@ target_include_directories(wc_vision PRIVATE
 wc_test(vision_tflite_test SOURCES tflite_model_test.cc DEPS wc_vision)
 wc_test(vision_pipeline_test SOURCES pipeline_test.cc DEPS wc_vision)
 wc_test(vision_extract_test SOURCES extract_test.cc DEPS wc_vision)
+wc_test(vision_int8_test SOURCES int8_test.cc DEPS wc_vision)
 
 # The ATen oracle is for tests only: it stays out of libwristcompass.
 find_package(Torch REQUIRED)

@@ -39,16 +39,39 @@ class Executor {
   // Buffer of graph output i (model().outputs[i]); valid after Invoke().
   virtual const float* output(int i) const = 0;
   virtual bool Invoke(std::string* error) = 0;
+  // Float values of tensor t after Invoke(), or nullptr when the executor
+  // does not keep it (XnnOptions::keep_all_tensors keeps every activation).
+  virtual const float* tensor(int t) const { return nullptr; }
+  // With XnnOptions::profile: wall milliseconds per op of model().ops,
+  // summed over the Invoke() calls so far; else nullptr.
+  virtual const std::vector<double>* op_ms() const { return nullptr; }
 
  protected:
   explicit Executor(std::shared_ptr<const Model> model) : model_(std::move(model)) {}
   std::shared_ptr<const Model> model_;
 };
 
+struct Int8Calibration;
+
+struct XnnOptions {
+  // Run in int8 (vision/int8.h) every convolution, depthwise convolution and
+  // addition whose tensors all have a range here; the rest stays float32,
+  // with conversions between. Must outlive the executor's creation.
+  const Int8Calibration* int8 = nullptr;
+  // One runtime per op, every activation tensor in its own buffer (for
+  // calibration: slow).
+  bool keep_all_tensors = false;
+  // Time each op (implies keep_all_tensors; XNNPACK's own fusions across
+  // ops are then lost, so the sum exceeds a normal Invoke a little).
+  bool profile = false;
+};
+
 // The fast executor on XNNPACK's subgraph API. Concatenations, which this
 // XNNPACK has no node for, split the graph into runtimes joined by copies.
-// `pool` may be null (one thread) and must outlive the executor.
+// `pool` may be null (one thread) and must outlive the executor. Inputs and
+// outputs are float32 in every mode.
 bool CreateXnnExecutor(std::shared_ptr<const Model> model, const ThreadPool* pool,
-                       std::unique_ptr<Executor>* out, std::string* error);
+                       std::unique_ptr<Executor>* out, std::string* error,
+                       const XnnOptions& options = XnnOptions());
 
 }  // namespace wc::vision

@@ -41,7 +41,8 @@ RotatedRect LandmarksToRoi(const std::array<Eigen::Vector2d, 21>& image) {
 }
 
 bool HandLandmarker::Create(std::shared_ptr<const Model> model, const ThreadPool* pool,
-                            std::unique_ptr<HandLandmarker>* out, std::string* error) {
+                            std::unique_ptr<HandLandmarker>* out, std::string* error,
+                            const XnnOptions& options) {
   const auto& in = model->tensors[model->inputs.at(0)].shape;
   bool ok = model->inputs.size() == 1 && model->outputs.size() == 4 && in.size() == 4 &&
             in[1] == in[2] && in[3] == 3;
@@ -56,7 +57,8 @@ bool HandLandmarker::Create(std::shared_ptr<const Model> model, const ThreadPool
   std::unique_ptr<HandLandmarker> landmarker(new HandLandmarker());
   landmarker->size_ = in[1];
   landmarker->source_ = model->source;
-  if (!CreateXnnExecutor(std::move(model), pool, &landmarker->executor_, error)) return false;
+  if (!CreateXnnExecutor(std::move(model), pool, &landmarker->executor_, error, options))
+    return false;
   *out = std::move(landmarker);
   return true;
 }

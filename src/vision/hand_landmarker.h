@@ -36,9 +36,11 @@ RotatedRect LandmarksToRoi(const std::array<Eigen::Vector2d, 21>& image);
 
 class HandLandmarker {
  public:
-  // `model` must be a hand landmark model ([1,224,224,3] -> 63, 1, 1, 63).
+  // `model` must be a hand landmark model ([1,224,224,3] -> 63, 1, 1, 63);
+  // `options` may run it in int8.
   static bool Create(std::shared_ptr<const Model> model, const ThreadPool* pool,
-                     std::unique_ptr<HandLandmarker>* out, std::string* error);
+                     std::unique_ptr<HandLandmarker>* out, std::string* error,
+                     const XnnOptions& options = XnnOptions());
   bool Run(const cv::Mat& bgr, const RotatedRect& roi, HandLandmarks* out, std::string* error);
 
  private:

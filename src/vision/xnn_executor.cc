@@ -4,12 +4,15 @@
 #include <xnnpack.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstring>
 #include <deque>
 #include <map>
 #include <mutex>
 
 #include "vision/executor.h"
+#include "vision/int8.h"
 
 namespace wc::vision {
 
@@ -36,7 +39,13 @@ bool InitXnnpack(std::string* error) {
 
 class XnnExecutor : public Executor {
  public:
-  explicit XnnExecutor(std::shared_ptr<const Model> model) : Executor(std::move(model)) {}
+  XnnExecutor(std::shared_ptr<const Model> model, const XnnOptions& options)
+      : Executor(std::move(model)), options_(options) {
+    if (options_.profile) {
+      options_.keep_all_tensors = true;
+      op_ms_.assign(model_->ops.size(), 0.0);
+    }
+  }
   ~XnnExecutor() override {
     for (auto& step : steps_)
       if (step.runtime) xnn_delete_runtime(step.runtime);
@@ -48,6 +57,13 @@ class XnnExecutor : public Executor {
     return buffers_.at(model_->outputs.at(i)).data();
   }
   bool Invoke(std::string* error) override;
+  const std::vector<double>* op_ms() const override {
+    return options_.profile ? &op_ms_ : nullptr;
+  }
+  const float* tensor(int t) const override {
+    const auto it = buffers_.find(t);
+    return it == buffers_.end() ? nullptr : it->second.data();
+  }
 
  private:
   // A step runs either an XNNPACK runtime or a concatenation by copies.
@@ -57,14 +73,87 @@ class XnnExecutor : public Executor {
   };
   bool BuildSegment(const std::vector<const Op*>& ops, int segment, const ThreadPool* pool,
                     std::string* error);
+  bool RunStep(const Step& step, std::string* error);
   std::vector<size_t> XnnDims(int tensor) const;
+  // Whether `op` runs in int8: a (depthwise) convolution or an addition whose
+  // activations all have calibrated ranges, and constant weights.
+  bool Quantized(const Op& op) const;
+  const ActivationRange* Range(int tensor) const;
+  // Per-channel int8 weights and int32 biases of a quantised convolution:
+  // the filter and bias value ids, or false.
+  bool DefineInt8Weights(xnn_subgraph_t subgraph, const Op& op, uint32_t* filter,
+                         uint32_t* bias);
 
-  std::vector<Step> steps_;
+  XnnOptions options_;
+
+  std::vector<Step> steps_;  // with keep_all_tensors: one per op, in order
+  std::vector<double> op_ms_;
   std::map<int, std::vector<float>> buffers_;  // external tensors
   std::vector<int> producer_segment_;          // per tensor; -1 none, -2 concat
   std::vector<std::vector<int>> consumer_segments_;
   std::deque<std::vector<float>> zero_biases_;
+  // Quantised weights, biases and their per-channel scales, alive until the
+  // runtimes are created (XNNPACK packs them then).
+  std::deque<std::vector<int8_t>> int8_weights_;
+  std::deque<std::vector<int32_t>> int32_biases_;
+  std::deque<std::vector<float>> channel_scales_;
 };
+
+const ActivationRange* XnnExecutor::Range(int tensor) const {
+  if (!options_.int8) return nullptr;
+  const auto it = options_.int8->ranges.find(model_->tensors[tensor].name);
+  return it == options_.int8->ranges.end() ? nullptr : &it->second;
+}
+
+bool XnnExecutor::Quantized(const Op& op) const {
+  if (!options_.int8) return false;
+  if (op.type != OpType::kConv2D && op.type != OpType::kDepthwiseConv2D &&
+      op.type != OpType::kAdd)
+    return false;
+  if (!Range(op.outputs[0])) return false;
+  const bool conv = op.type != OpType::kAdd;
+  for (size_t i = 0; i < op.inputs.size(); ++i) {
+    const int t = op.inputs[i];
+    if (t < 0) continue;
+    const bool weight = conv && i > 0;  // filter or bias
+    if (weight != model_->tensors[t].is_constant || (!weight && !Range(t))) return false;
+  }
+  return true;
+}
+
+bool XnnExecutor::DefineInt8Weights(xnn_subgraph_t subgraph, const Op& op, uint32_t* filter,
+                                    uint32_t* bias) {
+  const Tensor& w = model_->tensors[op.inputs[1]];
+  const bool dw = op.type == OpType::kDepthwiseConv2D;
+  const size_t channels = static_cast<size_t>(dw ? w.shape[3] : w.shape[0]);
+  const size_t per_channel = w.data.size() / channels;
+  auto channel = [&](size_t i) { return dw ? i % channels : i / per_channel; };
+  std::vector<float>& scales = channel_scales_.emplace_back(channels, 0.0f);
+  for (size_t i = 0; i < w.data.size(); ++i)
+    scales[channel(i)] = std::max(scales[channel(i)], std::fabs(w.data[i]));
+  for (float& s : scales) s = s > 0 ? s / 127.0f : 1.0f;
+  std::vector<int8_t>& q = int8_weights_.emplace_back(w.data.size());
+  for (size_t i = 0; i < w.data.size(); ++i)
+    q[i] = static_cast<int8_t>(
+        std::clamp(std::lrint(w.data[i] / scales[channel(i)]), -127L, 127L));
+  const float input_scale = ParamsOf(*Range(op.inputs[0])).scale;
+  std::vector<float>& bias_scales = channel_scales_.emplace_back(channels);
+  std::vector<int32_t>& b = int32_biases_.emplace_back(channels, 0);
+  for (size_t c = 0; c < channels; ++c) {
+    bias_scales[c] = input_scale * scales[c];
+    if (op.inputs[2] >= 0)
+      b[c] = static_cast<int32_t>(
+          std::lrint(model_->tensors[op.inputs[2]].data[c] / bias_scales[c]));
+  }
+  const std::vector<size_t> dims(w.shape.begin(), w.shape.end());
+  const size_t bias_dims[1] = {channels};
+  return xnn_define_channelwise_quantized_tensor_value(
+             subgraph, xnn_datatype_qcint8, scales.data(), dims.size(), dw ? 3 : 0,
+             dims.data(), q.data(), XNN_INVALID_VALUE_ID, 0, filter) == xnn_status_success &&
+         xnn_define_channelwise_quantized_tensor_value(
+             subgraph, xnn_datatype_qcint32, bias_scales.data(), 1, 0, bias_dims, b.data(),
+             XNN_INVALID_VALUE_ID, 0, bias) == xnn_status_success;
+}
 
 // The dims XNNPACK sees for a tensor: its shape, except where the XNNPACK node
 // that writes it defines another layout of the same memory.
@@ -97,7 +186,7 @@ bool XnnExecutor::Build(const ThreadPool* pool, std::string* error) {
       op_segment.push_back(-2);
       continue;
     }
-    if (!open) segments.emplace_back();
+    if (!open || options_.keep_all_tensors) segments.emplace_back();
     open = true;
     segments.back().push_back(&op);
     op_segment.push_back(static_cast<int>(segments.size()) - 1);
@@ -111,7 +200,7 @@ bool XnnExecutor::Build(const ThreadPool* pool, std::string* error) {
   // External buffers: graph inputs and outputs, and tensors that leave or
   // enter a segment.
   auto external = [&](int t) {
-    bool ext = producer_segment_[t] < 0;
+    bool ext = producer_segment_[t] < 0 || options_.keep_all_tensors;
     for (int s : consumer_segments_[t]) ext = ext || s != producer_segment_[t];
     return ext;
   };
@@ -145,12 +234,15 @@ bool XnnExecutor::BuildSegment(const std::vector<const Op*>& ops, int segment,
     *error = model_->source + ": xnn_create_subgraph failed";
     return false;
   }
-  std::map<int, uint32_t> ids;
+  // Values by (tensor, int8?). A tensor's own value has the type of the op
+  // that writes it here (float for constants and this segment's inputs); an
+  // op that needs the other type gets a Convert of it. External buffers are
+  // always float.
+  std::map<std::pair<int, bool>, uint32_t> ids;
+  std::map<int, bool> own_int8;
   std::vector<xnn_external_value> externals;
   std::string failure;
-  auto value = [&](int t) -> uint32_t {
-    auto it = ids.find(t);
-    if (it != ids.end()) return it->second;
+  auto define = [&](int t, bool int8) -> uint32_t {
     const Tensor& tensor = model_->tensors[t];
     const std::vector<size_t> dims = XnnDims(t);
     uint32_t id = XNN_INVALID_VALUE_ID;
@@ -159,19 +251,41 @@ bool XnnExecutor::BuildSegment(const std::vector<const Op*>& ops, int segment,
     const void* data = nullptr;
     if (tensor.is_constant) {
       data = tensor.data.data();
-    } else if (buffers_.count(t)) {
+    } else if (!int8 && buffers_.count(t)) {
       external_id = static_cast<uint32_t>(t);
       flags = producer_segment_[t] == segment ? XNN_VALUE_FLAG_EXTERNAL_OUTPUT
                                               : XNN_VALUE_FLAG_EXTERNAL_INPUT;
       externals.push_back({external_id, buffers_[t].data()});
     }
-    if (xnn_define_tensor_value(subgraph, xnn_datatype_fp32, dims.size(), dims.data(), data,
-                                external_id, flags, &id) != xnn_status_success) {
-      failure = "cannot define tensor '" + tensor.name + "'";
-      return XNN_INVALID_VALUE_ID;
+    xnn_status status;
+    if (int8) {
+      const QuantParams q = ParamsOf(*Range(t));
+      status = xnn_define_quantized_tensor_value(subgraph, xnn_datatype_qint8, q.zero_point,
+                                                 q.scale, dims.size(), dims.data(), nullptr,
+                                                 XNN_INVALID_VALUE_ID, 0, &id);
+    } else {
+      status = xnn_define_tensor_value(subgraph, xnn_datatype_fp32, dims.size(), dims.data(),
+                                       data, external_id, flags, &id);
     }
-    ids[t] = id;
+    if (status != xnn_status_success && failure.empty())
+      failure = "cannot define tensor '" + tensor.name + "'";
+    ids[{t, int8}] = id;
     return id;
+  };
+  auto convert = [&](uint32_t from, uint32_t to) {
+    if (xnn_define_convert(subgraph, from, to, 0) != xnn_status_success && failure.empty())
+      failure = "cannot convert between float and int8";
+  };
+  auto value = [&](int t, bool int8 = false) -> uint32_t {
+    const auto it = ids.find({t, int8});
+    if (it != ids.end()) return it->second;
+    const bool own = own_int8.count(t) && own_int8[t];
+    if (!ids.count({t, own})) define(t, own);
+    if (own == int8) return ids[{t, own}];
+    const uint32_t from = ids[{t, own}];
+    const uint32_t to = define(t, int8);
+    convert(from, to);
+    return to;
   };
   auto static_1d = [&](const std::vector<float>& values) {
     uint32_t id = XNN_INVALID_VALUE_ID;
@@ -182,21 +296,27 @@ bool XnnExecutor::BuildSegment(const std::vector<const Op*>& ops, int segment,
   };
   for (const Op* op : ops) {
     xnn_status status = xnn_status_success;
-    const uint32_t y = value(op->outputs[0]);
+    const bool int8 = Quantized(*op);
+    own_int8[op->outputs[0]] = int8;
+    const uint32_t y = define(op->outputs[0], int8);
     const float lo = op->clamp.min, hi = op->clamp.max;
     switch (op->type) {
       case OpType::kConv2D:
       case OpType::kDepthwiseConv2D: {
         const Tensor& w = model_->tensors[op->inputs[1]];
         const int channels_out = op->type == OpType::kConv2D ? w.shape[0] : w.shape[3];
-        uint32_t bias;
-        if (op->inputs[2] >= 0) {
+        uint32_t bias, f;
+        if (int8) {
+          if (!DefineInt8Weights(subgraph, *op, &f, &bias) && failure.empty())
+            failure = "cannot define int8 weights";
+        } else if (op->inputs[2] >= 0) {
           bias = value(op->inputs[2]);
         } else {
           zero_biases_.emplace_back(static_cast<size_t>(channels_out), 0.0f);
           bias = static_1d(zero_biases_.back());
         }
-        const uint32_t x = value(op->inputs[0]), f = value(op->inputs[1]);
+        if (!int8) f = value(op->inputs[1]);
+        const uint32_t x = value(op->inputs[0], int8);
         const int channels_in = model_->tensors[op->inputs[0]].shape[3];
         if (op->type == OpType::kConv2D) {
           status = xnn_define_convolution_2d(
@@ -219,8 +339,8 @@ bool XnnExecutor::BuildSegment(const std::vector<const Op*>& ops, int segment,
         break;
       }
       case OpType::kAdd:
-        status = xnn_define_add2(subgraph, lo, hi, value(op->inputs[0]), value(op->inputs[1]), y,
-                                 0);
+        status = xnn_define_add2(subgraph, lo, hi, value(op->inputs[0], int8),
+                                 value(op->inputs[1], int8), y, 0);
         break;
       case OpType::kPRelu: {
         const Tensor& alpha = model_->tensors[op->inputs[1]];
@@ -267,6 +387,8 @@ bool XnnExecutor::BuildSegment(const std::vector<const Op*>& ops, int segment,
         status = xnn_status_invalid_parameter;
         break;
     }
+    // An int8 result leaving the segment goes out as float.
+    if (int8 && buffers_.count(op->outputs[0])) convert(y, define(op->outputs[0], false));
     if (!failure.empty() || status != xnn_status_success) {
       *error = model_->source + ": XNNPACK rejected " + OpTypeName(op->type) + " writing '" +
                model_->tensors[op->outputs[0]].name + "'" +
@@ -294,30 +416,38 @@ bool XnnExecutor::BuildSegment(const std::vector<const Op*>& ops, int segment,
 }
 
 bool XnnExecutor::Invoke(std::string* error) {
-  for (const Step& step : steps_) {
-    if (step.runtime) {
-      if (xnn_invoke_runtime(step.runtime) != xnn_status_success) {
-        *error = model_->source + ": xnn_invoke_runtime failed";
-        return false;
-      }
-      continue;
-    }
-    // Concatenation: rows of prod(shape[:axis]) outer blocks.
-    const Op& op = *step.concat;
-    const Tensor& out = model_->tensors[op.outputs[0]];
-    size_t outer = 1;
-    for (int d = 0; d < op.axis; ++d) outer *= static_cast<size_t>(out.shape[d]);
-    const size_t out_row = out.NumElements() / outer;
-    float* dst = buffers_.at(op.outputs[0]).data();
-    size_t offset = 0;
-    for (int t : op.inputs) {
-      const size_t row = model_->tensors[t].NumElements() / outer;
-      const float* src = model_->tensors[t].is_constant ? model_->tensors[t].data.data()
-                                                        : buffers_.at(t).data();
-      for (size_t o = 0; o < outer; ++o)
-        std::memcpy(dst + o * out_row + offset, src + o * row, row * sizeof(float));
-      offset += row;
-    }
+  for (size_t i = 0; i < steps_.size(); ++i) {
+    const Step& step = steps_[i];
+    const auto start = std::chrono::steady_clock::now();
+    if (!RunStep(step, error)) return false;
+    if (options_.profile)
+      op_ms_[i] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
+                                                             start).count();
+  }
+  return true;
+}
+
+bool XnnExecutor::RunStep(const Step& step, std::string* error) {
+  if (step.runtime) {
+    if (xnn_invoke_runtime(step.runtime) == xnn_status_success) return true;
+    *error = model_->source + ": xnn_invoke_runtime failed";
+    return false;
+  }
+  // Concatenation: rows of prod(shape[:axis]) outer blocks.
+  const Op& op = *step.concat;
+  const Tensor& out = model_->tensors[op.outputs[0]];
+  size_t outer = 1;
+  for (int d = 0; d < op.axis; ++d) outer *= static_cast<size_t>(out.shape[d]);
+  const size_t out_row = out.NumElements() / outer;
+  float* dst = buffers_.at(op.outputs[0]).data();
+  size_t offset = 0;
+  for (int t : op.inputs) {
+    const size_t row = model_->tensors[t].NumElements() / outer;
+    const float* src = model_->tensors[t].is_constant ? model_->tensors[t].data.data()
+                                                      : buffers_.at(t).data();
+    for (size_t o = 0; o < outer; ++o)
+      std::memcpy(dst + o * out_row + offset, src + o * row, row * sizeof(float));
+    offset += row;
   }
   return true;
 }
@@ -325,8 +455,15 @@ bool XnnExecutor::Invoke(std::string* error) {
 }  // namespace
 
 bool CreateXnnExecutor(std::shared_ptr<const Model> model, const ThreadPool* pool,
-                       std::unique_ptr<Executor>* out, std::string* error) {
-  auto executor = std::make_unique<XnnExecutor>(std::move(model));
+                       std::unique_ptr<Executor>* out, std::string* error,
+                       const XnnOptions& options) {
+  if (options.int8 && options.int8->model_sha256 != model->sha256) {
+    *error = model->source + ": the int8 calibration is for another model (sha256 " +
+             options.int8->model_sha256.substr(0, 12) + "..., this one " +
+             model->sha256.substr(0, 12) + "...)";
+    return false;
+  }
+  auto executor = std::make_unique<XnnExecutor>(std::move(model), options);
   if (!executor->Build(pool, error)) return false;
   *out = std::move(executor);
   return true;

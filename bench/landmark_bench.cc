@@ -1,0 +1,182 @@
+// wristcompass-landmark-bench: what the cheaper hand landmark models cost in
+// accuracy and give in speed, on real video. Every crop float32 tracking (full
+// models) feeds the landmark model goes through the full float32 model (the
+// reference) and each candidate, one after the other, one thread:
+//   lite   the lite model, float32;
+//   int8   the full model in int8 with the ranges of --int8 RANGES.json.
+// --calibrate RANGES.json VIDEO... writes those ranges from the videos'
+// crops instead (use other videos than the measured ones). --profile first
+// prints where each model's time goes, per op type, one thread.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench_cpu.h"
+#include "data/atomic_file.h"
+#include "vision/int8.h"
+#include "vision/landmark_agreement.h"
+#include "vision/model_files.h"
+
+namespace {
+
+using wc::vision::HandLandmarker;
+
+int Fail(const std::string& message) {
+  std::fprintf(stderr, "wristcompass-landmark-bench: error: %s\n", message.c_str());
+  return 1;
+}
+
+std::shared_ptr<wc::vision::Model> Load(const std::string& name, std::string* error) {
+  auto model = std::make_shared<wc::vision::Model>();
+  if (!wc::vision::LoadTfliteModel(wc::vision::ModelFilePath(name), model.get(), error))
+    return nullptr;
+  return model;
+}
+
+bool ReadCalibration(const std::string& path, wc::vision::Int8Calibration* out,
+                     std::string* error) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in) return (*error = path + ": cannot open", false);
+  return out->FromJson(text.str(), path, error);
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+// Where a model's time goes, one thread: per op type, the mean wall ms per
+// run of an op-by-op executor and its share; beside it, the median of the
+// same model run as one graph (the two alternate, 30 runs each).
+bool Profile(std::shared_ptr<const wc::vision::Model> model,
+             const wc::vision::XnnOptions& options, const char* label, std::string* error) {
+  std::unique_ptr<wc::vision::Executor> graph, by_op;
+  wc::vision::XnnOptions profile = options;
+  profile.profile = true;
+  if (!wc::vision::CreateXnnExecutor(model, nullptr, &graph, error, options) ||
+      !wc::vision::CreateXnnExecutor(model, nullptr, &by_op, error, profile))
+    return false;
+  constexpr int kRuns = 30;
+  std::vector<double> graph_ms, by_op_ms;
+  for (int i = 0; i < kRuns; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!graph->Invoke(error)) return false;
+    const auto t1 = std::chrono::steady_clock::now();
+    if (!by_op->Invoke(error)) return false;
+    const auto t2 = std::chrono::steady_clock::now();
+    graph_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    by_op_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+  }
+  std::map<std::string, std::pair<int, double>> by_type;
+  double total = 0;
+  for (size_t i = 0; i < model->ops.size(); ++i) {
+    auto& row = by_type[wc::vision::OpTypeName(model->ops[i].type)];
+    ++row.first;
+    row.second += (*by_op->op_ms())[i] / kRuns;
+    total += (*by_op->op_ms())[i] / kRuns;
+  }
+  std::printf("\n%s %s: %.2f ms as one graph, %.2f ms op by op (medians); op by op, per type:\n",
+              model->source.c_str(), label, Median(graph_ms), Median(by_op_ms));
+  for (const auto& [type, row] : by_type)
+    std::printf("  %-20s %4d ops %8.3f ms %5.1f%%\n", type.c_str(), row.first, row.second,
+                100 * row.second / total);
+  return true;
+}
+
+void PrintRow(const char* name, const wc::vision::LandmarkAgreement& a) {
+  std::printf("%-6s %6lld %8.3f %8.3f %8.2f %9.2f %8.2f %9lld %10lld %9.2f %9.2f   x%.2f\n", name,
+              static_cast<long long>(a.crops), a.median_px, a.p95_px, a.max_px,
+              a.world_median_mm, a.world_p95_mm, static_cast<long long>(a.presence_flips),
+              static_cast<long long>(a.handedness_flips), a.reference_ms, a.candidate_ms,
+              a.reference_ms / a.candidate_ms);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string calibrate_out, int8_ranges;
+  std::vector<std::string> videos;
+  bool profile = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--calibrate" && i + 1 < argc) calibrate_out = argv[++i];
+    else if (a == "--int8" && i + 1 < argc) int8_ranges = argv[++i];
+    else if (a == "--profile") profile = true;
+    else if (!a.empty() && a[0] != '-') videos.push_back(a);
+    else videos.clear(), i = argc;
+  }
+  const bool calibrating = !calibrate_out.empty();
+  if ((videos.empty() && !profile) || (calibrating && (!int8_ranges.empty() || profile))) {
+    std::fprintf(stderr,
+                 "usage: wristcompass-landmark-bench [--profile] [--int8 RANGES.json] [VIDEO...]\n"
+                 "       wristcompass-landmark-bench --calibrate RANGES.json VIDEO...\n");
+    return 2;
+  }
+  std::string error;
+  wc::HandTrackerOptions tracking;
+  tracking.threads = 1;
+  const auto full = Load("hand_landmark_full", &error);
+  if (!full) return Fail(error);
+  if (calibrating) {
+    wc::vision::Int8Calibration calibration;
+    if (!wc::vision::CalibrateLandmarkInt8(videos, tracking, full, &calibration, &error) ||
+        !wc::WriteFileAtomic(calibrate_out, calibration.ToJson(), &error))
+      return Fail(error);
+    std::fprintf(stderr, "landmark-bench: ranges of %zu tensors from %lld crops -> %s\n",
+                 calibration.ranges.size(), static_cast<long long>(calibration.samples),
+                 calibrate_out.c_str());
+    return 0;
+  }
+  const auto lite = Load("hand_landmark_lite", &error);
+  if (!lite) return Fail(error);
+  wc::vision::Int8Calibration calibration;
+  if (!int8_ranges.empty() && !ReadCalibration(int8_ranges, &calibration, &error))
+    return Fail(error);
+  wc::vision::XnnOptions int8;
+  int8.int8 = &calibration;
+  std::unique_ptr<HandLandmarker> reference, candidates[2];
+  if (!HandLandmarker::Create(full, nullptr, &reference, &error) ||
+      !HandLandmarker::Create(lite, nullptr, &candidates[0], &error) ||
+      (!int8_ranges.empty() &&
+       !HandLandmarker::Create(full, nullptr, &candidates[1], &error, int8)))
+    return Fail(error);
+  std::printf("CPU: %s\n", wc::bench::CpuAndBuild().c_str());
+  if (profile) {
+    const auto palm_full = Load("palm_detection_full", &error);
+    const auto palm_lite = Load("palm_detection_lite", &error);
+    if (!palm_full || !palm_lite || !Profile(palm_full, {}, "float32", &error) ||
+        !Profile(palm_lite, {}, "float32", &error) || !Profile(full, {}, "float32", &error) ||
+        !Profile(lite, {}, "float32", &error) ||
+        (!int8_ranges.empty() && !Profile(full, int8, "int8", &error)))
+      return Fail(error);
+    std::printf("\n");
+  }
+  if (videos.empty()) return 0;
+  std::printf("against the full float32 model on the tracked crops of %zu videos, one thread; "
+              "px and mm: per crop, the mean over 21 landmarks\n",
+              videos.size());
+  std::printf("%-6s %6s %8s %8s %8s %9s %8s %9s %10s %9s %9s\n", "model", "crops", "med px",
+              "p95 px", "max px", "med mm", "p95 mm", "presence", "handedness", "full ms",
+              "this ms");
+  const char* names[2] = {"lite", "int8"};
+  for (int c = 0; c < 2; ++c) {
+    if (!candidates[c]) continue;
+    wc::vision::LandmarkAgreement a;
+    if (!wc::vision::CompareLandmarkers(videos, tracking, reference.get(), candidates[c].get(),
+                                        &a, &error))
+      return Fail(error);
+    PrintRow(names[c], a);
+    std::fflush(stdout);
+  }
+  std::printf("(presence, handedness: crops whose decision at 0.5 differs from the full "
+              "model's)\n");
+  return 0;
+}

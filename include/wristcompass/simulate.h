@@ -22,6 +22,28 @@ namespace wc {
 
 enum class CameraMount { kHelmet, kChest };
 
+// Domain randomisation (`simulate --preset random`, SimParams::randomise):
+// every setting of the simulator that is a guess about the world, drawn per
+// subject from these ranges, uniformly ([lo, hi]) unless said. Written once,
+// here; wide enough to hold both presets and more. A subject's anthropometry,
+// head gain and lag, neck limits and hand size are drawn as in every preset.
+struct SimRanges {
+  double chest_prob = 0.4;                         // else a helmet (head) camera
+  double head_motion_scale[2] = {0.5, 1.6};
+  double glance_scale[2] = {0.3, 2.5};
+  double kitchen_prob = 0.5;                       // else a table
+  double body_turns_per_minute[2] = {0.0, 3.0};    // kitchens only
+  double body_turn_deg[2] = {15.0, 60.0};
+  double detect_prob[2] = {0.80, 0.999};
+  double dropout_burst_frames[2] = {2.0, 30.0};
+  double pixel_sigma[2] = {1.5, 6.0};
+  double depth_sigma_rel[2] = {0.02, 0.10};
+  double outlier_rate[2] = {0.0, 0.02};
+  double swap_rate[2] = {0.0, 0.005};
+  std::vector<double> fps = {24, 30, 60};          // one of, equally likely
+  double horizontal_fov_deg[2] = {60.0, 120.0};    // sets focal_px at 1280x720
+};
+
 struct SimParams {
   int subjects = 17;
   // Activity names (see SimActivityNames()); empty means the taco preset's 15.
@@ -58,6 +80,13 @@ struct SimParams {
   double glance_scale = 1.0;
   // Only joint 0 of each hand is output (joints 1..20 are NaN).
   bool wrists_only = false;
+  // Each subject gets its own world drawn from `ranges` (mount, head motion,
+  // glances, work place and turns, detector, frame rate, field of view),
+  // overriding those fields above; `videos` (0: 6 per subject) are
+  // dealt round the subjects, activities from all of SimActivityNames() when
+  // `activities` is empty.
+  bool randomise = false;
+  SimRanges ranges;
   // Ids: subject = subject_prefix + two digits ("S01"); video =
   // video_prefix + subject + "_" + two-digit count within the subject.
   std::string subject_prefix = "S";
@@ -75,7 +104,8 @@ struct SimParams {
 // min/max_seconds). Both are calibrated so that the constant-rotation baseline
 // (median geodesic distance to each video's L1-median rotation, pooled over
 // frames) is near the real datasets': taco 21.2 deg, epic 18.5 deg.
-// False for an unknown name.
+// "random": 17 subjects, 6 videos of 3-8 s each, every world setting drawn
+// per subject (SimParams::randomise, SimRanges). False for an unknown name.
 bool SimPreset(const std::string& name, SimParams* params);
 std::vector<std::string> SimPresetNames();
 // All activity primitives the simulator knows (at least 12), and whether each

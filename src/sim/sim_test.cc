@@ -187,6 +187,40 @@ TEST(Simulate, EpicPresetShapeAndLabels) {
   EXPECT_LT(shared, static_cast<int>(p.activities.size()) / 2);
 }
 
+// --preset random: each subject in its own world, drawn from SimRanges, the
+// same for a seed; ids numbered as one set; bad ranges refused.
+TEST(Simulate, RandomPresetDrawsAWorldPerSubject) {
+  SimParams p = Preset("random");
+  EXPECT_TRUE(p.randomise);
+  p.subjects = 6;
+  Dataset d, again;
+  std::string err;
+  ASSERT_TRUE(Simulate(p, 4, &d, &err)) << err;
+  ASSERT_TRUE(Simulate(p, 4, &again, &err)) << err;
+  ASSERT_TRUE(d.IsValid(&err)) << err;
+  ASSERT_EQ(d.sequences.size(), 36u);  // 6 videos per subject
+  std::set<std::string> subjects, videos;
+  std::set<double> frame_steps;
+  for (const Sequence& s : d.sequences) {
+    subjects.insert(s.subject);
+    videos.insert(s.video);
+    frame_steps.insert(std::round(1000 * (s.frames[1].time - s.frames[0].time)) / 1000);
+    const double seconds = s.frames.size() * (s.frames[1].time - s.frames[0].time);
+    EXPECT_GE(seconds, 2.9);
+    EXPECT_LE(seconds, 8.1);
+  }
+  EXPECT_EQ(subjects, (std::set<std::string>{"R01", "R02", "R03", "R04", "R05", "R06"}));
+  EXPECT_EQ(videos.size(), 36u);
+  EXPECT_GE(frame_steps.size(), 2u) << "frame rates drawn from {24, 30, 60}";
+  for (size_t v = 0; v < d.sequences.size(); ++v)
+    EXPECT_EQ(d.sequences[v].frames.size(), again.sequences[v].frames.size());
+  p.ranges.head_motion_scale[0] = 2;
+  p.ranges.head_motion_scale[1] = 1;
+  EXPECT_FALSE(p.IsValid(&err));
+  EXPECT_NE(err.find("ranges: every [lo, hi] must have lo <= hi"), std::string::npos) << err;
+  EXPECT_FALSE(Simulate(p, 4, &d, &err));
+}
+
 TEST(Simulate, ActivityCatalogue) {
   const std::vector<std::string> names = SimActivityNames();
   EXPECT_GE(names.size(), 12u);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "sim/detector.h"
 #include "sim/simulator.h"
@@ -33,6 +34,27 @@ std::string TwoDigits(int i) {
 }
 
 bool InUnit(double x) { return x >= 0.0 && x <= 1.0; }
+
+// SimRanges: each [lo, hi] ordered and inside what SimParams accepts.
+bool RangesValid(const SimRanges& r, std::string* error) {
+  const auto fail = [&](const std::string& m) { return (error && (*error = m, true), false); };
+  const auto ordered = [](const double (&v)[2], double lo, double hi) {
+    return v[0] <= v[1] && v[0] >= lo && v[1] <= hi;
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  if (!InUnit(r.chest_prob) || !InUnit(r.kitchen_prob))
+    return fail("ranges: chest_prob and kitchen_prob must be in [0, 1]");
+  if (!ordered(r.head_motion_scale, 0, inf) || !ordered(r.glance_scale, 0, inf) ||
+      !ordered(r.body_turns_per_minute, 0, inf) || !ordered(r.body_turn_deg, 0, inf) ||
+      !ordered(r.detect_prob, 0, 1) || !ordered(r.dropout_burst_frames, 1, inf) ||
+      !ordered(r.pixel_sigma, 0, inf) || !ordered(r.depth_sigma_rel, 0, inf) ||
+      !ordered(r.outlier_rate, 0, 1) || !ordered(r.swap_rate, 0, 1) ||
+      !ordered(r.horizontal_fov_deg, 1, 179))
+    return fail("ranges: every [lo, hi] must have lo <= hi, within the parameter's own range");
+  for (double fps : r.fps)
+    if (!(fps > 0 && fps <= 1000)) return fail("ranges: every fps must be in (0, 1000]");
+  return true;
+}
 
 }  // namespace
 
@@ -73,10 +95,10 @@ bool SimParams::IsValid(std::string* error) const {
       !(p.body_turns_per_minute >= 0) || !(p.body_turn_deg >= 0)) {
     return fail("head_motion_scale, glance_scale and body turns must be >= 0");
   }
-  return true;
+  return !p.randomise || RangesValid(p.ranges, error);
 }
 
-std::vector<std::string> SimPresetNames() { return {"taco", "epic"}; }
+std::vector<std::string> SimPresetNames() { return {"taco", "epic", "random"}; }
 
 bool SimPreset(const std::string& name, SimParams* p) {
   if (name == "taco") {
@@ -95,6 +117,16 @@ bool SimPreset(const std::string& name, SimParams* p) {
     p->outlier_rate = 0.003;
     p->swap_rate = 0.0005;
     p->subject_prefix = "S";
+    return true;
+  }
+  if (name == "random") {
+    *p = SimParams();
+    p->subjects = 17;
+    p->videos = 0;  // 6 per subject
+    p->randomise = true;
+    p->min_seconds = 3;
+    p->max_seconds = 8;
+    p->subject_prefix = "R";
     return true;
   }
   if (name == "epic") {
@@ -210,7 +242,68 @@ std::vector<TruthFrame> SimulateTruth(const SimParams& p, const SimPlan& plan,
 
 }  // namespace sim
 
+namespace {
+
+// One subject's world drawn from the ranges (SimParams::randomise).
+SimParams DrawWorld(const SimParams& base, sim::Rng* rng) {
+  const SimRanges& r = base.ranges;
+  const auto draw = [&](const double (&range)[2]) { return rng->Uniform(range[0], range[1]); };
+  SimParams p = base;
+  p.randomise = false;
+  p.subjects = 1;
+  p.mount = rng->Bernoulli(r.chest_prob) ? CameraMount::kChest : CameraMount::kHelmet;
+  p.head_motion_scale = draw(r.head_motion_scale);
+  p.glance_scale = draw(r.glance_scale);
+  p.kitchen = rng->Bernoulli(r.kitchen_prob);
+  p.body_turns_per_minute = p.kitchen ? draw(r.body_turns_per_minute) : 0.0;
+  p.body_turn_deg = p.kitchen ? draw(r.body_turn_deg) : 0.0;
+  p.detect_prob = draw(r.detect_prob);
+  p.dropout_burst_frames = draw(r.dropout_burst_frames);
+  p.pixel_sigma = draw(r.pixel_sigma);
+  p.depth_sigma_rel = draw(r.depth_sigma_rel);
+  p.outlier_rate = draw(r.outlier_rate);
+  p.swap_rate = draw(r.swap_rate);
+  p.fps = r.fps.empty() ? base.fps : r.fps[rng->Index(static_cast<int>(r.fps.size()))];
+  p.image_width = 1280;
+  p.image_height = 720;
+  p.focal_px = 640.0 / std::tan(DegToRad(draw(r.horizontal_fov_deg)) / 2);
+  if (p.activities.empty()) p.activities = SimActivityNames();
+  return p;
+}
+
+// Each subject simulated in its own drawn world; ids renumbered as one set.
+bool SimulateRandomised(const SimParams& params, uint64_t seed, Dataset* out,
+                        std::string* error) {
+  const int per_subject = params.videos == 0 ? 6 : 0;
+  Dataset data;
+  data.wrists_only = params.wrists_only;
+  for (int i = 0; i < params.subjects; ++i) {
+    sim::Rng rng(sim::MixSeed(seed, 0x300000 + i));
+    SimParams p = DrawWorld(params, &rng);
+    p.videos = per_subject ? per_subject
+                           : params.videos / params.subjects + (i < params.videos % params.subjects);
+    if (p.videos == 0) continue;
+    Dataset one;
+    if (!Simulate(p, sim::MixSeed(seed, 0x400000 + i), &one, error)) return false;
+    const std::string subject = params.subject_prefix + TwoDigits(i + 1);
+    int count = 0;
+    for (Sequence& seq : one.sequences) {
+      seq.subject = subject;
+      seq.video = params.video_prefix + subject + "_" + TwoDigits(++count);
+      data.sequences.push_back(std::move(seq));
+    }
+  }
+  *out = std::move(data);
+  return true;
+}
+
+}  // namespace
+
 bool Simulate(const SimParams& params, uint64_t seed, Dataset* out, std::string* error) {
+  if (params.randomise) {
+    if (!params.IsValid(error)) return false;
+    return SimulateRandomised(params, seed, out, error);
+  }
   sim::SimPlan plan;
   if (!sim::PlanSimulation(params, seed, &plan, error)) return false;
   Dataset data;

@@ -18,7 +18,8 @@ struct Opts {
 std::function<int()> Setup(CLI::App* app) {
   auto o = std::make_shared<Opts>();
   app->description("Simulate egocentric manipulation videos (wrist tracks + ground truth)");
-  app->add_option("--preset", o->preset, "taco | epic")->capture_default_str();
+  app->add_option("--preset", o->preset, "taco | epic | random (each subject in its own world)")
+      ->capture_default_str();
   app->add_option("--seed", o->seed, "random seed")->capture_default_str();
   app->add_option("-o,--output", o->out, "output sequence CSV")->required();
   app->add_option("--min-seconds", o->min_s, "shortest video (default: the preset's)");

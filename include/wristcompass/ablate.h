@@ -86,4 +86,37 @@ bool RunAblation(const Dataset& train, const Dataset* test,
 std::string AblationText(const AblationReport& report);
 std::string AblationJson(const AblationReport& report);
 
+// The transfer protocol (`ablate --transfer`): leave one factor out. Each row
+// trains on a simulated regime and tests zero-shot on new subjects in a regime
+// that differs in one factor (or, last, in the whole world: the taco preset
+// against the epic one), beside a model trained on the randomised preset
+// (`simulate --preset random`) tested on the same videos. Everything is
+// simulated from `seed`; nothing is read.
+struct TransferParams {
+  uint64_t seed = 1;
+  TrainParams train = DefaultTrainParams();
+  ModelConfig config = DefaultModelConfig();
+  int jobs = 0;          // trainings in parallel (0 = cores), 1 thread each
+  bool progress = true;
+  bool IsValid(std::string* error) const;  // the training parameters, jobs >= 0
+};
+
+struct TransferRow {
+  std::string factor, trained_on, tested_on;
+  int videos = 0, frames = 0;
+  double constant_deg = 0;  // the constant baseline on the test frames
+  double regime_deg = 0;    // trained on `trained_on`
+  double random_deg = 0;    // trained on the randomised preset
+};
+
+struct TransferReport {
+  std::vector<TransferRow> rows;
+  int trainings = 0;
+  double seconds = 0;
+};
+
+bool RunTransfer(const TransferParams& params, TransferReport* report, std::string* error);
+std::string TransferText(const TransferReport& report);
+std::string TransferJson(const TransferReport& report);
+
 }  // namespace wc

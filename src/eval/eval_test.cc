@@ -196,3 +196,33 @@ TEST(AblationParams, IsValidNamesTheFlagAndRunAblationRefusesIt) {
   EXPECT_FALSE(wc::RunAblation(data, nullptr, p, &report, &error));
   EXPECT_EQ(error, "--epochs must be at least 1, got 0");
 }
+
+// The transfer protocol end to end on short trainings: one row per factor, each
+// on new test subjects, and a model that learned something on the unshifted
+// regime (the "none" row). Its figures with full training are in the README.
+TEST(Transfer, OneRowPerFactorOnNewSubjects) {
+  wc::TransferParams p;
+  p.train.max_epochs = 1;
+  p.train.patience = 1;
+  p.progress = false;
+  wc::TransferReport report;
+  std::string error;
+  ASSERT_TRUE(wc::RunTransfer(p, &report, &error)) << error;
+  EXPECT_EQ(report.trainings, 3);  // taco, head motion x0.6, the random preset
+  ASSERT_EQ(report.rows.size(), 9u);
+  EXPECT_EQ(report.rows[0].factor, "none (new subjects)");
+  EXPECT_EQ(report.rows.back().factor, "whole world");
+  for (const wc::TransferRow& r : report.rows) {
+    EXPECT_GT(r.frames, 1000) << r.factor;
+    EXPECT_GT(r.constant_deg, 1.0) << r.factor;
+    EXPECT_GT(r.regime_deg, 0.0) << r.factor;
+    EXPECT_GT(r.random_deg, 0.0) << r.factor;
+  }
+  EXPECT_LT(report.rows[0].regime_deg, 0.8 * report.rows[0].constant_deg);
+  const std::string json = wc::TransferJson(report);
+  EXPECT_NE(json.find("\"random_deg\""), std::string::npos);
+  EXPECT_NE(wc::TransferText(report).find("whole world"), std::string::npos);
+  p.jobs = -1;
+  EXPECT_FALSE(wc::RunTransfer(p, &report, &error));
+  EXPECT_EQ(error, "--jobs must not be negative");
+}

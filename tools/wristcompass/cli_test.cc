@@ -213,6 +213,9 @@ TEST(Cli, OptionsThatCannotApplyAreRefused) {
       {"extract " + d + " --no-tracking --palm-every 3 -o " + d + "/x.csv",
        "--palm-every needs tracking"},
       {"run " + d + " --palm-every 0 -o " + d + "/x.csv", "--palm-every must be in [1, 1000]"},
+      {"ablate --transfer " + d + "/s.csv", "data cannot apply with --transfer"},
+      {"ablate --transfer --folds 3", "--folds cannot apply with --transfer"},
+      {"ablate --folds 3", "give a training sequence CSV, or --transfer"},
   };
   for (const auto& c : cases) {
     const CliRun r = Exec(c.args);

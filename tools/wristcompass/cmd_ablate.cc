@@ -14,13 +14,36 @@ struct Opts {
   uint64_t seed = 0;
   std::vector<int> windows = {32, 16, 12};
   std::vector<std::string> outputs;
-  bool no_paper = false;
+  bool no_paper = false, transfer = false;
 };
+
+// `ablate --transfer`: the leave-one-factor-out table on simulated regimes.
+int Transfer(const Opts& o, const CLI::App* app) {
+  for (const char* flag : {"data", "--test", "--extra-train", "--init", "--outputs", "--seeds",
+                           "--folds", "--windows", "--no-paper-protocol"})
+    if (app->count(flag) > 0)
+      return Fail("ablate", std::string(flag) + " cannot apply with --transfer, which simulates "
+                                                "its own regimes");
+  TransferParams p;
+  p.seed = o.seed;
+  p.jobs = o.jobs;
+  if (app->count("--epochs") > 0) p.train.max_epochs = o.epochs;
+  if (app->count("--patience") > 0) p.train.patience = o.patience;
+  std::string err;
+  TransferReport r;
+  if (!RunTransfer(p, &r, &err)) return Fail("ablate", err);
+  std::fputs(TransferText(r).c_str(), stdout);
+  if (!o.json.empty() && !WriteFileAtomic(o.json, TransferJson(r), &err)) return Fail("ablate", err);
+  return 0;
+}
 
 std::function<int()> Setup(CLI::App* app) {
   auto o = std::make_shared<Opts>();
   app->description("Reproduce the paper's ablation (Table 1, supplement A) on a dataset");
-  app->add_option("data", o->data, "training sequence CSV")->required();
+  app->add_option("data", o->data, "training sequence CSV (not with --transfer)");
+  app->add_flag("--transfer", o->transfer,
+                "the transfer protocol instead: train on one simulated regime, test on one that "
+                "differs in one factor, beside a model trained on --preset random");
   app->add_option("--test", o->test, "also evaluate zero-shot on this sequence CSV");
   app->add_option("--extra-train", o->extra,
                   "sequence CSV added to every held-out-subject and zero-shot training set, never "
@@ -43,6 +66,8 @@ std::function<int()> Setup(CLI::App* app) {
   app->add_flag("--no-paper-protocol", o->no_paper, "skip the frame-level 80/20 protocol");
   app->add_option("--json", o->json, "write the tables as JSON");
   return [o, app]() {
+    if (o->transfer) return Transfer(*o, app);
+    if (o->data.empty()) return Fail("ablate", "give a training sequence CSV, or --transfer");
     std::string err;
     AblationParams p = DefaultAblationParams();
     p.seeds = o->seeds;

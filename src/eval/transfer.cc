@@ -1,0 +1,239 @@
+// The transfer protocol of ablate.h: leave one factor out, and the randomised
+// preset on every shifted regime.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "wristcompass/ablate.h"
+#include "wristcompass/eval.h"
+#include "wristcompass/simulate.h"
+
+namespace wc {
+namespace {
+
+// A regime: the taco preset with one change (new subjects through the seed).
+struct Regime {
+  std::string name;
+  std::function<void(SimParams*)> change;
+};
+
+SimParams TestSize(SimParams p) {  // 8 new subjects, 3 videos each, 4-8 s
+  p.subjects = 8;
+  p.videos = 24;
+  p.min_seconds = 4;
+  p.max_seconds = 8;
+  return p;
+}
+
+struct Factor {
+  std::string factor;
+  Regime train, test;
+};
+
+std::vector<Factor> Factors() {
+  const auto same = [](SimParams*) {};
+  const Regime taco{"taco (helmet, table, 30 fps)", same};
+  return {
+      {"none (new subjects)", taco, {"taco", same}},
+      {"camera mount", taco, {"chest camera", [](SimParams* p) { p->mount = CameraMount::kChest; }}},
+      {"head motion", {"head motion x0.6", [](SimParams* p) { p->head_motion_scale = 0.6; }},
+       {"head motion x1.5", [](SimParams* p) { p->head_motion_scale = 1.5; }}},
+      {"glances", taco, {"glances x2.5", [](SimParams* p) { p->glance_scale = 2.5; }}},
+      {"work place", taco,
+       {"kitchen, 2 turns/min", [](SimParams* p) {
+          p->kitchen = true;
+          p->body_turns_per_minute = 2;
+          p->body_turn_deg = 36;
+        }}},
+      {"detector", taco,
+       {"epic's detector noise", [](SimParams* p) {
+          SimParams epic;
+          SimPreset("epic", &epic);
+          p->detect_prob = epic.detect_prob;
+          p->dropout_burst_frames = epic.dropout_burst_frames;
+          p->pixel_sigma = epic.pixel_sigma;
+          p->depth_sigma_rel = epic.depth_sigma_rel;
+          p->outlier_rate = epic.outlier_rate;
+          p->swap_rate = epic.swap_rate;
+        }}},
+      {"frame rate", taco, {"60 fps", [](SimParams* p) { p->fps = 60; }}},
+      {"field of view", taco,
+       {"fov 110 deg", [](SimParams* p) { p->focal_px = 640 / std::tan(DegToRad(55)); }}},
+      {"whole world", taco,
+       {"epic preset (kitchen, chest, turns, noise)", [](SimParams* p) {
+          SimPreset("epic", p);
+          p->subjects = 12;
+          p->videos = 24;
+          p->min_seconds = 10;
+          p->max_seconds = 20;
+        }}},
+  };
+}
+
+bool Simulated(const Regime& regime, bool test, uint64_t seed, Dataset* out,
+               std::string* error) {
+  SimParams p;
+  SimPreset("taco", &p);
+  if (test) p = TestSize(p);
+  regime.change(&p);
+  p.video_prefix = test ? "test_" : "";
+  if (!Simulate(p, seed, out, error)) {
+    *error = "transfer: " + regime.name + ": " + *error;
+    return false;
+  }
+  return true;
+}
+
+// Trains one model per data set (one thread each, `jobs` at once).
+bool TrainAll(const std::vector<const Dataset*>& data, const TransferParams& params,
+              std::vector<Model>* models, std::string* error) {
+  models->clear();
+  models->resize(data.size());
+  std::vector<std::string> errors(data.size());
+  std::vector<char> ok(data.size(), 0);
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  const int jobs = params.jobs > 0 ? params.jobs : std::max(1, cores);
+  size_t next = 0;
+  std::mutex mutex;
+  const auto work = [&] {
+    for (;;) {
+      size_t i;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (next == data.size()) return;
+        i = next++;
+      }
+      TrainParams tp = params.train;
+      tp.threads = 1;
+      tp.progress = false;
+      TrainSummary summary;
+      ok[i] = Train(*data[i], params.config, tp, &(*models)[i], &summary, &errors[i]);
+      if (params.progress)
+        std::fprintf(stderr, "transfer: training %zu of %zu done (%d epochs, %.0f s)\n", i + 1,
+                     data.size(), summary.epochs_run, summary.seconds);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 1; j < jobs; ++j) threads.emplace_back(work);
+  work();
+  for (std::thread& t : threads) t.join();
+  for (size_t i = 0; i < data.size(); ++i)
+    if (!ok[i]) return (*error = "transfer: training: " + errors[i], false);
+  return true;
+}
+
+bool Score(const Model& model, const Dataset& test, EvalReport* report, std::string* error) {
+  Dataset pred = test;
+  for (Sequence& seq : pred.sequences) {
+    const auto r = model.Predict(seq);
+    for (size_t f = 0; f < seq.frames.size(); ++f) seq.frames[f].world_R_cam = r[f];
+  }
+  return Evaluate(test, pred, report, error);
+}
+
+}  // namespace
+
+bool TransferParams::IsValid(std::string* error) const {
+  if (jobs < 0) return (*error = "--jobs must not be negative", false);
+  return train.IsValid(error);
+}
+
+bool RunTransfer(const TransferParams& params, TransferReport* report, std::string* error) {
+  if (!params.IsValid(error)) return false;
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<Factor> factors = Factors();
+  // Training sets: one per distinct training regime, and the random preset.
+  std::vector<std::string> train_names;
+  std::vector<Dataset> train_sets;
+  std::vector<size_t> train_of(factors.size());
+  for (size_t f = 0; f < factors.size(); ++f) {
+    const auto it = std::find(train_names.begin(), train_names.end(), factors[f].train.name);
+    train_of[f] = static_cast<size_t>(it - train_names.begin());
+    if (it != train_names.end()) continue;
+    train_names.push_back(factors[f].train.name);
+    train_sets.emplace_back();
+    if (!Simulated(factors[f].train, false, params.seed, &train_sets.back(), error)) return false;
+  }
+  SimParams random;
+  SimPreset("random", &random);
+  train_sets.emplace_back();
+  if (!Simulate(random, params.seed, &train_sets.back(), error)) return false;
+  std::vector<const Dataset*> sets;
+  for (const Dataset& d : train_sets) sets.push_back(&d);
+  if (params.progress)
+    std::fprintf(stderr, "transfer: %zu trainings (%zu regimes and the random preset)\n",
+                 sets.size(), train_names.size());
+  std::vector<Model> models;
+  if (!TrainAll(sets, params, &models, error)) return false;
+  *report = TransferReport();
+  report->trainings = static_cast<int>(models.size());
+  for (size_t f = 0; f < factors.size(); ++f) {
+    Dataset test;
+    // Test subjects and videos from other seeds than any training set's.
+    if (!Simulated(factors[f].test, true, params.seed + 1000 + f, &test, error)) return false;
+    EvalReport regime, randomised;
+    if (!Score(models[train_of[f]], test, &regime, error) ||
+        !Score(models.back(), test, &randomised, error))
+      return false;
+    TransferRow row;
+    row.factor = factors[f].factor;
+    row.trained_on = factors[f].train.name;
+    row.tested_on = factors[f].test.name;
+    row.videos = regime.videos;
+    row.frames = regime.frames;
+    row.constant_deg = regime.constant_median_deg;
+    row.regime_deg = regime.median_deg;
+    row.random_deg = randomised.median_deg;
+    report->rows.push_back(row);
+  }
+  report->seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return true;
+}
+
+std::string TransferText(const TransferReport& report) {
+  std::ostringstream out;
+  char line[400];
+  std::snprintf(line, sizeof line, "%-20s %-30s %-42s %7s %9s %9s %6s %9s %6s\n", "factor",
+                "trained on", "tested on (new subjects)", "frames", "constant", "regime",
+                "ratio", "random", "ratio");
+  out << "Transfer, leave one factor out (median geodesic degrees; ratio = model / constant)\n"
+      << line;
+  for (const TransferRow& r : report.rows) {
+    std::snprintf(line, sizeof line, "%-20s %-30s %-42s %7d %9.2f %9.2f %6.2f %9.2f %6.2f\n",
+                  r.factor.c_str(), r.trained_on.c_str(), r.tested_on.c_str(), r.frames,
+                  r.constant_deg, r.regime_deg, r.regime_deg / r.constant_deg, r.random_deg,
+                  r.random_deg / r.constant_deg);
+    out << line;
+  }
+  std::snprintf(line, sizeof line, "%d trainings, %.0f s\n", report.trainings, report.seconds);
+  out << line;
+  return out.str();
+}
+
+std::string TransferJson(const TransferReport& report) {
+  nlohmann::ordered_json j;
+  j["protocol"] = "transfer, leave one factor out";
+  j["trainings"] = report.trainings;
+  j["seconds"] = report.seconds;
+  j["rows"] = nlohmann::ordered_json::array();
+  for (const TransferRow& r : report.rows)
+    j["rows"].push_back({{"factor", r.factor},
+                         {"trained_on", r.trained_on},
+                         {"tested_on", r.tested_on},
+                         {"videos", r.videos},
+                         {"frames", r.frames},
+                         {"constant_deg", r.constant_deg},
+                         {"regime_deg", r.regime_deg},
+                         {"random_deg", r.random_deg}});
+  return j.dump(1) + "\n";
+}
+
+}  // namespace wc

@@ -16,18 +16,26 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
-# The instruction set our own code is compiled for. Empty (the default): the
-# compiler's baseline, so a build runs on any CPU of its architecture and gives
-# the same floats on all of them. "native" tunes for the building machine (its
-# binaries may not start on another CPU, and its floats differ in the last
-# digits); any other value is passed as -march (e.g. x86-64-v3 for AVX2 and
-# FMA). XNNPACK, OpenCV, OpenBLAS and libtorch pick their kernels at run time
-# whatever this says.
-set(WC_ARCH "" CACHE STRING "-march for our code: empty = portable (default), native, x86-64-v3, ...")
-if(WC_ARCH)
+# The instruction set our own code is compiled for (XNNPACK, OpenCV, OpenBLAS
+# and libtorch pick their kernels at run time whatever this says):
+#   x86-64-v3 (the default on x86-64): AVX2 and FMA, every x86 CPU since 2013-15
+#     (Haswell, Zen); the floats of our own code (the GRU, training) are the
+#     same on all of them, AVX-512 ones included. The programs refuse, in one
+#     line, a CPU without AVX2 and FMA.
+#   portable: the compiler's baseline (SSE2); runs anywhere, our GRU 3x slower.
+#   native: tuned for the building machine; may not start on another CPU, and
+#     its floats differ from the others' in the last digits.
+#   any other value is passed as -march.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(_wc_default_arch x86-64-v3)
+else()
+  set(_wc_default_arch portable)
+endif()
+set(WC_ARCH ${_wc_default_arch} CACHE STRING "-march for our code: x86-64-v3 (default), portable, native, ...")
+if(NOT WC_ARCH STREQUAL "portable")
   add_compile_options(-march=${WC_ARCH})
 endif()
-message(STATUS "WristCompass: -march=${WC_ARCH} (empty: portable)")
+message(STATUS "WristCompass: WC_ARCH=${WC_ARCH}")
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
 
 # Sanitizers for every target of this build folder (scripts/test_sanitized:
@@ -84,13 +92,22 @@ function(wc_test name)
 endfunction()
 
 wc_component(version SOURCES src/version.cc)
-if(WC_ARCH)
-  set(WC_BUILD_ARCH "-march=${WC_ARCH}")
-else()
+if(WC_ARCH STREQUAL "portable")
   set(WC_BUILD_ARCH "portable")
+else()
+  set(WC_BUILD_ARCH "-march=${WC_ARCH}")
+endif()
+# version.cc checks the CPU before any tuned code runs: it is compiled for the
+# baseline whatever WC_ARCH says.
+set(_wc_needs_avx2 0)
+if(WC_ARCH MATCHES "^x86-64-v[34]$")
+  set(_wc_needs_avx2 1)
+endif()
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(src/version.cc PROPERTIES COMPILE_OPTIONS -march=x86-64)
 endif()
 target_compile_definitions(wc_version PRIVATE WC_VERSION="${PROJECT_VERSION}"
-                                              WC_BUILD_ARCH="${WC_BUILD_ARCH}")
+                           WC_BUILD_ARCH="${WC_BUILD_ARCH}" WC_NEEDS_AVX2=${_wc_needs_avx2})
 
 # Concerns, in dependency order. A folder that does not exist yet is skipped.
 foreach(concern geometry data features sim model eval formats vision motion label report batch)

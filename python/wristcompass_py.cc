@@ -746,6 +746,8 @@ class PyOnlinePredictor {
 
 PYBIND11_MODULE(wristcompass, m) {
   using namespace wc;
+  std::string cpu_error;
+  if (!BuildRunsOnThisCpu(&cpu_error)) throw std::runtime_error(cpu_error);
   m.doc() = R"(WristCompass: egocentric camera orientation from wrist motion.
 
 Frames are exchanged as a dict of NumPy arrays, one row per frame:

@@ -32,6 +32,11 @@ int Fail(const std::string& cmd, const std::string& message) {
 
 int main(int argc, char** argv) {
   using namespace wc::cli;
+  std::string cpu_error;
+  if (!wc::BuildRunsOnThisCpu(&cpu_error)) {
+    std::fprintf(stderr, "wristcompass: error: %s\n", cpu_error.c_str());
+    return 1;
+  }
   CLI::App app{"WristCompass: egocentric camera orientation from wrist motion"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(wc::Version()) + " (build: " + wc::BuildArch() + ")");

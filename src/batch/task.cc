@@ -1,10 +1,6 @@
 // What one array task runs: its shard's videos, each as a child process of
 // the CLI, skipping those already done; the same code on one machine.
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/resource.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -18,10 +14,10 @@
 #include <thread>
 
 #include "batch/batch_files.h"
+#include "data/child_process.h"
 #include "batch/records.h"
 #include "data/sha256.h"
 
-extern char** environ;
 
 namespace wc {
 namespace {
@@ -63,35 +59,6 @@ std::string ErrorFromLog(const std::string& log) {
   return e;
 }
 
-// Runs argv with stdin from /dev/null and stdout+stderr into `log`; the exit
-// code (128+N for signal N) and the child's peak memory.
-bool Spawn(const std::vector<std::string>& argv, const std::string& log, int* exit_code,
-           int64_t* peak_rss_kb, std::string* error) {
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) {
-    *error = argv[0] + ": cannot be started (" + std::strerror(rc) + ")";
-    return false;
-  }
-  int status = 0;
-  struct rusage usage {};
-  while (wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
-  }
-  *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  *peak_rss_kb = usage.ru_maxrss;
-  return true;
-}
-
 bool OutputMatches(const BatchVideo& v, const BatchRecord& r) {
   std::string hex, err;
   uint64_t size = 0;
@@ -112,7 +79,10 @@ BatchRecord Process(const BatchPlan& plan, const BatchVideo& v, const InputStamp
   const auto start = std::chrono::steady_clock::now();
   const std::string log = VideoLogFile(plan.dir, v.index);
   std::string error;
-  const bool spawned = Spawn(v.argv, log, &r.exit_code, &r.peak_rss_kb, &error);
+  ChildResult child;
+  const bool spawned = RunChild(v.argv, log, false, &child, &error);
+  r.exit_code = child.exit_code;
+  r.peak_rss_kb = child.peak_rss_kb;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.finished = UtcNow();
   uint64_t size = 0;

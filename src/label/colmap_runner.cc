@@ -2,11 +2,6 @@
 // pipeline's options, the text export and its reader.
 #include "label/colmap_runner.h"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -15,9 +10,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "data/child_process.h"
 #include "wristcompass/formats.h"
 
-extern char** environ;
 
 namespace wc::label {
 namespace fs = std::filesystem;
@@ -70,34 +65,16 @@ bool ReadPoints(const std::string& path, ColmapModel* model, std::string* error)
 
 bool RunLogged(const std::vector<std::string>& argv, const std::string& log_path,
                const std::string& what, std::string* error) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) {
-    *error = "cannot run " + argv[0] + ": " + std::strerror(rc) +
-             (argv[0] == "colmap" ? " (install Debian's colmap: scripts/setup)" : "");
+  ChildResult child;
+  if (!RunChild(argv, log_path, true, &child, error)) {
+    if (argv[0] == "colmap") *error += " (install Debian's colmap: scripts/setup)";
     return false;
   }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) {
-      *error = what + ": waitpid failed";
-      return false;
-    }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return true;
+  if (child.exit_code == 0) return true;
   std::ostringstream s;
   s << what << " failed ("
-    << (WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status))
-                          : "signal " + std::to_string(WTERMSIG(status)))
+    << (child.exit_code < 128 ? "exit " + std::to_string(child.exit_code)
+                              : "signal " + std::to_string(child.exit_code - 128))
     << "): " << LastLine(log_path) << " (log: " << log_path << ")";
   *error = s.str();
   return false;

@@ -22,6 +22,7 @@
 #include "vision/int8.h"
 #include "vision/landmark_agreement.h"
 #include "vision/model_files.h"
+#include "wristcompass/eval.h"
 
 namespace {
 
@@ -46,11 +47,6 @@ bool ReadCalibration(const std::string& path, wc::vision::Int8Calibration* out,
   text << in.rdbuf();
   if (!in) return (*error = path + ": cannot open", false);
   return out->FromJson(text.str(), path, error);
-}
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
 }
 
 // Where a model's time goes, one thread: per op type, the mean wall ms per
@@ -84,7 +80,7 @@ bool Profile(std::shared_ptr<const wc::vision::Model> model,
     total += (*by_op->op_ms())[i] / kRuns;
   }
   std::printf("\n%s %s: %.2f ms as one graph, %.2f ms op by op (medians); op by op, per type:\n",
-              model->source.c_str(), label, Median(graph_ms), Median(by_op_ms));
+              model->source.c_str(), label, wc::Median(graph_ms), wc::Median(by_op_ms));
   for (const auto& [type, row] : by_type)
     std::printf("  %-20s %4d ops %8.3f ms %5.1f%%\n", type.c_str(), row.first, row.second,
                 100 * row.second / total);

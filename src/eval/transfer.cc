@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "model/trainer.h"
 #include "wristcompass/ablate.h"
 #include "wristcompass/eval.h"
 #include "wristcompass/simulate.h"
@@ -100,6 +101,9 @@ bool TrainAll(const std::vector<const Dataset*>& data, const TransferParams& par
   std::vector<char> ok(data.size(), 0);
   const int cores = static_cast<int>(std::thread::hardware_concurrency());
   const int jobs = params.jobs > 0 ? params.jobs : std::max(1, cores);
+  // One libtorch/OpenBLAS thread, set once here rather than racing in workers
+  // (as RunAblation does).
+  PinLibraryThreads();
   size_t next = 0;
   std::mutex mutex;
   const auto work = [&] {

@@ -97,8 +97,9 @@ struct TransferParams {
   TrainParams train = DefaultTrainParams();
   ModelConfig config = DefaultModelConfig();
   int jobs = 0;          // trainings in parallel (0 = cores), 1 thread each
+  int train_stride = 1;  // keep one training video in this many (1 = all; quick runs)
   bool progress = true;
-  bool IsValid(std::string* error) const;  // the training parameters, jobs >= 0
+  bool IsValid(std::string* error) const;  // the training parameters, jobs >= 0, stride >= 1
 };
 
 struct TransferRow {

@@ -204,6 +204,7 @@ TEST(Transfer, OneRowPerFactorOnNewSubjects) {
   wc::TransferParams p;
   p.train.max_epochs = 1;
   p.train.patience = 1;
+  p.train_stride = 3;  // a third of the training videos: the suite's time, under ASan too
   p.progress = false;
   wc::TransferReport report;
   std::string error;
@@ -225,4 +226,8 @@ TEST(Transfer, OneRowPerFactorOnNewSubjects) {
   p.jobs = -1;
   EXPECT_FALSE(wc::RunTransfer(p, &report, &error));
   EXPECT_EQ(error, "--jobs must not be negative");
+  p.jobs = 0;
+  p.train_stride = 0;
+  EXPECT_FALSE(wc::RunTransfer(p, &report, &error));
+  EXPECT_EQ(error, "transfer: train_stride must be at least 1");
 }

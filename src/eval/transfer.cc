@@ -133,6 +133,14 @@ bool TrainAll(const std::vector<const Dataset*>& data, const TransferParams& par
   return true;
 }
 
+// Keeps videos 0, stride, 2 x stride, ... of a simulated set.
+void KeepEvery(int stride, Dataset* data) {
+  std::vector<Sequence> kept;
+  for (size_t i = 0; i < data->sequences.size(); i += static_cast<size_t>(stride))
+    kept.push_back(std::move(data->sequences[i]));
+  data->sequences = std::move(kept);
+}
+
 bool Score(const Model& model, const Dataset& test, EvalReport* report, std::string* error) {
   Dataset pred = test;
   for (Sequence& seq : pred.sequences) {
@@ -146,6 +154,7 @@ bool Score(const Model& model, const Dataset& test, EvalReport* report, std::str
 
 bool TransferParams::IsValid(std::string* error) const {
   if (jobs < 0) return (*error = "--jobs must not be negative", false);
+  if (train_stride < 1) return (*error = "transfer: train_stride must be at least 1", false);
   return train.IsValid(error);
 }
 
@@ -170,7 +179,10 @@ bool RunTransfer(const TransferParams& params, TransferReport* report, std::stri
   train_sets.emplace_back();
   if (!Simulate(random, params.seed, &train_sets.back(), error)) return false;
   std::vector<const Dataset*> sets;
-  for (const Dataset& d : train_sets) sets.push_back(&d);
+  for (Dataset& d : train_sets) {
+    KeepEvery(params.train_stride, &d);
+    sets.push_back(&d);
+  }
   if (params.progress)
     std::fprintf(stderr, "transfer: %zu trainings (%zu regimes and the random preset)\n",
                  sets.size(), train_names.size());

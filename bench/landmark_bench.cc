@@ -7,6 +7,7 @@
 // --calibrate RANGES.json VIDEO... writes those ranges from the videos'
 // crops instead (use other videos than the measured ones). --profile first
 // prints where each model's time goes, per op type, one thread.
+// --avx2-kernels keeps XNNPACK to its AVX2 kernels on an AVX-512 CPU.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -38,15 +39,6 @@ std::shared_ptr<wc::vision::Model> Load(const std::string& name, std::string* er
   if (!wc::vision::LoadTfliteModel(wc::vision::ModelFilePath(name), model.get(), error))
     return nullptr;
   return model;
-}
-
-bool ReadCalibration(const std::string& path, wc::vision::Int8Calibration* out,
-                     std::string* error) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (!in) return (*error = path + ": cannot open", false);
-  return out->FromJson(text.str(), path, error);
 }
 
 // Where a model's time goes, one thread: per op type, the mean wall ms per
@@ -100,9 +92,11 @@ void PrintRow(const char* name, const wc::vision::LandmarkAgreement& a) {
 int main(int argc, char** argv) {
   std::string calibrate_out, int8_ranges;
   std::vector<std::string> videos;
-  bool profile = false;
+  bool profile = false, avx2_kernels = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--avx2-kernels") avx2_kernels = true;
+    else
     if (a == "--calibrate" && i + 1 < argc) calibrate_out = argv[++i];
     else if (a == "--int8" && i + 1 < argc) int8_ranges = argv[++i];
     else if (a == "--profile") profile = true;
@@ -112,11 +106,13 @@ int main(int argc, char** argv) {
   const bool calibrating = !calibrate_out.empty();
   if ((videos.empty() && !profile) || (calibrating && (!int8_ranges.empty() || profile))) {
     std::fprintf(stderr,
-                 "usage: wristcompass-landmark-bench [--profile] [--int8 RANGES.json] [VIDEO...]\n"
+                 "usage: wristcompass-landmark-bench [--profile] [--int8 RANGES.json] [--avx2-kernels]\n"
+                 "                                  [VIDEO...]\n"
                  "       wristcompass-landmark-bench --calibrate RANGES.json VIDEO...\n");
     return 2;
   }
   std::string error;
+  if (avx2_kernels && !wc::vision::LimitXnnKernelsToAvx2(&error)) return Fail(error);
   wc::HandTrackerOptions tracking;
   tracking.threads = 1;
   const auto full = Load("hand_landmark_full", &error);
@@ -134,7 +130,7 @@ int main(int argc, char** argv) {
   const auto lite = Load("hand_landmark_lite", &error);
   if (!lite) return Fail(error);
   wc::vision::Int8Calibration calibration;
-  if (!int8_ranges.empty() && !ReadCalibration(int8_ranges, &calibration, &error))
+  if (!int8_ranges.empty() && !calibration.FromFile(int8_ranges, &error))
     return Fail(error);
   wc::vision::XnnOptions int8;
   int8.int8 = &calibration;
@@ -144,7 +140,7 @@ int main(int argc, char** argv) {
       (!int8_ranges.empty() &&
        !HandLandmarker::Create(full, nullptr, &candidates[1], &error, int8)))
     return Fail(error);
-  std::printf("CPU: %s\n", wc::bench::CpuAndBuild().c_str());
+  std::printf("CPU: %s\n", wc::bench::CpuAndBuild(avx2_kernels).c_str());
   if (profile) {
     const auto palm_full = Load("palm_detection_full", &error);
     const auto palm_lite = Load("palm_detection_lite", &error);

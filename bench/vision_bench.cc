@@ -5,6 +5,10 @@
 // on a 1080p video. The first line names the CPU and its vector extensions.
 //
 // Usage: wristcompass-vision-bench [VIDEO] [--model full|lite] [--repeats N]
+//                                  [--palm-every K] [--avx2-kernels]
+// --avx2-kernels makes XNNPACK keep to its AVX2 kernels on an AVX-512 CPU (for
+// what AVX2-only CPUs get; ATEN_CPU_CAPABILITY=avx2 and OPENBLAS_CORETYPE=Haswell
+// limit libtorch and OpenBLAS, Debian's OpenCV stops at AVX2; the CPU line says so).
 // Without VIDEO it uses <cache>/bench/hands_1080p.mp4, made once with ffmpeg
 // from the two cached test photographs (10 s, 30 fps, panning crops, a cut).
 #include <opencv2/imgcodecs.hpp>
@@ -23,6 +27,7 @@
 #include <thread>
 
 #include "bench_cpu.h"
+#include "vision/executor.h"
 #include "vision/hand_landmarker.h"
 #include "vision/model_files.h"
 #include "vision/palm_detector.h"
@@ -80,6 +85,39 @@ struct Row {
   double cpu_main = 0, cpu_process = 0, cpu_palm = 0, cpu_landmark = 0;
 };
 
+// Trackers side by side in one loop on the two-people photo: frames rotate
+// between them, so load on the machine hits all alike. Prints the median
+// wall ms per frame of each, its speed against modes[base], and on how many
+// frames it has both hands.
+bool TwoTrackedHands(const cv::Mat& photo,
+                     const std::vector<std::pair<std::string, wc::HandTrackerOptions>>& modes,
+                     size_t base, int repeats, std::string* error) {
+  if (photo.empty()) return (*error = "photos missing: run scripts/fetch_test_images", false);
+  const size_t n = modes.size();
+  std::vector<std::unique_ptr<wc::HandTracker>> trackers(n);
+  for (size_t m = 0; m < n; ++m)
+    if (!(trackers[m] = wc::HandTracker::Create(modes[m].second, error))) return false;
+  const wc::ImageView view{photo.data, photo.cols, photo.rows, photo.step[0]};
+  const wc::Intrinsics k = wc::IntrinsicsFromFov(60, photo.cols, photo.rows);
+  std::vector<std::vector<double>> ms(n);
+  std::vector<int> both(n, 0);
+  wc::Frame frame;
+  for (int i = 0; i < 3 + 10 * repeats; ++i)
+    for (size_t m = 0; m < n; ++m) {
+      const auto t0 = Clock::now();
+      if (!trackers[m]->Process(view, k, &frame, error)) return false;
+      if (i < 3) continue;  // palm detection, then tracking settles
+      ms[m].push_back(MsSince(t0));
+      both[m] += frame.right.present && frame.left.present;
+    }
+  std::printf("\ntwo tracked hands (2009_004587.jpg), %zu rotating frames per mode:\n",
+              ms[0].size());
+  for (size_t m = 0; m < n; ++m)
+    std::printf("%-44s %7.2f ms/frame  x%.2f  (both hands on %d)\n", modes[m].first.c_str(),
+                Median(ms[m]), Median(ms[base]) / Median(ms[m]), both[m]);
+  return true;
+}
+
 // See main(): the palm_every policy against MediaPipe's rule, frames
 // alternating between the two trackers.
 bool PalmPolicy(const std::string& video, const std::string& variant, int palm_every,
@@ -130,22 +168,31 @@ bool PalmPolicy(const std::string& video, const std::string& variant, int palm_e
 int main(int argc, char** argv) {
   std::string video, variant = "full";
   int repeats = 30, palm_every = 5;
+  bool avx2_kernels = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--model" && i + 1 < argc) variant = argv[++i];
     else if (arg == "--repeats" && i + 1 < argc) repeats = std::atoi(argv[++i]);
     else if (arg == "--palm-every" && i + 1 < argc) palm_every = std::atoi(argv[++i]);
+    else if (arg == "--avx2-kernels") avx2_kernels = true;
     else if (!arg.empty() && arg[0] != '-') video = arg;
     else {
-      std::fprintf(stderr, "usage: %s [VIDEO] [--model full|lite] [--repeats N] [--palm-every K]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [VIDEO] [--model full|lite] [--repeats N] [--palm-every K] "
+                   "[--avx2-kernels]\n",
+                   argv[0]);
       return 2;
     }
+  }
+  std::string error;
+  if (avx2_kernels && !wc::vision::LimitXnnKernelsToAvx2(&error)) {
+    std::fprintf(stderr, "vision-bench: --avx2-kernels: %s\n", error.c_str());
+    return 1;
   }
   if (video.empty()) {
     video = wc::vision::CacheDir() + "/bench/hands_1080p.mp4";
     if (!std::ifstream(video) && !MakeVideo(video)) return 1;
   }
-  std::string error;
   auto load = [&](const std::string& name) {
     auto m = std::make_shared<wc::vision::Model>();
     if (!wc::vision::LoadTfliteModel(wc::vision::ModelFilePath(name + "_" + variant), m.get(),
@@ -186,7 +233,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   const int frames_total = static_cast<int>(probe.get(cv::CAP_PROP_FRAME_COUNT));
-  std::printf("CPU: %s\n", wc::bench::CpuAndBuild().c_str());
+  std::printf("CPU: %s\n", wc::bench::CpuAndBuild(avx2_kernels).c_str());
   std::printf("video %s: %dx%d, %d frames; models %s; %d repeats per stage\n", video.c_str(),
               first.cols, first.rows, frames_total, variant.c_str(), repeats);
 
@@ -331,49 +378,33 @@ int main(int argc, char** argv) {
 
   // Two tracked hands, side by side in one loop: on two threads with each
   // hand on its own thread (the default), on two threads with each inference
-  // split over both, and on one thread. Frames rotate between the three
-  // trackers, so load on the machine hits all alike; medians of per-frame
-  // wall times.
-  {
-    const cv::Mat two_hands = cv::imread(wc::vision::TestImagePath("2009_004587.jpg"));
-    constexpr int kModes = 3;
-    const char* names[kModes] = {"2 threads, one hand per thread (default)",
-                                 "2 threads, each inference split", "1 thread"};
-    std::unique_ptr<wc::HandTracker> trackers[kModes];
-    for (int mode = 0; mode < kModes; ++mode) {
-      wc::HandTrackerOptions options;
-      options.threads = mode == 2 ? 1 : 2;
-      options.lite = variant == "lite";
-      options.parallel_hands = mode == 0;
-      trackers[mode] = wc::HandTracker::Create(options, &error);
-      if (!trackers[mode]) {
-        std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
-        return 1;
-      }
-    }
-    const wc::ImageView view{two_hands.data, two_hands.cols, two_hands.rows, two_hands.step[0]};
-    const wc::Intrinsics k = wc::IntrinsicsFromFov(60, two_hands.cols, two_hands.rows);
-    std::vector<double> ms[kModes];
-    int both[kModes] = {0, 0, 0};
-    wc::Frame frame;
-    for (int i = 0; i < 3 + 10 * repeats; ++i)
-      for (int mode = 0; mode < kModes; ++mode) {
-        const auto t0 = Clock::now();
-        if (!trackers[mode]->Process(view, k, &frame, &error)) {
-          std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
-          return 1;
-        }
-        if (i < 3) continue;  // palm detection, then tracking settles
-        ms[mode].push_back(MsSince(t0));
-        both[mode] += frame.right.present && frame.left.present;
-      }
-    double median[kModes];
-    for (int mode = 0; mode < kModes; ++mode) median[mode] = Median(ms[mode]);
-    std::printf("\ntwo tracked hands (2009_004587.jpg), %zu rotating frames per mode:\n",
-                ms[0].size());
-    for (int mode = 0; mode < kModes; ++mode)
-      std::printf("%-44s %7.2f ms/frame  x%.2f  (both hands on %d)\n", names[mode], median[mode],
-                  median[2] / median[mode], both[mode]);
+  // split over both, and on one thread; then the hand models (full, int8,
+  // lite) at 2 threads.
+  const cv::Mat two_hands = cv::imread(wc::vision::TestImagePath("2009_004587.jpg"));
+  std::vector<std::pair<std::string, wc::HandTrackerOptions>> modes(3);
+  for (int mode = 0; mode < 3; ++mode) {
+    wc::HandTrackerOptions& options = modes[mode].second;
+    options.threads = mode == 2 ? 1 : 2;
+    options.lite = variant == "lite";
+    options.parallel_hands = mode == 0;
+  }
+  modes[0].first = "2 threads, one hand per thread (default)";
+  modes[1].first = "2 threads, each inference split";
+  modes[2].first = "1 thread";
+  if (!TwoTrackedHands(two_hands, modes, modes.size() - 1, repeats, &error)) {
+    std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
+    return 1;
+  }
+  modes.clear();
+  for (const char* name : {"full", "int8", "lite"}) {
+    wc::HandTrackerOptions options;
+    options.threads = 2;
+    if (!wc::SetHandModel(name, &options, &error)) return 1;
+    modes.push_back({std::string("hand model ") + name + ", 2 threads", options});
+  }
+  if (!TwoTrackedHands(two_hands, modes, 0, repeats, &error)) {
+    std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
+    return 1;
   }
   // The palm detection policy, side by side in one loop: every frame of the
   // video goes through a tracker with palm_every 1 (MediaPipe's rule) and one

@@ -453,15 +453,13 @@ void CameraOptions(const std::optional<std::vector<double>>& intrinsics,
 
 HandTrackerOptions TrackerOptions(const std::string& hand_model, int threads, bool mirrored,
                                   bool tracking, int palm_every = 1) {
-  if (hand_model != "full" && hand_model != "lite")
-    Raise("hand_model: expected full or lite, got '" + hand_model + "'");
   HandTrackerOptions o;
-  o.lite = hand_model == "lite";
+  std::string error;
+  if (!SetHandModel(hand_model, &o, &error)) Raise(error);
   o.threads = threads;
   o.mirrored = mirrored;
   o.tracking = tracking;
   o.palm_every = palm_every;
-  std::string error;
   if (!o.IsValid(&error)) Raise(error);
   return o;
 }
@@ -924,7 +922,8 @@ fov : float, optional
 distortion : str, optional
     "opencv:k1,k2,p1,p2[,k3]" or "fisheye:k1,k2,k3,k4".
 hand_model : str, optional
-    "full" (default) or "lite".
+    "full" (default), "lite", or "int8" (full, the landmark model in int8:
+    faster on AVX2-only CPUs, a little less accurate).
 threads : int, optional
     Inference threads (default 2: two tracked hands at once).
 mirrored : bool, optional

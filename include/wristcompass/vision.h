@@ -111,11 +111,24 @@ struct HandTrackerOptions {
   // tracked hand is lost, it runs at once. Needs `tracking`.
   int palm_every = 1;
   bool mirrored = false;  // frames are mirrored (a selfie preview)
+  // The full landmark model in int8 (XNNPACK's QS8/QC8 operators; palm
+  // detection stays float32): faster on AVX2-only CPUs, a little less
+  // accurate (README, "Speed of the hand front end"). The activation ranges
+  // are `int8_ranges` (a JSON of `wristcompass-landmark-bench --calibrate`),
+  // or when empty the shipped ones (models/hand_landmark_full_int8.json).
+  bool int8_landmarks = false;
+  std::string int8_ranges;
   // threads >= 1, max_hands 1 or 2, confidences in [0, 1], palm_every in
-  // [1, 1000] and 1 without tracking; the message names the CLI flag where
-  // there is one (Python: the same name, underscores).
+  // [1, 1000] and 1 without tracking, int8 only with the full models and
+  // int8_ranges only with int8; the message names the CLI flag where there is
+  // one (Python: the same name, underscores).
   bool IsValid(std::string* error) const;
 };
+
+// The hand models by name, as --hand-model and Python's hand_model take them:
+// "full", "lite" or "int8" (full, the landmark model in int8). Sets `lite`
+// and `int8_landmarks`; false naming the choices otherwise.
+bool SetHandModel(const std::string& name, HandTrackerOptions* options, std::string* error);
 
 // One hand found in a frame: what the overlay draws and tests inspect.
 struct HandObservation {

@@ -366,7 +366,7 @@ class VisionTest(unittest.TestCase):
     def test_bad_input_raises_value_error(self):
         with self.assertRaisesRegex(ValueError, "no such file"):
             wc.extract("/nonexistent/video.mp4")
-        with self.assertRaisesRegex(ValueError, "full or lite"):
+        with self.assertRaisesRegex(ValueError, "full, lite or int8"):
             wc.HandTracker(hand_model="huge")
         with self.assertRaisesRegex(ValueError, "uint8 BGR"):
             wc.HandTracker().process(np.zeros((10, 10), np.uint8))

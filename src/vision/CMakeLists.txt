@@ -5,13 +5,22 @@ find_package(FlatBuffers REQUIRED CONFIG)
 find_path(XNNPACK_INCLUDE_DIR xnnpack.h REQUIRED)
 find_library(XNNPACK_LIBRARY NAMES XNNPACK REQUIRED)
 find_library(PTHREADPOOL_LIBRARY NAMES pthreadpool REQUIRED)
+find_path(CPUINFO_INCLUDE_DIR cpuinfo.h REQUIRED)  # LimitXnnKernelsToAvx2
+find_library(CPUINFO_LIBRARY NAMES cpuinfo REQUIRED)
+
+# The shipped int8 ranges of the landmark model, compiled in.
+set(WC_INT8_RANGES_FILE ${PROJECT_SOURCE_DIR}/models/hand_landmark_full_int8.json)
+file(READ ${WC_INT8_RANGES_FILE} WC_INT8_RANGES_JSON)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${WC_INT8_RANGES_FILE})
+configure_file(shipped_int8_ranges.cc.in ${CMAKE_CURRENT_BINARY_DIR}/shipped_int8_ranges.cc @ONLY)
 
 wc_component(vision
   SOURCES model_files.cc tflite_model.cc xnn_executor.cc roi.cc palm_detector.cc
           hand_landmarker.cc camera.cc lifting.cc hand_tracker.cc frame_io.cc extract.cc
           hand_sides.cc hand_mask.cc int8.cc landmark_agreement.cc
-  DEPS wc_data wc_geometry nlohmann_json::nlohmann_json ${OpenCV_LIBS} ${XNNPACK_LIBRARY} ${PTHREADPOOL_LIBRARY} Threads::Threads)
-target_include_directories(wc_vision PRIVATE ${XNNPACK_INCLUDE_DIR})
+          ${CMAKE_CURRENT_BINARY_DIR}/shipped_int8_ranges.cc
+  DEPS wc_data wc_geometry nlohmann_json::nlohmann_json ${OpenCV_LIBS} ${XNNPACK_LIBRARY} ${CPUINFO_LIBRARY} ${PTHREADPOOL_LIBRARY} Threads::Threads)
+target_include_directories(wc_vision PRIVATE ${XNNPACK_INCLUDE_DIR} ${CPUINFO_INCLUDE_DIR})
 # flatbuffers is header-only here (the low-level Table API).
 target_include_directories(wc_vision PRIVATE
   $<TARGET_PROPERTY:flatbuffers::flatbuffers,INTERFACE_INCLUDE_DIRECTORIES>)

@@ -66,6 +66,14 @@ struct XnnOptions {
   bool profile = false;
 };
 
+// Makes XNNPACK pick its AVX2/FMA kernels even on an AVX-512 CPU, so that one
+// machine can measure what AVX2-only CPUs get (the same kernels, not the same
+// clocks or caches). Process-wide; fails once a hand model has been created,
+// or on a CPU without AVX2 and FMA. (Debian's OpenCV dispatches to AVX2 at
+// most; libtorch and OpenBLAS take ATEN_CPU_CAPABILITY=avx2 and
+// OPENBLAS_CORETYPE=Haswell in the environment.)
+bool LimitXnnKernelsToAvx2(std::string* error);
+
 // The fast executor on XNNPACK's subgraph API. Concatenations, which this
 // XNNPACK has no node for, split the graph into runtimes joined by copies.
 // `pool` may be null (one thread) and must outlive the executor. Inputs and

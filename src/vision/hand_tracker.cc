@@ -11,6 +11,7 @@
 
 #include "vision/hand_landmarker.h"
 #include "vision/hand_sides.h"
+#include "vision/int8.h"
 #include "vision/model_files.h"
 #include "vision/palm_detector.h"
 #include "wristcompass/vision.h"
@@ -75,6 +76,7 @@ class HandTrackerImpl : public HandTracker {
   // With 2+ threads: one single-threaded landmarker per tracked hand, so
   // that two hands run at once (better than splitting each inference).
   std::unique_ptr<vision::HandLandmarker> pair_[2];
+  vision::Int8Calibration int8_;  // the landmarkers' ranges (outlives them)
   std::vector<Track> tracks_;
   size_t tracks_before_ = 0;  // tracks after the previous frame
   int palm_wait_ = 0;         // frames since palm detection last ran
@@ -106,13 +108,30 @@ bool HandTrackerImpl::Init(const HandTrackerOptions& options, std::string* error
     return true;
   };
   std::shared_ptr<vision::Model> palm, landmark;
+  vision::XnnOptions xnn;
+  const std::string ranges =
+      options.int8_ranges.empty() ? "the shipped int8 ranges" : options.int8_ranges;
+  if (options.int8_landmarks) {
+    if (options.int8_ranges.empty()
+            ? !int8_.FromJson(vision::ShippedLandmarkInt8Ranges(), ranges, error)
+            : !int8_.FromFile(options.int8_ranges, error))
+      return false;
+    xnn.int8 = &int8_;
+  }
+  // The executor checks that the ranges are the landmark model's.
+  const auto landmarker = [&](const vision::ThreadPool* pool,
+                              std::unique_ptr<vision::HandLandmarker>* out) {
+    if (vision::HandLandmarker::Create(landmark, pool, out, error, xnn)) return true;
+    if (options.int8_landmarks) *error = ranges + ": " + *error;
+    return false;
+  };
   if (!load("palm_detection", &palm) || !load("hand_landmark", &landmark) ||
       !vision::PalmDetector::Create(palm, pool_.get(), &palm_, error) ||
-      !vision::HandLandmarker::Create(landmark, pool_.get(), &landmarker_, error))
+      !landmarker(pool_.get(), &landmarker_))
     return false;
   if (options.threads >= 2 && options.max_hands == 2 && options.parallel_hands)
-    for (auto& landmarker : pair_)
-      if (!vision::HandLandmarker::Create(landmark, nullptr, &landmarker, error)) return false;
+    for (auto& one : pair_)
+      if (!landmarker(nullptr, &one)) return false;
   return true;
 }
 
@@ -267,6 +286,18 @@ bool HandTrackerOptions::IsValid(std::string* error) const {
     return fail("--palm-every must be in [1, 1000], got " + std::to_string(palm_every));
   if (!tracking && palm_every != 1)
     return fail("--palm-every needs tracking: --no-tracking detects palms on every frame");
+  if (int8_landmarks && lite)
+    return fail("the int8 landmark model is the full one: not with the lite models");
+  if (!int8_ranges.empty() && !int8_landmarks)
+    return fail("--int8-ranges needs the int8 landmark model (--hand-model int8)");
+  return true;
+}
+
+bool SetHandModel(const std::string& name, HandTrackerOptions* options, std::string* error) {
+  if (name != "full" && name != "lite" && name != "int8")
+    return (*error = "--hand-model: expected full, lite or int8, got '" + name + "'", false);
+  options->lite = name == "lite";
+  options->int8_landmarks = name == "int8";
   return true;
 }
 

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include "vision/landmark_agreement.h"
 
@@ -41,6 +43,14 @@ bool Int8Calibration::FromJson(const std::string& text, const std::string& sourc
     ranges[name] = range;
   }
   return true;
+}
+
+bool Int8Calibration::FromFile(const std::string& path, std::string* error) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in) return (*error = path + ": cannot open", false);
+  return FromJson(text.str(), path, error);
 }
 
 std::string Int8Calibration::ToJson() const {

@@ -1,9 +1,9 @@
 // Post-training int8 quantisation of a float graph for XNNPACK's QS8 / QC8
 // operators: activation ranges observed on calibration inputs (RangeRecorder),
 // stored as JSON (Int8Calibration), and the quantisation parameters derived
-// from them. Internal to the library, and an experiment: measured on real
-// clips it was no faster than float32 and less accurate (README, "int8"), so
-// the hand tracker does not use it; tools/int8 measures it on other CPUs.
+// from them. Internal to the library. The hand tracker runs the landmark
+// model so on request (HandTrackerOptions::int8_landmarks): on AVX2 kernels
+// it is faster than float32, on AVX-512 it is not (README, "int8").
 //
 // Scheme (TFLite's): activations per tensor, asymmetric int8,
 //   real = scale * (q - zero_point), the range widened to contain 0;
@@ -39,8 +39,13 @@ struct Int8Calibration {
   std::map<std::string, ActivationRange> ranges;  // by tensor name
   // Reads what ToJson writes; `source` names the text in messages.
   bool FromJson(const std::string& text, const std::string& source, std::string* error);
+  bool FromFile(const std::string& path, std::string* error);
   std::string ToJson() const;
 };
+
+// models/hand_landmark_full_int8.json, compiled in: the full landmark model's
+// ranges over the tracked crops of 20 HOT3D dev clips (models/README.md).
+const char* ShippedLandmarkInt8Ranges();
 
 // Runs `model` in float32 with every activation tensor kept, and widens each
 // tensor's range by what each Record() sees.

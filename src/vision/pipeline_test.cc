@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -682,6 +683,88 @@ TEST(HandTracker, SaysWhenAModelIsNotThePinnedPackages) {
 // On the first frame of a real Aria clip it gives boxes of negative size,
 // which made NMS loop for ever (extract on one image ran for minutes): now
 // the frame ends at once, with no hand, and the changed model is named.
+TEST(HandTracker, HandModelNamesAndTheirRefusals) {
+  HandTrackerOptions o;
+  std::string error;
+  ASSERT_TRUE(SetHandModel("int8", &o, &error));
+  EXPECT_TRUE(o.int8_landmarks);
+  EXPECT_FALSE(o.lite);
+  EXPECT_TRUE(o.IsValid(&error)) << error;
+  ASSERT_TRUE(SetHandModel("lite", &o, &error));
+  EXPECT_TRUE(o.lite);
+  EXPECT_FALSE(o.int8_landmarks);
+  EXPECT_FALSE(SetHandModel("huge", &o, &error));
+  EXPECT_EQ(error, "--hand-model: expected full, lite or int8, got 'huge'");
+  o.int8_landmarks = true;  // and lite
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "the int8 landmark model is the full one: not with the lite models");
+  o = HandTrackerOptions();
+  o.int8_ranges = "r.json";
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "--int8-ranges needs the int8 landmark model (--hand-model int8)");
+}
+
+TEST(HandTracker, Int8RangesOfAnotherModelOrFileAreNamed) {
+  if (!ModelsPresent()) GTEST_SKIP() << "models missing: run scripts/fetch_models";
+  HandTrackerOptions o;
+  o.int8_landmarks = true;
+  o.int8_ranges = ::testing::TempDir() + "/wc_other_model_ranges.json";
+  std::ofstream(o.int8_ranges) << R"({"model_sha256":"00ff","samples":1,"ranges":{}})";
+  std::string error;
+  EXPECT_FALSE(HandTracker::Create(o, &error));
+  EXPECT_EQ(error.rfind(o.int8_ranges + ": ", 0), 0u) << error;
+  EXPECT_NE(error.find("the int8 calibration is for another model (sha256 00ff..."),
+            std::string::npos) << error;
+  o.int8_ranges = "/nonexistent/r.json";
+  EXPECT_FALSE(HandTracker::Create(o, &error));
+  EXPECT_EQ(error, "/nonexistent/r.json: cannot open");
+}
+
+// The shipped int8 ranges (calibrated on 20 dev clips) on a real clip they
+// were not calibrated on: the int8 landmark model tracks the hands the float
+// one tracks, wrists a few centimetres apart (measured here: 29 mm median,
+// sides as float's on 81% of the frames; on 19 dev clips 22 mm and 86%,
+// README). A wrong scale or zero point loses the hands or moves them by
+// decimetres.
+TEST(HandTracker, Int8LandmarksFollowFloatOnARealClip) {
+  // Both hands are in view on most of clip-002044's 150 frames.
+  const std::string clip = std::string(WC_SHARED_DIR) + "/data/hot3d_clips/clip-002044.mp4";
+  if (!ModelsPresent() || !std::filesystem::exists(clip)) GTEST_SKIP() << clip << " missing";
+  std::unique_ptr<HandTracker> trackers[2];
+  std::string error;
+  for (int q = 0; q < 2; ++q) {
+    HandTrackerOptions o;
+    o.int8_landmarks = q == 1;
+    trackers[q] = HandTracker::Create(o, &error);
+    ASSERT_TRUE(trackers[q]) << error;
+  }
+  cv::VideoCapture video(clip);
+  cv::Mat img;
+  int both = 0, same_sides = 0;
+  std::vector<double> mm;
+  while (video.read(img)) {
+    Frame f[2];
+    for (int q = 0; q < 2; ++q)
+      ASSERT_TRUE(trackers[q]->Process(View(img), IntrinsicsFromFov(90, img.cols, img.rows),
+                                       &f[q], &error)) << error;
+    if (!(f[0].right.present && f[0].left.present)) continue;
+    ++both;
+    if (!(f[1].right.present && f[1].left.present)) continue;
+    const double r = (f[0].right.wrist() - f[1].right.wrist()).norm();
+    const double l = (f[0].left.wrist() - f[1].left.wrist()).norm();
+    const double swapped = (f[0].right.wrist() - f[1].left.wrist()).norm();
+    if (r < swapped) ++same_sides;
+    mm.push_back(1000 * r);
+    mm.push_back(1000 * l);
+  }
+  ASSERT_GE(both, 100);
+  EXPECT_GE(static_cast<double>(mm.size()) / 2, 0.9 * both);  // int8 keeps both hands
+  EXPECT_GE(same_sides, 0.7 * mm.size() / 2);
+  std::nth_element(mm.begin(), mm.begin() + mm.size() / 2, mm.end());
+  EXPECT_LT(mm[mm.size() / 2], 50.0);
+  EXPECT_GT(mm[mm.size() / 2], 0.0);  // it is int8, not the float model again
+}
+
 TEST(HandTracker, ACorruptPalmModelEndsAtOnceAndIsNamed) {
   const std::string hang = std::string(WC_SHARED_DIR) + "/data/fuzz/palm_detection_full.hang.tflite";
   const std::string clip = std::string(WC_SHARED_DIR) + "/data/hot3d_clips/clip-001907.mp4";

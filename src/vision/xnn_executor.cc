@@ -1,6 +1,7 @@
 // The XNNPACK executor: one xnn runtime per run of ops between
 // concatenations, external buffers for the tensors that cross them.
 #include <pthreadpool.h>
+#include <cpuinfo.h>
 #include <xnnpack.h>
 
 #include <algorithm>
@@ -26,16 +27,50 @@ ThreadPool::~ThreadPool() {
 
 namespace {
 
+std::mutex xnn_init_mutex;
+bool xnn_started = false;  // guarded by xnn_init_mutex
+
 bool InitXnnpack(std::string* error) {
   static std::once_flag once;
   static xnn_status status = xnn_status_success;
-  std::call_once(once, [] { status = xnn_initialize(nullptr); });
+  std::call_once(once, [] {
+    std::lock_guard<std::mutex> lock(xnn_init_mutex);
+    xnn_started = true;
+    status = xnn_initialize(nullptr);
+  });
   if (status != xnn_status_success) {
     *error = "XNNPACK initialisation failed (status " + std::to_string(status) + ")";
     return false;
   }
   return true;
 }
+
+}  // namespace
+
+bool LimitXnnKernelsToAvx2(std::string* error) {
+#if defined(__x86_64__)
+  std::lock_guard<std::mutex> lock(xnn_init_mutex);
+  if (xnn_started)
+    return (*error = "AVX2 kernels must be chosen before the first hand model is created", false);
+  if (!cpuinfo_initialize()) return (*error = "cpuinfo could not read this CPU", false);
+  if (!cpuinfo_has_x86_avx2() || !cpuinfo_has_x86_fma3())
+    return (*error = "this CPU has no AVX2 and FMA", false);
+  // XNNPACK reads these fields once, in xnn_initialize, to pick its kernels.
+  bool* const avx512[] = {
+      &cpuinfo_isa.avx512f,      &cpuinfo_isa.avx512pf,         &cpuinfo_isa.avx512er,
+      &cpuinfo_isa.avx512cd,     &cpuinfo_isa.avx512dq,         &cpuinfo_isa.avx512bw,
+      &cpuinfo_isa.avx512vl,     &cpuinfo_isa.avx512ifma,       &cpuinfo_isa.avx512vbmi,
+      &cpuinfo_isa.avx512vbmi2,  &cpuinfo_isa.avx512bitalg,     &cpuinfo_isa.avx512vpopcntdq,
+      &cpuinfo_isa.avx512vnni,   &cpuinfo_isa.avx512bf16,       &cpuinfo_isa.avx512vp2intersect,
+      &cpuinfo_isa.avx512_4vnniw, &cpuinfo_isa.avx512_4fmaps};
+  for (bool* flag : avx512) *flag = false;
+  return true;
+#else
+  return (*error = "AVX2 kernels exist only on x86-64", false);
+#endif
+}
+
+namespace {
 
 class XnnExecutor : public Executor {
  public:

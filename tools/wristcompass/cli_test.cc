@@ -328,7 +328,7 @@ TEST(Cli, ExtractAndRunOnARealPhotoWithABadFrame) {
   EXPECT_NE(b.err.find("sim.csv"), std::string::npos) << b.err;
   CliRun f = Exec("extract " + d + "/frames -o " + d + "/never.csv --hand-model huge");
   EXPECT_NE(f.code, 0);
-  EXPECT_NE(f.err.find("--hand-model: expected full or lite"), std::string::npos) << f.err;
+  EXPECT_NE(f.err.find("--hand-model: expected full, lite or int8"), std::string::npos) << f.err;
   CliRun old = Exec("extract " + d + "/frames -o " + d + "/never.csv --model lite");
   EXPECT_NE(old.code, 0);
   EXPECT_NE(old.err.find("the hand models are --hand-model full|lite"), std::string::npos)

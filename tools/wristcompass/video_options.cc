@@ -31,8 +31,13 @@ void AddVideoOptions(CLI::App* app, bool many, VideoOptions* o) {
   app->add_option("--fov", o->fov,
                   "horizontal field of view in degrees, used when --intrinsics is not given")
       ->capture_default_str();
-  app->add_option("--hand-model", o->hand_model, "MediaPipe hand models: full or lite")
+  app->add_option("--hand-model", o->hand_model,
+                  "MediaPipe hand models: full, lite, or int8 (full, the landmark model in int8: "
+                  "faster on AVX2-only CPUs)")
       ->capture_default_str();
+  app->add_option("--int8-ranges", o->int8_ranges,
+                  "with --hand-model int8: activation ranges from wristcompass-landmark-bench "
+                  "--calibrate (default: the shipped ones)");
   app->add_option("--threads", o->threads,
                   "inference threads; with 2+, two tracked hands run at once (decoding runs "
                   "on its own thread besides)")
@@ -50,11 +55,8 @@ void AddVideoOptions(CLI::App* app, bool many, VideoOptions* o) {
 }
 
 bool ToExtractOptions(const VideoOptions& o, ExtractOptions* out, std::string* error) {
-  if (o.hand_model != "full" && o.hand_model != "lite") {
-    *error = "--hand-model: expected full or lite, got '" + o.hand_model + "'";
-    return false;
-  }
   *out = ExtractOptions();
+  if (!SetHandModel(o.hand_model, &out->tracker, error)) return false;
   if (!o.camera.empty() && (!o.intrinsics.empty() || !o.distortion.empty())) {
     *error = "--camera replaces --intrinsics and --distortion: give one or the other";
     return false;
@@ -75,7 +77,7 @@ bool ToExtractOptions(const VideoOptions& o, ExtractOptions* out, std::string* e
     return false;
   out->fov_deg = o.fov;
   out->image_fps = o.fps;
-  out->tracker.lite = o.hand_model == "lite";
+  out->tracker.int8_ranges = o.int8_ranges;
   out->tracker.threads = o.threads;
   out->tracker.model_dir = o.models_dir;
   out->tracker.tracking = !o.no_tracking;

@@ -17,7 +17,7 @@ int DefaultThreads();
 
 struct VideoOptions {
   std::vector<std::string> inputs;
-  std::string intrinsics, distortion, camera, hand_model = "full", models_dir;
+  std::string intrinsics, distortion, camera, hand_model = "full", models_dir, int8_ranges;
   double fov = kDefaultHorizontalFovDeg, fps = 30.0;
   int threads = DefaultThreads();  // min(2, cores): two hands at once
   int palm_every = 1;

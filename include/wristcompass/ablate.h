@@ -90,16 +90,27 @@ std::string AblationJson(const AblationReport& report);
 // trains on a simulated regime and tests zero-shot on new subjects in a regime
 // that differs in one factor (or, last, in the whole world: the taco preset
 // against the epic one), beside a model trained on the randomised preset
-// (`simulate --preset random`) tested on the same videos. Everything is
-// simulated from `seed`; nothing is read.
+// (`simulate --preset random`) tested on the same videos: one such model per
+// recipe, so that features and targets are judged by how they transfer.
+// Everything is simulated from `seed`; nothing is read.
+struct TransferRecipe {
+  std::string name;
+  ModelConfig config;
+};
+// The default (GRU W=12, 4D, relative), absolute targets, 126D joints, W=32.
+std::vector<TransferRecipe> DefaultTransferRecipes();
+
 struct TransferParams {
   uint64_t seed = 1;
   TrainParams train = DefaultTrainParams();
-  ModelConfig config = DefaultModelConfig();
+  ModelConfig config = DefaultModelConfig();  // of the regime-trained models
+  std::vector<TransferRecipe> recipes = DefaultTransferRecipes();  // random-preset models
   int jobs = 0;          // trainings in parallel (0 = cores), 1 thread each
   int train_stride = 1;  // keep one training video in this many (1 = all; quick runs)
   bool progress = true;
-  bool IsValid(std::string* error) const;  // the training parameters, jobs >= 0, stride >= 1
+  // The training parameters and configurations, jobs >= 0, stride >= 1, at
+  // least one recipe.
+  bool IsValid(std::string* error) const;
 };
 
 struct TransferRow {
@@ -107,16 +118,19 @@ struct TransferRow {
   int videos = 0, frames = 0;
   double constant_deg = 0;  // the constant baseline on the test frames
   double regime_deg = 0;    // trained on `trained_on`
-  double random_deg = 0;    // trained on the randomised preset
+  std::vector<double> random_deg;  // trained on the randomised preset, per recipe
 };
 
 struct TransferReport {
+  std::vector<std::string> recipes;
   std::vector<TransferRow> rows;
   int trainings = 0;
   double seconds = 0;
 };
 
 bool RunTransfer(const TransferParams& params, TransferReport* report, std::string* error);
+// The recipe whose worst ratio to constant over the rows is smallest.
+size_t LeastDegradedRecipe(const TransferReport& report);
 std::string TransferText(const TransferReport& report);
 std::string TransferJson(const TransferReport& report);
 

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "job_pool.h"
 #include "model/trainer.h"
 #include "wristcompass/eval.h"
 
@@ -227,54 +228,43 @@ bool RunAblation(const Dataset& data, const Dataset* test,
     return false;
   }
 
-  const int workers = std::max(1, std::min<int>(params.jobs > 0 ? params.jobs
-                                                : std::max(1u, std::thread::hardware_concurrency()),
-                                                static_cast<int>(jobs.size())));
-  // One libtorch/OpenBLAS thread, set once here rather than racing in workers.
-  PinLibraryThreads();
-  std::atomic<size_t> next{0}, done{0};
+  std::atomic<size_t> done{0};
   std::mutex log_mutex;
-  auto work = [&]() {
-    for (size_t k; (k = next++) < jobs.size();) {
-      Job& j = jobs[k];
-      const Method& m = methods[j.method];
-      TrainParams tp = params.train;
-      tp.seed = params.seed + 1000 * j.seed;
-      tp.threads = 1;
-      tp.progress = false;
-      tp.ensemble = 1;
-      tp.init = m.fine_tune ? params.init : nullptr;
-      Model model;
-      TrainSummary summary;
-      bool ok;
-      if (j.use_refs) {
-        ok = TrainOnSplit(data, j.train_refs, j.val_refs, m.config, tp, &model, &summary, &j.error);
-      } else {
-        Dataset train = j.train_all ? data : Subset(data, j.train_sequences);
-        ok = (!params.extra_train || AppendDataset(*params.extra_train, &train, &j.error)) &&
-             Train(train, m.config, tp, &model, &summary, &j.error);
-      }
-      if (ok) {
-        for (int si : j.eval_sequences) j.pred.push_back(model.Predict(j.eval_data->sequences[si]));
-      }
-      j.seconds = summary.seconds;
-      j.val_deg = summary.best_val_deg;
-      const size_t n = ++done;
-      if (params.progress) {
-        std::lock_guard<std::mutex> lock(log_mutex);
-        std::fprintf(stderr, "ablate: [%zu/%zu] %-34s %-24s seed %d%s: %s, %.1f s\n", n, jobs.size(),
-                     m.name.c_str(), j.protocol.c_str(), j.seed,
-                     j.fold >= 0 ? (" fold " + std::to_string(j.fold + 1)).c_str() : "",
-                     ok ? ("val " + std::to_string(j.val_deg).substr(0, 5) + " deg").c_str()
-                        : j.error.c_str(),
-                     j.seconds);
-      }
+  RunJobs(jobs.size(), params.jobs, [&](size_t k) {
+    Job& j = jobs[k];
+    const Method& m = methods[j.method];
+    TrainParams tp = params.train;
+    tp.seed = params.seed + 1000 * j.seed;
+    tp.threads = 1;
+    tp.progress = false;
+    tp.ensemble = 1;
+    tp.init = m.fine_tune ? params.init : nullptr;
+    Model model;
+    TrainSummary summary;
+    bool ok;
+    if (j.use_refs) {
+      ok = TrainOnSplit(data, j.train_refs, j.val_refs, m.config, tp, &model, &summary, &j.error);
+    } else {
+      Dataset train = j.train_all ? data : Subset(data, j.train_sequences);
+      ok = (!params.extra_train || AppendDataset(*params.extra_train, &train, &j.error)) &&
+           Train(train, m.config, tp, &model, &summary, &j.error);
     }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+    if (ok) {
+      for (int si : j.eval_sequences) j.pred.push_back(model.Predict(j.eval_data->sequences[si]));
+    }
+    j.seconds = summary.seconds;
+    j.val_deg = summary.best_val_deg;
+    const size_t n = ++done;
+    if (params.progress) {
+      std::lock_guard<std::mutex> lock(log_mutex);
+      std::fprintf(stderr, "ablate: [%zu/%zu] %-34s %-24s seed %d%s: %s, %.1f s\n", n, jobs.size(),
+                   m.name.c_str(), j.protocol.c_str(), j.seed,
+                   j.fold >= 0 ? (" fold " + std::to_string(j.fold + 1)).c_str() : "",
+                   ok ? ("val " + std::to_string(j.val_deg).substr(0, 5) + " deg").c_str()
+                      : j.error.c_str(),
+                   j.seconds);
+    }
+  });
   for (const Job& j : jobs)
     if (!j.error.empty()) {
       *error = methods[j.method].name + ": " + j.error;

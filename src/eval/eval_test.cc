@@ -200,16 +200,38 @@ TEST(AblationParams, IsValidNamesTheFlagAndRunAblationRefusesIt) {
 // The transfer protocol end to end on short trainings: one row per factor, each
 // on new test subjects, and a model that learned something on the unshifted
 // regime (the "none" row). Its figures with full training are in the README.
+// The recipe that degrades least is the one with the smallest worst ratio,
+// not the smallest mean: recipe 0 is better on average, 1 never fails badly.
+TEST(Transfer, LeastDegradedIsTheSmallestWorstRatio) {
+  wc::TransferReport report;
+  report.recipes = {"fits", "robust"};
+  for (const auto& [a, b] : {std::pair{2.0, 8.0}, {3.0, 8.0}, {14.0, 9.0}}) {
+    wc::TransferRow row;
+    row.factor = "f";
+    row.constant_deg = 10;
+    row.random_deg = {a, b};
+    report.rows.push_back(row);
+  }
+  EXPECT_EQ(wc::LeastDegradedRecipe(report), 1u);
+  const std::string text = wc::TransferText(report);
+  EXPECT_NE(text.find("worst                | 1.40 | 0.90"), std::string::npos) << text;
+  EXPECT_NE(text.find("mean                 | 0.63 | 0.83"), std::string::npos) << text;
+  EXPECT_NE(text.find("degrades least (smallest worst ratio): robust"), std::string::npos);
+}
+
 TEST(Transfer, OneRowPerFactorOnNewSubjects) {
   wc::TransferParams p;
   p.train.max_epochs = 1;
   p.train.patience = 1;
   p.train_stride = 3;  // a third of the training videos: the suite's time, under ASan too
+  p.recipes.resize(2);  // the default and absolute targets
   p.progress = false;
   wc::TransferReport report;
   std::string error;
   ASSERT_TRUE(wc::RunTransfer(p, &report, &error)) << error;
-  EXPECT_EQ(report.trainings, 3);  // taco, head motion x0.6, the random preset
+  EXPECT_EQ(report.trainings, 4);  // taco, head motion x0.6, the random preset twice
+  ASSERT_EQ(report.recipes.size(), 2u);
+  EXPECT_EQ(report.recipes[1], "absolute targets");
   ASSERT_EQ(report.rows.size(), 9u);
   EXPECT_EQ(report.rows[0].factor, "none (new subjects)");
   EXPECT_EQ(report.rows.back().factor, "whole world");
@@ -217,12 +239,18 @@ TEST(Transfer, OneRowPerFactorOnNewSubjects) {
     EXPECT_GT(r.frames, 1000) << r.factor;
     EXPECT_GT(r.constant_deg, 1.0) << r.factor;
     EXPECT_GT(r.regime_deg, 0.0) << r.factor;
-    EXPECT_GT(r.random_deg, 0.0) << r.factor;
+    ASSERT_EQ(r.random_deg.size(), 2u) << r.factor;
+    EXPECT_GT(r.random_deg[0], 0.0) << r.factor;
+    EXPECT_NE(r.random_deg[0], r.random_deg[1]) << r.factor;  // two models, not one twice
   }
   EXPECT_LT(report.rows[0].regime_deg, 0.8 * report.rows[0].constant_deg);
   const std::string json = wc::TransferJson(report);
   EXPECT_NE(json.find("\"random_deg\""), std::string::npos);
-  EXPECT_NE(wc::TransferText(report).find("whole world"), std::string::npos);
+  const std::string text = wc::TransferText(report);
+  EXPECT_NE(text.find("whole world"), std::string::npos);
+  EXPECT_NE(text.find("degrades least (smallest worst ratio): " +
+                      report.recipes[wc::LeastDegradedRecipe(report)]),
+            std::string::npos);
   p.jobs = -1;
   EXPECT_FALSE(wc::RunTransfer(p, &report, &error));
   EXPECT_EQ(error, "--jobs must not be negative");
@@ -230,4 +258,8 @@ TEST(Transfer, OneRowPerFactorOnNewSubjects) {
   p.train_stride = 0;
   EXPECT_FALSE(wc::RunTransfer(p, &report, &error));
   EXPECT_EQ(error, "transfer: train_stride must be at least 1");
+  p.train_stride = 1;
+  p.recipes.clear();
+  EXPECT_FALSE(wc::RunTransfer(p, &report, &error));
+  EXPECT_EQ(error, "transfer: no recipe to train on the random preset");
 }

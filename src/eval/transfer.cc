@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "job_pool.h"
 #include "model/trainer.h"
 #include "wristcompass/ablate.h"
 #include "wristcompass/eval.h"
@@ -92,43 +93,34 @@ bool Simulated(const Regime& regime, bool test, uint64_t seed, Dataset* out,
   return true;
 }
 
-// Trains one model per data set (one thread each, `jobs` at once).
-bool TrainAll(const std::vector<const Dataset*>& data, const TransferParams& params,
+// One training of the protocol: a data set and a configuration.
+struct Training {
+  const Dataset* data;
+  ModelConfig config;
+};
+
+// Trains every one (one thread each, `jobs` at once).
+bool TrainAll(const std::vector<Training>& trainings, const TransferParams& params,
               std::vector<Model>* models, std::string* error) {
+  const size_t n = trainings.size();
   models->clear();
-  models->resize(data.size());
-  std::vector<std::string> errors(data.size());
-  std::vector<char> ok(data.size(), 0);
-  const int cores = static_cast<int>(std::thread::hardware_concurrency());
-  const int jobs = params.jobs > 0 ? params.jobs : std::max(1, cores);
-  // One libtorch/OpenBLAS thread, set once here rather than racing in workers
-  // (as RunAblation does).
-  PinLibraryThreads();
-  size_t next = 0;
-  std::mutex mutex;
-  const auto work = [&] {
-    for (;;) {
-      size_t i;
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (next == data.size()) return;
-        i = next++;
-      }
-      TrainParams tp = params.train;
-      tp.threads = 1;
-      tp.progress = false;
-      TrainSummary summary;
-      ok[i] = Train(*data[i], params.config, tp, &(*models)[i], &summary, &errors[i]);
-      if (params.progress)
-        std::fprintf(stderr, "transfer: training %zu of %zu done (%d epochs, %.0f s)\n", i + 1,
-                     data.size(), summary.epochs_run, summary.seconds);
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int j = 1; j < jobs; ++j) threads.emplace_back(work);
-  work();
-  for (std::thread& t : threads) t.join();
-  for (size_t i = 0; i < data.size(); ++i)
+  models->resize(n);
+  std::vector<std::string> errors(n);
+  std::vector<char> ok(n, 0);
+  std::mutex log_mutex;
+  RunJobs(n, params.jobs, [&](size_t i) {
+    TrainParams tp = params.train;
+    tp.threads = 1;
+    tp.progress = false;
+    TrainSummary summary;
+    ok[i] = Train(*trainings[i].data, trainings[i].config, tp, &(*models)[i], &summary,
+                  &errors[i]);
+    if (!params.progress) return;
+    std::lock_guard<std::mutex> lock(log_mutex);
+    std::fprintf(stderr, "transfer: training %zu of %zu done (%d epochs, %.0f s)\n", i + 1, n,
+                 summary.epochs_run, summary.seconds);
+  });
+  for (size_t i = 0; i < n; ++i)
     if (!ok[i]) return (*error = "transfer: training: " + errors[i], false);
   return true;
 }
@@ -152,9 +144,25 @@ bool Score(const Model& model, const Dataset& test, EvalReport* report, std::str
 
 }  // namespace
 
+std::vector<TransferRecipe> DefaultTransferRecipes() {
+  std::vector<TransferRecipe> r(4, {"", DefaultModelConfig()});
+  r[0].name = "GRU W=12, 4D, relative (default)";
+  r[1].name = "absolute targets";
+  r[1].config.target = TargetMode::kAbsolute;
+  r[2].name = "126D joints";
+  r[2].config.features.kind = FeatureKind::k126D;
+  r[3].name = "W=32";
+  r[3].config.window = 32;
+  return r;
+}
+
 bool TransferParams::IsValid(std::string* error) const {
   if (jobs < 0) return (*error = "--jobs must not be negative", false);
   if (train_stride < 1) return (*error = "transfer: train_stride must be at least 1", false);
+  if (recipes.empty()) return (*error = "transfer: no recipe to train on the random preset", false);
+  if (!config.IsValid(error)) return false;
+  for (const TransferRecipe& r : recipes)
+    if (!r.config.IsValid(error)) return (*error = "transfer: " + r.name + ": " + *error, false);
   return train.IsValid(error);
 }
 
@@ -178,27 +186,31 @@ bool RunTransfer(const TransferParams& params, TransferReport* report, std::stri
   SimPreset("random", &random);
   train_sets.emplace_back();
   if (!Simulate(random, params.seed, &train_sets.back(), error)) return false;
-  std::vector<const Dataset*> sets;
-  for (Dataset& d : train_sets) {
-    KeepEvery(params.train_stride, &d);
-    sets.push_back(&d);
-  }
+  for (Dataset& d : train_sets) KeepEvery(params.train_stride, &d);
+  std::vector<Training> trainings;
+  for (size_t i = 0; i < train_names.size(); ++i) trainings.push_back({&train_sets[i], params.config});
+  for (const TransferRecipe& r : params.recipes) trainings.push_back({&train_sets.back(), r.config});
   if (params.progress)
-    std::fprintf(stderr, "transfer: %zu trainings (%zu regimes and the random preset)\n",
-                 sets.size(), train_names.size());
+    std::fprintf(stderr,
+                 "transfer: %zu trainings (%zu regimes, the random preset with %zu recipes)\n",
+                 trainings.size(), train_names.size(), params.recipes.size());
   std::vector<Model> models;
-  if (!TrainAll(sets, params, &models, error)) return false;
+  if (!TrainAll(trainings, params, &models, error)) return false;
   *report = TransferReport();
   report->trainings = static_cast<int>(models.size());
+  for (const TransferRecipe& r : params.recipes) report->recipes.push_back(r.name);
   for (size_t f = 0; f < factors.size(); ++f) {
     Dataset test;
     // Test subjects and videos from other seeds than any training set's.
     if (!Simulated(factors[f].test, true, params.seed + 1000 + f, &test, error)) return false;
-    EvalReport regime, randomised;
-    if (!Score(models[train_of[f]], test, &regime, error) ||
-        !Score(models.back(), test, &randomised, error))
-      return false;
+    EvalReport regime;
+    if (!Score(models[train_of[f]], test, &regime, error)) return false;
     TransferRow row;
+    for (size_t r = 0; r < params.recipes.size(); ++r) {
+      EvalReport randomised;
+      if (!Score(models[train_names.size() + r], test, &randomised, error)) return false;
+      row.random_deg.push_back(randomised.median_deg);
+    }
     row.factor = factors[f].factor;
     row.trained_on = factors[f].train.name;
     row.tested_on = factors[f].test.name;
@@ -206,7 +218,6 @@ bool RunTransfer(const TransferParams& params, TransferReport* report, std::stri
     row.frames = regime.frames;
     row.constant_deg = regime.constant_median_deg;
     row.regime_deg = regime.median_deg;
-    row.random_deg = randomised.median_deg;
     report->rows.push_back(row);
   }
   report->seconds =
@@ -214,21 +225,71 @@ bool RunTransfer(const TransferParams& params, TransferReport* report, std::stri
   return true;
 }
 
+// Per recipe: the worst and the mean ratio to constant over the rows.
+std::vector<std::pair<double, double>> RecipeRatios(const TransferReport& report) {
+  std::vector<std::pair<double, double>> out(report.recipes.size(), {0.0, 0.0});
+  for (const TransferRow& row : report.rows)
+    for (size_t k = 0; k < out.size() && k < row.random_deg.size(); ++k) {
+      const double ratio = row.random_deg[k] / row.constant_deg;
+      out[k].first = std::max(out[k].first, ratio);
+      out[k].second += ratio / static_cast<double>(report.rows.size());
+    }
+  return out;
+}
+
+size_t LeastDegradedRecipe(const TransferReport& report) {
+  const auto ratios = RecipeRatios(report);
+  size_t best = 0;
+  for (size_t k = 1; k < ratios.size(); ++k)
+    if (ratios[k].first < ratios[best].first) best = k;
+  return best;
+}
+
 std::string TransferText(const TransferReport& report) {
   std::ostringstream out;
   char line[400];
+  const std::string first = report.recipes.empty() ? "" : report.recipes[0];
   std::snprintf(line, sizeof line, "%-20s %-30s %-42s %7s %9s %9s %6s %9s %6s\n", "factor",
                 "trained on", "tested on (new subjects)", "frames", "constant", "regime",
                 "ratio", "random", "ratio");
-  out << "Transfer, leave one factor out (median geodesic degrees; ratio = model / constant)\n"
+  out << "Transfer, leave one factor out (median geodesic degrees; ratio = model / constant;\n"
+      << "regime and random: " << first << ")\n"
       << line;
   for (const TransferRow& r : report.rows) {
+    const double random = r.random_deg.empty() ? 0 : r.random_deg[0];
     std::snprintf(line, sizeof line, "%-20s %-30s %-42s %7d %9.2f %9.2f %6.2f %9.2f %6.2f\n",
                   r.factor.c_str(), r.trained_on.c_str(), r.tested_on.c_str(), r.frames,
-                  r.constant_deg, r.regime_deg, r.regime_deg / r.constant_deg, r.random_deg,
-                  r.random_deg / r.constant_deg);
+                  r.constant_deg, r.regime_deg, r.regime_deg / r.constant_deg, random,
+                  random / r.constant_deg);
     out << line;
   }
+  out << "\nRecipes trained on the random preset, ratio to constant per shifted regime:\n";
+  std::snprintf(line, sizeof line, "%-20s", "factor");
+  out << line;
+  for (const std::string& name : report.recipes) out << " | " << name;
+  out << "\n";
+  for (const TransferRow& r : report.rows) {
+    std::snprintf(line, sizeof line, "%-20s", r.factor.c_str());
+    out << line;
+    for (double d : r.random_deg) {
+      std::snprintf(line, sizeof line, " | %.2f", d / r.constant_deg);
+      out << line;
+    }
+    out << "\n";
+  }
+  const auto ratios = RecipeRatios(report);
+  for (const char* what : {"worst", "mean"}) {
+    std::snprintf(line, sizeof line, "%-20s", what);
+    out << line;
+    for (const auto& [worst, mean] : ratios) {
+      std::snprintf(line, sizeof line, " | %.2f", what[0] == 'w' ? worst : mean);
+      out << line;
+    }
+    out << "\n";
+  }
+  if (!report.recipes.empty())
+    out << "degrades least (smallest worst ratio): "
+        << report.recipes[LeastDegradedRecipe(report)] << "\n";
   std::snprintf(line, sizeof line, "%d trainings, %.0f s\n", report.trainings, report.seconds);
   out << line;
   return out.str();
@@ -239,6 +300,8 @@ std::string TransferJson(const TransferReport& report) {
   j["protocol"] = "transfer, leave one factor out";
   j["trainings"] = report.trainings;
   j["seconds"] = report.seconds;
+  j["recipes"] = report.recipes;
+  if (!report.recipes.empty()) j["least_degraded"] = report.recipes[LeastDegradedRecipe(report)];
   j["rows"] = nlohmann::ordered_json::array();
   for (const TransferRow& r : report.rows)
     j["rows"].push_back({{"factor", r.factor},
@@ -248,7 +311,7 @@ std::string TransferJson(const TransferReport& report) {
                          {"frames", r.frames},
                          {"constant_deg", r.constant_deg},
                          {"regime_deg", r.regime_deg},
-                         {"random_deg", r.random_deg}});
+                         {"random_deg", r.random_deg}});  // per recipe
   return j.dump(1) + "\n";
 }
 

@@ -96,8 +96,10 @@ std::string AblationJson(const AblationReport& report);
 struct TransferRecipe {
   std::string name;
   ModelConfig config;
+  PredictOptions predict;  // how the test videos are predicted (e.g. causal)
 };
-// The default (GRU W=12, 4D, relative), absolute targets, 126D joints, W=32.
+// The default (GRU W=12, 4D, relative), absolute targets, 126D joints, W=32,
+// and the default predicted causally (each frame centred on the past alone).
 std::vector<TransferRecipe> DefaultTransferRecipes();
 
 struct TransferParams {

@@ -133,10 +133,11 @@ void KeepEvery(int stride, Dataset* data) {
   data->sequences = std::move(kept);
 }
 
-bool Score(const Model& model, const Dataset& test, EvalReport* report, std::string* error) {
+bool Score(const Model& model, const Dataset& test, EvalReport* report, std::string* error,
+           const PredictOptions& predict = {}) {
   Dataset pred = test;
   for (Sequence& seq : pred.sequences) {
-    const auto r = model.Predict(seq);
+    const auto r = model.Predict(seq, nullptr, predict);
     for (size_t f = 0; f < seq.frames.size(); ++f) seq.frames[f].world_R_cam = r[f];
   }
   return Evaluate(test, pred, report, error);
@@ -145,7 +146,7 @@ bool Score(const Model& model, const Dataset& test, EvalReport* report, std::str
 }  // namespace
 
 std::vector<TransferRecipe> DefaultTransferRecipes() {
-  std::vector<TransferRecipe> r(4, {"", DefaultModelConfig()});
+  std::vector<TransferRecipe> r(5, {"", DefaultModelConfig(), PredictOptions()});
   r[0].name = "GRU W=12, 4D, relative (default)";
   r[1].name = "absolute targets";
   r[1].config.target = TargetMode::kAbsolute;
@@ -153,6 +154,8 @@ std::vector<TransferRecipe> DefaultTransferRecipes() {
   r[2].config.features.kind = FeatureKind::k126D;
   r[3].name = "W=32";
   r[3].config.window = 32;
+  r[4].name = "causal centring";
+  r[4].predict.causal = true;
   return r;
 }
 
@@ -208,7 +211,9 @@ bool RunTransfer(const TransferParams& params, TransferReport* report, std::stri
     TransferRow row;
     for (size_t r = 0; r < params.recipes.size(); ++r) {
       EvalReport randomised;
-      if (!Score(models[train_names.size() + r], test, &randomised, error)) return false;
+      if (!Score(models[train_names.size() + r], test, &randomised, error,
+                 params.recipes[r].predict))
+        return false;
       row.random_deg.push_back(randomised.median_deg);
     }
     row.factor = factors[f].factor;

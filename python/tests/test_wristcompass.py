@@ -334,6 +334,16 @@ class VisionTest(unittest.TestCase):
             palm = np.linalg.norm(h["camera"][9] - h["camera"][0])
             self.assertTrue(0.06 < palm < 0.13, palm)
 
+    def test_the_int8_hand_model_finds_the_same_hands(self):
+        image = wc.read_image(PHOTO)
+        full = {h["side"]: h for h in wc.HandTracker(tracking=False).process(image, fov=60)}
+        int8 = {h["side"]: h for h in
+                wc.HandTracker(hand_model="int8", tracking=False).process(image, fov=60)}
+        self.assertEqual(sorted(int8), ["left", "right"])
+        for side in ("left", "right"):
+            apart = np.linalg.norm(int8[side]["image"][0] - full[side]["image"][0])
+            self.assertLess(apart, 15, side)  # pixels, on hands 55-90 px long
+
     def test_extract_an_image_folder_skips_a_bad_frame(self):
         with tempfile.TemporaryDirectory() as d:
             with open(PHOTO, "rb") as f:

@@ -331,7 +331,7 @@ TEST(Cli, ExtractAndRunOnARealPhotoWithABadFrame) {
   EXPECT_NE(f.err.find("--hand-model: expected full, lite or int8"), std::string::npos) << f.err;
   CliRun old = Exec("extract " + d + "/frames -o " + d + "/never.csv --model lite");
   EXPECT_NE(old.code, 0);
-  EXPECT_NE(old.err.find("the hand models are --hand-model full|lite"), std::string::npos)
+  EXPECT_NE(old.err.find("the hand models are --hand-model full|lite|int8"), std::string::npos)
       << old.err;
   CliRun l = Exec("extract " + d + "/frames -o " + d + "/never.csv --distortion fisheye:0.1");
   EXPECT_NE(l.code, 0);
@@ -413,6 +413,22 @@ TEST(Cli, LabelExtractJoinPredictEvalOnARealAriaClip) {
   EXPECT_LT(stats[0]["mean_reprojection_px"].get<double>(), 1.5);
   CliRun x = Exec("extract " + clip + camera + " -o " + d + "/tracks.csv");
   ASSERT_EQ(x.code, 0) << x.err;
+  // The int8 landmark model on the same clip finds about as many bimanual
+  // frames (README: 90-93% of full's are kept); with lite it is refused.
+  CliRun q = Exec("extract " + clip + camera + " --hand-model int8 -o " + d + "/tracks8.csv");
+  ASSERT_EQ(q.code, 0) << q.err;
+  const auto both_in = [](const std::string& err) {
+    const size_t at = err.find(", both in ");
+    return at == std::string::npos ? -1 : std::atoi(err.c_str() + at + 10);
+  };
+  EXPECT_GE(both_in(x.err), 50) << x.err;
+  EXPECT_GE(both_in(q.err), 0.8 * both_in(x.err)) << q.err;
+  CliRun ql = Exec("extract " + clip + camera + " --hand-model lite --int8-ranges " + d +
+                   "/r.json -o " + d + "/never.csv");
+  EXPECT_NE(ql.code, 0);
+  EXPECT_NE(ql.err.find("--int8-ranges needs the int8 landmark model"), std::string::npos)
+      << ql.err;
+  EXPECT_FALSE(fs::exists(d + "/never.csv"));
   CliRun j = Exec("join " + d + "/tracks.csv " + d + "/truth.csv -o " + d + "/data.csv");
   ASSERT_EQ(j.code, 0) << j.err;
   EXPECT_NE(j.err.find("of 150 frames labelled"), std::string::npos) << j.err;

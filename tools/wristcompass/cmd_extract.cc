@@ -65,7 +65,7 @@ std::function<int()> Setup(CLI::App* app) {
     std::string error;
     if (!o->model.empty())
       return Fail("extract", "--model is a rotation model (run, predict) and extract has none; "
-                             "the hand models are --hand-model full|lite");
+                             "the hand models are --hand-model full|lite|int8");
     if (!ToExtractOptions(o->video_options, &options, &error))
       return Fail("extract", error);
     if (n > 1 && (!o->overlay.empty() || !o->video.empty()))

@@ -11,10 +11,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -96,8 +94,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--avx2-kernels") avx2_kernels = true;
-    else
-    if (a == "--calibrate" && i + 1 < argc) calibrate_out = argv[++i];
+    else if (a == "--calibrate" && i + 1 < argc) calibrate_out = argv[++i];
     else if (a == "--int8" && i + 1 < argc) int8_ranges = argv[++i];
     else if (a == "--profile") profile = true;
     else if (!a.empty() && a[0] != '-') videos.push_back(a);

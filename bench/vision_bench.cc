@@ -31,6 +31,7 @@
 #include "vision/hand_landmarker.h"
 #include "vision/model_files.h"
 #include "vision/palm_detector.h"
+#include "wristcompass/eval.h"
 #include "wristcompass/model.h"
 #include "wristcompass/motion.h"
 #include "wristcompass/simulate.h"
@@ -68,12 +69,6 @@ bool MakeVideo(const std::string& path) {
       "-crf 20 -pix_fmt yuv420p '" + path + "'";
   std::fprintf(stderr, "vision-bench: making %s with ffmpeg\n", path.c_str());
   return std::system(cmd.c_str()) == 0;
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
 }
 
 struct Row {
@@ -114,7 +109,7 @@ bool TwoTrackedHands(const cv::Mat& photo,
               ms[0].size());
   for (size_t m = 0; m < n; ++m)
     std::printf("%-44s %7.2f ms/frame  x%.2f  (both hands on %d)\n", modes[m].first.c_str(),
-                Median(ms[m]), Median(ms[base]) / Median(ms[m]), both[m]);
+                wc::Median(ms[m]), wc::Median(ms[base]) / wc::Median(ms[m]), both[m]);
   return true;
 }
 
@@ -339,8 +334,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
       return 1;
     }
-    r.visual = Median(visual_ms);
-    r.cpu_visual = Median(visual_cpu);
+    r.visual = wc::Median(visual_ms);
+    r.cpu_visual = wc::Median(visual_cpu);
     r.fps_visual = stats.frames / stats.seconds;
     std::printf("threads %d: landmark %.2f ms per hand (alone), %.2f hands per frame, "
                 "palm detection on %.0f%% of frames\n",

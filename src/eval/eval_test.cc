@@ -224,14 +224,17 @@ TEST(Transfer, OneRowPerFactorOnNewSubjects) {
   p.train.max_epochs = 1;
   p.train.patience = 1;
   p.train_stride = 3;  // a third of the training videos: the suite's time, under ASan too
-  p.recipes.resize(2);  // the default and absolute targets
+  p.recipes = {p.recipes[0], p.recipes[1], p.recipes[4]};  // default, absolute, causal
   p.progress = false;
   wc::TransferReport report;
   std::string error;
   ASSERT_TRUE(wc::RunTransfer(p, &report, &error)) << error;
-  EXPECT_EQ(report.trainings, 4);  // taco, head motion x0.6, the random preset twice
-  ASSERT_EQ(report.recipes.size(), 2u);
+  // taco, head motion x0.6, the random preset twice: causal centring predicts
+  // with the default recipe's model, it does not train its own.
+  EXPECT_EQ(report.trainings, 4);
+  ASSERT_EQ(report.recipes.size(), 3u);
   EXPECT_EQ(report.recipes[1], "absolute targets");
+  EXPECT_EQ(report.recipes[2], "causal centring");
   ASSERT_EQ(report.rows.size(), 9u);
   EXPECT_EQ(report.rows[0].factor, "none (new subjects)");
   EXPECT_EQ(report.rows.back().factor, "whole world");
@@ -239,9 +242,10 @@ TEST(Transfer, OneRowPerFactorOnNewSubjects) {
     EXPECT_GT(r.frames, 1000) << r.factor;
     EXPECT_GT(r.constant_deg, 1.0) << r.factor;
     EXPECT_GT(r.regime_deg, 0.0) << r.factor;
-    ASSERT_EQ(r.random_deg.size(), 2u) << r.factor;
+    ASSERT_EQ(r.random_deg.size(), 3u) << r.factor;
     EXPECT_GT(r.random_deg[0], 0.0) << r.factor;
     EXPECT_NE(r.random_deg[0], r.random_deg[1]) << r.factor;  // two models, not one twice
+    EXPECT_NE(r.random_deg[0], r.random_deg[2]) << r.factor;  // one model, predicted two ways
   }
   EXPECT_LT(report.rows[0].regime_deg, 0.8 * report.rows[0].constant_deg);
   const std::string json = wc::TransferJson(report);

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "job_pool.h"
+#include "model/model_impl.h"
 #include "model/trainer.h"
 #include "wristcompass/ablate.h"
 #include "wristcompass/eval.h"
@@ -108,6 +109,7 @@ bool TrainAll(const std::vector<Training>& trainings, const TransferParams& para
   std::vector<std::string> errors(n);
   std::vector<char> ok(n, 0);
   std::mutex log_mutex;
+  size_t done = 0;  // guarded by log_mutex
   RunJobs(n, params.jobs, [&](size_t i) {
     TrainParams tp = params.train;
     tp.threads = 1;
@@ -117,7 +119,7 @@ bool TrainAll(const std::vector<Training>& trainings, const TransferParams& para
                   &errors[i]);
     if (!params.progress) return;
     std::lock_guard<std::mutex> lock(log_mutex);
-    std::fprintf(stderr, "transfer: training %zu of %zu done (%d epochs, %.0f s)\n", i + 1, n,
+    std::fprintf(stderr, "transfer: %zu of %zu trainings done (%d epochs, %.0f s)\n", ++done, n,
                  summary.epochs_run, summary.seconds);
   });
   for (size_t i = 0; i < n; ++i)
@@ -192,7 +194,17 @@ bool RunTransfer(const TransferParams& params, TransferReport* report, std::stri
   for (Dataset& d : train_sets) KeepEvery(params.train_stride, &d);
   std::vector<Training> trainings;
   for (size_t i = 0; i < train_names.size(); ++i) trainings.push_back({&train_sets[i], params.config});
-  for (const TransferRecipe& r : params.recipes) trainings.push_back({&train_sets.back(), r.config});
+  // One training per distinct recipe configuration: recipes that differ only
+  // in how they predict (causal centring) share the model.
+  std::vector<size_t> model_of(params.recipes.size());
+  for (size_t r = 0; r < params.recipes.size(); ++r) {
+    model_of[r] = trainings.size();
+    for (size_t k = 0; k < r; ++k)
+      if (ConfigJson(params.recipes[k].config) == ConfigJson(params.recipes[r].config))
+        model_of[r] = model_of[k];
+    if (model_of[r] == trainings.size())
+      trainings.push_back({&train_sets.back(), params.recipes[r].config});
+  }
   if (params.progress)
     std::fprintf(stderr,
                  "transfer: %zu trainings (%zu regimes, the random preset with %zu recipes)\n",
@@ -211,7 +223,7 @@ bool RunTransfer(const TransferParams& params, TransferReport* report, std::stri
     TransferRow row;
     for (size_t r = 0; r < params.recipes.size(); ++r) {
       EvalReport randomised;
-      if (!Score(models[train_names.size() + r], test, &randomised, error,
+      if (!Score(models[model_of[r]], test, &randomised, error,
                  params.recipes[r].predict))
         return false;
       row.random_deg.push_back(randomised.median_deg);

@@ -44,20 +44,6 @@ bool Get(const std::string& s, size_t* pos, T* v) {
   return true;
 }
 
-nlohmann::json ConfigJson(const ModelConfig& c) {
-  return {{"arch", ArchName(c.arch)},
-          {"features", FeatureName(c.features.kind)},
-          {"smooth", c.features.smooth},
-          {"smooth_accel_sigma", c.features.smoothing.accel_sigma},
-          {"smooth_measure_sigma", c.features.smoothing.measure_sigma},
-          {"window", c.window},
-          {"hidden", c.hidden},
-          {"layers", c.layers},
-          {"target", TargetModeName(c.target)},
-          {"output_smoothing_s", c.output.smoothing_s},
-          {"output_gain", c.output.gain}};
-}
-
 bool ConfigFromJson(const nlohmann::json& j, ModelConfig* c, std::string* error) {
   try {
     if (!ParseArch(j.at("arch").get<std::string>(), &c->arch) ||
@@ -83,6 +69,20 @@ bool ConfigFromJson(const nlohmann::json& j, ModelConfig* c, std::string* error)
 }
 
 }  // namespace
+
+nlohmann::json ConfigJson(const ModelConfig& c) {
+  return {{"arch", ArchName(c.arch)},
+          {"features", FeatureName(c.features.kind)},
+          {"smooth", c.features.smooth},
+          {"smooth_accel_sigma", c.features.smoothing.accel_sigma},
+          {"smooth_measure_sigma", c.features.smoothing.measure_sigma},
+          {"window", c.window},
+          {"hidden", c.hidden},
+          {"layers", c.layers},
+          {"target", TargetModeName(c.target)},
+          {"output_smoothing_s", c.output.smoothing_s},
+          {"output_gain", c.output.gain}};
+}
 
 bool Model::Save(const std::string& path, std::string* error) const {
   const Impl& m = *impl_;

@@ -2,6 +2,8 @@
 // prediction: configuration, feature statistics and the members' weights.
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <memory>
 #include <vector>
 
@@ -26,6 +28,10 @@ struct Model::Impl {
   void RunMember(int m, const Eigen::MatrixXf& normalised, std::vector<Mat3>* rotations,
                  const Eigen::MatrixXf* shift = nullptr) const;
 };
+
+// Every field of `config` that a model file keeps and a training depends on,
+// as the model file's header writes it: equal JSON, equal training.
+nlohmann::json ConfigJson(const ModelConfig& config);
 
 // Number of scalar parameters of one member of `config` (for reports).
 size_t CountParameters(const Member& member);

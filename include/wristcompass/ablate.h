@@ -109,8 +109,9 @@ struct TransferParams {
   std::vector<TransferRecipe> recipes = DefaultTransferRecipes();  // random-preset models
   int jobs = 0;          // trainings in parallel (0 = cores), 1 thread each
   int train_stride = 1;  // keep one training video in this many (1 = all; quick runs)
+  int test_stride = 1;   // keep one test video in this many (1 = all; quick runs)
   bool progress = true;
-  // The training parameters and configurations, jobs >= 0, stride >= 1, at
+  // The training parameters and configurations, jobs >= 0, strides >= 1, at
   // least one recipe.
   bool IsValid(std::string* error) const;
 };

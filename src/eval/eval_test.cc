@@ -223,7 +223,8 @@ TEST(Transfer, OneRowPerFactorOnNewSubjects) {
   wc::TransferParams p;
   p.train.max_epochs = 1;
   p.train.patience = 1;
-  p.train_stride = 3;  // a third of the training videos: the suite's time, under ASan too
+  p.train_stride = 3;  // a third of the training and half the test videos: the
+  p.test_stride = 2;   // suite's time, under ASan too
   p.recipes = {p.recipes[0], p.recipes[1], p.recipes[4]};  // default, absolute, causal
   p.progress = false;
   wc::TransferReport report;
@@ -237,6 +238,7 @@ TEST(Transfer, OneRowPerFactorOnNewSubjects) {
   EXPECT_EQ(report.recipes[2], "causal centring");
   ASSERT_EQ(report.rows.size(), 9u);
   EXPECT_EQ(report.rows[0].factor, "none (new subjects)");
+  EXPECT_EQ(report.rows[0].videos, 12);  // 24 test videos, every second kept
   EXPECT_EQ(report.rows.back().factor, "whole world");
   for (const wc::TransferRow& r : report.rows) {
     EXPECT_GT(r.frames, 1000) << r.factor;
@@ -263,6 +265,10 @@ TEST(Transfer, OneRowPerFactorOnNewSubjects) {
   EXPECT_FALSE(wc::RunTransfer(p, &report, &error));
   EXPECT_EQ(error, "transfer: train_stride must be at least 1");
   p.train_stride = 1;
+  p.test_stride = 0;
+  EXPECT_FALSE(wc::RunTransfer(p, &report, &error));
+  EXPECT_EQ(error, "transfer: test_stride must be at least 1");
+  p.test_stride = 1;
   p.recipes.clear();
   EXPECT_FALSE(wc::RunTransfer(p, &report, &error));
   EXPECT_EQ(error, "transfer: no recipe to train on the random preset");

@@ -164,6 +164,7 @@ std::vector<TransferRecipe> DefaultTransferRecipes() {
 bool TransferParams::IsValid(std::string* error) const {
   if (jobs < 0) return (*error = "--jobs must not be negative", false);
   if (train_stride < 1) return (*error = "transfer: train_stride must be at least 1", false);
+  if (test_stride < 1) return (*error = "transfer: test_stride must be at least 1", false);
   if (recipes.empty()) return (*error = "transfer: no recipe to train on the random preset", false);
   if (!config.IsValid(error)) return false;
   for (const TransferRecipe& r : recipes)
@@ -218,6 +219,7 @@ bool RunTransfer(const TransferParams& params, TransferReport* report, std::stri
     Dataset test;
     // Test subjects and videos from other seeds than any training set's.
     if (!Simulated(factors[f].test, true, params.seed + 1000 + f, &test, error)) return false;
+    KeepEvery(params.test_stride, &test);
     EvalReport regime;
     if (!Score(models[train_of[f]], test, &regime, error)) return false;
     TransferRow row;

@@ -980,8 +980,9 @@ hands : dict, optional
     e.g. arrays with arrays["world_R_cam"] = predict(model, arrays). Without
     it the visual increments are chained alone.
 hand_sigma, visual_sigma, blind_sigma : float
-    Degrees: the hand model's noise per frame, a confident visual
-    increment's, and the process noise of a frame where vision is blind.
+    Degrees: the hand model's noise per frame (0: 20, causally 40), a
+    confident visual increment's, and the process noise of a frame where
+    vision is blind.
 
 Returns
 -------

@@ -129,10 +129,13 @@ bool ReadVisualCsv(const std::string& path, std::vector<VisualTrack>* out, std::
 struct FusionOptions {
   // The defaults were chosen on the dev blocks of the real-footage benchmark
   // (scripts/hands_and_eyes; README "Hands and eyes").
-  // The hand model's orientation error per frame (its median on real clips is
-  // 5-15 deg, and it is correlated over seconds: keep this large). A frame's
-  // `hand_spread_deg`, when given, adds in quadrature.
-  double hand_sigma_deg = 20;
+  // The hand model's orientation error per frame, degrees (its median on real
+  // clips is 5-15 deg, and it is correlated over seconds: keep this large).
+  // 0: the mode's default, kHandSigmaDeg offline and kCausalHandSigmaDeg
+  // causally (no later frames average the correlated errors out, so each
+  // weighs less). A frame's `hand_spread_deg`, when given, adds in quadrature.
+  static constexpr double kHandSigmaDeg = 20, kCausalHandSigmaDeg = 40;
+  double hand_sigma_deg = 0;
   // Noise of one confident visual increment; a less confident one has
   // visual_sigma_deg / confidence.
   double visual_sigma_deg = 0.1;
@@ -145,6 +148,8 @@ struct FusionOptions {
   double gate_sigmas = 3;
   bool causal = false;  // forward filter only: frame t uses frames 0..t
 
+  // hand_sigma_deg, or the mode's default when it is 0.
+  double HandSigmaDeg() const;
   bool IsValid(std::string* error) const;
 };
 

@@ -42,7 +42,7 @@ Measurements MatchHands(const Sequence& hands, const std::vector<double>& spread
     const auto it = by_index.find(visual.steps[t].index);
     if (it == by_index.end()) continue;
     m.R[t] = &*hands.frames[it->second].world_R_cam;
-    double s = o.hand_sigma_deg;
+    double s = o.HandSigmaDeg();
     if (it->second < spread_deg.size() && std::isfinite(spread_deg[it->second]))
       s = std::hypot(s, spread_deg[it->second]);
     m.sigma_rad[t] = DegToRad(s);
@@ -163,9 +163,15 @@ void Backward(std::vector<Slice>* xs) {
 
 }  // namespace
 
+double FusionOptions::HandSigmaDeg() const {
+  if (hand_sigma_deg > 0) return hand_sigma_deg;
+  return causal ? kCausalHandSigmaDeg : kHandSigmaDeg;
+}
+
 bool FusionOptions::IsValid(std::string* error) const {
-  if (!(hand_sigma_deg > 0) || !(visual_sigma_deg > 0) || !(blind_sigma_deg > 0) ||
-      !(prior_sigma_deg > 0))
+  if (!(hand_sigma_deg >= 0))
+    return Fail("fusion: the hand sigma must be >= 0 (0: default)", error);
+  if (!(visual_sigma_deg > 0) || !(blind_sigma_deg > 0) || !(prior_sigma_deg > 0))
     return Fail("fusion: every sigma must be > 0", error);
   if (!(gate_sigmas > 0)) return Fail("fusion: the gate must be > 0 sigmas", error);
   return true;
@@ -265,7 +271,7 @@ bool CausalFusion::Push(const VisualStep& step, const std::optional<Mat3>& hand,
     return Fail("visual track frame " + std::to_string(step.index) + " does not follow frame " +
                     std::to_string(s.last_index), error);
   s.last_index = step.index;
-  double sigma = s.options.hand_sigma_deg;
+  double sigma = s.options.HandSigmaDeg();
   if (std::isfinite(hand_spread_deg)) sigma = std::hypot(sigma, hand_spread_deg);
   const Slice x = ForwardStep(step, hand ? &*hand : nullptr, DegToRad(sigma), s.options,
                               &s.filter, &s.stats);

@@ -469,10 +469,12 @@ TEST(Fusion, TheHandModelsWorldMayBeFarFromTheFirstCamera) {
     // Offline the output is in the hand model's world; causally in the first
     // camera's (exact at frame 0, so an early noisy hand guess cannot move it).
     const Mat3 world_R_first = causal ? far : Mat3::Identity();
-    if (!causal) EXPECT_LT(MedianErrorDeg(fused, s.truth, 20, 300), 3);
-    if (causal)
+    if (causal) {
       EXPECT_LT(GeodesicDistanceDeg(world_R_first * *fused.frames[0].world_R_cam,
                                     *s.truth.frames[0].world_R_cam), 1e-6);
+    } else {
+      EXPECT_LT(MedianErrorDeg(fused, s.truth, 20, 300), 3);
+    }
   }
 }
 
@@ -493,8 +495,9 @@ TEST(Fusion, GrossHandErrorsAreGatedAndBadInputRefused) {
   bad.steps[5].index = 3;
   EXPECT_FALSE(FuseRotations(s.hands, {}, bad, options, &fused, &stats, &error));
   EXPECT_NE(error.find("frame 3 does not follow frame 4"), std::string::npos) << error;
-  options.hand_sigma_deg = 0;
+  options.hand_sigma_deg = -1;
   EXPECT_FALSE(FuseRotations(s.hands, {}, s.visual, options, &fused, &stats, &error));
+  EXPECT_EQ(error, "fusion: the hand sigma must be >= 0 (0: default)");
   Dataset hands;
   hands.sequences.push_back(s.hands);
   hands.sequences[0].video = "other";
@@ -508,6 +511,32 @@ TEST(Fusion, GrossHandErrorsAreGatedAndBadInputRefused) {
 
 namespace wc {
 namespace {
+
+// Unset (0), the hand sigma is the mode's default: the causal filter weighs
+// each hand measurement less, having no later frames to average it with.
+TEST(Fusion, TheDefaultHandSigmaDependsOnTheMode) {
+  const Scenario s = MakeScenario(7);
+  for (bool causal : {false, true}) {
+    FusionOptions options;
+    options.causal = causal;
+    const double expected =
+        causal ? FusionOptions::kCausalHandSigmaDeg : FusionOptions::kHandSigmaDeg;
+    EXPECT_EQ(options.HandSigmaDeg(), expected);
+    Sequence by_default, explicit_sigma, other;
+    FusionStats stats;
+    std::string error;
+    ASSERT_TRUE(FuseRotations(s.hands, {}, s.visual, options, &by_default, &stats, &error))
+        << error;
+    options.hand_sigma_deg = expected;
+    ASSERT_TRUE(FuseRotations(s.hands, {}, s.visual, options, &explicit_sigma, &stats, &error));
+    options.hand_sigma_deg =
+        causal ? FusionOptions::kHandSigmaDeg : FusionOptions::kCausalHandSigmaDeg;
+    ASSERT_TRUE(FuseRotations(s.hands, {}, s.visual, options, &other, &stats, &error));
+    EXPECT_EQ(*by_default.frames[150].world_R_cam, *explicit_sigma.frames[150].world_R_cam);
+    EXPECT_GT(GeodesicDistanceDeg(*by_default.frames[150].world_R_cam,
+                                  *other.frames[150].world_R_cam), 1e-6) << "causal " << causal;
+  }
+}
 
 // The streaming filter is FuseRotations(causal), frame by frame, bit for bit.
 TEST(Fusion, CausalFusionStreamsWhatFuseRotationsGives) {

@@ -50,8 +50,8 @@ bool ToVisualOptions(const VisualCliOptions& o, const ExtractOptions& video, Vis
 std::vector<CLI::Option*> AddFusionOptions(CLI::App* app, FusionOptions* o) {
   return {
       app->add_option("--hand-sigma", o->hand_sigma_deg,
-                      "fusion: the hand model's orientation noise per frame, degrees")
-          ->capture_default_str(),
+                      "fusion: the hand model's orientation noise per frame, degrees "
+                      "(default: 20, with --causal 40)"),
       app->add_option("--visual-sigma", o->visual_sigma_deg,
                       "fusion: noise of a confident visual increment, degrees")
           ->capture_default_str(),

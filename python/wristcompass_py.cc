@@ -500,7 +500,8 @@ py::tuple ExtractPy(const std::string& input, const std::optional<std::vector<do
 py::dict VisualPy(const std::string& input, const std::optional<std::vector<double>>& intrinsics,
                   double fov, const std::optional<std::string>& distortion,
                   const std::optional<std::string>& camera, int mask_top, int mask_bottom,
-                  bool mask_hands, const std::string& solver, int threads) {
+                  bool mask_hands, const std::string& solver, int threads,
+                  const std::optional<std::string>& hide_background) {
   ExtractOptions video;
   video.tracker = TrackerOptions("full", threads, false, true);
   CameraOptions(intrinsics, distortion, camera, &video);
@@ -514,6 +515,8 @@ py::dict VisualPy(const std::string& input, const std::optional<std::vector<doub
   options.mask_top = mask_top;
   options.mask_bottom = mask_bottom;
   options.mask_hands = mask_hands;
+  if (hide_background && !ParseHideBackground(*hide_background, &options, &error)) Raise(error);
+  if (!options.IsValid(&error)) Raise(error);
   UseLensLimit(video, &options);
   VisualTrack track;
   bool ok;
@@ -950,10 +953,14 @@ Returns
         py::arg("fov") = kDefaultHorizontalFovDeg, py::arg("distortion") = py::none(),
         py::arg("camera") = py::none(), py::arg("mask_top") = 0, py::arg("mask_bottom") = 0,
         py::arg("mask_hands") = true, py::arg("solver") = "rotation", py::arg("threads") = 2,
+        py::arg("hide_background") = py::none(),
         R"(The camera's rotation from the static background, frame to frame (as
 `wristcompass visual`): KLT corners from keyframes, the tracked hands masked
 out (mask_hands; needs the hand models), RANSAC rotation ("rotation") or
 essential matrix ("essential"). Camera arguments as in `extract`.
+hide_background: "blank:FROM-TO" or "blur:FROM-TO", a stress test: on those
+frames the view outside the tracked hands is blanked or blurred first (as
+`--hide-background`; needs mask_hands).
 
 Returns
 -------

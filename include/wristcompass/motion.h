@@ -61,9 +61,21 @@ struct VisualOptions {
   // width are dropped (a fitted lens's limit; see UseLensLimit). 0: none.
   double valid_radius_fraction = 0;
   uint64_t seed = 1;       // RANSAC's random stream (results repeat exactly)
+  // A stress test of vision: on frames hide_from..hide_to (inclusive) the
+  // view outside the tracked hands' landmark hulls is blanked (as when the
+  // hands and what they hold fill it) or blurred (Gaussian, sigma 1/50 of the
+  // processing width: a defocused or smeared background) before tracking.
+  // Needs mask_hands: the hands are what stays. See ParseHideBackground.
+  enum class Hide { kNone, kBlank, kBlur };
+  Hide hide = Hide::kNone;
+  int64_t hide_from = 0, hide_to = -1;
 
   bool IsValid(std::string* error) const;
 };
+
+// "blank:FROM-TO" or "blur:FROM-TO" (frame numbers, FROM <= TO) into
+// options->hide, hide_from and hide_to; false naming what is wrong.
+bool ParseHideBackground(const std::string& text, VisualOptions* options, std::string* error);
 
 // Takes the fitted lens's valid radius from `video` (ExtractOptions::
 // valid_radius_px) into options->valid_radius_fraction.

@@ -425,3 +425,7 @@ class MotionTest(unittest.TestCase):
             wc.fuse(bad)
         with self.assertRaisesRegex(ValueError, "solver: expected"):
             wc.visual(CLIP, solver="magic")
+        with self.assertRaisesRegex(ValueError, "hidden background 'fog:1-2'"):
+            wc.visual(CLIP, hide_background="fog:1-2")
+        with self.assertRaisesRegex(ValueError, "needs the tracked hands"):
+            wc.visual(CLIP, mask_hands=False, hide_background="blank:1-2")

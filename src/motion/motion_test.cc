@@ -197,6 +197,94 @@ TEST(VisualRotation, FollowsARenderedRotationAndSaysWhenItIsBlind) {
   EXPECT_LT(AlignedMedianDeg(chained, first), 0.15);
 }
 
+// A hand of 21 landmarks spread over a disc of `radius` pixels at `centre`
+// (wrist at the bottom, middle knuckle above it).
+HandObservation DiscHand(const Eigen::Vector2d& centre, double radius) {
+  HandObservation hand;
+  for (int j = 0; j < kJointsPerHand; ++j) {
+    const double a = 2 * kPi * j / kJointsPerHand;
+    hand.image[j] = centre + radius * Eigen::Vector2d(std::cos(a), std::sin(a));
+  }
+  hand.image[0] = centre + Eigen::Vector2d(0, radius);
+  hand.image[9] = centre - Eigen::Vector2d(0, 0.3 * radius);
+  return hand;
+}
+
+// The rendered rotation with one hand in view and the background hidden on
+// frames 20-39 by `hide`; per frame, whether vision gave a rotation and its
+// error (deg; NaN when blind).
+std::vector<double> HiddenBackgroundErrors(VisualOptions::Hide hide) {
+  const int w = 320, h = 240;
+  const Intrinsics k = IntrinsicsFromFov(70, w, h);
+  const Panorama pano;
+  VisualOptions options;
+  options.hide = hide;
+  options.hide_from = 20;
+  options.hide_to = 39;
+  std::string error;
+  auto visual = VisualRotation::Create(options, &error);
+  EXPECT_TRUE(visual) << error;
+  std::vector<double> errors;
+  Mat3 world_R_cam = Mat3::Identity();
+  for (int t = 0; t < 60 && visual; ++t) {
+    const Mat3 step = FromYawPitchRoll({DegToRad(1), DegToRad(0.3), DegToRad(0.2)});
+    world_R_cam = world_R_cam * step;
+    const cv::Mat frame = pano.Render(k, w, h, world_R_cam);
+    const std::vector<HandObservation> hands = {DiscHand({200 + t, 150}, 30)};
+    VisualStep out;
+    EXPECT_TRUE(visual->Process(View(frame), k, hands, t, t / 30.0, &out, &error)) << error;
+    errors.push_back(out.valid ? GeodesicDistanceDeg(out.prev_R_cam, step) : NAN);
+  }
+  return errors;
+}
+
+TEST(VisualRotation, AHiddenBackgroundBlindsVisionOrBlursItsView) {
+  const std::vector<double> blank = HiddenBackgroundErrors(VisualOptions::Hide::kBlank);
+  const std::vector<double> blur = HiddenBackgroundErrors(VisualOptions::Hide::kBlur);
+  ASSERT_EQ(blank.size(), 60u);
+  ASSERT_EQ(blur.size(), 60u);
+  for (int t = 1; t < 60; ++t) {
+    const bool hidden = t >= 20 && t <= 39, restart = t == 40;
+    // Blanked: nothing but the (masked) hand is left, so vision says it is
+    // blind rather than following the hand; it sees again once the view is back.
+    if (hidden || restart)
+      EXPECT_TRUE(std::isnan(blank[t])) << "frame " << t << ": " << blank[t];
+    else
+      EXPECT_LT(blank[t], 0.1) << "frame " << t;
+    // Blurred: the background's shapes are still there to follow, less sharply.
+    if (!hidden || t == 20 || t == 40) continue;  // 20 and 40 change the view itself
+    EXPECT_LT(blur[t], 0.3) << "frame " << t;
+  }
+}
+
+TEST(VisualRotation, HiddenBackgroundTextIsParsedOrRefused) {
+  VisualOptions o;
+  std::string error;
+  ASSERT_TRUE(ParseHideBackground("blur:45-104", &o, &error)) << error;
+  EXPECT_EQ(o.hide, VisualOptions::Hide::kBlur);
+  EXPECT_EQ(o.hide_from, 45);
+  EXPECT_EQ(o.hide_to, 104);
+  EXPECT_TRUE(o.IsValid(&error)) << error;
+  ASSERT_TRUE(ParseHideBackground("blank:7-7", &o, &error)) << error;
+  EXPECT_EQ(o.hide, VisualOptions::Hide::kBlank);
+  for (const char* bad : {"fog:1-2", "blank", "blank:", "blank:5", "blank:5-", "blank:9-3",
+                          "blank:-3-4", "blur:1-2x", "45-104"}) {
+    VisualOptions untouched;
+    EXPECT_FALSE(ParseHideBackground(bad, &untouched, &error)) << bad;
+    EXPECT_NE(error.find(std::string("'") + bad + "'"), std::string::npos) << error;
+    EXPECT_EQ(untouched.hide, VisualOptions::Hide::kNone) << bad;
+  }
+  o.mask_hands = false;  // the hands are what stays: without them there is nothing to keep
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("needs the tracked hands"), std::string::npos) << error;
+  o = VisualOptions();
+  o.hide = VisualOptions::Hide::kBlank;
+  o.hide_from = 10;
+  o.hide_to = 9;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("FROM <= TO"), std::string::npos) << error;
+}
+
 TEST(VisualRotation, OptionsAreValidated) {
   std::string error;
   VisualOptions o;

@@ -34,8 +34,9 @@ class KltVisualRotation : public VisualRotation {
   }
 
  private:
-  bool Prepare(const ImageView& image, const std::vector<HandObservation>& hands,
+  bool Prepare(const ImageView& image, const std::vector<HandObservation>& hands, int64_t index,
                std::string* error);
+  void HideBackground(const std::vector<HandObservation>& hands);
   Vec3 Bearing(const cv::Point2f& p) const;
   void StartKeyframe(const Mat3& world_R_key);
   bool Solve(const std::vector<Vec3>& a, const std::vector<Vec3>& b, motion::RotationFit* fit);
@@ -57,7 +58,7 @@ class KltVisualRotation : public VisualRotation {
 
 // Grey, shrunk frame and its mask (static parts once, hands every frame).
 bool KltVisualRotation::Prepare(const ImageView& image, const std::vector<HandObservation>& hands,
-                                std::string* error) {
+                                int64_t index, std::string* error) {
   const cv::Mat bgr(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.data),
                     image.stride);
   scale_ = image.width > o_.process_width ? static_cast<double>(o_.process_width) / image.width : 1;
@@ -71,6 +72,8 @@ bool KltVisualRotation::Prepare(const ImageView& image, const std::vector<HandOb
     cv::resize(grey, grey_, size, 0, 0, cv::INTER_AREA);
   else
     grey_ = grey;
+  if (o_.hide != VisualOptions::Hide::kNone && index >= o_.hide_from && index <= o_.hide_to)
+    HideBackground(hands);
   if (static_mask_.empty()) {
     static_mask_ = cv::Mat(size, CV_8U, cv::Scalar(255));
     const int top = std::min(size.height, cvCeil(o_.mask_top * scale_));
@@ -88,6 +91,27 @@ bool KltVisualRotation::Prepare(const ImageView& image, const std::vector<HandOb
   if (o_.mask_hands)
     for (const HandObservation& hand : hands) MaskHand(hand, scale_, &mask_);
   return true;
+}
+
+// Blanks or blurs grey_ outside the hands' landmark hulls (VisualOptions::hide).
+void KltVisualRotation::HideBackground(const std::vector<HandObservation>& hands) {
+  cv::Mat keep = cv::Mat::zeros(grey_.size(), CV_8U);
+  for (const HandObservation& hand : hands) {
+    std::vector<cv::Point> points, hull;
+    for (const Eigen::Vector2d& p : hand.image)
+      points.emplace_back(cvRound(scale_ * p.x()), cvRound(scale_ * p.y()));
+    if (points.empty()) continue;
+    cv::convexHull(points, hull);
+    cv::fillConvexPoly(keep, hull, cv::Scalar(255));
+  }
+  if (o_.hide == VisualOptions::Hide::kBlank) {
+    grey_.setTo(0, keep == 0);
+    return;
+  }
+  cv::Mat blurred;
+  cv::GaussianBlur(grey_, blurred, cv::Size(), grey_.cols / 50.0);
+  grey_.copyTo(blurred, keep);
+  grey_ = blurred;
 }
 
 // Unit bearing in the camera frame of a corner at processing pixels.
@@ -132,7 +156,7 @@ bool KltVisualRotation::Process(const ImageView& image, const Intrinsics& k,
   out->index = index;
   out->time = time;
   k_ = k;
-  if (!Prepare(image, hands, error)) return false;
+  if (!Prepare(image, hands, index, error)) return false;
   const cv::Size window(o_.klt_window, o_.klt_window);
   cv::buildOpticalFlowPyramid(grey_, pyramid_, window, o_.klt_levels);
   motion::RotationFit fit;
@@ -210,6 +234,33 @@ bool VisualOptions::IsValid(std::string* error) const {
     return Fail("visual: keyframe angle must be > 0 and frames >= 1", error);
   if (mask_top < 0 || mask_bottom < 0 || !(valid_radius_fraction >= 0))
     return Fail("visual: masks must be >= 0", error);
+  if (hide != Hide::kNone) {
+    if (hide_from < 0 || hide_to < hide_from)
+      return Fail("visual: the hidden frames must be FROM <= TO, both >= 0", error);
+    if (!mask_hands) return Fail("visual: hiding the background needs the tracked hands", error);
+  }
+  return true;
+}
+
+bool ParseHideBackground(const std::string& text, VisualOptions* options, std::string* error) {
+  const auto number = [](const std::string& s, int64_t* v) {
+    if (s.empty() || s.size() > 15 || s.find_first_not_of("0123456789") != std::string::npos)
+      return false;
+    *v = std::stoll(s);
+    return true;
+  };
+  const size_t colon = text.find(':'), dash = text.find('-', colon + 1);
+  const std::string mode = text.substr(0, colon);
+  int64_t from = 0, to = 0;
+  if ((mode != "blank" && mode != "blur") || colon == std::string::npos ||
+      dash == std::string::npos || !number(text.substr(colon + 1, dash - colon - 1), &from) ||
+      !number(text.substr(dash + 1), &to) || to < from)
+    return Fail("hidden background '" + text +
+                    "': expected blank:FROM-TO or blur:FROM-TO, frame numbers with FROM <= TO",
+                error);
+  options->hide = mode == "blank" ? VisualOptions::Hide::kBlank : VisualOptions::Hide::kBlur;
+  options->hide_from = from;
+  options->hide_to = to;
   return true;
 }
 

@@ -6,7 +6,7 @@ set_target_properties(wristcompass_cli PROPERTIES OUTPUT_NAME wristcompass
 target_include_directories(wristcompass_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(wristcompass_cli PRIVATE wristcompass CLI11::CLI11 nlohmann_json::nlohmann_json)
 
-wc_test(cli_test SOURCES cli_test.cc DEPS wc_vision nlohmann_json::nlohmann_json)
+wc_test(cli_test SOURCES cli_test.cc DEPS wc_vision wc_motion nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE WC_CLI="$<TARGET_FILE:wristcompass_cli>"
   WC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test wristcompass_cli)

@@ -20,6 +20,7 @@
 
 #include "cli_exec.h"
 #include "vision/model_files.h"
+#include "wristcompass/motion.h"
 
 namespace {
 
@@ -513,6 +514,25 @@ TEST(Cli, VisualTrackAndFusionOnARealAriaClip) {
   median(d + "/alone.csv", &alone_coverage);
   EXPECT_LT(alone_coverage, 0.9) << "the hand model alone predicts only frames with both hands";
 
+  // With the background blanked on frames 45-104, vision says it is blind
+  // there (no rotation from the hands' own motion) and the fused output still
+  // covers every frame.
+  CliRun hidden = Exec("run " + clip + camera + " --hide-background blank:45-104 -o " + d +
+                       "/hidden.csv --visual-out " + d + "/hidden_visual.csv");
+  ASSERT_EQ(hidden.code, 0) << hidden.err;
+  std::vector<wc::VisualTrack> hidden_track;
+  std::string error;
+  ASSERT_TRUE(wc::ReadVisualCsv(d + "/hidden_visual.csv", &hidden_track, &error)) << error;
+  ASSERT_EQ(hidden_track.at(0).steps.size(), 150u);
+  int valid_hidden = 0, valid_seen = 0;
+  for (const wc::VisualStep& s : hidden_track[0].steps)
+    (s.index >= 45 && s.index <= 104 ? valid_hidden : valid_seen) += s.valid;
+  EXPECT_EQ(valid_hidden, 0);
+  EXPECT_GE(valid_seen, 85);
+  double hidden_coverage;
+  median(d + "/hidden.csv", &hidden_coverage);
+  EXPECT_EQ(hidden_coverage, 1.0);
+
   // Options that cannot apply are refused; a bad visual track names its line.
   CliRun no = Exec("extract " + clip + " --inlier-deg 1 -o " + d + "/never.csv");
   EXPECT_NE(no.code, 0);
@@ -523,6 +543,13 @@ TEST(Cli, VisualTrackAndFusionOnARealAriaClip) {
   EXPECT_NE(no.err.find("--hand-sigma needs --visual"), std::string::npos) << no.err;
   no = Exec("visual " + clip + " --solver magic -o " + d + "/never.csv");
   EXPECT_NE(no.err.find("--solver: expected rotation or essential"), std::string::npos) << no.err;
+  no = Exec("visual " + clip + " --hide-background fog:1-2 -o " + d + "/never.csv");
+  EXPECT_NE(no.err.find("--hide-background: hidden background 'fog:1-2'"), std::string::npos)
+      << no.err;
+  no = Exec("visual " + clip + " --no-hand-mask --hide-background blank:1-2 -o " + d +
+            "/never.csv");
+  EXPECT_NE(no.err.find("hiding the background needs the tracked hands"), std::string::npos)
+      << no.err;
   {
     std::ifstream in(d + "/visual.csv");
     std::ofstream bad(d + "/bad_visual.csv");

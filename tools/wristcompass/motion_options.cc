@@ -23,6 +23,11 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
       app->add_option("--visual-mask-top", v.mask_top,
                       "pixel rows at the top kept out of the corners"),
       app->add_option("--visual-mask-bottom", v.mask_bottom, "pixel rows at the bottom kept out"),
+      app->add_option("--hide-background", o->hide_background,
+                      "blank:FROM-TO or blur:FROM-TO, a stress test of vision: on these frames "
+                      "the view outside the tracked hands is blanked (the hands and the held "
+                      "object fill it) or blurred before the visual rotation; the hands are "
+                      "tracked on the frames as they are"),
   };
   if (with_hand_mask_flag)
     added.push_back(app->add_flag(
@@ -40,6 +45,11 @@ bool ToVisualOptions(const VisualCliOptions& o, const ExtractOptions& video, Vis
     out->solver = RotationSolver::kEssential;
   } else {
     *error = "--solver: expected rotation or essential, got '" + o.solver + "'";
+    return false;
+  }
+  if (!o.hide_background.empty() &&
+      !ParseHideBackground(o.hide_background, out, error)) {
+    *error = "--hide-background: " + *error;
     return false;
   }
   out->mask_hands = !o.no_hand_mask;

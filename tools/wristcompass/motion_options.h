@@ -12,6 +12,7 @@ namespace wc::cli {
 struct VisualCliOptions {
   VisualOptions visual;
   std::string solver = "rotation";
+  std::string hide_background;  // blank|blur:FROM-TO, empty: none
   bool no_hand_mask = false;
 };
 // `with_hand_mask_flag`: whether the command offers --no-hand-mask (a command

@@ -516,7 +516,6 @@ py::dict VisualPy(const std::string& input, const std::optional<std::vector<doub
   options.mask_bottom = mask_bottom;
   options.mask_hands = mask_hands;
   if (hide_background && !ParseHideBackground(*hide_background, &options, &error)) Raise(error);
-  if (!options.IsValid(&error)) Raise(error);
   UseLensLimit(video, &options);
   VisualTrack track;
   bool ok;

@@ -100,7 +100,6 @@ void KltVisualRotation::HideBackground(const std::vector<HandObservation>& hands
     std::vector<cv::Point> points, hull;
     for (const Eigen::Vector2d& p : hand.image)
       points.emplace_back(cvRound(scale_ * p.x()), cvRound(scale_ * p.y()));
-    if (points.empty()) continue;
     cv::convexHull(points, hull);
     cv::fillConvexPoly(keep, hull, cv::Scalar(255));
   }

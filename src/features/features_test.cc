@@ -258,7 +258,9 @@ TEST(Features, SmoothingReducesJitterAndKeepsTheSameFrames) {
   }
 }
 
-TEST(Features, FastOnAHundredThousandFrames) {
+// Its CPU time is printed, not asserted: speed claims belong in benchmarks,
+// and a timed unit test fails on a loaded or sanitized build.
+TEST(Features, AHundredThousandFramesInOnePass) {
   Sequence s;
   s.video = "long";
   std::mt19937_64 rng(3);
@@ -281,9 +283,8 @@ TEST(Features, FastOnAHundredThousandFrames) {
     std::printf("  %s: %lld valid of 100000 frames, extract+stats+normalise %.3f s CPU\n", FeatureName(kind),
                 static_cast<long long>(m.rows()), cpu);
     EXPECT_EQ(m.rows(), 100000 - 14286);
-    // Loose bounds (the 126D matrix alone is ~70 MB of fresh pages): they
-    // catch a change of complexity, not a few percent.
-    EXPECT_LT(cpu, kind == FeatureKind::k4D ? 0.3 : 2.0);
+    EXPECT_EQ(m.cols(), kind == FeatureKind::k4D ? 4 : 126);
+    EXPECT_TRUE(m.allFinite());
   }
 }
 

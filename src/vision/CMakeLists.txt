@@ -16,7 +16,7 @@ configure_file(shipped_int8_ranges.cc.in ${CMAKE_CURRENT_BINARY_DIR}/shipped_int
 
 wc_component(vision
   SOURCES model_files.cc tflite_model.cc xnn_executor.cc roi.cc palm_detector.cc
-          hand_landmarker.cc camera.cc lifting.cc hand_tracker.cc frame_io.cc extract.cc
+          hand_landmarker.cc camera.cc camera_table.cc lifting.cc hand_tracker.cc frame_io.cc extract.cc
           hand_sides.cc hand_mask.cc int8.cc landmark_agreement.cc
           ${CMAKE_CURRENT_BINARY_DIR}/shipped_int8_ranges.cc
   DEPS wc_data wc_geometry nlohmann_json::nlohmann_json ${OpenCV_LIBS} ${XNNPACK_LIBRARY} ${CPUINFO_LIBRARY} ${PTHREADPOOL_LIBRARY} Threads::Threads)
@@ -29,6 +29,7 @@ wc_test(vision_tflite_test SOURCES tflite_model_test.cc DEPS wc_vision)
 wc_test(vision_pipeline_test SOURCES pipeline_test.cc DEPS wc_vision)
 wc_test(vision_extract_test SOURCES extract_test.cc DEPS wc_vision)
 wc_test(vision_int8_test SOURCES int8_test.cc DEPS wc_vision)
+wc_test(vision_camera_table_test SOURCES camera_table_test.cc DEPS wc_vision)
 
 # The ATen oracle is for tests only: it stays out of libwristcompass.
 find_package(Torch REQUIRED)

@@ -36,6 +36,15 @@ struct Result {
   bool ok = false;
 };
 
+// ", intrinsics fx .. cy .. (<table>:<line>)" for a camera table's row.
+std::string CameraNote(const Intrinsics& k, const std::string& row) {
+  if (row.empty()) return "";
+  char buf[160];
+  std::snprintf(buf, sizeof buf, ", intrinsics fx %.1f fy %.1f cx %.1f cy %.1f (", k.fx, k.fy,
+                k.cx, k.cy);
+  return buf + row + ")";
+}
+
 std::function<int()> Setup(CLI::App* app) {
   auto o = std::make_shared<Opts>();
   app->description(
@@ -56,8 +65,8 @@ std::function<int()> Setup(CLI::App* app) {
   app->add_option("--visual-out", o->visual_out,
                   "also write the visual rotation track (as `visual` does, in the same pass)");
   o->visual_flags = AddVisualOptions(app, false, &o->visual);
-  app->add_flag("--check", o->check, "check the options and the camera file, then stop (exit 0 "
-                                     "when they are good; nothing is decoded)");
+  app->add_flag("--check", o->check, "check the options and the camera file or table, then stop "
+                                     "(exit 0 when they are good; nothing is decoded)");
   return [o]() {
     const std::vector<std::string>& inputs = o->video_options.inputs;
     const size_t n = inputs.size();
@@ -76,10 +85,14 @@ std::function<int()> Setup(CLI::App* app) {
         (!o->visual_out.empty() && !ToVisualOptions(o->visual, options, &visual, &error)))
       return Fail("extract", error);
     if (!CheckUniqueVideoIds(inputs, &error)) return Fail("extract", error);
-    if (o->check) return 0;
     options.overlay = o->overlay;
     const int jobs = static_cast<int>(std::min<size_t>(o->jobs, n));
     if (jobs > 1) options.tracker.threads = 1;
+    std::vector<ExtractOptions> per_input;
+    std::vector<std::string> camera_rows;
+    if (!OptionsPerInput(o->video_options, options, !o->check, &per_input, &camera_rows, &error))
+      return Fail("extract", error);
+    if (o->check) return 0;
 
     std::vector<Result> results(n);
     std::atomic<size_t> next{0};
@@ -106,8 +119,8 @@ std::function<int()> Setup(CLI::App* app) {
           };
         }
         r.ok = (o->visual_out.empty() || rotation) &&
-               ExtractSequence(inputs[i], options, on_frame, observer, &r.sequence, &r.stats,
-                               &r.error);
+               ExtractSequence(inputs[i], per_input[i], on_frame, observer, &r.sequence,
+                               &r.stats, &r.error);
         if (!r.ok) failed = true;
         PrintNotes("extract", r.stats);
         std::lock_guard<std::mutex> lock(print);
@@ -115,10 +128,11 @@ std::function<int()> Setup(CLI::App* app) {
         ++finished;
         if (n > 1 && r.ok && !o->video_options.quiet)
           std::fprintf(stderr, "extract: [%zu/%zu] %s: %lld frames in %.1f s (%.1f fps), both "
-                               "hands in %lld\n",
+                               "hands in %lld%s\n",
                        finished, n, inputs[i].c_str(), static_cast<long long>(r.stats.frames),
                        r.stats.seconds, r.stats.frames / std::max(r.stats.seconds, 1e-9),
-                       static_cast<long long>(r.stats.with_both));
+                       static_cast<long long>(r.stats.with_both),
+                       CameraNote(r.stats.intrinsics, camera_rows[i]).c_str());
       }
     };
     const auto wall_start = std::chrono::steady_clock::now();
@@ -151,12 +165,15 @@ std::function<int()> Setup(CLI::App* app) {
       return Fail("extract", error);
     if (n == 1) {
       const Intrinsics& k = total.intrinsics;
+      const std::string from = !camera_rows[0].empty() ? " (" + camera_rows[0] + ")"
+                               : options.has_intrinsics ? ""
+                                                        : " (from --fov)";
       std::fprintf(stderr,
                    "extract: %lld frames in %.1f s (%.1f fps), intrinsics fx %.1f fy %.1f cx %.1f "
                    "cy %.1f%s\n",
                    static_cast<long long>(total.frames), total.seconds,
                    total.frames / std::max(total.seconds, 1e-9), k.fx, k.fy, k.cx, k.cy,
-                   options.has_intrinsics ? "" : " (from --fov)");
+                   from.c_str());
     } else {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() -
                                                         wall_start).count();

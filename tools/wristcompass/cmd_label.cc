@@ -90,6 +90,10 @@ int Run(Opts& o) {
   if (jobs > 1) base.video.tracker.threads = 1;
   if (!base.IsValid(&error)) return Fail("label", error);
   if (!CheckUniqueVideoIds(inputs, &error)) return Fail("label", error);
+  std::vector<ExtractOptions> per_input;
+  std::vector<std::string> camera_rows;
+  if (!OptionsPerInput(o.video, base.video, true, &per_input, &camera_rows, &error))
+    return Fail("label", error);
   std::vector<Result> results(n);
   std::atomic<size_t> next{0};
   std::mutex print;
@@ -97,6 +101,7 @@ int Run(Opts& o) {
   auto work = [&] {
     for (size_t i; (i = next++) < n;) {
       LabelOptions options = base;
+      options.video = per_input[i];
       if (!o.keep.empty()) options.workdir = o.keep + "/" + VideoIdOf(inputs[i]);
       const std::string id = VideoIdOf(inputs[i]);
       LabelProgress progress;

@@ -208,6 +208,12 @@ std::function<int()> Setup(CLI::App* app) {
     p.video = VideoIdOf(o->video_options.inputs.at(0));
     if (o->format != "csv" && o->format != "tum")
       return Fail("run", "--format: expected csv or tum, got '" + o->format + "'");
+    std::vector<ExtractOptions> per_input;
+    std::vector<std::string> camera_rows;
+    if (!OptionsPerInput(o->video_options, p.extract, !o->check, &per_input, &camera_rows,
+                         &error))
+      return Fail("run", error);
+    p.extract = per_input[0];
     if (o->check) return 0;
     if (!(p.writer = RotationWriter::Create(o->output, o->format, p.video, &error)))
       return Fail("run", error);

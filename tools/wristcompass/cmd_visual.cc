@@ -55,6 +55,10 @@ int Run(Opts& o) {
   if (!CheckUniqueVideoIds(inputs, &error)) return Fail("visual", error);
   const int jobs = static_cast<int>(std::min<size_t>(o.jobs, n));
   if (jobs > 1) video.tracker.threads = 1;
+  std::vector<ExtractOptions> per_input;
+  std::vector<std::string> camera_rows;
+  if (!OptionsPerInput(o.video, video, true, &per_input, &camera_rows, &error))
+    return Fail("visual", error);
   std::vector<Result> results(n);
   std::atomic<size_t> next{0};
   std::atomic<bool> failed{false};
@@ -63,7 +67,7 @@ int Run(Opts& o) {
   auto work = [&] {
     for (size_t i; !failed && (i = next++) < n;) {
       Result& r = results[i];
-      r.ok = TrackVisualRotation(inputs[i], video, visual, &r.track, &r.error);
+      r.ok = TrackVisualRotation(inputs[i], per_input[i], visual, &r.track, &r.error);
       if (!r.ok) failed = true;
       std::lock_guard<std::mutex> lock(print);
       ++finished;

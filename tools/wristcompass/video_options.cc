@@ -9,6 +9,8 @@
 #include <set>
 #include <thread>
 
+#include "motion_options.h"
+
 namespace wc::cli {
 
 int DefaultThreads() {
@@ -21,16 +23,24 @@ void AddVideoOptions(CLI::App* app, bool many, VideoOptions* o) {
                        : "video file (anything FFmpeg decodes) or image folder")
       ->required()
       ->expected(1, many ? 1 << 30 : 1);
-  app->add_option("--intrinsics", o->intrinsics, "camera intrinsics fx,fy,cx,cy in pixels");
-  app->add_option("--camera", o->camera,
-                  "calibrated camera: an EPIC Fields JSON or a COLMAP cameras.txt (rescaled to "
-                  "the frames' size; replaces --intrinsics and --distortion)");
+  o->one_camera.push_back(
+      app->add_option("--intrinsics", o->intrinsics, "camera intrinsics fx,fy,cx,cy in pixels"));
+  o->one_camera.push_back(app->add_option(
+      "--camera", o->camera,
+      "calibrated camera: an EPIC Fields JSON or a COLMAP cameras.txt (rescaled to "
+      "the frames' size; replaces --intrinsics and --distortion)"));
+  app->add_option("--cameras", o->cameras,
+                  "a pinhole camera per video, instead of --intrinsics, --camera and --fov: a "
+                  "CSV video,fx,fy,cx,cy,width,height (pixels) with a row per input, named by "
+                  "its file's stem (clips/P01-7.mp4: P01-7); an input without a row, or whose "
+                  "frames are not its row's size, is refused before any work");
   app->add_option("--distortion", o->distortion,
                   "lens distortion of the frames: opencv:k1,k2,p1,p2[,k3] or fisheye:k1,k2,k3,k4 "
                   "(the landmarks are undistorted before lifting)");
-  app->add_option("--fov", o->fov,
-                  "horizontal field of view in degrees, used when --intrinsics is not given")
-      ->capture_default_str();
+  o->one_camera.push_back(
+      app->add_option("--fov", o->fov,
+                      "horizontal field of view in degrees, used when --intrinsics is not given")
+          ->capture_default_str());
   app->add_option("--hand-model", o->hand_model,
                   "MediaPipe hand models: full, lite, or int8 (full, the landmark model in int8: "
                   "faster on AVX2-only CPUs)")
@@ -57,6 +67,11 @@ void AddVideoOptions(CLI::App* app, bool many, VideoOptions* o) {
 bool ToExtractOptions(const VideoOptions& o, ExtractOptions* out, std::string* error) {
   *out = ExtractOptions();
   if (!SetHandModel(o.hand_model, &out->tracker, error)) return false;
+  if (!o.cameras.empty() &&
+      !OnlyWith(false, o.one_camera,
+                "cannot apply with --cameras (each video's camera is its row of the table)",
+                error))
+    return false;
   if (!o.camera.empty() && (!o.intrinsics.empty() || !o.distortion.empty())) {
     *error = "--camera replaces --intrinsics and --distortion: give one or the other";
     return false;
@@ -84,6 +99,24 @@ bool ToExtractOptions(const VideoOptions& o, ExtractOptions* out, std::string* e
   out->tracker.mirrored = o.mirrored;
   out->tracker.palm_every = o.palm_every;
   return out->IsValid(error);
+}
+
+bool OptionsPerInput(const VideoOptions& o, const ExtractOptions& base, bool check_sizes,
+                     std::vector<ExtractOptions>* out, std::vector<std::string>* where,
+                     std::string* error) {
+  if (o.cameras.empty()) {
+    out->assign(o.inputs.size(), base);
+    where->assign(o.inputs.size(), std::string());
+    return true;
+  }
+  CameraTable table;
+  if (!ReadCameraTable(o.cameras, &table, error) ||
+      !CameraTableOptions(table, o.inputs, base, check_sizes, out, error))
+    return false;
+  where->clear();
+  for (const std::string& input : o.inputs)
+    where->push_back(o.cameras + ":" + std::to_string(table.Find(input)->line));
+  return true;
 }
 
 bool CheckUniqueVideoIds(const std::vector<std::string>& inputs, std::string* error) {

@@ -18,6 +18,8 @@ int DefaultThreads();
 struct VideoOptions {
   std::vector<std::string> inputs;
   std::string intrinsics, distortion, camera, hand_model = "full", models_dir, int8_ranges;
+  std::string cameras;  // a camera table: each input's camera is its row
+  std::vector<CLI::Option*> one_camera;  // --intrinsics, --camera, --fov: not with --cameras
   double fov = kDefaultHorizontalFovDeg, fps = 30.0;
   int threads = DefaultThreads();  // min(2, cores): two hands at once
   int palm_every = 1;
@@ -31,6 +33,15 @@ void AddVideoOptions(CLI::App* app, bool many, VideoOptions* o);
 
 // Checks the values and fills `out`; false with a message naming the option.
 bool ToExtractOptions(const VideoOptions& o, ExtractOptions* out, std::string* error);
+
+// The options of each input: `base` for every one, or with --cameras `base`
+// with the input's row of the table (CameraTableOptions: every input looked
+// up before any work, then, with `check_sizes`, each one's frame size checked
+// by decoding its first frame). where[i] is "<table>:<line>" of inputs[i]'s
+// row, empty without --cameras.
+bool OptionsPerInput(const VideoOptions& o, const ExtractOptions& base, bool check_sizes,
+                     std::vector<ExtractOptions>* out, std::vector<std::string>* where,
+                     std::string* error);
 
 // False naming two inputs that give one video id (VideoIdOf), checked before
 // any work so that one output CSV has one video per input.

@@ -3,9 +3,11 @@
 // the merge of the outputs. Slurm schedules; nothing here is a scheduler.
 //
 // A plan folder holds (all written atomically):
-//   plan.json        the plan's settings (command, shards, threads, memory)
+//   plan.json        the plan's settings (command, shards, threads, memory,
+//                    the camera table when there is one)
 //   manifest.jsonl   one line per video, in input order: index, shard, path,
-//                    id, size, frames, output and the exact command (argv)
+//                    id, size, frames, output and the exact command (argv);
+//                    with a camera table the row its camera comes from
 //   sbatch.sh        the job array: `sbatch PLAN/sbatch.sh`
 //   out/NNNNNN.csv   each video's output, the command's own -o
 //   records/NNNNNN.json  how it went: done (with the key of its inputs and
@@ -36,6 +38,10 @@ struct BatchPlanOptions {
   int threads_per_task = 1;         // the command's --threads and --cpus-per-task
   std::string executable;           // absolute path of the wristcompass binary
   std::vector<std::string> sbatch_options;  // more #SBATCH lines, e.g. "--partition=cpu"
+  // A camera table (ReadCameraTable): each video's argv gets its row's
+  // --intrinsics, checked at plan time against the video's frames. Not with
+  // --camera, --intrinsics, --fov or --cameras in `args`.
+  std::string cameras;
   bool IsValid(std::string* error) const;
 };
 
@@ -48,6 +54,8 @@ struct BatchVideo {
   int64_t frames = -1;      // from the container without decoding; -1: unknown
   std::string output;       // absolute
   std::vector<std::string> argv;  // the exact command
+  // With a camera table: "<table>:<line>", the row of the argv's --intrinsics.
+  std::string camera;
 };
 
 struct BatchPlan {
@@ -65,7 +73,9 @@ int64_t BatchMemoryMb(int threads, int64_t frames);
 
 // Plans `inputs` (videos or image folders) into options.shards shards
 // balanced by frame count (largest first onto the lightest shard). `dir` must
-// not hold a plan yet. Fails naming the input that is missing or repeated.
+// not hold a plan yet. Fails naming the input that is missing or repeated,
+// and with options.cameras the first input without a row (before any video is
+// opened) or whose frames are not its row's size.
 bool PlanBatch(const std::vector<std::string>& inputs, const BatchPlanOptions& options,
                const std::string& dir, BatchPlan* plan, std::string* error);
 // Writes plan.json, manifest.jsonl and sbatch.sh into plan.dir.

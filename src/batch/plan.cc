@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -95,6 +96,13 @@ std::string JsonError(const std::exception& e) {
   return end == std::string::npos ? what : what.substr(end + 2);
 }
 
+// The shortest text that reads back as `x` exactly.
+std::string ShortestNumber(double x) {
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, x).ptr;
+  return std::string(buf, end);
+}
+
 bool Fail(std::string* error, const std::string& message) {
   *error = message;
   return false;
@@ -113,6 +121,16 @@ bool BatchPlanOptions::IsValid(std::string* error) const {
     if (extra.rfind("--", 0) != 0 || extra.find('\n') != std::string::npos)
       return Fail(error, "--sbatch '" + extra + "': expected one sbatch option such as "
                          "--partition=cpu");
+  for (const std::string& a : args)
+    if (a == "--cameras" || a.rfind("--cameras=", 0) == 0)
+      return Fail(error, "after --: --cameras is batch plan's own (batch plan --cameras FILE "
+                         "records each video's row in the plan)");
+  if (!cameras.empty())
+    for (const char* one : {"--camera", "--intrinsics", "--fov"})
+      for (const std::string& a : args)
+        if (a == one || a.rfind(std::string(one) + "=", 0) == 0)
+          return Fail(error, std::string(one) + " cannot apply with --cameras (each video's "
+                                                "camera is its row of the table)");
   return true;
 }
 
@@ -144,7 +162,16 @@ bool PlanBatch(const std::vector<std::string>& inputs, const BatchPlanOptions& o
                              "(sbatch's --output takes it as it is)");
   if (fs::exists(PlanFile(plan->dir), ec))
     return Fail(error, dir + ": already holds a plan (plan.json); choose another folder");
+  CameraTable table;
+  if (!options.cameras.empty()) {
+    std::vector<ExtractOptions> per_input;
+    if (!ReadCameraTable(options.cameras, &table, error) ||
+        !CameraTableOptions(table, inputs, ExtractOptions(), false, &per_input, error))
+      return false;
+  }
   plan->options = options;
+  if (!options.cameras.empty())
+    plan->options.cameras = fs::absolute(options.cameras, ec).lexically_normal().string();
   plan->videos.clear();
   std::set<std::string> ids;
   for (const std::string& input : inputs) {
@@ -164,6 +191,19 @@ bool PlanBatch(const std::vector<std::string>& inputs, const BatchPlanOptions& o
     v.argv = {options.executable, options.command, v.path, "-o", v.output,
               "--threads", std::to_string(options.threads_per_task)};
     v.argv.insert(v.argv.end(), options.args.begin(), options.args.end());
+    if (!options.cameras.empty()) {
+      const CameraTableRow& row = *table.Find(input);
+      int width = 0, height = 0;
+      if (!ProbeFrameSize(v.path, 30.0, &width, &height, error) ||
+          !table.CheckFrameSize(row, width, height, error))
+        return false;
+      const Intrinsics& k = row.intrinsics;
+      v.argv.insert(v.argv.end(), {"--intrinsics", ShortestNumber(k.fx) + "," +
+                                                       ShortestNumber(k.fy) + "," +
+                                                       ShortestNumber(k.cx) + "," +
+                                                       ShortestNumber(k.cy)});
+      v.camera = plan->options.cameras + ":" + std::to_string(row.line);
+    }
     plan->videos.push_back(std::move(v));
   }
   AssignShards(options.shards, &plan->videos);
@@ -184,11 +224,15 @@ bool WriteBatchPlan(const BatchPlan& plan, std::string* error) {
                    {"shards", o.shards}, {"threads_per_task", o.threads_per_task},
                    {"executable", o.executable}, {"sbatch_options", o.sbatch_options},
                    {"mem_mb", plan.mem_mb}, {"videos", plan.videos.size()}};
+  if (!o.cameras.empty()) settings["cameras"] = o.cameras;
   std::string manifest;
-  for (const BatchVideo& v : plan.videos)
-    manifest += json{{"index", v.index}, {"shard", v.shard}, {"id", v.id}, {"path", v.path},
-                     {"size", v.size}, {"frames", v.frames}, {"output", v.output},
-                     {"argv", v.argv}}.dump() + "\n";
+  for (const BatchVideo& v : plan.videos) {
+    json line = {{"index", v.index}, {"shard", v.shard}, {"id", v.id}, {"path", v.path},
+                 {"size", v.size}, {"frames", v.frames}, {"output", v.output},
+                 {"argv", v.argv}};
+    if (!v.camera.empty()) line["camera"] = v.camera;
+    manifest += line.dump() + "\n";
+  }
   if (!WriteFileAtomic(ManifestFile(plan.dir), manifest, error) ||
       !WriteFileAtomic(plan.dir + "/sbatch.sh", SbatchScript(plan), error))
     return false;
@@ -216,6 +260,7 @@ bool ReadBatchPlan(const std::string& dir, BatchPlan* plan, std::string* error) 
     o.sbatch_options = j.at("sbatch_options").get<std::vector<std::string>>();
     plan->mem_mb = j.at("mem_mb").get<int64_t>();
     num_videos = j.at("videos").get<size_t>();
+    o.cameras = j.value("cameras", std::string());
   } catch (const std::exception& e) {
     return Fail(error, plan_file + ": " + JsonError(e));
   }
@@ -237,6 +282,7 @@ bool ReadBatchPlan(const std::string& dir, BatchPlan* plan, std::string* error) 
       v.frames = j.at("frames").get<int64_t>();
       v.output = j.at("output").get<std::string>();
       v.argv = j.at("argv").get<std::vector<std::string>>();
+      v.camera = j.value("camera", std::string());
     } catch (const std::exception& e) {
       return Fail(error, where + JsonError(e));
     }

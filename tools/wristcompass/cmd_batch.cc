@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 
 struct Opts {
   std::vector<std::string> videos, sbatch;
-  std::string list, dir, command = "extract", camera, model, output;
+  std::string list, dir, command = "extract", camera, cameras, model, output;
   int shards = 1, threads = 1, index = -1, jobs = 1;
   bool json = false;
 };
@@ -145,8 +145,9 @@ int Plan(Opts& o) {
   options.threads_per_task = o.threads;
   options.executable = SelfExecutable();
   options.sbatch_options = o.sbatch;
-  if (!options.IsValid(&error)) return Fail("batch plan", error);
+  options.cameras = o.cameras;
   if (!o.camera.empty()) options.args.insert(options.args.end(), {"--camera", o.camera});
+  if (!options.IsValid(&error)) return Fail("batch plan", error);
   if (!o.model.empty() && o.command != "run")
     return Fail("batch plan", "--model is run's rotation model; extract's hand models go after "
                               "--: -- --hand-model lite");
@@ -315,6 +316,9 @@ std::function<int()> Setup(CLI::App* app) {
                    "each command's --threads, and the task's --cpus-per-task")
       ->capture_default_str();
   plan->add_option("--camera", o->camera, "the command's --camera (a camera file)");
+  plan->add_option("--cameras", o->cameras,
+                   "a camera table (CSV video,fx,fy,cx,cy,width,height): each video's row is "
+                   "checked against its frames and recorded in its command as --intrinsics");
   plan->add_option("--model", o->model, "run's rotation model (default: the shipped one)");
   plan->add_option("--sbatch", o->sbatch,
                    "one more #SBATCH option, e.g. --sbatch=--partition=cpu (repeatable)");

@@ -17,3 +17,9 @@ wc_test(batch_test SOURCES batch_test.cc DEPS wc_vision nlohmann_json::nlohmann_
   PROPERTIES RUN_SERIAL TRUE TIMEOUT 1200)
 target_compile_definitions(batch_test PRIVATE WC_CLI="$<TARGET_FILE:wristcompass_cli>")
 add_dependencies(batch_test wristcompass_cli)
+
+# --cameras on real HD-EPIC clips (skipped when ../shared/data/hdepic is absent).
+wc_test(cli_cameras_test SOURCES cli_cameras_test.cc DEPS wc_vision nlohmann_json::nlohmann_json
+  PROPERTIES TIMEOUT 600)
+target_compile_definitions(cli_cameras_test PRIVATE WC_CLI="$<TARGET_FILE:wristcompass_cli>")
+add_dependencies(cli_cameras_test wristcompass_cli)

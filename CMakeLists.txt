@@ -47,7 +47,9 @@ if(WC_SANITIZE)
   add_link_options(-fsanitize=${WC_SANITIZE})
 endif()
 # libFuzzer targets in fuzz/ (scripts/fuzz; needs clang): every component is
-# built with coverage instrumentation, address and undefined sanitizers.
+# built with coverage instrumentation, address and undefined sanitizers. The
+# tests of that build link the sanitizers' runtime, whose coverage hooks do
+# nothing outside a fuzzer: scripts/test_sanitized runs them there.
 option(WC_FUZZ "Build the libFuzzer targets of fuzz/ (clang only)" OFF)
 if(WC_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -79,9 +81,15 @@ function(wc_component name)
   set_property(GLOBAL APPEND PROPERTY WC_COMPONENTS wc_${name})
 endfunction()
 
-# wc_test(NAME SOURCES x_test.cc DEPS wc_component...)
+# wc_test(NAME SOURCES x_test.cc DEPS wc_component... [LABELS ...] [PROPERTIES ...])
+# CTest labels, one meaning each:
+#   real-data  reads ../shared/data (skips without it; .ci/run makes a skip fail)
+#   external   runs an outside program: COLMAP, Slurm, Chromium, Python, a compiler
+#   slow       a case over 15 s in a Release build on 2 cores
+# scripts/test runs every test; scripts/test_sanitized leaves out external and
+# slow (ASan cannot see into outside programs) unless given --all.
 function(wc_test name)
-  cmake_parse_arguments(A "" "" "SOURCES;DEPS;PROPERTIES" ${ARGN})
+  cmake_parse_arguments(A "" "" "SOURCES;DEPS;PROPERTIES;LABELS" ${ARGN})
   add_executable(${name} ${A_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main)
@@ -89,6 +97,15 @@ function(wc_test name)
     WC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     WC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${A_PROPERTIES})
+  if(A_LABELS)
+    # Run by CTest after the discovered tests are defined (their names are in
+    # ${name}_TESTS): gtest_discover_tests' PROPERTIES cannot carry a list.
+    set(_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+    file(WRITE ${_file} "if(${name}_TESTS)\n"
+         "  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${A_LABELS}\")\n"
+         "endif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_file})
+  endif()
 endfunction()
 
 wc_component(version SOURCES src/version.cc)
@@ -131,12 +148,14 @@ target_link_libraries(wristcompass
   PUBLIC ${_components})
 add_dependencies(wristcompass ${_components})
 
+# A sanitized extension module cannot load into an uninstrumented python: the
+# instrumented builds (scripts/build_sanitized) have the CLI, the tests and,
+# with WC_FUZZ, the fuzz targets.
 set(_fronts tools/wristcompass bench python)
 if(WC_FUZZ)
-  set(_fronts tools/wristcompass fuzz)  # only the fuzz targets are built there
+  set(_fronts tools/wristcompass fuzz)
 elseif(WC_SANITIZE)
-  # A sanitized extension module cannot load into an uninstrumented python.
-  set(_fronts tools/wristcompass bench)
+  set(_fronts tools/wristcompass)
 endif()
 foreach(front ${_fronts})
   if(EXISTS ${PROJECT_SOURCE_DIR}/${front}/CMakeLists.txt)
@@ -150,5 +169,5 @@ include(cmake/install.cmake)
 if(NOT WC_SANITIZE AND NOT WC_FUZZ)
   add_test(NAME install_consumer
     COMMAND bash ${PROJECT_SOURCE_DIR}/examples/consumer/test_install.sh ${CMAKE_BINARY_DIR})
-  set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+  set_tests_properties(install_consumer PROPERTIES TIMEOUT 300 LABELS external)
 endif()

@@ -20,7 +20,7 @@ add_test(NAME python_unittest
   COMMAND ${Python3_EXECUTABLE} -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/tests -v)
 set_tests_properties(python_unittest PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;WC_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared"
-  TIMEOUT 120)
+  TIMEOUT 120 LABELS "external;real-data")
 if(TARGET wristcompass_cli)
   set_property(TEST python_unittest APPEND PROPERTY ENVIRONMENT "WC_CLI=$<TARGET_FILE:wristcompass_cli>")
 endif()
@@ -34,4 +34,4 @@ add_test(NAME python_example_video_to_plot
 set_tests_properties(python_example_video_to_plot PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
   PASS_REGULAR_EXPRESSION "150 frames; yaw, pitch, roll span (1[5-9][0-9]|20[0-9])[.]"
-  TIMEOUT 300)
+  TIMEOUT 300 LABELS "external;real-data")

@@ -3,3 +3,4 @@
 # pool (job_pool.cc).
 wc_component(eval SOURCES eval.cc ablate.cc transfer.cc job_pool.cc DEPS wc_model wc_sim wc_data wc_geometry nlohmann_json::nlohmann_json)
 wc_test(eval_test SOURCES eval_test.cc DEPS wc_eval)
+wc_test(transfer_test SOURCES transfer_test.cc DEPS wc_eval LABELS slow)

@@ -6,5 +6,6 @@ wc_component(label
 
 # The test's independent rotation estimate uses OpenCV's KLT (video module).
 find_package(OpenCV 4 REQUIRED COMPONENTS video)
-wc_test(label_test SOURCES label_test.cc DEPS wc_label opencv_video
-  PROPERTIES TIMEOUT 600)
+wc_test(label_test SOURCES label_test.cc DEPS wc_label)
+wc_test(label_colmap_test SOURCES label_colmap_test.cc DEPS wc_label opencv_video
+  LABELS external real-data slow PROPERTIES TIMEOUT 600)

@@ -11,6 +11,6 @@ wc_test(report_inputs_test SOURCES report_inputs_test.cc DEPS wc_report)
 # End to end: the real CLI from simulate to report, the HTML opened in headless
 # Chromium (skipped when chromium is not installed).
 wc_test(report_cli_test SOURCES report_cli_test.cc DEPS wc_data
-  PROPERTIES TIMEOUT 600 LABELS e2e)
+  LABELS external slow PROPERTIES TIMEOUT 600)
 target_compile_definitions(report_cli_test PRIVATE WC_CLI="$<TARGET_FILE:wristcompass_cli>")
 add_dependencies(report_cli_test wristcompass_cli)

@@ -26,9 +26,11 @@ target_include_directories(wc_vision PRIVATE
   $<TARGET_PROPERTY:flatbuffers::flatbuffers,INTERFACE_INCLUDE_DIRECTORIES>)
 
 wc_test(vision_tflite_test SOURCES tflite_model_test.cc DEPS wc_vision)
-wc_test(vision_pipeline_test SOURCES pipeline_test.cc DEPS wc_vision)
+wc_test(vision_pipeline_test SOURCES pipeline_test.cc DEPS wc_vision LABELS real-data)
 wc_test(vision_extract_test SOURCES extract_test.cc DEPS wc_vision)
 wc_test(vision_int8_test SOURCES int8_test.cc DEPS wc_vision)
+wc_test(vision_int8_clip_test SOURCES int8_clip_test.cc DEPS wc_vision
+  LABELS real-data slow)
 
 # The ATen oracle is for tests only: it stays out of libwristcompass.
 find_package(Torch REQUIRED)

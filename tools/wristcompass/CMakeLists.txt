@@ -6,14 +6,17 @@ set_target_properties(wristcompass_cli PROPERTIES OUTPUT_NAME wristcompass
 target_include_directories(wristcompass_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(wristcompass_cli PRIVATE wristcompass CLI11::CLI11 nlohmann_json::nlohmann_json)
 
-wc_test(cli_test SOURCES cli_test.cc DEPS wc_vision wc_motion nlohmann_json::nlohmann_json)
-target_compile_definitions(cli_test PRIVATE WC_CLI="$<TARGET_FILE:wristcompass_cli>"
-  WC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(cli_test wristcompass_cli)
-
-# batch end to end, a real single-node Slurm cluster among them (serial: it
-# schedules onto every core).
-wc_test(batch_test SOURCES batch_test.cc DEPS wc_vision nlohmann_json::nlohmann_json
-  PROPERTIES RUN_SERIAL TRUE TIMEOUT 1200)
-target_compile_definitions(batch_test PRIVATE WC_CLI="$<TARGET_FILE:wristcompass_cli>")
-add_dependencies(batch_test wristcompass_cli)
+# The CLI end to end: the contract on bad input (cli_test), real footage
+# (cli_footage_test), COLMAP labels (cli_colmap_test), batch locally
+# (batch_test, serial: it schedules onto every core) and on a real
+# single-node Slurm cluster (batch_slurm_test).
+function(wc_cli_test name)
+  wc_test(${name} SOURCES ${name}.cc DEPS wc_vision wc_motion nlohmann_json::nlohmann_json ${ARGN})
+  target_compile_definitions(${name} PRIVATE WC_CLI="$<TARGET_FILE:wristcompass_cli>")
+  add_dependencies(${name} wristcompass_cli)
+endfunction()
+wc_cli_test(cli_test)
+wc_cli_test(cli_footage_test LABELS real-data slow)
+wc_cli_test(cli_colmap_test LABELS external real-data slow PROPERTIES TIMEOUT 600)
+wc_cli_test(batch_test LABELS real-data slow PROPERTIES RUN_SERIAL TRUE TIMEOUT 1200)
+wc_cli_test(batch_slurm_test LABELS external real-data slow PROPERTIES RUN_SERIAL TRUE TIMEOUT 1200)

@@ -1,0 +1,53 @@
+// Test data shared by the model tests: videos whose camera rotates while the
+// wrists stay fixed in the world. Test-only; not part of libwristcompass.
+#ifndef WRISTCOMPASS_SRC_MODEL_ROTATING_CAMERA_DATA_H_
+#define WRISTCOMPASS_SRC_MODEL_ROTATING_CAMERA_DATA_H_
+
+#include <cstdint>
+#include <random>
+#include <string>
+
+#include "wristcompass/geometry.h"
+#include "wristcompass/sequence.h"
+
+namespace wc {
+
+// Videos whose camera yaws and pitches while both wrists stay fixed in the
+// world, with small jitter: the camera-frame inter-wrist vector d_cam =
+// cam_R_world * d_world then carries the rotation, so a model must learn it.
+inline Dataset RotatingCameraData(int videos, int frames, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.003);
+  Dataset d;
+  for (int v = 0; v < videos; ++v) {
+    Sequence s;
+    s.video = "v" + std::to_string(v);
+    s.subject = "s" + std::to_string(v % 4);
+    s.activity = "synthetic";
+    const double phase = v * 0.7, amp = 15 + 2 * (v % 5);
+    for (int i = 0; i < frames; ++i) {
+      Frame f;
+      f.index = i;
+      f.time = i / 30.0;
+      const Mat3 world_R_cam = FromYawPitchRoll(
+          {DegToRad(amp * std::sin(0.08 * i + phase)), DegToRad(8 * std::cos(0.05 * i)), 0.0});
+      const Vec3 right_w(-0.2, 0.1, 0.45), left_w(0.2, 0.1, 0.45);
+      f.right.present = f.left.present = true;
+      for (int j = 0; j < kJointsPerHand; ++j) {
+        const Vec3 off(0.01 * j, 0.005 * j, 0);
+        f.right.joints[j] = world_R_cam.transpose() * (right_w + off) +
+                            Vec3(noise(rng), noise(rng), noise(rng));
+        f.left.joints[j] = world_R_cam.transpose() * (left_w - off) +
+                           Vec3(noise(rng), noise(rng), noise(rng));
+      }
+      f.world_R_cam = world_R_cam;
+      s.frames.push_back(f);
+    }
+    d.sequences.push_back(s);
+  }
+  return d;
+}
+
+}  // namespace wc
+
+#endif  // WRISTCOMPASS_SRC_MODEL_ROTATING_CAMERA_DATA_H_

@@ -1,0 +1,90 @@
+// End-to-end test of the real `wristcompass` binary from COLMAP labels to
+// eval on a real Aria clip (runs COLMAP: labelled external).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "cli_exec.h"
+#include "vision/model_files.h"
+#include "wristcompass/motion.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace wc::test;
+
+// The real-footage path through the real binary, on a real Aria clip: labels
+// by COLMAP, tracks by MediaPipe, joined, predicted by the shipped default
+// model (no --model) and evaluated.
+TEST(Cli, LabelExtractJoinPredictEvalOnARealAriaClip) {
+  const std::string shared = WC_SHARED_DIR;
+  const std::string clip = shared + "/data/hot3d_clips/clip-001856.mp4";
+  const std::string calib =
+      shared + "/data/hot3d_sample/Aria/P0003_c701bd11/mps/slam/online_calibration.jsonl";
+  if (!fs::exists(clip) || !fs::exists(calib)) GTEST_SKIP() << clip << " missing";
+  if (!fs::exists(wc::vision::ModelFilePath("hand_landmark_full")))
+    GTEST_SKIP() << "models missing: run scripts/fetch_models";
+  const std::string d = Dir() + "/real";
+  fs::create_directories(d);
+  const std::string camera = " --camera " + calib;
+  CliRun l = Exec("label " + clip + camera + " --mask-top 16 --mask-bottom 10 --threads 1 --json " +
+                  d + "/label.json -o " + d + "/truth.csv");
+  ASSERT_EQ(l.code, 0) << l.err;
+  EXPECT_NE(l.err.find("of 30 keyframes registered"), std::string::npos) << l.err;
+  std::ifstream lj(d + "/label.json");
+  const auto stats = nlohmann::json::parse(lj);
+  EXPECT_EQ(stats[0]["keyframes"], 30);  // the default --step 5
+  EXPECT_GE(stats[0]["registered_fraction"].get<double>(), 0.9);
+  EXPECT_GE(stats[0]["labelled"].get<int>(), 140);
+  EXPECT_LT(stats[0]["mean_reprojection_px"].get<double>(), 1.5);
+  CliRun x = Exec("extract " + clip + camera + " -o " + d + "/tracks.csv");
+  ASSERT_EQ(x.code, 0) << x.err;
+  // The int8 landmark model on the same clip finds about as many bimanual
+  // frames (README: 90-93% of full's are kept); with lite it is refused.
+  CliRun q = Exec("extract " + clip + camera + " --hand-model int8 -o " + d + "/tracks8.csv");
+  ASSERT_EQ(q.code, 0) << q.err;
+  const auto both_in = [](const std::string& err) {
+    const size_t at = err.find(", both in ");
+    return at == std::string::npos ? -1 : std::atoi(err.c_str() + at + 10);
+  };
+  EXPECT_GE(both_in(x.err), 50) << x.err;
+  EXPECT_GE(both_in(q.err), 0.8 * both_in(x.err)) << q.err;
+  CliRun ql = Exec("extract " + clip + camera + " --hand-model lite --int8-ranges " + d +
+                   "/r.json -o " + d + "/never.csv");
+  EXPECT_NE(ql.code, 0);
+  EXPECT_NE(ql.err.find("--int8-ranges needs the int8 landmark model"), std::string::npos)
+      << ql.err;
+  EXPECT_FALSE(fs::exists(d + "/never.csv"));
+  CliRun j = Exec("join " + d + "/tracks.csv " + d + "/truth.csv -o " + d + "/data.csv");
+  ASSERT_EQ(j.code, 0) << j.err;
+  EXPECT_NE(j.err.find("of 150 frames labelled"), std::string::npos) << j.err;
+  CliRun p = Exec("predict " + d + "/data.csv -o " + d + "/pred.csv");
+  ASSERT_EQ(p.code, 0) << p.err;
+  CliRun e = Exec("eval " + d + "/data.csv " + d + "/pred.csv --json " + d + "/eval.json");
+  ASSERT_EQ(e.code, 0) << e.err;
+  std::ifstream ej(d + "/eval.json");
+  const auto report = nlohmann::json::parse(ej);
+  EXPECT_GT(report["frames"].get<int>(), 50) << "frames with both hands and a label";
+  EXPECT_TRUE(report["per_motion"].is_object());
+  // Refused: two keyframes are too few, nothing written.
+  CliRun r = Exec("label " + clip + camera + " --step 80 -o " + d + "/never.csv");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("too few for structure-from-motion"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("error:"), r.err.rfind("error:")) << "one error line: " << r.err;
+  EXPECT_FALSE(fs::exists(d + "/never.csv"));
+}
+
+}  // namespace

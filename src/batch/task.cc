@@ -3,7 +3,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <atomic>
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -11,13 +11,12 @@
 #include <ctime>
 #include <fstream>
 #include <mutex>
-#include <thread>
 
 #include "batch/batch_files.h"
 #include "data/child_process.h"
+#include "data/job_pool.h"
 #include "batch/records.h"
 #include "data/sha256.h"
-
 
 namespace wc {
 namespace {
@@ -158,33 +157,30 @@ bool RunBatchLocally(const BatchPlan& plan, int jobs, const BatchProgress& progr
     return false;
   }
   const auto start = std::chrono::steady_clock::now();
-  std::mutex mutex;
-  std::atomic<int> next{0};
-  std::atomic<bool> failed{false};
-  *summary = BatchTaskSummary();
+  const size_t shards = static_cast<size_t>(std::max(0, plan.options.shards));
+  std::mutex progress_mutex;
   auto locked = [&](const BatchVideo& v, const BatchRecord* r, bool done_before) {
-    std::lock_guard<std::mutex> lock(mutex);
+    std::lock_guard<std::mutex> lock(progress_mutex);
     if (progress) progress(v, r, done_before);
   };
-  auto work = [&] {
-    for (int s; !failed && (s = next++) < plan.options.shards;) {
-      BatchTaskSummary one;
-      std::string why;
-      const bool ok = RunBatchTask(plan, s, locked, &one, &why);
-      std::lock_guard<std::mutex> lock(mutex);
-      if (!ok && !failed.exchange(true)) *error = why;
-      summary->videos += one.videos;
-      summary->skipped += one.skipped;
-      summary->computed += one.computed;
-      summary->failed += one.failed;
-    }
-  };
-  std::vector<std::thread> workers;
-  for (int j = 1; j < std::min(jobs, plan.options.shards); ++j) workers.emplace_back(work);
-  work();
-  for (std::thread& w : workers) w.join();
+  std::vector<BatchTaskSummary> each(shards);
+  JobPoolOptions pool;
+  pool.threads = jobs;
+  pool.stop_on_error = true;
+  const std::vector<JobOutcome> out = RunJobs(shards, pool, [&](size_t s, std::string* why) {
+    return RunBatchTask(plan, static_cast<int>(s), locked, &each[s], why);
+  });
+  *summary = BatchTaskSummary();
+  for (const BatchTaskSummary& one : each) {
+    summary->videos += one.videos;
+    summary->skipped += one.skipped;
+    summary->computed += one.computed;
+    summary->failed += one.failed;
+  }
   summary->seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const JobOutcome* failed = FirstFailure(out);
+  if (failed) *error = failed->error;
   return !failed;
 }
 

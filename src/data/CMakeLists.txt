@@ -1,6 +1,7 @@
-wc_component(data SOURCES atomic_file.cc child_process.cc csv.cc file_names.cc sha256.cc sequence.cc splits.cc DEPS wc_geometry)
+wc_component(data SOURCES atomic_file.cc child_process.cc csv.cc file_names.cc job_pool.cc sha256.cc sequence.cc splits.cc DEPS wc_geometry Threads::Threads)
 wc_test(atomic_file_test SOURCES atomic_file_test.cc DEPS wc_data)
 wc_test(csv_test SOURCES csv_test.cc DEPS wc_data)
 wc_test(splits_test SOURCES splits_test.cc DEPS wc_data)
 wc_test(sha256_test SOURCES sha256_test.cc DEPS wc_data)
+wc_test(job_pool_test SOURCES job_pool_test.cc DEPS wc_data)
 wc_test(child_process_test SOURCES child_process_test.cc DEPS wc_data)

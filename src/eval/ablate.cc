@@ -2,15 +2,12 @@
 // and paper protocols, trained in parallel jobs (one thread each).
 #include "wristcompass/ablate.h"
 
-#include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
-#include "job_pool.h"
+#include "data/job_pool.h"
 #include "model/trainer.h"
 #include "wristcompass/eval.h"
 
@@ -228,9 +225,20 @@ bool RunAblation(const Dataset& data, const Dataset* test,
     return false;
   }
 
-  std::atomic<size_t> done{0};
-  std::mutex log_mutex;
-  RunJobs(jobs.size(), params.jobs, [&](size_t k) {
+  JobPoolOptions pool;
+  pool.threads = params.jobs;
+  if (params.progress)
+    pool.on_done = [&](size_t k, const JobOutcome& outcome, size_t finished) {
+      const Job& j = jobs[k];
+      std::fprintf(stderr, "ablate: [%zu/%zu] %-34s %-24s seed %d%s: %s, %.1f s\n", finished,
+                   jobs.size(), methods[j.method].name.c_str(), j.protocol.c_str(), j.seed,
+                   j.fold >= 0 ? (" fold " + std::to_string(j.fold + 1)).c_str() : "",
+                   outcome.ok ? ("val " + std::to_string(j.val_deg).substr(0, 5) + " deg").c_str()
+                              : j.error.c_str(),
+                   j.seconds);
+    };
+  PinLibraryThreads();
+  RunJobs(jobs.size(), pool, [&](size_t k, std::string*) {
     Job& j = jobs[k];
     const Method& m = methods[j.method];
     TrainParams tp = params.train;
@@ -254,16 +262,7 @@ bool RunAblation(const Dataset& data, const Dataset* test,
     }
     j.seconds = summary.seconds;
     j.val_deg = summary.best_val_deg;
-    const size_t n = ++done;
-    if (params.progress) {
-      std::lock_guard<std::mutex> lock(log_mutex);
-      std::fprintf(stderr, "ablate: [%zu/%zu] %-34s %-24s seed %d%s: %s, %.1f s\n", n, jobs.size(),
-                   m.name.c_str(), j.protocol.c_str(), j.seed,
-                   j.fold >= 0 ? (" fold " + std::to_string(j.fold + 1)).c_str() : "",
-                   ok ? ("val " + std::to_string(j.val_deg).substr(0, 5) + " deg").c_str()
-                      : j.error.c_str(),
-                   j.seconds);
-    }
+    return ok;
   });
   for (const Job& j : jobs)
     if (!j.error.empty()) {

@@ -7,11 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
-#include <mutex>
 #include <sstream>
-#include <thread>
 
-#include "job_pool.h"
+#include "data/job_pool.h"
 #include "model/model_impl.h"
 #include "model/trainer.h"
 #include "wristcompass/ablate.h"
@@ -106,24 +104,23 @@ bool TrainAll(const std::vector<Training>& trainings, const TransferParams& para
   const size_t n = trainings.size();
   models->clear();
   models->resize(n);
-  std::vector<std::string> errors(n);
-  std::vector<char> ok(n, 0);
-  std::mutex log_mutex;
-  size_t done = 0;  // guarded by log_mutex
-  RunJobs(n, params.jobs, [&](size_t i) {
+  std::vector<TrainSummary> summaries(n);
+  JobPoolOptions pool;
+  pool.threads = params.jobs;
+  if (params.progress)
+    pool.on_done = [&](size_t i, const JobOutcome&, size_t finished) {
+      std::fprintf(stderr, "transfer: %zu of %zu trainings done (%d epochs, %.0f s)\n", finished,
+                   n, summaries[i].epochs_run, summaries[i].seconds);
+    };
+  PinLibraryThreads();
+  const std::vector<JobOutcome> out = RunJobs(n, pool, [&](size_t i, std::string* why) {
     TrainParams tp = params.train;
     tp.threads = 1;
     tp.progress = false;
-    TrainSummary summary;
-    ok[i] = Train(*trainings[i].data, trainings[i].config, tp, &(*models)[i], &summary,
-                  &errors[i]);
-    if (!params.progress) return;
-    std::lock_guard<std::mutex> lock(log_mutex);
-    std::fprintf(stderr, "transfer: %zu of %zu trainings done (%d epochs, %.0f s)\n", ++done, n,
-                 summary.epochs_run, summary.seconds);
+    return Train(*trainings[i].data, trainings[i].config, tp, &(*models)[i], &summaries[i], why);
   });
-  for (size_t i = 0; i < n; ++i)
-    if (!ok[i]) return (*error = "transfer: training: " + errors[i], false);
+  if (const JobOutcome* failed = FirstFailure(out))
+    return (*error = "transfer: training: " + failed->error, false);
   return true;
 }
 

@@ -1,16 +1,15 @@
 // wristcompass label: camera rotation labels for videos by structure-from-
 // motion (COLMAP), written as a WristCompass CSV of world_R_cam per frame.
 #include <algorithm>
-#include <atomic>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "command.h"
 #include "data/atomic_file.h"
+#include "data/job_pool.h"
 #include "video_options.h"
 #include "wristcompass/label.h"
 
@@ -25,11 +24,11 @@ struct Opts {
   bool no_hand_mask = false, skip_failed = false;
 };
 
+// What one video gave.
 struct Result {
   Sequence sequence;
   LabelStats stats;
-  std::string error;
-  bool ok = false;
+  JobOutcome outcome;
 };
 
 nlohmann::json StatsJson(const std::string& input, const Result& r) {
@@ -45,8 +44,42 @@ nlohmann::json StatsJson(const std::string& input, const Result& r) {
                       {"mean_reprojection_px", s.mean_reprojection_px},
                       {"seconds", s.seconds},
                       {"colmap_seconds", s.colmap_seconds}};
-  if (!r.ok) j["error"] = r.error;
+  if (!r.outcome.ok) j["error"] = r.outcome.error;
   return j;
+}
+
+// One video's line when it is done: its registration figures, or why it failed.
+void PrintDone(const std::string& id, const LabelStats& s, const JobOutcome& outcome,
+               size_t finished, size_t n, bool quiet) {
+  if (outcome.ok && !quiet)
+    std::fprintf(stderr,
+                 "label: [%zu/%zu] %s: %lld of %lld keyframes registered (%.0f%%), %d "
+                 "model(s), %lld points, reprojection %.2f px, %lld of %lld frames "
+                 "labelled, %.1f s\n",
+                 finished, n, id.c_str(), static_cast<long long>(s.registered),
+                 static_cast<long long>(s.keyframes), 100 * s.registered_fraction(), s.models,
+                 static_cast<long long>(s.points), s.mean_reprojection_px,
+                 static_cast<long long>(s.labelled), static_cast<long long>(s.frames), s.seconds);
+  if (!outcome.ok)
+    std::fprintf(stderr, "label: [%zu/%zu] %s\n", finished, n, outcome.error.c_str());
+}
+
+// Labels one video in its own work folder (with --keep-workdir), its stage
+// lines printed under `print`.
+bool LabelOne(const Opts& o, const LabelOptions& base, const std::string& input,
+              std::mutex* print, Result* r, std::string* error) {
+  LabelOptions options = base;
+  const std::string id = VideoIdOf(input);
+  if (!o.keep.empty()) options.workdir = o.keep + "/" + id;
+  LabelProgress progress;
+  if (!o.video.quiet)
+    progress = [print, id](const std::string& stage, int64_t frames) {
+      if (stage == "decoding") return;
+      std::lock_guard<std::mutex> lock(*print);
+      std::fprintf(stderr, "label: %s: %s (%lld frames)\n", id.c_str(), stage.c_str(),
+                   static_cast<long long>(frames));
+    };
+  return LabelVideo(input, options, progress, &r->sequence, &r->stats, error);
 }
 
 void AddOptions(CLI::App* app, Opts* o) {
@@ -85,50 +118,23 @@ int Run(Opts& o) {
   if (!ToExtractOptions(o.video, &base.video, &error)) return Fail("label", error);
   base.mask_hands = !o.no_hand_mask;
   if (o.jobs < 1) return Fail("label", "--jobs must be at least 1");
-  const int jobs = static_cast<int>(std::min<size_t>(o.jobs, n));
+  const int jobs = JobThreads(n, o.jobs);
   base.threads = std::max(1, o.video.threads / jobs);
   if (jobs > 1) base.video.tracker.threads = 1;
   if (!base.IsValid(&error)) return Fail("label", error);
   if (!CheckUniqueVideoIds(inputs, &error)) return Fail("label", error);
   std::vector<Result> results(n);
-  std::atomic<size_t> next{0};
   std::mutex print;
-  size_t finished = 0;
-  auto work = [&] {
-    for (size_t i; (i = next++) < n;) {
-      LabelOptions options = base;
-      if (!o.keep.empty()) options.workdir = o.keep + "/" + VideoIdOf(inputs[i]);
-      const std::string id = VideoIdOf(inputs[i]);
-      LabelProgress progress;
-      if (!o.video.quiet)
-        progress = [&, id](const std::string& stage, int64_t frames) {
-          if (stage == "decoding") return;
-          std::lock_guard<std::mutex> lock(print);
-          std::fprintf(stderr, "label: %s: %s (%lld frames)\n", id.c_str(), stage.c_str(),
-                       static_cast<long long>(frames));
-        };
-      Result& r = results[i];
-      r.ok = LabelVideo(inputs[i], options, progress, &r.sequence, &r.stats, &r.error);
-      std::lock_guard<std::mutex> lock(print);
-      ++finished;
-      const LabelStats& s = r.stats;
-      if (r.ok && !o.video.quiet)
-        std::fprintf(stderr,
-                     "label: [%zu/%zu] %s: %lld of %lld keyframes registered (%.0f%%), %d "
-                     "model(s), %lld points, reprojection %.2f px, %lld of %lld frames "
-                     "labelled, %.1f s\n",
-                     finished, n, id.c_str(), static_cast<long long>(s.registered),
-                     static_cast<long long>(s.keyframes), 100 * s.registered_fraction(), s.models,
-                     static_cast<long long>(s.points), s.mean_reprojection_px,
-                     static_cast<long long>(s.labelled), static_cast<long long>(s.frames),
-                     s.seconds);
-      if (!r.ok) std::fprintf(stderr, "label: [%zu/%zu] %s\n", finished, n, r.error.c_str());
-    }
+  JobPoolOptions pool;
+  pool.threads = jobs;
+  pool.on_done = [&](size_t i, const JobOutcome& outcome, size_t finished) {
+    std::lock_guard<std::mutex> lock(print);
+    PrintDone(VideoIdOf(inputs[i]), results[i].stats, outcome, finished, n, o.video.quiet);
   };
-  std::vector<std::thread> workers;
-  for (int j = 1; j < jobs; ++j) workers.emplace_back(work);
-  work();
-  for (std::thread& w : workers) w.join();
+  const std::vector<JobOutcome> out = RunJobs(n, pool, [&](size_t i, std::string* why) {
+    return LabelOne(o, base, inputs[i], &print, &results[i], why);
+  });
+  for (size_t i = 0; i < n; ++i) results[i].outcome = out[i];
 
   if (!o.json.empty()) {
     nlohmann::json all = nlohmann::json::array();
@@ -139,9 +145,9 @@ int Run(Opts& o) {
   Dataset data;
   data.wrists_only = true;
   for (Result& r : results) {
-    if (!r.ok) {
+    if (!r.outcome.ok) {
       ++failed;
-      error = r.error;
+      error = r.outcome.error;
       continue;
     }
     data.sequences.push_back(std::move(r.sequence));

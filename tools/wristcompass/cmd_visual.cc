@@ -2,12 +2,10 @@
 // from the static background, frame to frame, with a confidence), the hands
 // tracked and masked out unless --no-hand-mask.
 #include <algorithm>
-#include <atomic>
 #include <cstdio>
-#include <mutex>
-#include <thread>
 
 #include "command.h"
+#include "data/job_pool.h"
 #include "motion_options.h"
 #include "video_options.h"
 
@@ -19,12 +17,6 @@ struct Opts {
   VisualCliOptions visual;
   std::string output;
   int jobs = 1;
-};
-
-struct Result {
-  VisualTrack track;
-  std::string error;
-  bool ok = false;
 };
 
 void Summarise(const std::string& input, const VisualTrack& t, size_t done, size_t n) {
@@ -53,32 +45,19 @@ int Run(Opts& o) {
     return Fail("visual", error);
   if (o.jobs < 1) return Fail("visual", "--jobs must be at least 1");
   if (!CheckUniqueVideoIds(inputs, &error)) return Fail("visual", error);
-  const int jobs = static_cast<int>(std::min<size_t>(o.jobs, n));
+  const int jobs = JobThreads(n, o.jobs);
   if (jobs > 1) video.tracker.threads = 1;
-  std::vector<Result> results(n);
-  std::atomic<size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::mutex print;
-  size_t finished = 0;
-  auto work = [&] {
-    for (size_t i; !failed && (i = next++) < n;) {
-      Result& r = results[i];
-      r.ok = TrackVisualRotation(inputs[i], video, visual, &r.track, &r.error);
-      if (!r.ok) failed = true;
-      std::lock_guard<std::mutex> lock(print);
-      ++finished;
-      if (r.ok && !o.video.quiet) Summarise(inputs[i], r.track, finished, n);
-    }
+  std::vector<VisualTrack> tracks(n);
+  JobPoolOptions pool;
+  pool.threads = jobs;
+  pool.stop_on_error = true;
+  pool.on_done = [&](size_t i, const JobOutcome& outcome, size_t finished) {
+    if (outcome.ok && !o.video.quiet) Summarise(inputs[i], tracks[i], finished, n);
   };
-  std::vector<std::thread> workers;
-  for (int j = 1; j < jobs; ++j) workers.emplace_back(work);
-  work();
-  for (std::thread& w : workers) w.join();
-  std::vector<VisualTrack> tracks;
-  for (Result& r : results) {
-    if (!r.ok && !r.error.empty()) return Fail("visual", r.error);
-    tracks.push_back(std::move(r.track));
-  }
+  const std::vector<JobOutcome> out = RunJobs(n, pool, [&](size_t i, std::string* why) {
+    return TrackVisualRotation(inputs[i], video, visual, &tracks[i], why);
+  });
+  if (const JobOutcome* failed = FirstFailure(out)) return Fail("visual", failed->error);
   if (!WriteVisualCsv(o.output, tracks, &error)) return Fail("visual", error);
   std::fprintf(stderr, "visual: wrote %s (%zu videos)\n", o.output.c_str(), n);
   return 0;

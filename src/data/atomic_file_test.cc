@@ -4,17 +4,20 @@
 
 #include <dirent.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "testing/scratch_dir.h"
 
 namespace wc {
 namespace {
 
+// A fresh folder `name` in the scratch folder of this test program.
 std::string Dir(const std::string& name) {
-  const std::string d = testing::TempDir() + "/wc_atomic_" + name + "_" + std::to_string(::getpid());
-  std::system(("rm -rf '" + d + "' && mkdir -p '" + d + "'").c_str());
+  const std::string d = test::ScratchPath(name);
+  std::filesystem::create_directories(d);
   return d;
 }
 

@@ -12,12 +12,10 @@
 #include <sstream>
 #include <thread>
 
+#include "testing/scratch_dir.h"
+
 namespace wc {
 namespace {
-
-std::string Temp(const std::string& name) {
-  return testing::TempDir() + "/wc_child_" + std::to_string(getpid()) + "_" + name;
-}
 
 std::string Slurp(const std::string& path) {
   std::ifstream in(path);
@@ -27,7 +25,7 @@ std::string Slurp(const std::string& path) {
 }
 
 TEST(RunChild, ExitCodeAndBothStreamsInTheLog) {
-  const std::string log = Temp("log");
+  const std::string log = test::ScratchPath("log");
   std::ofstream(log) << "before\n";
   ChildResult r;
   std::string error;
@@ -46,7 +44,7 @@ TEST(RunChild, ExitCodeAndBothStreamsInTheLog) {
 // A process running a child is killed (as `kill` or a scheduler would): the
 // child must not live on.
 TEST(RunChild, TheChildDiesWithItsParent) {
-  const std::string pid_file = Temp("pid");
+  const std::string pid_file = test::ScratchPath("pid");
   std::remove(pid_file.c_str());
   const pid_t parent = fork();
   ASSERT_GE(parent, 0);

@@ -1,22 +1,21 @@
 // Tests of the sequence CSV reader and writer against the spec
 // (shared/spec/wristcompass-csv.md): round trips and every rejected input.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <ctime>
 #include <cmath>
+#include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <random>
 #include <sstream>
 
+#include "testing/scratch_dir.h"
 #include "wristcompass/sequence.h"
 
 namespace wc {
 namespace {
 
-std::string TempPath(const std::string& name) {
-  return testing::TempDir() + "/wc_csv_" + std::to_string(::getpid()) + "_" + name + ".csv";
-}
+std::string TempPath(const std::string& name) { return test::ScratchPath(name + ".csv"); }
 
 std::string WriteText(const std::string& name, const std::string& text) {
   const std::string path = TempPath(name);
@@ -237,7 +236,7 @@ TEST(Csv, WriterRefusesInvalidDatasetsAndFailsAtomically) {
   EXPECT_NE(error.find("frame " + std::to_string(f.index)), std::string::npos) << error;
   EXPECT_NE(error.find("right hand joint 4"), std::string::npos) << error;
   EXPECT_EQ(Slurp(path), "previous");  // untouched
-  EXPECT_FALSE(WriteSequenceCsv(testing::TempDir() + "/no/such/dir/x.csv", RandomDataset(false, 5), &error));
+  EXPECT_FALSE(WriteSequenceCsv(TempPath("no/such/dir/x"), RandomDataset(false, 5), &error));
   EXPECT_NE(error.find("cannot create"), std::string::npos) << error;
 }
 
@@ -381,7 +380,7 @@ TEST(Csv, NoVideoColumnMeansOneVideoNamedAfterTheFile) {
   Dataset d;
   ASSERT_EQ(ReadError("single", "frame,time,r0_x,r0_y,r0_z,l0_x,l0_y,l0_z\n0,0,1,2,3,4,5,6\n1,0.1,1,2,3,,,\n", &d), "");
   ASSERT_EQ(d.sequences.size(), 1u);
-  EXPECT_EQ(d.sequences[0].video, "wc_csv_" + std::to_string(::getpid()) + "_single");
+  EXPECT_EQ(d.sequences[0].video, "single");
   EXPECT_EQ(d.sequences[0].frames.size(), 2u);
 }
 
@@ -665,7 +664,9 @@ TEST(Csv, RoundTripsThirtyMegabytes) {
     }
     d.sequences.push_back(s);
   }
-  const std::string path = TempPath("big");
+  // WC_KEEP_BIG_CSV: the file is kept, outside the scratch folder.
+  const bool keep = std::getenv("WC_KEEP_BIG_CSV");
+  const std::string path = keep ? testing::TempDir() + "wc_csv_big.csv" : TempPath("big");
   std::string error;
   // CPU time, not wall time: the test machine may be busy.
   const std::clock_t c0 = std::clock();
@@ -685,7 +686,7 @@ TEST(Csv, RoundTripsThirtyMegabytes) {
   EXPECT_EQ(back.sequences[9].video, "video_9");
   EXPECT_LT((back.sequences[9].frames[1999].left.joints[20] -
              d.sequences[9].frames[1999].left.joints[20]).norm(), 1e-6);
-  if (!std::getenv("WC_KEEP_BIG_CSV")) std::remove(path.c_str());
+  if (!keep) std::remove(path.c_str());
 }
 
 }  // namespace

@@ -4,9 +4,9 @@
 #include "data/sha256.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <fstream>
+
+#include "testing/scratch_dir.h"
 
 namespace wc {
 namespace {
@@ -45,8 +45,8 @@ TEST(Sha256, IncrementalEqualsOneShotAndBytesAbove127) {
 }
 
 TEST(Sha256, FileAndMissingFile) {
-  const std::string path = testing::TempDir() + "/wc_sha_" + std::to_string(getpid());
-  std::ofstream(path, std::ios::binary) << "abc";
+  const test::ScratchDir dir("wc_sha");
+  const std::string path = dir.Write("abc", "abc");
   std::string hex, err;
   uint64_t size = 0;
   ASSERT_TRUE(Sha256File(path, &hex, &size, &err)) << err;

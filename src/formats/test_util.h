@@ -3,40 +3,16 @@
 #pragma once
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <cstdlib>
 #include <fstream>
 #include <string>
 
+#include "testing/scratch_dir.h"
 #include "wristcompass/geometry.h"
 
 namespace wc::formats::testing {
 
-// A fresh folder under $TMPDIR, removed with its contents at destruction.
-class ScratchDir {
- public:
-  ScratchDir() {
-    std::string tmpl = (std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp");
-    tmpl += "/wc_formats_XXXXXX";
-    path_ = mkdtemp(tmpl.data()) ? tmpl : "";
-  }
-  ~ScratchDir() {
-    if (!path_.empty()) std::system(("rm -rf '" + path_ + "'").c_str());
-  }
-  const std::string& path() const { return path_; }
-  // Writes `content` to path()/rel (creating folders), returns the full path.
-  std::string Write(const std::string& rel, const std::string& content) const {
-    const std::string full = path_ + "/" + rel;
-    const size_t slash = full.find_last_of('/');
-    std::system(("mkdir -p '" + full.substr(0, slash) + "'").c_str());
-    std::ofstream(full, std::ios::binary) << content;
-    return full;
-  }
-
- private:
-  std::string path_;
-};
+using ::wc::test::ScratchDir;
 
 inline std::string ReadAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <map>
 
+#include "testing/scratch_dir.h"
 #include "wristcompass/label.h"
 
 namespace wc {
@@ -143,9 +144,8 @@ TEST(LabelVideo, RealAriaClipRegistersAndAgreesWithTheHomographyRotation) {
 TEST(LabelVideo, RefusesWhenTooLittleRegisters) {
   if (!ColmapPresent()) GTEST_SKIP() << "colmap missing";
   // Frames of independent noise: no two share a feature.
-  const fs::path dir = fs::temp_directory_path() / "wc_label_noise";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const test::ScratchDir scratch("wc_label_noise");
+  const fs::path dir = scratch.path();
   cv::RNG rng(3);
   for (int i = 0; i < 6; ++i) {
     cv::Mat noise(120, 160, CV_8UC3);
@@ -161,7 +161,6 @@ TEST(LabelVideo, RefusesWhenTooLittleRegisters) {
   EXPECT_FALSE(LabelVideo(dir.string() + "/", options, nullptr, &seq, &stats, &error));
   EXPECT_NE(error.find("keyframes registered"), std::string::npos) << error;
   EXPECT_EQ(stats.keyframes, 6);
-  fs::remove_all(dir);
 }
 
 TEST(LabelOptions, IsValidNamesTheOption) {

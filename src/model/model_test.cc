@@ -11,6 +11,7 @@
 
 #include "model/model_impl.h"
 #include "model/torch_nets.h"
+#include "testing/scratch_dir.h"
 #include "wristcompass/model.h"
 
 namespace wc {
@@ -263,7 +264,7 @@ TEST_F(TrainedModel, OutputFilterSmoothsShrinksAndTravelsWithTheModel) {
   const auto unfiltered = m.Predict(seq, nullptr, o);
   EXPECT_LT(GeodesicDistanceDeg(*own[5], *forced[5]), 1e-9);
   EXPECT_GT(GeodesicDistanceDeg(*own[5], *unfiltered[5]), 1e-6);
-  const std::string path = ::testing::TempDir() + "/wc_model_output.wcm";
+  const std::string path = test::ScratchPath("output.wcm");
   ASSERT_TRUE(m.Save(path, &err)) << err;
   ASSERT_TRUE(Model::Load(path, &copy, &err)) << err;
   EXPECT_DOUBLE_EQ(copy.config().output.gain, 0.5);
@@ -272,7 +273,7 @@ TEST_F(TrainedModel, OutputFilterSmoothsShrinksAndTravelsWithTheModel) {
 }
 
 TEST_F(TrainedModel, SaveLoadRoundTripGivesIdenticalPredictions) {
-  const std::string path = ::testing::TempDir() + "/wc_model_roundtrip.wcm";
+  const std::string path = test::ScratchPath("roundtrip.wcm");
   std::string err;
   ASSERT_TRUE(model_->Save(path, &err)) << err;
   Model loaded;
@@ -297,7 +298,7 @@ void WriteAll(const std::string& p, const std::string& s) {
 }
 
 TEST_F(TrainedModel, DamagedFilesAreRejectedWithAReason) {
-  const std::string path = ::testing::TempDir() + "/wc_model_damage.wcm";
+  const std::string path = test::ScratchPath("damage.wcm");
   std::string err;
   ASSERT_TRUE(model_->Save(path, &err)) << err;
   const std::string good = ReadAll(path);
@@ -328,9 +329,8 @@ TEST_F(TrainedModel, DamagedFilesAreRejectedWithAReason) {
 TEST_F(TrainedModel, PyTorchLoadsTheModelFile) {
   if (std::system("/usr/bin/python3 -c 'import torch' >/dev/null 2>&1") != 0)
     GTEST_SKIP() << "/usr/bin/python3 cannot import torch (Debian's python3-torch)";
-  const std::string dir = ::testing::TempDir();
-  const std::string model = dir + "/wc_model_py.wcm", windows = dir + "/wc_model_py.f32",
-                    result = dir + "/wc_model_py.json";
+  const std::string model = test::ScratchPath("py.wcm"), windows = test::ScratchPath("py.f32"),
+                    result = test::ScratchPath("py.json");
   std::string err;
   ASSERT_TRUE(model_->Save(model, &err)) << err;
   const Sequence& seq = data_->sequences[2];
@@ -446,7 +446,7 @@ TEST(Online, AnEmptyModelPredictsNothingAndIsRefused) {
   std::string err;
   EXPECT_FALSE(OnlinePredictor::Create(empty, PredictOptions(), &err));
   EXPECT_NE(err.find("the model is empty"), std::string::npos) << err;
-  const std::string path = ::testing::TempDir() + "/empty_model.wcm";
+  const std::string path = test::ScratchPath("empty_model.wcm");
   if (empty.Save(path, &err)) {  // whatever Save does with it, Load refuses it
     Model back;
     EXPECT_FALSE(Model::Load(path, &back, &err));
@@ -522,7 +522,7 @@ TEST(TrainSummaryJson, RoundTripsTheLearningCurve) {
   s.best_val_deg = 7.5;
   s.train_loss_deg = {20.0, 12.5, 11.0};
   s.val_deg = {15.0, 7.5, NAN};
-  const std::string path = ::testing::TempDir() + "/train_summary.json";
+  const std::string path = wc::test::ScratchPath("train_summary.json");
   std::ofstream(path) << wc::TrainSummaryJson(s, wc::DefaultModelConfig(),
                                               wc::DefaultTrainParams());
   wc::TrainSummary back;

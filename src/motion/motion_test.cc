@@ -13,6 +13,7 @@
 #include <random>
 
 #include "motion/rotation_solver.h"
+#include "testing/scratch_dir.h"
 #include "wristcompass/motion.h"
 
 namespace wc {
@@ -359,7 +360,7 @@ VisualTrack SmallTrack() {
 }
 
 TEST(VisualCsv, RoundTripsEveryField) {
-  const std::string path = ::testing::TempDir() + "/visual_roundtrip.csv";
+  const std::string path = test::ScratchPath("visual_roundtrip.csv");
   const VisualTrack t = SmallTrack();
   std::string error;
   ASSERT_TRUE(WriteVisualCsv(path, {t}, &error)) << error;
@@ -383,7 +384,7 @@ TEST(VisualCsv, RoundTripsEveryField) {
 }
 
 TEST(VisualCsv, BadRowsAreRefusedWithTheLine) {
-  const std::string path = ::testing::TempDir() + "/visual_bad.csv";
+  const std::string path = test::ScratchPath("visual_bad.csv");
   std::string error;
   ASSERT_TRUE(WriteVisualCsv(path, {SmallTrack()}, &error)) << error;
   std::vector<std::string> lines;
@@ -405,7 +406,7 @@ TEST(VisualCsv, BadRowsAreRefusedWithTheLine) {
     const size_t at = l.rfind(c.from);
     ASSERT_NE(at, std::string::npos) << c.from;
     l.replace(at, c.from.size(), c.to);
-    const std::string p = ::testing::TempDir() + "/visual_bad2.csv";
+    const std::string p = test::ScratchPath("visual_bad2.csv");
     std::ofstream(p) << [&] { std::string s; for (auto& x : bad) s += x + "\n"; return s; }();
     std::vector<VisualTrack> out;
     EXPECT_FALSE(ReadVisualCsv(p, &out, &error)) << c.expect;

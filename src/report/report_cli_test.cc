@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "testing/scratch_dir.h"
 #include "wristcompass/sequence.h"
 
 namespace {
@@ -73,9 +74,8 @@ std::string Chromium(const std::string& exe, const std::string& profile) {
 }
 
 TEST(ReportCli, SmallRunToHtmlInHeadlessChromium) {
-  const std::string d = testing::TempDir() + "/wc_report_e2e_" + std::to_string(getpid());
-  fs::remove_all(d);
-  fs::create_directories(d);
+  const wc::test::ScratchDir scratch("wc_report_e2e");
+  const std::string d = scratch.path();
   const std::string data = d + "/data.csv";
   Result r = Cli("simulate --preset taco --seed 11 --subjects 4 --min-seconds 2 --max-seconds 2 -o " + data, d);
   ASSERT_EQ(r.code, 0) << r.err;

@@ -2,7 +2,6 @@
 // project's writers produce, errors name the file and the JSON path, and a
 // video's series is rebuilt from the files and checked against EVAL.json.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -10,13 +9,14 @@
 
 #include "report/inputs.h"
 #include "report/series.h"
+#include "testing/scratch_dir.h"
 #include "wristcompass/eval.h"
 
 namespace wc {
 namespace {
 
 std::string Write(const std::string& name, const std::string& text) {
-  const std::string path = testing::TempDir() + "/wc_rin_" + std::to_string(getpid()) + "_" + name;
+  const std::string path = test::ScratchPath(name);
   std::ofstream(path, std::ios::binary) << text;
   return path;
 }
@@ -99,7 +99,7 @@ TEST(ReportInputs, EvalJsonErrorsNameFileAndPath) {
   EXPECT_FALSE(ReadEvalReportJson(Write("q.json", R"({"median_deg":1,"video_median_deg":1,"constant_median_deg":2,"frames":3,
     "per_video":[{"video":"a","frames":2,"median_deg":"x","constant_median_deg":2,"gtworld_R_predworld_wxyz":[1,0,0,0]}]})"), &r, &err));
   EXPECT_NE(err.find("per_video[0].median_deg"), std::string::npos) << err;
-  EXPECT_FALSE(ReadEvalReportJson(testing::TempDir() + "/does_not_exist.json", &r, &err));
+  EXPECT_FALSE(ReadEvalReportJson(test::ScratchPath("does_not_exist.json"), &r, &err));
 }
 
 TEST(ReportInputs, AblationJsonRoundTrip) {

@@ -10,6 +10,7 @@
 #include <functional>
 #include <fstream>
 
+#include "testing/scratch_dir.h"
 #include "vision/model_files.h"
 #include "wristcompass/vision.h"
 
@@ -18,24 +19,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() /
-            ("wc_extract_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-             "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using test::ScratchDir;
 
 TEST(FrameReader, ReadsAnImageFolderInOrderAndSkipsBadFiles) {
-  TempDir dir;
+  ScratchDir dir("wc_extract");
   cv::Mat a(60, 80, CV_8UC3, cv::Scalar(10, 20, 30)), b(60, 80, CV_8UC3, cv::Scalar(200, 0, 0));
   ASSERT_TRUE(cv::imwrite(dir / "f002.png", b));
   ASSERT_TRUE(cv::imwrite(dir / "f000.png", a));
@@ -62,7 +49,7 @@ TEST(FrameReader, ReadsAnImageFolderInOrderAndSkipsBadFiles) {
 }
 
 TEST(FrameReader, MissingAndUndecodableInputsAreClearErrors) {
-  TempDir dir;
+  ScratchDir dir("wc_extract");
   std::string error;
   EXPECT_FALSE(FrameReader::Open(dir / "nothing.mp4", 30, &error));
   EXPECT_EQ(error, dir / "nothing.mp4" + ": no such file or folder");
@@ -78,7 +65,7 @@ TEST(ExtractSequence, TracksBothHandsThroughAVideoAndDrawsThem) {
   const cv::Mat photo = cv::imread(vision::TestImagePath("2009_004587.jpg"));
   if (photo.empty() || !std::ifstream(vision::ModelFilePath("hand_landmark_full")))
     GTEST_SKIP() << "photo or models missing: run scripts/fetch_test_images, fetch_models";
-  TempDir dir;
+  ScratchDir dir("wc_extract");
   {
     cv::VideoWriter writer(dir / "clip.avi", cv::CAP_FFMPEG,
                            cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25.0, photo.size());

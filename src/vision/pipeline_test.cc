@@ -20,6 +20,7 @@
 #include "vision/hand_sides.h"
 #include "vision/model_files.h"
 #include "vision/palm_detector.h"
+#include "testing/scratch_dir.h"
 #include "wristcompass/vision.h"
 
 namespace wc {
@@ -230,7 +231,7 @@ TEST(Intrinsics, ParsesDistortionModels) {
 }
 
 std::string WriteTemp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/wc_camera_" + name;
+  const std::string path = test::ScratchPath("camera_" + name);
   std::ofstream(path) << text;
   return path;
 }
@@ -643,7 +644,7 @@ TEST(HandTracker, MissingModelFolderIsAClearError) {
 // A copy of the models folder with `name`.tflite replaced by `bytes`.
 std::string ModelFolderWith(const std::string& tag, const std::string& name,
                             const std::string& bytes) {
-  const std::string dir = ::testing::TempDir() + "/wc_models_" + tag;
+  const std::string dir = test::ScratchPath("models_" + tag);
   std::filesystem::create_directories(dir);
   for (const char* m : {"palm_detection_full", "palm_detection_lite", "hand_landmark_full",
                         "hand_landmark_lite"})
@@ -708,7 +709,7 @@ TEST(HandTracker, Int8RangesOfAnotherModelOrFileAreNamed) {
   if (!ModelsPresent()) GTEST_SKIP() << "models missing: run scripts/fetch_models";
   HandTrackerOptions o;
   o.int8_landmarks = true;
-  o.int8_ranges = ::testing::TempDir() + "/wc_other_model_ranges.json";
+  o.int8_ranges = test::ScratchPath("other_model_ranges.json");
   std::ofstream(o.int8_ranges) << R"({"model_sha256":"00ff","samples":1,"ranges":{}})";
   std::string error;
   EXPECT_FALSE(HandTracker::Create(o, &error));

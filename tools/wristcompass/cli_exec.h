@@ -4,13 +4,14 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include "testing/scratch_dir.h"
 
 namespace wc::test {
 
@@ -21,8 +22,7 @@ struct CliRun {
 
 inline CliRun Exec(const std::string& args) {
   static int n = 0;
-  const std::string base = ::testing::TempDir() + "/wc_cli_" + std::to_string(getpid()) + "_" +
-                           std::to_string(n++);
+  const std::string base = ScratchPath("cli_" + std::to_string(n++));
   const std::string cmd = std::string(WC_CLI) + " " + args + " >" + base + ".out 2>" + base + ".err </dev/null";
   CliRun r;
   const int status = std::system(cmd.c_str());
@@ -36,11 +36,9 @@ inline CliRun Exec(const std::string& args) {
   return r;
 }
 
+// The end-to-end tests' folder, in the test program's scratch folder.
 inline std::string Dir() {
-  const std::string d =
-      std::filesystem::path(::testing::TempDir() + "/wc_cli_e2e_" + std::to_string(getpid()))
-          .lexically_normal()
-          .string();
+  const std::string d = ScratchPath("e2e");
   std::filesystem::create_directories(d);
   return d;
 }

@@ -98,56 +98,72 @@ bool SimParams::IsValid(std::string* error) const {
   return !p.randomise || RangesValid(p.ranges, error);
 }
 
-std::vector<std::string> SimPresetNames() { return {"taco", "epic", "random"}; }
+namespace {
+
+// What a preset fixes of the world: camera, work place and turns, frame rate
+// and keypoint estimator (SimParams' fields of the same names).
+struct PresetWorld {
+  CameraMount mount;
+  bool kitchen;
+  double body_turns_per_minute, body_turn_deg, fps;
+  double detect_prob, dropout_burst_frames, pixel_sigma, depth_sigma_rel, outlier_rate,
+      swap_rate;
+};
+
+constexpr PresetWorld kTacoWorld = {CameraMount::kHelmet, false, 0, 0, 30,
+                                    0.997, 3, 3.0, 0.04, 0.003, 0.0005};
+constexpr PresetWorld kEpicWorld = {CameraMount::kChest, true, 2, 36, 30,
+                                    0.88, 25, 4.0, 0.06, 0.01, 0.003};
+
+struct Preset {
+  const char* name;
+  int subjects, videos;  // videos 0: each subject does each activity (random: 6 each)
+  double min_seconds, max_seconds;
+  const char* subject_prefix;
+  const std::vector<std::string>& (*activities)();  // nullptr: the default
+  const PresetWorld* world;  // nullptr: drawn per subject (SimParams::randomise)
+};
+
+const Preset kPresets[] = {
+    {"taco", 17, 0, 2.5, 3.5, "S", TacoActivities, &kTacoWorld},
+    {"epic", 36, 62, 20, 60, "P", EpicActivities, &kEpicWorld},
+    {"random", 17, 0, 3, 8, "R", nullptr, nullptr},
+};
+
+void ApplyWorld(const PresetWorld& w, SimParams* p) {
+  p->mount = w.mount;
+  p->kitchen = w.kitchen;
+  p->body_turns_per_minute = w.body_turns_per_minute;
+  p->body_turn_deg = w.body_turn_deg;
+  p->fps = w.fps;
+  p->detect_prob = w.detect_prob;
+  p->dropout_burst_frames = w.dropout_burst_frames;
+  p->pixel_sigma = w.pixel_sigma;
+  p->depth_sigma_rel = w.depth_sigma_rel;
+  p->outlier_rate = w.outlier_rate;
+  p->swap_rate = w.swap_rate;
+}
+
+}  // namespace
+
+std::vector<std::string> SimPresetNames() {
+  std::vector<std::string> names;
+  for (const Preset& preset : kPresets) names.push_back(preset.name);
+  return names;
+}
 
 bool SimPreset(const std::string& name, SimParams* p) {
-  if (name == "taco") {
+  for (const Preset& preset : kPresets) {
+    if (name != preset.name) continue;
     *p = SimParams();
-    p->subjects = 17;
-    p->activities = TacoActivities();
-    p->videos = 0;
-    p->min_seconds = 2.5;
-    p->max_seconds = 3.5;
-    p->fps = 30;
-    p->mount = CameraMount::kHelmet;
-    p->detect_prob = 0.997;
-    p->dropout_burst_frames = 3;
-    p->pixel_sigma = 3.0;
-    p->depth_sigma_rel = 0.04;
-    p->outlier_rate = 0.003;
-    p->swap_rate = 0.0005;
-    p->subject_prefix = "S";
-    return true;
-  }
-  if (name == "random") {
-    *p = SimParams();
-    p->subjects = 17;
-    p->videos = 0;  // 6 per subject
-    p->randomise = true;
-    p->min_seconds = 3;
-    p->max_seconds = 8;
-    p->subject_prefix = "R";
-    return true;
-  }
-  if (name == "epic") {
-    *p = SimParams();
-    p->subjects = 36;
-    p->activities = EpicActivities();
-    p->videos = 62;
-    p->min_seconds = 20;
-    p->max_seconds = 60;
-    p->fps = 30;
-    p->mount = CameraMount::kChest;
-    p->kitchen = true;
-    p->body_turns_per_minute = 2;
-    p->body_turn_deg = 36;
-    p->detect_prob = 0.88;
-    p->dropout_burst_frames = 25;
-    p->pixel_sigma = 4.0;
-    p->depth_sigma_rel = 0.06;
-    p->outlier_rate = 0.01;
-    p->swap_rate = 0.003;
-    p->subject_prefix = "P";
+    p->subjects = preset.subjects;
+    p->videos = preset.videos;
+    p->min_seconds = preset.min_seconds;
+    p->max_seconds = preset.max_seconds;
+    p->subject_prefix = preset.subject_prefix;
+    if (preset.activities) p->activities = preset.activities();
+    if (preset.world) ApplyWorld(*preset.world, p);
+    p->randomise = !preset.world;
     return true;
   }
   return false;

@@ -87,14 +87,6 @@ std::string SbatchScript(const BatchPlan& plan) {
   return s;
 }
 
-// nlohmann's what() without its "[json.exception.type.N] " prefix.
-std::string JsonError(const std::exception& e) {
-  const std::string what = e.what();
-  const size_t end =
-      what.rfind("[json.exception.", 0) == 0 ? what.find("] ") : std::string::npos;
-  return end == std::string::npos ? what : what.substr(end + 2);
-}
-
 bool Fail(std::string* error, const std::string& message) {
   *error = message;
   return false;
@@ -217,7 +209,7 @@ bool ReadBatchPlan(const std::string& dir, BatchPlan* plan, std::string* error) 
     plan->mem_mb = j.at("mem_mb").get<int64_t>();
     num_videos = j.at("videos").get<size_t>();
   } catch (const std::exception& e) {
-    return Fail(error, plan_file + ": " + JsonError(e));
+    return Fail(error, plan_file + ": " + e.what());
   }
   if (!plan->options.IsValid(error)) return Fail(error, plan_file + ": " + *error);
   std::ifstream m(manifest_file);
@@ -238,7 +230,7 @@ bool ReadBatchPlan(const std::string& dir, BatchPlan* plan, std::string* error) 
       v.output = j.at("output").get<std::string>();
       v.argv = j.at("argv").get<std::vector<std::string>>();
     } catch (const std::exception& e) {
-      return Fail(error, where + JsonError(e));
+      return Fail(error, where + e.what());
     }
     if (v.index != n - 1) return Fail(error, where + "index " + std::to_string(v.index) +
                                                  ", expected " + std::to_string(n - 1));

@@ -14,6 +14,7 @@
 #include <map>
 #include <optional>
 
+#include "motion/visual_track.h"
 #include "vision/model_files.h"
 #include "wristcompass/eval.h"
 #include "wristcompass/features.h"

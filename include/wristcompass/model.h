@@ -163,10 +163,9 @@ class Model {
                                            std::vector<double>* spread_deg = nullptr,
                                            const PredictOptions& options = {}) const;
 
-  struct Impl;
-  Impl* impl() const { return impl_.get(); }
-
  private:
+  friend struct ModelInternals;  // the library's own access
+  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 

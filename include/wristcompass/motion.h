@@ -117,12 +117,6 @@ class VisualRotation {
   virtual void Reset() = 0;
 };
 
-// The visual track of a whole video (frames decoded here; hands tracked with
-// `tracker` when options.mask_hands), e.g. for tests and benchmarks. `extract
-// --visual-out` computes the same in its own pass over the frames.
-bool TrackVisualRotation(const std::string& input, const ExtractOptions& video,
-                         const VisualOptions& options, VisualTrack* out, std::string* error);
-
 // The visual increments chained from the first frame (world = the first
 // frame's camera); a blind frame holds the previous rotation. Every frame gets
 // a rotation; a Sequence (frames without hands) so that eval reads it.

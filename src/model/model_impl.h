@@ -29,6 +29,11 @@ struct Model::Impl {
                  const Eigen::MatrixXf* shift = nullptr) const;
 };
 
+// The library's access to a Model's inside; null for a moved-from Model.
+struct ModelInternals {
+  static Model::Impl* Of(const Model& model) { return model.impl_.get(); }
+};
+
 // Every field of `config` that a model file keeps and a training depends on,
 // as the model file's header writes it: equal JSON, equal training.
 nlohmann::json ConfigJson(const ModelConfig& config);

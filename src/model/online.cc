@@ -57,7 +57,7 @@ void OnlinePredictor::Reset() {
 std::optional<Mat3> OnlinePredictor::Push(const Frame& frame, double* spread_deg) {
   if (spread_deg) *spread_deg = std::numeric_limits<double>::quiet_NaN();
   State& s = *state_;
-  const Model::Impl& impl = *s.model->impl();
+  const auto& impl = *ModelInternals::Of(*s.model);
   const int dim = FeatureDim(impl.config.features.kind);
   std::vector<double> raw(dim);
   if (!ComputeFrameFeature(frame, impl.config.features.kind, raw.data())) return std::nullopt;

@@ -93,7 +93,7 @@ Member TrainNet(const ModelConfig& config, const WindowSet& tr, const WindowSet&
   WindowTrainer trainer(config, params, seed);
   if (params.init) {  // checked compatible by TrainOnSplit
     std::string unused;
-    trainer.Import(params.init->impl()->members[0], &unused);
+    trainer.Import(ModelInternals::Of(*params.init)->members[0], &unused);
   }
   Member best = trainer.Export();
   double best_val = 1e9;
@@ -159,12 +159,13 @@ Member ConstantMember(const WindowSet& tr) {
 // A model to fine-tune from must have the configuration being trained, and
 // trained weights (a network, not a baseline).
 bool InitFits(const Model& init, const ModelConfig& c, std::string* error) {
-  const ModelConfig& i = init.config();
-  if (!init.impl() || init.impl()->members.empty() ||
-      (i.arch != Arch::kGru && i.arch != Arch::kMlp)) {
+  const auto* inside = ModelInternals::Of(init);
+  if (!inside || inside->members.empty() ||
+      (inside->config.arch != Arch::kGru && inside->config.arch != Arch::kMlp)) {
     *error = "the initial model must be a trained gru or mlp";
     return false;
   }
+  const ModelConfig& i = inside->config;
   if (i.arch != c.arch || i.features.kind != c.features.kind || i.window != c.window ||
       i.hidden != c.hidden || i.layers != c.layers || i.target != c.target ||
       i.features.smooth != c.features.smooth) {
@@ -174,7 +175,7 @@ bool InitFits(const Model& init, const ModelConfig& c, std::string* error) {
     return false;
   }
   WindowTrainer probe(c, TrainParams(), 0);
-  return probe.Import(init.impl()->members[0], error);
+  return probe.Import(inside->members[0], error);
 }
 
 }  // namespace
@@ -209,7 +210,7 @@ bool TrainOnSplit(const Dataset& data, const std::vector<FrameRef>& train,
   summary->train_windows = tr.n;
   summary->val_windows = va.n;
   Model out;
-  Model::Impl& m = *out.impl();
+  auto& m = *ModelInternals::Of(out);
   m.config = config;
   m.stats = p.stats;
   for (int k = 0; k < params.ensemble; ++k) {

@@ -13,6 +13,7 @@
 #include <random>
 
 #include "motion/rotation_solver.h"
+#include "motion/visual_track.h"
 #include "testing/scratch_dir.h"
 #include "wristcompass/motion.h"
 

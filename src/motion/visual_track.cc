@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "data/atomic_file.h"
+#include "motion/visual_track.h"
 #include "wristcompass/motion.h"
 
 namespace wc {

@@ -6,6 +6,7 @@
 
 #include "command.h"
 #include "data/job_pool.h"
+#include "motion/visual_track.h"
 #include "motion_options.h"
 #include "video_options.h"
 

@@ -9,7 +9,8 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
   return()
 endif()
 
-pybind11_add_module(wristcompass_py MODULE wristcompass_py.cc)
+pybind11_add_module(wristcompass_py MODULE wristcompass_py.cc py_data.cc py_model.cc
+  py_vision.cc py_motion.cc)
 set_target_properties(wristcompass_py PROPERTIES
   OUTPUT_NAME wristcompass
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)

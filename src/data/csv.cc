@@ -299,6 +299,248 @@ struct VideoState {
   long first_line = 0, last_line = 0;
 };
 
+// The data rows of one file into a Dataset, one row at a time; every error
+// names the file, the line and the column.
+class RowReader {
+ public:
+  RowReader(const std::string& path, const Layout& layout, const std::vector<std::string>& names,
+            std::unordered_map<std::string, size_t> rows_of_video, Dataset* data,
+            std::string* error)
+      : path_(path), L_(layout), names_(names), rows_of_video_(std::move(rows_of_video)),
+        joints_(layout.no_hands ? 0 : layout.wrists_only ? 1 : kJointsPerHand),
+        per_hand_(joints_ * 3), stem_(FileStem(path)), data_(data), error_(error) {}
+
+  // One record read at `line` (a blank line is skipped).
+  bool Read(const std::vector<std::string_view>& fields, long line) {
+    fields_ = &fields;
+    line_ = line;
+    if (fields.size() == 1 && fields[0].empty()) return true;  // blank line
+    bool inserted;
+    Frame frame;
+    if (!CheckFieldCount() || !FindVideo(&inserted) || !ReadActivity(&frame) ||
+        !ReadFrameIndex(inserted, &frame) || !ReadTime(&frame) ||
+        !ReadHand(0, &frame.right) || !ReadHand(1, &frame.left) || !ReadGroundTruth(&frame))
+      return false;
+    ReadExtras(&frame);
+    data_->sequences[current_].frames.push_back(std::move(frame));
+    return true;
+  }
+
+ private:
+  std::string_view Field(int i) const { return (*fields_)[i]; }
+  std::string Where() const { return path_ + ":" + std::to_string(line_) + ": "; }
+  bool Fail(int field, const std::string& msg) const {
+    *error_ = Where() + "column '" + names_[field] + "': " + msg;
+    return false;
+  }
+  bool FailNumber(int field, Num n) const {
+    return Fail(field, std::string(NumProblem(n)) + ": " + Quoted(Field(field)));
+  }
+
+  bool CheckFieldCount() const {
+    const size_t n = fields_->size();
+    if (n == L_.num_fields) return true;
+    if (n < L_.num_fields)
+      return Fail(static_cast<int>(n), "missing: the row has " + std::to_string(n) +
+                                           " fields, the header " + std::to_string(L_.num_fields));
+    *error_ = Where() + "the row has " + std::to_string(n) + " fields, the header " +
+              std::to_string(L_.num_fields);
+    return false;
+  }
+
+  // The row's video (a new Sequence on its first row), with its subject.
+  bool FindVideo(bool* inserted) {
+    if (L_.video >= 0) {
+      video_.assign(Field(L_.video));
+      if (video_.empty()) return Fail(L_.video, "empty video id");
+    } else {
+      video_ = stem_;
+    }
+    auto it = video_index_.find(video_);
+    *inserted = it == video_index_.end();
+    if (*inserted) {
+      it = video_index_.emplace(video_, static_cast<int>(data_->sequences.size())).first;
+      Sequence seq;
+      seq.video = video_;
+      seq.frames.reserve(rows_of_video_[video_]);
+      if (L_.subject >= 0) seq.subject.assign(Field(L_.subject));
+      if (L_.activity >= 0) seq.activity.assign(Field(L_.activity));
+      data_->sequences.push_back(std::move(seq));
+      states_.push_back({0, line_, line_});
+    }
+    current_ = it->second;
+    const Sequence& seq = data_->sequences[current_];
+    if (!*inserted && L_.subject >= 0 && Field(L_.subject) != seq.subject)
+      return Fail(L_.subject, Quoted(Field(L_.subject)) + " differs from " + Quoted(seq.subject) +
+                                  " given for video " + Quoted(video_) + " on line " +
+                                  std::to_string(states_[current_].first_line));
+    return true;
+  }
+
+  bool ReadActivity(Frame* frame) const {
+    if (L_.activity >= 0 && Field(L_.activity) != data_->sequences[current_].activity)
+      frame->activity.emplace(Field(L_.activity));
+    return true;
+  }
+
+  // An integer (an integral float such as 12.0 is accepted), increasing
+  // strictly within the video.
+  bool ReadFrameIndex(bool inserted, Frame* frame) {
+    const std::string_view s = Trim(Field(L_.frame));
+    const char* end = s.data() + s.size();
+    int64_t index = 0;
+    const auto [p, ec] = std::from_chars(s.data(), end, index);
+    if (ec != std::errc() || p != end) {
+      double d;
+      const Num n = ParseNumber(s, &d);
+      if (n == Num::kMissing) return Fail(L_.frame, "empty or nan (a frame index is required)");
+      if (n != Num::kOk || d != std::floor(d) || std::abs(d) > 9e15)
+        return Fail(L_.frame, "not an integer: " + Quoted(s));
+      index = static_cast<int64_t>(d);
+    }
+    VideoState& state = states_[current_];
+    if (!inserted && index <= state.last_frame)
+      return Fail(L_.frame, "frame " + std::to_string(index) + " of video " + Quoted(video_) +
+                                (index == state.last_frame ? " repeats" : " decreases from") +
+                                " frame " + std::to_string(state.last_frame) + " on line " +
+                                std::to_string(state.last_line) +
+                                " (frame indices must increase strictly within a video)");
+    frame->index = index;
+    state.last_frame = index;
+    state.last_line = line_;
+    return true;
+  }
+
+  bool ReadTime(Frame* frame) const {
+    const Num n = ParseNumber(Field(L_.time), &frame->time);
+    if (n == Num::kMissing) return Fail(L_.time, "empty or nan (a time is required)");
+    if (n != Num::kOk) return FailNumber(L_.time, n);
+    return true;
+  }
+
+  // All of a hand's columns given, or none of them.
+  bool ReadHand(int h, Hand* hand) const {
+    int filled = 0, first_filled = -1, first_missing = -1;
+    for (int j = 0; j < joints_; ++j) {
+      for (int a = 0; a < 3; ++a) {
+        const int field = L_.joint[h][j][a];
+        double v;
+        const Num n = ParseNumber(Field(field), &v);
+        if (n == Num::kOk) {
+          hand->joints[j][a] = v;
+          ++filled;
+          if (first_filled < 0) first_filled = field;
+        } else if (n == Num::kMissing) {
+          hand->joints[j][a] = kNaN;
+          if (first_missing < 0) first_missing = field;
+        } else {
+          return FailNumber(field, n);
+        }
+      }
+    }
+    for (int j = joints_; j < kJointsPerHand; ++j) hand->joints[j].setConstant(kNaN);
+    if (filled > 0 && filled < per_hand_)
+      return Fail(first_missing, std::string(kHandNames[h]) + " hand partially given: empty here but column '" +
+                                     names_[first_filled] + "' has a value (a missing hand is empty in all " +
+                                     std::to_string(per_hand_) + " of its columns)");
+    hand->present = per_hand_ > 0 && filled == per_hand_;
+    if (!hand->present)
+      for (Vec3& p : hand->joints) p.setConstant(kNaN);
+    return true;
+  }
+
+  // All four of qw..qz, or none; a unit quaternion.
+  bool ReadGroundTruth(Frame* frame) const {
+    if (L_.quat[0] < 0) return true;
+    double q[4];
+    int filled = 0, first_filled = -1, first_missing = -1;
+    for (int c = 0; c < 4; ++c) {
+      const int field = L_.quat[c];
+      const Num n = ParseNumber(Field(field), &q[c]);
+      if (n == Num::kOk) {
+        ++filled;
+        if (first_filled < 0) first_filled = field;
+      } else if (n == Num::kMissing) {
+        if (first_missing < 0) first_missing = field;
+      } else {
+        return FailNumber(field, n);
+      }
+    }
+    if (filled > 0 && filled < 4)
+      return Fail(first_missing, "ground truth partially given: empty here but column '" +
+                                     names_[first_filled] + "' has a value (give all of qw,qx,qy,qz or none)");
+    if (filled < 4) return true;
+    const QuatWxyz quat{q[0], q[1], q[2], q[3]};
+    if (!IsUnitQuat(quat, 1e-3)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "quaternion (qw,qx,qy,qz) = (%.6g, %.6g, %.6g, %.6g) has norm %.6g, not 1 within 1e-3",
+                    q[0], q[1], q[2], q[3], std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]));
+      return Fail(L_.quat[0], buf);
+    }
+    frame->world_R_cam = QuatToMatrix(quat);
+    return true;
+  }
+
+  void ReadExtras(Frame* frame) const {
+    if (L_.extras.empty()) return;
+    frame->extras.reserve(L_.extras.size());
+    for (int field : L_.extras) frame->extras.emplace_back(Field(field));
+  }
+
+  const std::string& path_;
+  const Layout& L_;
+  const std::vector<std::string>& names_;
+  std::unordered_map<std::string, size_t> rows_of_video_;
+  const int joints_, per_hand_;
+  const std::string stem_;
+  Dataset* data_;
+  std::string* error_;
+  std::unordered_map<std::string, int> video_index_;
+  std::vector<VideoState> states_;
+  const std::vector<std::string_view>* fields_ = nullptr;
+  long line_ = 0;
+  std::string video_;
+  int current_ = 0;  // the row's sequence in data_
+};
+
+// Each video's rows, counted in a first pass so that its frames are allocated
+// once (a Frame is about 1 kB; regrowing the vectors dominated the time).
+std::unordered_map<std::string, size_t> CountRows(std::string_view text, const Layout& L,
+                                                  const std::string& stem) {
+  std::unordered_map<std::string, size_t> rows_of_video;
+  std::vector<std::string_view> fields;
+  CsvCursor counter(text);
+  std::string what_ignored;
+  counter.Next(&fields, &what_ignored);
+  std::string id = stem;
+  while (counter.Next(&fields, &what_ignored) == CsvCursor::kRecord) {
+    if (fields.size() != L.num_fields) continue;
+    if (L.video >= 0) id.assign(fields[L.video]);
+    ++rows_of_video[id];
+  }
+  return rows_of_video;
+}
+
+// The header record: the layout of the columns and their names.
+bool ReadHeader(const std::string& path, CsvCursor* cursor, Layout* L, Dataset* data,
+                std::vector<std::string>* names, std::string* error) {
+  std::vector<std::string_view> fields;
+  std::string what;
+  const CsvCursor::Status st = cursor->Next(&fields, &what);
+  if (st == CsvCursor::kError) {
+    *error = path + ":" + std::to_string(cursor->line()) + ": " + what;
+    return false;
+  }
+  if (st == CsvCursor::kEnd || (fields.size() == 1 && Trim(fields[0]).empty())) {
+    *error = path + ": empty file (no header)";
+    return false;
+  }
+  if (!ParseHeader(path, fields, L, &data->extra_columns, names, error)) return false;
+  data->wrists_only = L->wrists_only;
+  return true;
+}
+
 }  // namespace
 
 bool ReadSequenceCsv(const std::string& path, Dataset* out, std::string* error) {
@@ -306,187 +548,16 @@ bool ReadSequenceCsv(const std::string& path, Dataset* out, std::string* error) 
   if (!file.Open(path, error)) return false;
   const std::string_view text = file.view();
   CsvCursor cursor(text);
-  std::vector<std::string_view> fields;
-  std::string what;
-  CsvCursor::Status st = cursor.Next(&fields, &what);
-  if (st == CsvCursor::kError) {
-    *error = path + ":" + std::to_string(cursor.line()) + ": " + what;
-    return false;
-  }
-  if (st == CsvCursor::kEnd || (fields.size() == 1 && Trim(fields[0]).empty())) {
-    *error = path + ": empty file (no header)";
-    return false;
-  }
   Dataset data;
   Layout L;
   std::vector<std::string> names;
-  if (!ParseHeader(path, fields, &L, &data.extra_columns, &names, error)) return false;
-  data.wrists_only = L.wrists_only;
-  const int joints = L.no_hands ? 0 : L.wrists_only ? 1 : kJointsPerHand;
-  const int per_hand = joints * 3;
-  const bool has_quat = L.quat[0] >= 0;
-  const std::string stem = FileStem(path);
-
-  // A first pass counts each video's rows so that its frames are allocated
-  // once (a Frame is about 1 kB; regrowing the vectors dominated the time).
-  std::unordered_map<std::string, size_t> rows_of_video;
-  {
-    CsvCursor counter(text);
-    std::string what_ignored;
-    counter.Next(&fields, &what_ignored);
-    std::string id = stem;
-    while (counter.Next(&fields, &what_ignored) == CsvCursor::kRecord) {
-      if (fields.size() != L.num_fields) continue;
-      if (L.video >= 0) id.assign(fields[L.video]);
-      ++rows_of_video[id];
-    }
-  }
-  std::unordered_map<std::string, int> video_index;
-  std::vector<VideoState> states;
-  std::string video;
-  while ((st = cursor.Next(&fields, &what)) == CsvCursor::kRecord) {
-    const long line = cursor.line();
-    auto where = [&] { return path + ":" + std::to_string(line) + ": "; };
-    auto fail = [&](int field, const std::string& msg) {
-      *error = where() + "column '" + names[field] + "': " + msg;
-      return false;
-    };
-    if (fields.size() == 1 && fields[0].empty()) continue;  // blank line
-    if (fields.size() != L.num_fields) {
-      if (fields.size() < L.num_fields)
-        return fail(static_cast<int>(fields.size()),
-                    "missing: the row has " + std::to_string(fields.size()) +
-                        " fields, the header " + std::to_string(L.num_fields));
-      *error = where() + "the row has " + std::to_string(fields.size()) +
-               " fields, the header " + std::to_string(L.num_fields);
-      return false;
-    }
-    // Video, subject, activity.
-    if (L.video >= 0) {
-      video.assign(fields[L.video]);
-      if (video.empty()) return fail(L.video, "empty video id");
-    } else {
-      video = stem;
-    }
-    auto it = video_index.find(video);
-    const bool inserted = it == video_index.end();
-    if (inserted) {
-      it = video_index.emplace(video, static_cast<int>(data.sequences.size())).first;
-      Sequence seq;
-      seq.video = video;
-      seq.frames.reserve(rows_of_video[video]);
-      if (L.subject >= 0) seq.subject.assign(fields[L.subject]);
-      if (L.activity >= 0) seq.activity.assign(fields[L.activity]);
-      data.sequences.push_back(std::move(seq));
-      states.push_back({0, line, line});
-    }
-    Sequence& seq = data.sequences[it->second];
-    VideoState& state = states[it->second];
-    if (!inserted) {
-      if (L.subject >= 0 && fields[L.subject] != seq.subject)
-        return fail(L.subject, Quoted(fields[L.subject]) + " differs from " + Quoted(seq.subject) +
-                                   " given for video " + Quoted(video) + " on line " +
-                                   std::to_string(state.first_line));
-    }
-    Frame frame;
-    if (L.activity >= 0 && fields[L.activity] != seq.activity)
-      frame.activity.emplace(fields[L.activity]);
-    // Frame index: an integer (an integral float such as 12.0 is accepted).
-    {
-      const std::string_view s = Trim(fields[L.frame]);
-      const char* end = s.data() + s.size();
-      int64_t index = 0;
-      const auto [p, ec] = std::from_chars(s.data(), end, index);
-      if (ec != std::errc() || p != end) {
-        double d;
-        const Num n = ParseNumber(s, &d);
-        if (n == Num::kMissing) return fail(L.frame, "empty or nan (a frame index is required)");
-        if (n != Num::kOk || d != std::floor(d) || std::abs(d) > 9e15)
-          return fail(L.frame, "not an integer: " + Quoted(s));
-        index = static_cast<int64_t>(d);
-      }
-      if (!inserted && index <= state.last_frame)
-        return fail(L.frame, "frame " + std::to_string(index) + " of video " + Quoted(video) +
-                                 (index == state.last_frame ? " repeats" : " decreases from") +
-                                 " frame " + std::to_string(state.last_frame) + " on line " +
-                                 std::to_string(state.last_line) +
-                                 " (frame indices must increase strictly within a video)");
-      frame.index = index;
-      state.last_frame = index;
-      state.last_line = line;
-    }
-    {
-      const Num n = ParseNumber(fields[L.time], &frame.time);
-      if (n == Num::kMissing) return fail(L.time, "empty or nan (a time is required)");
-      if (n != Num::kOk) return fail(L.time, std::string(NumProblem(n)) + ": " + Quoted(fields[L.time]));
-    }
-    // Hands: all of a hand's columns given, or none of them.
-    for (int h = 0; h < 2; ++h) {
-      Hand& hand = h == 0 ? frame.right : frame.left;
-      int filled = 0, first_filled = -1, first_missing = -1;
-      for (int j = 0; j < joints; ++j) {
-        for (int a = 0; a < 3; ++a) {
-          const int field = L.joint[h][j][a];
-          double v;
-          const Num n = ParseNumber(fields[field], &v);
-          if (n == Num::kOk) {
-            hand.joints[j][a] = v;
-            ++filled;
-            if (first_filled < 0) first_filled = field;
-          } else if (n == Num::kMissing) {
-            hand.joints[j][a] = kNaN;
-            if (first_missing < 0) first_missing = field;
-          } else {
-            return fail(field, std::string(NumProblem(n)) + ": " + Quoted(fields[field]));
-          }
-        }
-      }
-      for (int j = joints; j < kJointsPerHand; ++j) hand.joints[j].setConstant(kNaN);
-      if (filled > 0 && filled < per_hand)
-        return fail(first_missing, std::string(kHandNames[h]) + " hand partially given: empty here but column '" +
-                                       names[first_filled] + "' has a value (a missing hand is empty in all " +
-                                       std::to_string(per_hand) + " of its columns)");
-      hand.present = per_hand > 0 && filled == per_hand;
-      if (!hand.present)
-        for (Vec3& p : hand.joints) p.setConstant(kNaN);
-    }
-    // Ground truth: all four of qw..qz, or none.
-    if (has_quat) {
-      double q[4];
-      int filled = 0, first_filled = -1, first_missing = -1;
-      for (int c = 0; c < 4; ++c) {
-        const int field = L.quat[c];
-        const Num n = ParseNumber(fields[field], &q[c]);
-        if (n == Num::kOk) {
-          ++filled;
-          if (first_filled < 0) first_filled = field;
-        } else if (n == Num::kMissing) {
-          if (first_missing < 0) first_missing = field;
-        } else {
-          return fail(field, std::string(NumProblem(n)) + ": " + Quoted(fields[field]));
-        }
-      }
-      if (filled > 0 && filled < 4)
-        return fail(first_missing, "ground truth partially given: empty here but column '" +
-                                       names[first_filled] + "' has a value (give all of qw,qx,qy,qz or none)");
-      if (filled == 4) {
-        const QuatWxyz quat{q[0], q[1], q[2], q[3]};
-        if (!IsUnitQuat(quat, 1e-3)) {
-          char buf[160];
-          std::snprintf(buf, sizeof buf,
-                        "quaternion (qw,qx,qy,qz) = (%.6g, %.6g, %.6g, %.6g) has norm %.6g, not 1 within 1e-3",
-                        q[0], q[1], q[2], q[3], std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]));
-          return fail(L.quat[0], buf);
-        }
-        frame.world_R_cam = QuatToMatrix(quat);
-      }
-    }
-    if (!L.extras.empty()) {
-      frame.extras.reserve(L.extras.size());
-      for (int field : L.extras) frame.extras.emplace_back(fields[field]);
-    }
-    seq.frames.push_back(std::move(frame));
-  }
+  if (!ReadHeader(path, &cursor, &L, &data, &names, error)) return false;
+  RowReader rows(path, L, names, CountRows(text, L, FileStem(path)), &data, error);
+  std::vector<std::string_view> fields;
+  std::string what;
+  CsvCursor::Status st;
+  while ((st = cursor.Next(&fields, &what)) == CsvCursor::kRecord)
+    if (!rows.Read(fields, cursor.line())) return false;
   if (st == CsvCursor::kError) {
     *error = path + ":" + std::to_string(cursor.line()) + ": " + what;
     return false;

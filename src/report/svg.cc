@@ -271,166 +271,180 @@ Ticks Panel::Resolve(const Axis& axis, bool is_x) const {
   return NiceTicks(lo, hi);
 }
 
-std::string Panel::Render(const std::string& clip_id) const {
-  const Ticks xt = Resolve(x_, true), yt = Resolve(y_, false);
-  auto X = [&](double x) { return left_ + (x - xt.lo) / (xt.hi - xt.lo) * width_; };
-  auto Y = [&](double y) { return top_ + height_ - (y - yt.lo) / (yt.hi - yt.lo) * height_; };
-  const double right = left_ + width_, bottom = top_ + height_;
-  std::ostringstream o;
-  o << "<g class=\"panel\">";
-  o << "<clipPath id=\"" << clip_id << "\"><rect x=\"" << P(left_ - 5) << "\" y=\"" << P(top_ - 5)
-    << "\" width=\"" << P(width_ + 10) << "\" height=\"" << P(height_ + 10) << "\"/></clipPath>";
-  // Grid at the ticks (numeric axes only), then the frame.
+struct Panel::Scale {
+  Ticks xt, yt;
+  double left, top, width, height, right, bottom;
+  double X(double x) const { return left + (x - xt.lo) / (xt.hi - xt.lo) * width; }
+  double Y(double y) const { return top + height - (y - yt.lo) / (yt.hi - yt.lo) * height; }
+};
+
+// Grid lines at the ticks (numeric axes only).
+void Panel::DrawGrid(std::ostringstream& o, const Scale& sc) const {
   o << "<g stroke=\"#e3e3e3\" stroke-width=\"1\">";
   if (!x_.categorical)
-    for (double v : xt.at)
-      o << "<line x1=\"" << P(X(v)) << "\" y1=\"" << P(top_) << "\" x2=\"" << P(X(v)) << "\" y2=\""
-        << P(bottom) << "\"/>";
+    for (double v : sc.xt.at)
+      o << "<line x1=\"" << P(sc.X(v)) << "\" y1=\"" << P(top_) << "\" x2=\"" << P(sc.X(v))
+        << "\" y2=\"" << P(sc.bottom) << "\"/>";
   if (!y_.categorical)
-    for (double v : yt.at)
-      o << "<line x1=\"" << P(left_) << "\" y1=\"" << P(Y(v)) << "\" x2=\"" << P(right) << "\" y2=\""
-        << P(Y(v)) << "\"/>";
+    for (double v : sc.yt.at)
+      o << "<line x1=\"" << P(left_) << "\" y1=\"" << P(sc.Y(v)) << "\" x2=\"" << P(sc.right)
+        << "\" y2=\"" << P(sc.Y(v)) << "\"/>";
   o << "</g>";
-  // Data.
-  o << "<g clip-path=\"url(#" << clip_id << ")\">";
-  for (const Prim& p : prims_) {
-    const Style& s = p.style;
-    switch (p.kind) {
-      case Kind::kPolyline: {
-        o << "<g" << StyleAttrs(s, false) << " stroke-linejoin=\"round\">";
-        std::string pts;
-        int n = 0;
-        double last_x = 0, last_y = 0;
-        auto flush = [&]() {
-          if (n == 1)
-            o << "<circle cx=\"" << P(last_x) << "\" cy=\"" << P(last_y) << "\" r=\""
-              << P(std::max(1.0, s.stroke_width)) << "\" fill=\"" << Escape(s.stroke) << "\"/>";
-          else if (n > 1)
-            o << "<polyline points=\"" << pts << "\"/>";
-          pts.clear();
-          n = 0;
-        };
-        for (size_t i = 0; i < p.xs.size() && i < p.ys.size(); ++i) {
-          if (!Finite(p.xs[i]) || !Finite(p.ys[i])) {
-            flush();
-            continue;
-          }
-          last_x = X(p.xs[i]);
-          last_y = Y(p.ys[i]);
-          if (n) pts += ' ';
-          pts += P(last_x) + "," + P(last_y);
-          ++n;
-        }
-        flush();
-        o << "</g>";
-        if (s.marker != Marker::kNone) {
-          o << "<g" << StyleAttrs(s) << ">";
-          for (size_t i = 0; i < p.xs.size() && i < p.ys.size(); ++i)
-            if (Finite(p.xs[i]) && Finite(p.ys[i]))
-              MarkerShape(o, s.marker, X(p.xs[i]), Y(p.ys[i]), s.marker_size);
-          o << "</g>";
-        }
-        break;
-      }
-      case Kind::kBand: {
-        o << "<g" << StyleAttrs(s) << ">";
-        size_t i = 0;
-        const size_t n = std::min({p.xs.size(), p.ys.size(), p.ys2.size()});
-        auto ok = [&](size_t k) { return Finite(p.xs[k]) && Finite(p.ys[k]) && Finite(p.ys2[k]); };
-        while (i < n) {
-          if (!ok(i)) {
-            ++i;
-            continue;
-          }
-          size_t j = i;
-          while (j < n && ok(j)) ++j;
-          std::string pts;
-          for (size_t k = i; k < j; ++k) pts += P(X(p.xs[k])) + "," + P(Y(p.ys2[k])) + " ";
-          for (size_t k = j; k-- > i;) pts += P(X(p.xs[k])) + "," + P(Y(p.ys[k])) + " ";
-          pts.pop_back();
-          o << "<polygon points=\"" << pts << "\"/>";
-          i = j;
-        }
-        o << "</g>";
-        break;
-      }
-      case Kind::kMarkers: {
-        o << "<g" << StyleAttrs(s) << ">";
-        for (size_t i = 0; i < p.xs.size() && i < p.ys.size(); ++i)
-          if (Finite(p.xs[i]) && Finite(p.ys[i]))
-            MarkerShape(o, s.marker == Marker::kNone ? Marker::kCircle : s.marker, X(p.xs[i]),
-                        Y(p.ys[i]), s.marker_size);
-        o << "</g>";
-        break;
-      }
-      case Kind::kRect: {
-        if (!Finite(p.xs[0]) || !Finite(p.xs[1]) || !Finite(p.ys[0]) || !Finite(p.ys[1])) break;
-        const double x0 = X(p.xs[0]), x1 = X(p.xs[1]), y0 = Y(p.ys[0]), y1 = Y(p.ys[1]);
-        o << "<rect x=\"" << P(std::min(x0, x1)) << "\" y=\"" << P(std::min(y0, y1))
-          << "\" width=\"" << P(std::abs(x1 - x0)) << "\" height=\"" << P(std::abs(y1 - y0)) << "\""
-          << StyleAttrs(s) << "/>";
-        break;
-      }
-      case Kind::kSegment:
-        if (!Finite(p.xs[0]) || !Finite(p.xs[1]) || !Finite(p.ys[0]) || !Finite(p.ys[1])) break;
-        o << "<line x1=\"" << P(X(p.xs[0])) << "\" y1=\"" << P(Y(p.ys[0])) << "\" x2=\""
-          << P(X(p.xs[1])) << "\" y2=\"" << P(Y(p.ys[1])) << "\"" << StyleAttrs(s, false) << "/>";
-        break;
-      case Kind::kVSpan: {
-        if (!Finite(p.xs[0]) || !Finite(p.xs[1])) break;
-        const double x0 = X(p.xs[0]), x1 = X(p.xs[1]);
-        o << "<rect x=\"" << P(std::min(x0, x1)) << "\" y=\"" << P(top_) << "\" width=\""
-          << P(std::abs(x1 - x0)) << "\" height=\"" << P(height_) << "\"" << StyleAttrs(s) << "/>";
-        break;
-      }
-      case Kind::kHLine:
-        if (!Finite(p.ys[0])) break;
-        o << "<line x1=\"" << P(left_) << "\" y1=\"" << P(Y(p.ys[0])) << "\" x2=\"" << P(right)
-          << "\" y2=\"" << P(Y(p.ys[0])) << "\"" << StyleAttrs(s, false) << "/>";
-        break;
-      case Kind::kVLine:
-        if (!Finite(p.xs[0])) break;
-        o << "<line x1=\"" << P(X(p.xs[0])) << "\" y1=\"" << P(top_) << "\" x2=\"" << P(X(p.xs[0]))
-          << "\" y2=\"" << P(bottom) << "\"" << StyleAttrs(s, false) << "/>";
-        break;
-      case Kind::kText:
-        break;  // drawn unclipped below
+}
+
+// Runs of finite points as polylines (a lone point as a dot), then markers.
+void Panel::DrawPolyline(std::ostringstream& o, const Scale& sc, const Prim& p) const {
+  const Style& s = p.style;
+  o << "<g" << StyleAttrs(s, false) << " stroke-linejoin=\"round\">";
+  std::string pts;
+  int n = 0;
+  double last_x = 0, last_y = 0;
+  auto flush = [&]() {
+    if (n == 1)
+      o << "<circle cx=\"" << P(last_x) << "\" cy=\"" << P(last_y) << "\" r=\""
+        << P(std::max(1.0, s.stroke_width)) << "\" fill=\"" << Escape(s.stroke) << "\"/>";
+    else if (n > 1)
+      o << "<polyline points=\"" << pts << "\"/>";
+    pts.clear();
+    n = 0;
+  };
+  for (size_t i = 0; i < p.xs.size() && i < p.ys.size(); ++i) {
+    if (!Finite(p.xs[i]) || !Finite(p.ys[i])) {
+      flush();
+      continue;
     }
+    last_x = sc.X(p.xs[i]);
+    last_y = sc.Y(p.ys[i]);
+    if (n) pts += ' ';
+    pts += P(last_x) + "," + P(last_y);
+    ++n;
+  }
+  flush();
+  o << "</g>";
+  if (s.marker == Marker::kNone) return;
+  o << "<g" << StyleAttrs(s) << ">";
+  for (size_t i = 0; i < p.xs.size() && i < p.ys.size(); ++i)
+    if (Finite(p.xs[i]) && Finite(p.ys[i]))
+      MarkerShape(o, s.marker, sc.X(p.xs[i]), sc.Y(p.ys[i]), s.marker_size);
+  o << "</g>";
+}
+
+// One polygon per run of finite points between the two curves.
+void Panel::DrawBand(std::ostringstream& o, const Scale& sc, const Prim& p) const {
+  o << "<g" << StyleAttrs(p.style) << ">";
+  size_t i = 0;
+  const size_t n = std::min({p.xs.size(), p.ys.size(), p.ys2.size()});
+  auto ok = [&](size_t k) { return Finite(p.xs[k]) && Finite(p.ys[k]) && Finite(p.ys2[k]); };
+  while (i < n) {
+    if (!ok(i)) {
+      ++i;
+      continue;
+    }
+    size_t j = i;
+    while (j < n && ok(j)) ++j;
+    std::string pts;
+    for (size_t k = i; k < j; ++k) pts += P(sc.X(p.xs[k])) + "," + P(sc.Y(p.ys2[k])) + " ";
+    for (size_t k = j; k-- > i;) pts += P(sc.X(p.xs[k])) + "," + P(sc.Y(p.ys[k])) + " ";
+    pts.pop_back();
+    o << "<polygon points=\"" << pts << "\"/>";
+    i = j;
   }
   o << "</g>";
+}
+
+// One clipped primitive (text is drawn unclipped, by DrawTexts).
+void Panel::DrawPrim(std::ostringstream& o, const Scale& sc, const Prim& p) const {
+  const Style& s = p.style;
+  switch (p.kind) {
+    case Kind::kPolyline:
+      DrawPolyline(o, sc, p);
+      break;
+    case Kind::kBand:
+      DrawBand(o, sc, p);
+      break;
+    case Kind::kMarkers: {
+      o << "<g" << StyleAttrs(s) << ">";
+      for (size_t i = 0; i < p.xs.size() && i < p.ys.size(); ++i)
+        if (Finite(p.xs[i]) && Finite(p.ys[i]))
+          MarkerShape(o, s.marker == Marker::kNone ? Marker::kCircle : s.marker, sc.X(p.xs[i]),
+                      sc.Y(p.ys[i]), s.marker_size);
+      o << "</g>";
+      break;
+    }
+    case Kind::kRect: {
+      if (!Finite(p.xs[0]) || !Finite(p.xs[1]) || !Finite(p.ys[0]) || !Finite(p.ys[1])) break;
+      const double x0 = sc.X(p.xs[0]), x1 = sc.X(p.xs[1]), y0 = sc.Y(p.ys[0]), y1 = sc.Y(p.ys[1]);
+      o << "<rect x=\"" << P(std::min(x0, x1)) << "\" y=\"" << P(std::min(y0, y1))
+        << "\" width=\"" << P(std::abs(x1 - x0)) << "\" height=\"" << P(std::abs(y1 - y0)) << "\""
+        << StyleAttrs(s) << "/>";
+      break;
+    }
+    case Kind::kSegment:
+      if (!Finite(p.xs[0]) || !Finite(p.xs[1]) || !Finite(p.ys[0]) || !Finite(p.ys[1])) break;
+      o << "<line x1=\"" << P(sc.X(p.xs[0])) << "\" y1=\"" << P(sc.Y(p.ys[0])) << "\" x2=\""
+        << P(sc.X(p.xs[1])) << "\" y2=\"" << P(sc.Y(p.ys[1])) << "\"" << StyleAttrs(s, false) << "/>";
+      break;
+    case Kind::kVSpan: {
+      if (!Finite(p.xs[0]) || !Finite(p.xs[1])) break;
+      const double x0 = sc.X(p.xs[0]), x1 = sc.X(p.xs[1]);
+      o << "<rect x=\"" << P(std::min(x0, x1)) << "\" y=\"" << P(top_) << "\" width=\""
+        << P(std::abs(x1 - x0)) << "\" height=\"" << P(height_) << "\"" << StyleAttrs(s) << "/>";
+      break;
+    }
+    case Kind::kHLine:
+      if (!Finite(p.ys[0])) break;
+      o << "<line x1=\"" << P(left_) << "\" y1=\"" << P(sc.Y(p.ys[0])) << "\" x2=\"" << P(sc.right)
+        << "\" y2=\"" << P(sc.Y(p.ys[0])) << "\"" << StyleAttrs(s, false) << "/>";
+      break;
+    case Kind::kVLine:
+      if (!Finite(p.xs[0])) break;
+      o << "<line x1=\"" << P(sc.X(p.xs[0])) << "\" y1=\"" << P(top_) << "\" x2=\""
+        << P(sc.X(p.xs[0])) << "\" y2=\"" << P(sc.bottom) << "\"" << StyleAttrs(s, false) << "/>";
+      break;
+    case Kind::kText:
+      break;
+  }
+}
+
+void Panel::DrawTexts(std::ostringstream& o, const Scale& sc) const {
   for (const Prim& p : prims_) {
     if (p.kind != Kind::kText || !Finite(p.xs[0]) || !Finite(p.ys[0])) continue;
-    o << "<text x=\"" << P(X(p.xs[0]) + p.dx) << "\" y=\"" << P(Y(p.ys[0]) + p.dy)
+    o << "<text x=\"" << P(sc.X(p.xs[0]) + p.dx) << "\" y=\"" << P(sc.Y(p.ys[0]) + p.dy)
       << "\" text-anchor=\"" << Escape(p.anchor) << "\" font-size=\"10.5\">" << Escape(p.text)
       << "</text>";
   }
-  o << "<rect x=\"" << P(left_) << "\" y=\"" << P(top_) << "\" width=\"" << P(width_)
-    << "\" height=\"" << P(height_) << "\" fill=\"none\" stroke=\"#444\" stroke-width=\"1\"/>";
-  // Ticks and tick labels.
+}
+
+// Ticks and tick labels; the longest label of each axis, in characters.
+void Panel::DrawTicks(std::ostringstream& o, const Scale& sc, size_t* x_label_chars,
+                      size_t* y_label_chars) const {
   o << "<g font-size=\"11\" fill=\"#222\">";
-  size_t x_label_chars = 0, y_label_chars = 0;
-  for (size_t i = 0; i < xt.at.size(); ++i) {
-    const double px = X(xt.at[i]);
-    o << "<line x1=\"" << P(px) << "\" y1=\"" << P(bottom) << "\" x2=\"" << P(px) << "\" y2=\""
-      << P(bottom + 4) << "\" stroke=\"#444\"/>";
+  for (size_t i = 0; i < sc.xt.at.size(); ++i) {
+    const double px = sc.X(sc.xt.at[i]);
+    o << "<line x1=\"" << P(px) << "\" y1=\"" << P(sc.bottom) << "\" x2=\"" << P(px)
+      << "\" y2=\"" << P(sc.bottom + 4) << "\" stroke=\"#444\"/>";
     if (x_.rotate)
-      o << "<text transform=\"translate(" << P(px + 3) << "," << P(bottom + 10)
-        << ") rotate(-40)\" text-anchor=\"end\">" << Escape(xt.labels[i]) << "</text>";
+      o << "<text transform=\"translate(" << P(px + 3) << "," << P(sc.bottom + 10)
+        << ") rotate(-40)\" text-anchor=\"end\">" << Escape(sc.xt.labels[i]) << "</text>";
     else
-      o << "<text x=\"" << P(px) << "\" y=\"" << P(bottom + 15) << "\" text-anchor=\"middle\">"
-        << Escape(xt.labels[i]) << "</text>";
-    x_label_chars = std::max(x_label_chars, xt.labels[i].size());
+      o << "<text x=\"" << P(px) << "\" y=\"" << P(sc.bottom + 15) << "\" text-anchor=\"middle\">"
+        << Escape(sc.xt.labels[i]) << "</text>";
+    *x_label_chars = std::max(*x_label_chars, sc.xt.labels[i].size());
   }
-  for (size_t i = 0; i < yt.at.size(); ++i) {
-    const double py = Y(yt.at[i]);
+  for (size_t i = 0; i < sc.yt.at.size(); ++i) {
+    const double py = sc.Y(sc.yt.at[i]);
     o << "<line x1=\"" << P(left_ - 4) << "\" y1=\"" << P(py) << "\" x2=\"" << P(left_)
       << "\" y2=\"" << P(py) << "\" stroke=\"#444\"/>";
     o << "<text x=\"" << P(left_ - 6) << "\" y=\"" << P(py + 3.8) << "\" text-anchor=\"end\">"
-      << Escape(yt.labels[i]) << "</text>";
-    y_label_chars = std::max(y_label_chars, yt.labels[i].size());
+      << Escape(sc.yt.labels[i]) << "</text>";
+    *y_label_chars = std::max(*y_label_chars, sc.yt.labels[i].size());
   }
   o << "</g>";
-  // Axis labels and title.
+}
+
+// Axis labels, clear of the tick labels, and the title.
+void Panel::DrawLabels(std::ostringstream& o, size_t x_label_chars, size_t y_label_chars) const {
+  const double bottom = top_ + height_;
   o << "<g font-size=\"12\" fill=\"#000\">";
   if (!x_.label.empty()) {
     const double below = x_.rotate ? 16 + 0.65 * kCharWidth * x_label_chars : 30;
@@ -445,7 +459,27 @@ std::string Panel::Render(const std::string& clip_id) const {
   if (!title_.empty())
     o << "<text x=\"" << P(left_) << "\" y=\"" << P(top_ - 6) << "\" font-weight=\"bold\">"
       << Escape(title_) << "</text>";
-  o << "</g></g>";
+  o << "</g>";
+}
+
+std::string Panel::Render(const std::string& clip_id) const {
+  const Scale sc{Resolve(x_, true), Resolve(y_, false), left_, top_, width_, height_,
+                 left_ + width_, top_ + height_};
+  std::ostringstream o;
+  o << "<g class=\"panel\">";
+  o << "<clipPath id=\"" << clip_id << "\"><rect x=\"" << P(left_ - 5) << "\" y=\"" << P(top_ - 5)
+    << "\" width=\"" << P(width_ + 10) << "\" height=\"" << P(height_ + 10) << "\"/></clipPath>";
+  DrawGrid(o, sc);
+  o << "<g clip-path=\"url(#" << clip_id << ")\">";
+  for (const Prim& p : prims_) DrawPrim(o, sc, p);
+  o << "</g>";
+  DrawTexts(o, sc);
+  o << "<rect x=\"" << P(left_) << "\" y=\"" << P(top_) << "\" width=\"" << P(width_)
+    << "\" height=\"" << P(height_) << "\" fill=\"none\" stroke=\"#444\" stroke-width=\"1\"/>";
+  size_t x_label_chars = 0, y_label_chars = 0;
+  DrawTicks(o, sc, &x_label_chars, &y_label_chars);
+  DrawLabels(o, x_label_chars, y_label_chars);
+  o << "</g>";
   return o.str();
 }
 

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <deque>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -118,6 +119,16 @@ class Panel {
   // The final axis range and ticks (fitted to the data where not set).
   Ticks Resolve(const Axis& axis, bool is_x) const;
   std::string Render(const std::string& clip_id) const;
+  // Render's steps; Scale maps data to pixel coordinates (svg.cc).
+  struct Scale;
+  void DrawGrid(std::ostringstream& o, const Scale& sc) const;
+  void DrawPrim(std::ostringstream& o, const Scale& sc, const Prim& p) const;
+  void DrawPolyline(std::ostringstream& o, const Scale& sc, const Prim& p) const;
+  void DrawBand(std::ostringstream& o, const Scale& sc, const Prim& p) const;
+  void DrawTexts(std::ostringstream& o, const Scale& sc) const;
+  void DrawTicks(std::ostringstream& o, const Scale& sc, size_t* x_label_chars,
+                 size_t* y_label_chars) const;
+  void DrawLabels(std::ostringstream& o, size_t x_label_chars, size_t y_label_chars) const;
 
   double left_ = 0, top_ = 0, width_ = 100, height_ = 100;
   Axis x_, y_;

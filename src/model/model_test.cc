@@ -12,6 +12,7 @@
 #include "model/model_impl.h"
 #include "model/rotating_camera_data.h"
 #include "model/torch_nets.h"
+#include "testing/scratch_dir.h"
 #include "wristcompass/model.h"
 
 namespace wc {
@@ -170,7 +171,7 @@ TEST(Online, AnEmptyModelPredictsNothingAndIsRefused) {
   std::string err;
   EXPECT_FALSE(OnlinePredictor::Create(empty, PredictOptions(), &err));
   EXPECT_NE(err.find("the model is empty"), std::string::npos) << err;
-  const std::string path = ::testing::TempDir() + "/empty_model.wcm";
+  const std::string path = test::ScratchPath("empty_model.wcm");
   if (empty.Save(path, &err)) {  // whatever Save does with it, Load refuses it
     Model back;
     EXPECT_FALSE(Model::Load(path, &back, &err));
@@ -246,7 +247,7 @@ TEST(TrainSummaryJson, RoundTripsTheLearningCurve) {
   s.best_val_deg = 7.5;
   s.train_loss_deg = {20.0, 12.5, 11.0};
   s.val_deg = {15.0, 7.5, NAN};
-  const std::string path = ::testing::TempDir() + "/train_summary.json";
+  const std::string path = wc::test::ScratchPath("train_summary.json");
   std::ofstream(path) << wc::TrainSummaryJson(s, wc::DefaultModelConfig(),
                                               wc::DefaultTrainParams());
   wc::TrainSummary back;

@@ -10,6 +10,7 @@
 
 #include "model/model_impl.h"
 #include "model/rotating_camera_data.h"
+#include "testing/scratch_dir.h"
 #include "wristcompass/model.h"
 
 namespace wc {
@@ -133,7 +134,7 @@ TEST_F(TrainedModel, OutputFilterSmoothsShrinksAndTravelsWithTheModel) {
   const auto unfiltered = m.Predict(seq, nullptr, o);
   EXPECT_LT(GeodesicDistanceDeg(*own[5], *forced[5]), 1e-9);
   EXPECT_GT(GeodesicDistanceDeg(*own[5], *unfiltered[5]), 1e-6);
-  const std::string path = ::testing::TempDir() + "/wc_model_output.wcm";
+  const std::string path = test::ScratchPath("output.wcm");
   ASSERT_TRUE(m.Save(path, &err)) << err;
   ASSERT_TRUE(Model::Load(path, &copy, &err)) << err;
   EXPECT_DOUBLE_EQ(copy.config().output.gain, 0.5);
@@ -142,7 +143,7 @@ TEST_F(TrainedModel, OutputFilterSmoothsShrinksAndTravelsWithTheModel) {
 }
 
 TEST_F(TrainedModel, SaveLoadRoundTripGivesIdenticalPredictions) {
-  const std::string path = ::testing::TempDir() + "/wc_model_roundtrip.wcm";
+  const std::string path = test::ScratchPath("roundtrip.wcm");
   std::string err;
   ASSERT_TRUE(model_->Save(path, &err)) << err;
   Model loaded;
@@ -167,7 +168,7 @@ void WriteAll(const std::string& p, const std::string& s) {
 }
 
 TEST_F(TrainedModel, DamagedFilesAreRejectedWithAReason) {
-  const std::string path = ::testing::TempDir() + "/wc_model_damage.wcm";
+  const std::string path = test::ScratchPath("damage.wcm");
   std::string err;
   ASSERT_TRUE(model_->Save(path, &err)) << err;
   const std::string good = ReadAll(path);
@@ -198,9 +199,8 @@ TEST_F(TrainedModel, DamagedFilesAreRejectedWithAReason) {
 TEST_F(TrainedModel, PyTorchLoadsTheModelFile) {
   if (std::system("/usr/bin/python3 -c 'import torch' >/dev/null 2>&1") != 0)
     GTEST_SKIP() << "/usr/bin/python3 cannot import torch (Debian's python3-torch)";
-  const std::string dir = ::testing::TempDir();
-  const std::string model = dir + "/wc_model_py.wcm", windows = dir + "/wc_model_py.f32",
-                    result = dir + "/wc_model_py.json";
+  const std::string model = test::ScratchPath("py.wcm"), windows = test::ScratchPath("py.f32"),
+                    result = test::ScratchPath("py.json");
   std::string err;
   ASSERT_TRUE(model_->Save(model, &err)) << err;
   const Sequence& seq = data_->sequences[2];

@@ -170,4 +170,7 @@ if(NOT WC_SANITIZE AND NOT WC_FUZZ)
   add_test(NAME install_consumer
     COMMAND bash ${PROJECT_SOURCE_DIR}/examples/consumer/test_install.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(install_consumer PROPERTIES TIMEOUT 300 LABELS external)
+  # docs/cli.md against every subcommand's --help, and the docs' links.
+  add_test(NAME check_docs COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_docs)
+  set_tests_properties(check_docs PROPERTIES ENVIRONMENT WC_BUILD_DIR=${CMAKE_BINARY_DIR} TIMEOUT 120)
 endif()

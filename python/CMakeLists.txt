@@ -26,7 +26,7 @@ if(TARGET wristcompass_cli)
   set_property(TEST python_unittest APPEND PROPERTY ENVIRONMENT "WC_CLI=$<TARGET_FILE:wristcompass_cli>")
 endif()
 
-# The README's example: a real Aria clip to a plot (needs python3-matplotlib). On
+# The example of examples/python/README.md: a real Aria clip to a plot (needs python3-matplotlib). On
 # clip-001907 the camera turns about 176 degrees (COLMAP): the yaw must span 150-209.
 add_test(NAME python_example_video_to_plot
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/video_to_plot.py

@@ -199,7 +199,7 @@ TEST(AblationParams, IsValidNamesTheFlagAndRunAblationRefusesIt) {
 
 // The transfer protocol end to end on short trainings: one row per factor, each
 // on new test subjects, and a model that learned something on the unshifted
-// regime (the "none" row). Its figures with full training are in the README.
+// regime (the "none" row). Its figures with full training are in docs/results-simulated.md.
 // The recipe that degrades least is the one with the smallest worst ratio,
 // not the smallest mean: recipe 0 is better on average, 1 never fails badly.
 TEST(Transfer, LeastDegradedIsTheSmallestWorstRatio) {

@@ -3,7 +3,7 @@
 // stored as JSON (Int8Calibration), and the quantisation parameters derived
 // from them. Internal to the library. The hand tracker runs the landmark
 // model so on request (HandTrackerOptions::int8_landmarks): on AVX2 kernels
-// it is faster than float32, on AVX-512 it is not (README, "int8").
+// it is faster than float32, on AVX-512 it is not (docs/benchmarks.md, "int8 and lite, per crop").
 //
 // Scheme (TFLite's): activations per tensor, asymmetric int8,
 //   real = scale * (q - zero_point), the range widened to contain 0;

@@ -15,7 +15,7 @@ const std::string kClips = std::string(WC_SHARED_DIR) + "/data/hot3d_clips/";
 
 // Calibrated on one real clip, the int8 full landmark model follows float32
 // on the tracked crops of another (measured on 20 held-out clips: median
-// 2.4 px per crop, README "int8"); a wrong weight or bias scale would put the
+// 2.29 px per crop, docs/benchmarks.md "int8 and lite, per crop"); a wrong weight or bias scale would put the
 // landmarks tens of pixels off. The comparison itself gives 0 for a model
 // against itself.
 TEST(Int8, TheInt8LandmarkModelFollowsFloatOnARealClip) {

@@ -725,7 +725,7 @@ TEST(HandTracker, Int8RangesOfAnotherModelOrFileAreNamed) {
 // were not calibrated on: the int8 landmark model tracks the hands the float
 // one tracks, wrists a few centimetres apart (measured here: 29 mm median,
 // sides as float's on 81% of the frames; on 19 dev clips 22 mm and 86%,
-// README). A wrong scale or zero point loses the hands or moves them by
+// docs/results-real.md). A wrong scale or zero point loses the hands or moves them by
 // decimetres.
 TEST(HandTracker, Int8LandmarksFollowFloatOnARealClip) {
   // Both hands are in view on most of clip-002044's 150 frames.

@@ -53,7 +53,7 @@ TEST(Cli, LabelExtractJoinPredictEvalOnARealAriaClip) {
   CliRun x = Exec("extract " + clip + camera + " -o " + d + "/tracks.csv");
   ASSERT_EQ(x.code, 0) << x.err;
   // The int8 landmark model on the same clip finds about as many bimanual
-  // frames (README: 90-93% of full's are kept); with lite it is refused.
+  // frames (docs/results-real.md: 90-93% of full's are kept); with lite it is refused.
   CliRun q = Exec("extract " + clip + camera + " --hand-model int8 -o " + d + "/tracks8.csv");
   ASSERT_EQ(q.code, 0) << q.err;
   const auto both_in = [](const std::string& err) {

@@ -639,8 +639,7 @@ TEST(Dataset, SubsetCopiesSelectedSequences) {
 // ---- Speed ----------------------------------------------------------------
 
 // A big file round-trips whole. Its speed is printed, not asserted: a timed
-// unit test fails on a loaded or sanitized build (1.2 s of CPU under ASan
-// against a 1 s limit, in session 10's CI), and speed claims belong in
+// unit test fails on a loaded or sanitized build, and speed claims belong in
 // benchmarks.
 TEST(Csv, RoundTripsThirtyMegabytes) {
   Dataset d;

@@ -782,7 +782,7 @@ TEST(HandTracker, ACorruptPalmModelEndsAtOnceAndIsNamed) {
   cv::VideoCapture video(clip);
   cv::Mat img;
   ASSERT_TRUE(video.read(img));
-  Frame frame;  // (before the fix, this call never returned: CTest's timeout failed it)
+  Frame frame;  // a hang here is failed by CTest's timeout
   ASSERT_TRUE(tracker->Process(View(img), IntrinsicsFromFov(90, img.cols, img.rows), &frame,
                                &error)) << error;
   EXPECT_FALSE(frame.right.present || frame.left.present);

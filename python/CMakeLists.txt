@@ -9,7 +9,8 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
   return()
 endif()
 
-pybind11_add_module(wristcompass_py MODULE wristcompass_py.cc)
+pybind11_add_module(wristcompass_py MODULE wristcompass_py.cc py_data.cc py_model.cc
+  py_vision.cc py_motion.cc)
 set_target_properties(wristcompass_py PROPERTIES
   OUTPUT_NAME wristcompass
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
@@ -20,12 +21,12 @@ add_test(NAME python_unittest
   COMMAND ${Python3_EXECUTABLE} -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/tests -v)
 set_tests_properties(python_unittest PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;WC_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared"
-  TIMEOUT 120)
+  TIMEOUT 120 LABELS "external;real-data")
 if(TARGET wristcompass_cli)
   set_property(TEST python_unittest APPEND PROPERTY ENVIRONMENT "WC_CLI=$<TARGET_FILE:wristcompass_cli>")
 endif()
 
-# The README's example: a real Aria clip to a plot (needs python3-matplotlib). On
+# The example of examples/python/README.md: a real Aria clip to a plot (needs python3-matplotlib). On
 # clip-001907 the camera turns about 176 degrees (COLMAP): the yaw must span 150-209.
 add_test(NAME python_example_video_to_plot
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/video_to_plot.py
@@ -34,4 +35,4 @@ add_test(NAME python_example_video_to_plot
 set_tests_properties(python_example_video_to_plot PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
   PASS_REGULAR_EXPRESSION "150 frames; yaw, pitch, roll span (1[5-9][0-9]|20[0-9])[.]"
-  TIMEOUT 300)
+  TIMEOUT 300 LABELS "external;real-data")

@@ -88,14 +88,6 @@ std::string SbatchScript(const BatchPlan& plan) {
   return s;
 }
 
-// nlohmann's what() without its "[json.exception.type.N] " prefix.
-std::string JsonError(const std::exception& e) {
-  const std::string what = e.what();
-  const size_t end =
-      what.rfind("[json.exception.", 0) == 0 ? what.find("] ") : std::string::npos;
-  return end == std::string::npos ? what : what.substr(end + 2);
-}
-
 // The shortest text that reads back as `x` exactly.
 std::string ShortestNumber(double x) {
   char buf[32];
@@ -262,7 +254,7 @@ bool ReadBatchPlan(const std::string& dir, BatchPlan* plan, std::string* error) 
     num_videos = j.at("videos").get<size_t>();
     o.cameras = j.value("cameras", std::string());
   } catch (const std::exception& e) {
-    return Fail(error, plan_file + ": " + JsonError(e));
+    return Fail(error, plan_file + ": " + e.what());
   }
   if (!plan->options.IsValid(error)) return Fail(error, plan_file + ": " + *error);
   std::ifstream m(manifest_file);
@@ -284,7 +276,7 @@ bool ReadBatchPlan(const std::string& dir, BatchPlan* plan, std::string* error) 
       v.argv = j.at("argv").get<std::vector<std::string>>();
       v.camera = j.value("camera", std::string());
     } catch (const std::exception& e) {
-      return Fail(error, where + JsonError(e));
+      return Fail(error, where + e.what());
     }
     if (v.index != n - 1) return Fail(error, where + "index " + std::to_string(v.index) +
                                                  ", expected " + std::to_string(n - 1));

@@ -8,32 +8,21 @@
 #include <filesystem>
 #include <fstream>
 
+#include "testing/scratch_dir.h"
 #include "wristcompass/vision.h"
 
 namespace wc {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Dir() {
-  const fs::path d = fs::path(::testing::TempDir()) /
-                     ("wc_camera_table_" +
-                      std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-  fs::create_directories(d);
-  return d.string();
-}
-
-std::string Write(const std::string& name, const std::string& text) {
-  const std::string path = Dir() + "/" + name;
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
-}
+using test::ScratchDir;
 
 const std::string kHeader = "video,fx,fy,cx,cy,width,height\n";
 
 TEST(CameraTable, ReadsAGoodFile) {
+  ScratchDir dir("wc_camera_table");
   const std::string path =
-      Write("cameras.csv", std::string("\xEF\xBB\xBF") + kHeader +
+      dir.Write("cameras.csv", std::string("\xEF\xBB\xBF") + kHeader +
                                "P01-20240202-110250-177,281.6,281.6,240,240,480,480\r\n"
                                "\n"
                                "P04-20240414-072251-185,282.5,283,239.5,241,480,480\n"
@@ -60,7 +49,8 @@ TEST(CameraTable, ReadsAGoodFile) {
 }
 
 TEST(CameraTable, ColumnsInAnyOrderAndOthersIgnored) {
-  const std::string path = Write("c.csv",
+  ScratchDir dir("wc_camera_table");
+  const std::string path = dir.Write("c.csv",
                                  "height,width,participant,cy,cx,fy,fx,video\n"
                                  "480,640,P01,239.5,319.5,600,590,clip\n");
   CameraTable table;
@@ -77,6 +67,7 @@ TEST(CameraTable, ColumnsInAnyOrderAndOthersIgnored) {
 }
 
 TEST(CameraTable, RefusesBadFilesNamingFileLineAndWhat) {
+  ScratchDir dir("wc_camera_table");
   const std::string good = "a,281.6,281.6,240,240,480,480\n";
   const struct {
     const char* name;
@@ -114,7 +105,7 @@ TEST(CameraTable, RefusesBadFilesNamingFileLineAndWhat) {
       {"open_quote", kHeader + "\"a,281.6,281.6,240,240,480,480\n", ":2: a quote is not closed"},
   };
   for (const auto& c : cases) {
-    const std::string path = Write(std::string(c.name) + ".csv", c.text);
+    const std::string path = dir.Write(std::string(c.name) + ".csv", c.text);
     CameraTable table;
     table.path = "untouched";
     std::string error;
@@ -124,8 +115,8 @@ TEST(CameraTable, RefusesBadFilesNamingFileLineAndWhat) {
   }
   CameraTable table;
   std::string error;
-  EXPECT_FALSE(ReadCameraTable(Dir() + "/nosuch.csv", &table, &error));
-  EXPECT_EQ(error, Dir() + "/nosuch.csv: cannot open the camera table");
+  EXPECT_FALSE(ReadCameraTable(dir / "nosuch.csv", &table, &error));
+  EXPECT_EQ(error, dir / "nosuch.csv" + ": cannot open the camera table");
 }
 
 TEST(CameraTable, IsValidChecksRowsMadeInCode) {
@@ -168,7 +159,8 @@ TEST(CameraTable, ReadsHdEpicsTable) {
 }
 
 TEST(CameraTable, LooksUpByVideoIdFromAPathWithFoldersAndExtension) {
-  const std::string path = Write("cameras.csv", std::string(kHeader) +
+  ScratchDir dir("wc_camera_table");
+  const std::string path = dir.Write("cameras.csv", std::string(kHeader) +
                                                     "P01-20240202-110250-177,281.6,281.6,240,240,480,480\n"
                                                     "P05-20240427-143353-387,274.7,274.7,240,240,480,480\n"
                                                     "frames,500,500,319.5,239.5,640,480\n");
@@ -199,11 +191,12 @@ TEST(CameraTable, LooksUpByVideoIdFromAPathWithFoldersAndExtension) {
 }
 
 TEST(CameraTable, GivesEachInputItsOwnCameraAndChecksTheFrameSize) {
-  const std::string d = Dir();
+  ScratchDir dir("wc_camera_table");
+  const std::string d = dir.path();
   for (const char* folder : {"small", "wide"}) fs::create_directories(d + "/" + folder);
   ASSERT_TRUE(cv::imwrite(d + "/small/0001.png", cv::Mat(60, 80, CV_8UC3, cv::Scalar(1, 2, 3))));
   ASSERT_TRUE(cv::imwrite(d + "/wide/0001.png", cv::Mat(60, 120, CV_8UC3, cv::Scalar(1, 2, 3))));
-  const std::string path = Write("cameras.csv", std::string(kHeader) +
+  const std::string path = dir.Write("cameras.csv", std::string(kHeader) +
                                                     "small,70,71,39.5,29.5,80,60\n"
                                                     "wide,90,90,59.5,29.5,80,60\n");
   CameraTable table;

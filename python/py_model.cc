@@ -112,7 +112,7 @@ py::tuple TrainPy(const py::object& arrays, const std::string& arch, const std::
   }
   if (!ok) Raise(error);
   const py::object summary =
-      py::module_::import("json").attr("loads")(TrainSummaryJson(s, c, p));  // = train --json
+      py::module_::import("json").attr("loads")(TrainSummaryJson(s, model.config(), p));  // = train --json
   return py::make_tuple(PyModel(std::move(model)), summary);
 }
 

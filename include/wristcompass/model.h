@@ -55,6 +55,9 @@ struct ModelConfig {
   int layers = 2;
   TargetMode target = TargetMode::kRelative;
   OutputOptions output;        // saved with the model; Predict may override
+  // Frames per second of the training videos (Train measures it); 0: unknown.
+  // Predict resamples a video of another rate (more than 5% off) to it.
+  double fps = 0;
   bool IsValid(std::string* error) const;
 };
 ModelConfig DefaultModelConfig();
@@ -158,12 +161,19 @@ class Model {
   // if `spread_deg` is given, the median geodesic distance of the members from
   // it (NaN where no prediction). Causal prediction of a model that smooths
   // its features uses the forward Kalman filter, never later frames. An empty()
-  // model gives no prediction at all.
+  // model gives no prediction at all. When the model's fps is known and the
+  // video's (MeasureFps) differs from it by more than 5%, the video is
+  // resampled to the model's rate (ResampleSequence), predicted, and the
+  // predictions mapped back to its own frames (MapToOriginalFrames).
   std::vector<std::optional<Mat3>> Predict(const Sequence& seq,
                                            std::vector<double>* spread_deg = nullptr,
                                            const PredictOptions& options = {}) const;
 
  private:
+  // Predict without resampling: the video as it comes.
+  std::vector<std::optional<Mat3>> PredictAtRate(const Sequence& seq,
+                                                 std::vector<double>* spread_deg,
+                                                 const PredictOptions& options) const;
   friend struct ModelInternals;  // the library's own access
   struct Impl;
   std::unique_ptr<Impl> impl_;
@@ -177,7 +187,10 @@ class Model {
 std::string DefaultModelPath();
 
 // Trains on `data` (frames with ground truth), holding out a frame-level
-// `val_fraction` stratified by subject for early stopping only.
+// `val_fraction` stratified by subject for early stopping only. The model's
+// fps is the data's (MeasureFps); videos whose rate differs from it by more
+// than 5% are first resampled to it (a note on stderr when progress is on).
+// TrainOnSplit, whose frames are given, refuses such a mix instead.
 bool Train(const Dataset& data, const ModelConfig& config,
            const TrainParams& params, Model* model, TrainSummary* summary,
            std::string* error);
@@ -196,6 +209,9 @@ class OnlinePredictor {
  public:
   // Fails for models whose features are smoothed (Kalman-RTS looks ahead).
   // `model` must outlive the predictor.
+  // The stream's rate is measured from its frames' times (the median of its
+  // first intervals); when the model's fps is known and the stream's differs
+  // by more than 5%, Push refuses: it returns nullopt and error() says why.
   static std::unique_ptr<OnlinePredictor> Create(const Model& model,
                                                  const PredictOptions& options,
                                                  std::string* error);
@@ -204,8 +220,10 @@ class OnlinePredictor {
   // when the frame is not valid for the model's features; `spread_deg`, if
   // given, gets the ensemble's spread as Predict gives it (NaN: no prediction).
   std::optional<Mat3> Push(const Frame& frame, double* spread_deg = nullptr);
-  // Starts a new video.
+  // Starts a new video (and clears error()).
   void Reset();
+  // Empty while the stream's rate fits the model's; else one line.
+  const std::string& error() const;
 
  private:
   OnlinePredictor();

@@ -73,6 +73,10 @@ bool ModelConfig::IsValid(std::string* error) const {
     return false;
   }
   if (!output.IsValid(error)) return false;
+  if (!(fps >= 0 && std::isfinite(fps))) {
+    *error = "fps must be >= 0 (0: unknown)";
+    return false;
+  }
   return true;
 }
 
@@ -232,6 +236,19 @@ double EnsembleSpreadDeg(const Mat3& mean, const std::vector<Mat3>& members) {
 std::vector<std::optional<Mat3>> Model::Predict(const Sequence& seq,
                                                 std::vector<double>* spread_deg,
                                                 const PredictOptions& options) const {
+  const double fps = impl_->config.fps;
+  if (empty() || !FpsDiffers(fps, MeasureFps(seq))) return PredictAtRate(seq, spread_deg, options);
+  const Sequence resampled = ResampleSequence(seq, fps);
+  std::vector<double> times, spread;
+  for (const Frame& f : resampled.frames) times.push_back(f.time);
+  const auto pred = PredictAtRate(resampled, spread_deg ? &spread : nullptr, options);
+  if (spread_deg) *spread_deg = MapToOriginalFrames(seq, times, spread, options.causal);
+  return MapToOriginalFrames(seq, times, pred, options.causal);
+}
+
+std::vector<std::optional<Mat3>> Model::PredictAtRate(const Sequence& seq,
+                                                      std::vector<double>* spread_deg,
+                                                      const PredictOptions& options) const {
   std::vector<std::optional<Mat3>> out(seq.frames.size());
   if (spread_deg)
     spread_deg->assign(seq.frames.size(), std::numeric_limits<double>::quiet_NaN());

@@ -61,6 +61,7 @@ bool ConfigFromJson(const nlohmann::json& j, ModelConfig* c, std::string* error)
     // Absent in files from before output filtering: off.
     c->output.smoothing_s = j.value("output_smoothing_s", 0.0);
     c->output.gain = j.value("output_gain", 1.0);
+    c->fps = j.value("fps", 0.0);  // absent: unknown
   } catch (const std::exception& e) {
     *error = std::string("configuration: ") + e.what();
     return false;
@@ -81,7 +82,8 @@ nlohmann::json ConfigJson(const ModelConfig& c) {
           {"layers", c.layers},
           {"target", TargetModeName(c.target)},
           {"output_smoothing_s", c.output.smoothing_s},
-          {"output_gain", c.output.gain}};
+          {"output_gain", c.output.gain},
+          {"fps", c.fps}};
 }
 
 bool Model::Save(const std::string& path, std::string* error) const {

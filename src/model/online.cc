@@ -1,6 +1,9 @@
 // OnlinePredictor: causal prediction one frame at a time. It keeps the
 // running sum of the z-scored features and the last W valid rows, and runs
 // one window per frame; model_test checks it against Predict(causal).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <deque>
 #include <limits>
 
@@ -17,7 +20,40 @@ struct OnlinePredictor::State {
   int64_t valid = 0;
   RowMatrixXf window, out;  // the GRU's one window and output, reused
   std::optional<CausalOutputFilter> filter;
+  // The stream's rate: its first intervals (at most kRateIntervals).
+  std::optional<double> last_time;
+  std::vector<double> intervals;
+  std::string error;
 };
+
+namespace {
+
+constexpr size_t kRateIntervals = 9;
+
+// Checks the stream's rate against the model's with the frame at `time`;
+// false (and `error` set, for good) when they differ by more than 5%.
+bool RateFits(double model_fps, double time, std::optional<double>* last,
+              std::vector<double>* intervals, std::string* error) {
+  if (!error->empty()) return false;
+  if (!(model_fps > 0)) return true;
+  if (*last && intervals->size() < kRateIntervals) intervals->push_back(time - **last);
+  *last = time;
+  if (intervals->empty()) return true;
+  std::vector<double> dt = *intervals;
+  std::nth_element(dt.begin(), dt.begin() + dt.size() / 2, dt.end());
+  const double median = dt[dt.size() / 2];
+  const double stream_fps = median > 0 ? 1.0 / median : 0;
+  if (stream_fps > 0 && !FpsDiffers(model_fps, stream_fps)) return true;
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "online prediction: model trained at %.3g frames/s; this stream runs at %.3g: "
+                "use predict (offline), which resamples",
+                model_fps, stream_fps);
+  *error = line;
+  return false;
+}
+
+}  // namespace
 
 OnlinePredictor::OnlinePredictor() : state_(new State) {}
 OnlinePredictor::~OnlinePredictor() = default;
@@ -52,12 +88,19 @@ void OnlinePredictor::Reset() {
   s.sum = Eigen::RowVectorXd::Zero(FeatureDim(s.model->config().features.kind));
   s.valid = 0;
   s.filter->Reset();
+  s.last_time.reset();
+  s.intervals.clear();
+  s.error.clear();
 }
+
+const std::string& OnlinePredictor::error() const { return state_->error; }
 
 std::optional<Mat3> OnlinePredictor::Push(const Frame& frame, double* spread_deg) {
   if (spread_deg) *spread_deg = std::numeric_limits<double>::quiet_NaN();
   State& s = *state_;
   const auto& impl = *ModelInternals::Of(*s.model);
+  if (!RateFits(impl.config.fps, frame.time, &s.last_time, &s.intervals, &s.error))
+    return std::nullopt;
   const int dim = FeatureDim(impl.config.features.kind);
   std::vector<double> raw(dim);
   if (!ComputeFrameFeature(frame, impl.config.features.kind, raw.data())) return std::nullopt;

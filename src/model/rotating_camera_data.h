@@ -15,7 +15,9 @@ namespace wc {
 // Videos whose camera yaws and pitches while both wrists stay fixed in the
 // world, with small jitter: the camera-frame inter-wrist vector d_cam =
 // cam_R_world * d_world then carries the rotation, so a model must learn it.
-inline Dataset RotatingCameraData(int videos, int frames, uint64_t seed) {
+// The motion is a function of time: at another `fps` the videos show the
+// same motion sampled more or less often.
+inline Dataset RotatingCameraData(int videos, int frames, uint64_t seed, double fps = 30) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, 0.003);
   Dataset d;
@@ -28,9 +30,10 @@ inline Dataset RotatingCameraData(int videos, int frames, uint64_t seed) {
     for (int i = 0; i < frames; ++i) {
       Frame f;
       f.index = i;
-      f.time = i / 30.0;
+      f.time = i / fps;
+      const double step = 30 * f.time;  // the frame number at 30 frames/s
       const Mat3 world_R_cam = FromYawPitchRoll(
-          {DegToRad(amp * std::sin(0.08 * i + phase)), DegToRad(8 * std::cos(0.05 * i)), 0.0});
+          {DegToRad(amp * std::sin(0.08 * step + phase)), DegToRad(8 * std::cos(0.05 * step)), 0.0});
       const Vec3 right_w(-0.2, 0.1, 0.45), left_w(0.2, 0.1, 0.45);
       f.right.present = f.left.present = true;
       for (int j = 0; j < kJointsPerHand; ++j) {

@@ -193,6 +193,19 @@ bool TrainOnSplit(const Dataset& data, const std::vector<FrameRef>& train,
     return false;
   }
   if (!params.IsValid(error)) return false;
+  const double fps = MeasureFps(data);
+  for (const Sequence& seq : data.sequences) {
+    const double own = MeasureFps(seq);
+    if (FpsDiffers(own, fps)) {
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "video '%s' runs at %.3g frames/s but the training data at %.3g: "
+                    "resample it first (Train does)",
+                    seq.video.c_str(), own, fps);
+      *error = line;
+      return false;
+    }
+  }
   const auto t0 = std::chrono::steady_clock::now();
   PinLibraryThreads();
   if (params.init && !InitFits(*params.init, config, error)) return false;
@@ -212,6 +225,7 @@ bool TrainOnSplit(const Dataset& data, const std::vector<FrameRef>& train,
   Model out;
   auto& m = *ModelInternals::Of(out);
   m.config = config;
+  m.config.fps = fps;
   m.stats = p.stats;
   for (int k = 0; k < params.ensemble; ++k) {
     const uint64_t seed = params.seed + k;
@@ -235,9 +249,26 @@ bool TrainOnSplit(const Dataset& data, const std::vector<FrameRef>& train,
   return true;
 }
 
-bool Train(const Dataset& data, const ModelConfig& config,
+bool Train(const Dataset& original, const ModelConfig& config,
            const TrainParams& params, Model* model, TrainSummary* summary,
            std::string* error) {
+  // Videos of another rate than the data's are resampled to it.
+  const double fps = MeasureFps(original);
+  Dataset resampled;
+  bool mixed = false;
+  for (const Sequence& seq : original.sequences) mixed |= FpsDiffers(MeasureFps(seq), fps);
+  if (mixed) {
+    resampled = original;
+    for (Sequence& seq : resampled.sequences) {
+      const double own = MeasureFps(seq);
+      if (!FpsDiffers(own, fps)) continue;
+      if (params.progress)
+        std::fprintf(stderr, "train: video '%s' runs at %.3g frames/s: resampled to %.3g\n",
+                     seq.video.c_str(), own, fps);
+      seq = ResampleSequence(seq, fps);
+    }
+  }
+  const Dataset& data = mixed ? resampled : original;
   std::vector<FrameRef> candidates;
   for (int s = 0; s < static_cast<int>(data.sequences.size()); ++s) {
     const auto& frames = data.sequences[s].frames;

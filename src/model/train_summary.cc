@@ -20,7 +20,7 @@ std::string TrainSummaryJson(const TrainSummary& s, const ModelConfig& c, const 
                             (c.arch == Arch::kGru ? " W=" + std::to_string(c.window) : "");
   const json j = {{"wristcompass", Version()}, {"kind", "train summary"}, {"label", label},
                   {"arch", ArchName(c.arch)}, {"features", FeatureName(c.features.kind)},
-                  {"window", c.window}, {"target", TargetModeName(c.target)},
+                  {"window", c.window}, {"fps", c.fps}, {"target", TargetModeName(c.target)},
                   {"ensemble", p.ensemble}, {"seed", p.seed}, {"learning_rate", p.learning_rate},
                   {"batch_size", p.batch_size}, {"max_epochs", p.max_epochs},
                   {"patience", p.patience}, {"parameters", s.parameters},

@@ -121,6 +121,11 @@ std::function<int()> Setup(CLI::App* app) {
     std::vector<VisualTrack> tracks;
     if (!o->visual.empty() && !ReadVisualCsv(o->visual, &tracks, &err)) return Fail("predict", err);
     Dataset pred = PredictDataset(model, data, ens ? &spread : nullptr, options);
+    for (const Sequence& seq : data.sequences)
+      if (FpsDiffers(model.config().fps, MeasureFps(seq)))
+        std::fprintf(stderr, "predict: video '%s' runs at %.3g frames/s, the model at %.3g: "
+                     "predicted at the model's rate and mapped back to its frames\n",
+                     seq.video.c_str(), MeasureFps(seq), model.config().fps);
     if (!o->visual.empty()) {
       o->fusion.causal = o->causal;
       if (!FuseOnto(tracks, o->fusion, ens ? &spread : nullptr, &pred, &err))

@@ -96,12 +96,13 @@ std::function<int()> Setup(CLI::App* app) {
     TrainSummary s;
     if (!Train(data, c, p, &model, &s, &err)) return Fail("train", o->data[0] + ": " + err);
     if (!model.Save(o->out, &err) ||
-        (!o->json.empty() && !WriteFileAtomic(o->json, TrainSummaryJson(s, c, p), &err)))
+        (!o->json.empty() && !WriteFileAtomic(o->json, TrainSummaryJson(s, model.config(), p), &err)))
       return Fail("train", err);
     std::fprintf(stderr,
-                 "train: %s %s W=%d, %zu parameters, %zu train / %zu val windows, best val median %.2f deg "
+                 "train: %s %s W=%d at %.3g frames/s, %zu parameters, %zu train / %zu val windows, best val median %.2f deg "
                  "at epoch %d of %d, %.1f s (%.2f s/epoch) -> %s\n",
-                 ArchName(c.arch), FeatureName(c.features.kind), c.window, s.parameters,
+                 ArchName(c.arch), FeatureName(c.features.kind), c.window, model.config().fps,
+                 s.parameters,
                  s.train_windows, s.val_windows, s.best_val_deg, s.best_epoch, s.epochs_run,
                  s.seconds, s.seconds_per_epoch, o->out.c_str());
     return 0;

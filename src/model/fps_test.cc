@@ -1,0 +1,170 @@
+// Tests of the frame rate as part of the model: Train measures it, the model
+// file keeps it, Predict resamples a video of another rate, and streaming at
+// another rate is refused.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "model/model_impl.h"
+#include "model/rotating_camera_data.h"
+#include "testing/scratch_dir.h"
+#include "wristcompass/model.h"
+
+namespace wc {
+namespace {
+
+// Median geodesic error (degrees) of a video's predictions after aligning
+// them with the ground truth by one rotation (as evaluation does).
+double AlignedMedianDeg(const Sequence& seq, const std::vector<std::optional<Mat3>>& pred) {
+  std::vector<Mat3> gt_R_pred;
+  for (size_t i = 0; i < pred.size(); ++i)
+    if (pred[i] && seq.frames[i].world_R_cam)
+      gt_R_pred.push_back(*seq.frames[i].world_R_cam * pred[i]->transpose());
+  const Mat3 align = ChordalMean(gt_R_pred);
+  std::vector<double> e;
+  for (size_t i = 0; i < pred.size(); ++i)
+    if (pred[i] && seq.frames[i].world_R_cam)
+      e.push_back(GeodesicDistanceDeg(align * *pred[i], *seq.frames[i].world_R_cam));
+  EXPECT_GT(e.size(), pred.size() / 2);
+  std::sort(e.begin(), e.end());
+  return e.empty() ? 180 : e[e.size() / 2];
+}
+
+Dataset Videos(const Dataset& d, int from, int to) {
+  Dataset out;
+  out.sequences.assign(d.sequences.begin() + from, d.sequences.begin() + to);
+  return out;
+}
+
+TEST(FrameRate, GruTrainedAt30PredictsFifteenFpsVideosByResampling) {
+  const Dataset at30 = RotatingCameraData(12, 240, 3, 30);
+  const Dataset at15 = RotatingCameraData(12, 120, 3, 15);  // the same motion, half the frames
+  ModelConfig c;
+  TrainParams p;
+  p.progress = false;
+  p.max_epochs = 8;
+  p.patience = 8;
+  p.threads = 2;
+  Model m;
+  std::string err;
+  ASSERT_TRUE(Train(Videos(at30, 0, 8), c, p, &m, nullptr, &err)) << err;
+  EXPECT_NEAR(m.config().fps, 30, 1e-6);
+  double e30 = 0, e15 = 0, e15_raw = 0;
+  for (int v = 8; v < 12; ++v) {
+    const Sequence& s30 = at30.sequences[v];
+    const Sequence& s15 = at15.sequences[v];
+    e30 += AlignedMedianDeg(s30, m.Predict(s30)) / 4;
+    const auto p15 = m.Predict(s15);
+    ASSERT_EQ(p15.size(), s15.frames.size());
+    e15 += AlignedMedianDeg(s15, p15) / 4;
+  }
+  ModelInternals::Of(m)->config.fps = 0;  // unknown: the video as it comes
+  for (int v = 8; v < 12; ++v)
+    e15_raw += AlignedMedianDeg(at15.sequences[v], m.Predict(at15.sequences[v])) / 4;
+  std::printf("held-out median error: 30 fps %.2f deg, 15 fps resampled %.2f deg, "
+              "15 fps not resampled %.2f deg\n", e30, e15, e15_raw);
+  EXPECT_LT(e15, e30 + 1.0);
+  EXPECT_LT(e15, 0.7 * e15_raw);
+}
+
+// The model file with its header's config rewritten by `edit` (and the
+// checksum recomputed): the layout of model_file.cc.
+void EditHeader(const std::string& path, void (*edit)(nlohmann::json*)) {
+  std::stringstream ss;
+  ss << std::ifstream(path, std::ios::binary).rdbuf();
+  const std::string bytes = ss.str();
+  uint64_t hlen = 0;
+  std::memcpy(&hlen, bytes.data() + 12, 8);
+  nlohmann::json header = nlohmann::json::parse(bytes.substr(20, hlen));
+  edit(&header);
+  const std::string h = header.dump();
+  std::string out = bytes.substr(0, 12);
+  const uint64_t n = h.size();
+  out.append(reinterpret_cast<const char*>(&n), 8);
+  out += h;
+  out += bytes.substr(20 + hlen, bytes.size() - 20 - hlen - 8);
+  uint64_t fnv = 1469598103934665603ull;
+  for (unsigned char ch : out) fnv = (fnv ^ ch) * 1099511628211ull;
+  out.append(reinterpret_cast<const char*>(&fnv), 8);
+  std::ofstream(path, std::ios::binary) << out;
+}
+
+TEST(FrameRate, TheModelFileKeepsItAndAFileWithoutItLoadsAsUnknown) {
+  ModelConfig c;
+  c.arch = Arch::kConstant;
+  c.window = 1;
+  TrainParams p;
+  p.progress = false;
+  Model m;
+  std::string err;
+  ASSERT_TRUE(Train(RotatingCameraData(2, 30, 1, 15), c, p, &m, nullptr, &err)) << err;
+  EXPECT_NEAR(m.config().fps, 15, 1e-6);
+  const std::string path = test::ScratchPath("fps_model.wcm");
+  ASSERT_TRUE(m.Save(path, &err)) << err;
+  Model back;
+  ASSERT_TRUE(Model::Load(path, &back, &err)) << err;
+  EXPECT_EQ(back.config().fps, m.config().fps);
+  EditHeader(path, [](nlohmann::json* h) { (*h)["config"].erase("fps"); });
+  ASSERT_TRUE(Model::Load(path, &back, &err)) << err;
+  EXPECT_EQ(back.config().fps, 0);
+  EditHeader(path, [](nlohmann::json* h) { (*h)["config"]["fps"] = -3; });
+  EXPECT_FALSE(Model::Load(path, &back, &err));
+  EXPECT_NE(err.find("fps"), std::string::npos) << err;
+  Model shipped;
+  ASSERT_TRUE(Model::Load(DefaultModelPath(), &shipped, &err)) << err;
+  EXPECT_GE(shipped.config().fps, 0);
+}
+
+TEST(FrameRate, TrainResamplesAMixOfRatesAndTrainOnSplitRefusesIt) {
+  Dataset d = RotatingCameraData(3, 60, 2, 30);
+  const Dataset slow = RotatingCameraData(4, 30, 2, 15);
+  d.sequences.push_back(slow.sequences[3]);
+  ModelConfig c;
+  c.arch = Arch::kConstant;
+  c.window = 1;
+  TrainParams p;
+  p.progress = false;
+  Model m;
+  TrainSummary s;
+  std::string err;
+  ASSERT_TRUE(Train(d, c, p, &m, &s, &err)) << err;
+  EXPECT_NEAR(m.config().fps, 30, 1e-6);
+  EXPECT_EQ(s.train_windows, 3u * 60 + 59);  // the 15 fps video's 30 frames as 59
+  std::vector<FrameRef> all;
+  for (int v = 0; v < 4; ++v)
+    for (int f = 0; f < static_cast<int>(d.sequences[v].frames.size()); ++f) all.push_back({v, f});
+  EXPECT_FALSE(TrainOnSplit(d, all, {}, c, p, &m, nullptr, &err));
+  EXPECT_NE(err.find("video 'v3' runs at 15 frames/s"), std::string::npos) << err;
+  EXPECT_NE(err.find("at 30"), std::string::npos) << err;
+}
+
+TEST(FrameRate, StreamingAtAnotherRateIsRefused) {
+  ModelConfig c;
+  c.arch = Arch::kConstant;
+  c.window = 1;
+  TrainParams p;
+  p.progress = false;
+  Model m;
+  std::string err;
+  ASSERT_TRUE(Train(RotatingCameraData(2, 30, 1, 30), c, p, &m, nullptr, &err)) << err;
+  auto online = OnlinePredictor::Create(m, PredictOptions(), &err);
+  ASSERT_TRUE(online) << err;
+  const Dataset at30 = RotatingCameraData(1, 10, 4, 30), at15 = RotatingCameraData(1, 10, 4, 15);
+  for (const Frame& f : at30.sequences[0].frames) EXPECT_TRUE(online->Push(f));
+  EXPECT_TRUE(online->error().empty());
+  online->Reset();
+  EXPECT_TRUE(online->Push(at15.sequences[0].frames[0]));  // no rate yet
+  for (size_t i = 1; i < 10; ++i) EXPECT_FALSE(online->Push(at15.sequences[0].frames[i]));
+  EXPECT_EQ(online->error(),
+            "online prediction: model trained at 30 frames/s; this stream runs at 15: "
+            "use predict (offline), which resamples");
+  online->Reset();
+  EXPECT_TRUE(online->error().empty());
+}
+
+}  // namespace
+}  // namespace wc

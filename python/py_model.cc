@@ -137,11 +137,17 @@ class PyOnlinePredictor {
     if (!online_) Raise(error);
   }
 
-  py::object Push(const py::object& right, const py::object& left) {
+  py::object Push(const py::object& right, const py::object& left, const py::object& time) {
     Frame frame;
     SetHand(right, "right", &frame.right);
     SetHand(left, "left", &frame.left);
+    const double fps = model_.config().fps;
+    frame.time = !time.is_none() ? time.cast<double>()
+                 : fps > 0       ? static_cast<double>(pushed_) / fps
+                                 : 0.0;
+    ++pushed_;
     const auto R = online_->Push(frame);
+    if (!online_->error().empty()) Raise(online_->error());
     if (!R) return py::none();
     auto out = Zeros({3, 3}, 0);
     auto o = out.mutable_unchecked<2>();
@@ -150,7 +156,10 @@ class PyOnlinePredictor {
     return out;
   }
 
-  void Reset() { online_->Reset(); }
+  void Reset() {
+    online_->Reset();
+    pushed_ = 0;
+  }
 
  private:
   // None, or (21, 3) / (3,) joints in the camera frame; absent when the
@@ -170,6 +179,7 @@ class PyOnlinePredictor {
 
   Model model_;
   std::unique_ptr<OnlinePredictor> online_;
+  int64_t pushed_ = 0;  // frames since the last reset
 };
 
 }  // namespace
@@ -283,9 +293,12 @@ causal=True) on the frames so far.)")
       .def(py::init<const std::string&, double>(), py::arg("model_path"),
            py::arg("prior_frames") = PredictOptions().prior_frames)
       .def("push", &PyOnlinePredictor::Push, py::arg("right"), py::arg("left"),
+           py::arg("time") = py::none(),
            R"(Add the next frame's hands: None, (21, 3) joints or a (3,) wrist each,
-camera frame, metres. Returns the (3, 3) world_R_cam, or None when the frame
-is not valid for the model's features.)")
+camera frame, metres, and its time in seconds (None: frames at the model's
+frame rate). Returns the (3, 3) world_R_cam, or None when the frame is not
+valid for the model's features. Raises when the stream's rate differs from
+the model's by more than 5% (offline predict resamples).)")
       .def("reset", &PyOnlinePredictor::Reset, "Start a new video.");
 }
 

@@ -128,6 +128,10 @@ int RunCausal(Opts& o, Prepared& p) {
                                const std::vector<HandObservation>& hands, std::string* err) {
     double spread = NAN;
     std::optional<Mat3> R = online->Push(frame, &spread);
+    if (!online->error().empty()) {
+      *err = online->error();
+      return false;
+    }
     if (p.model.ensemble_size() == 1) spread = NAN;
     if (fusion) {
       VisualStep step;

@@ -124,7 +124,9 @@ TEST(Resample, AbsentStaysAbsent) {
     EXPECT_EQ(f.left.present, !touches4) << f.time;
     EXPECT_TRUE(f.right.present);
     EXPECT_EQ(f.world_R_cam.has_value(), !touches4) << f.time;
-    if (!f.left.present) EXPECT_FALSE(f.left.joints[0].allFinite());
+    if (!f.left.present) {
+      EXPECT_FALSE(f.left.joints[0].allFinite());
+    }
   }
   // A missing resampled prediction leaves the original frames around it without one.
   std::vector<double> times;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <random>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -34,6 +35,43 @@ double AlignedMedianDeg(const Sequence& seq, const std::vector<std::optional<Mat
   return e.empty() ? 180 : e[e.size() / 2];
 }
 
+// As RotatingCameraData, but the camera pitches with the speed of its yaw
+// (pitch = 0.3 s times the yaw rate): a frame's wrists show its yaw and only
+// the change over time shows its pitch, so a model reads the pitch from
+// differences between frames, which depend on the frame rate.
+Dataset YawRateData(int videos, double seconds, double fps, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  Dataset d;
+  for (int v = 0; v < videos; ++v) {
+    Sequence s;
+    s.video = "v" + std::to_string(v);
+    s.subject = "s" + std::to_string(v % 4);
+    const double phase = v * 0.7, amp = 15 + 2 * (v % 5), w = 2.0 + 0.1 * (v % 3);
+    for (int i = 0; i <= static_cast<int>(seconds * fps); ++i) {
+      Frame f;
+      f.index = i;
+      f.time = i / fps;
+      const double yaw = amp * std::sin(w * f.time + phase);
+      const double yaw_rate = amp * w * std::cos(w * f.time + phase);  // deg/s
+      const Mat3 world_R_cam = FromYawPitchRoll({DegToRad(yaw), DegToRad(0.3 * yaw_rate), 0.0});
+      const Vec3 right_w(-0.2, 0.1, 0.45), left_w(0.2, 0.1, 0.45);
+      f.right.present = f.left.present = true;
+      for (int j = 0; j < kJointsPerHand; ++j) {
+        const Vec3 off(0.01 * j, 0.005 * j, 0);
+        f.right.joints[j] = world_R_cam.transpose() * (right_w + off) +
+                            Vec3(noise(rng), noise(rng), noise(rng));
+        f.left.joints[j] = world_R_cam.transpose() * (left_w - off) +
+                           Vec3(noise(rng), noise(rng), noise(rng));
+      }
+      f.world_R_cam = world_R_cam;
+      s.frames.push_back(f);
+    }
+    d.sequences.push_back(s);
+  }
+  return d;
+}
+
 Dataset Videos(const Dataset& d, int from, int to) {
   Dataset out;
   out.sequences.assign(d.sequences.begin() + from, d.sequences.begin() + to);
@@ -41,8 +79,8 @@ Dataset Videos(const Dataset& d, int from, int to) {
 }
 
 TEST(FrameRate, GruTrainedAt30PredictsFifteenFpsVideosByResampling) {
-  const Dataset at30 = RotatingCameraData(12, 240, 3, 30);
-  const Dataset at15 = RotatingCameraData(12, 120, 3, 15);  // the same motion, half the frames
+  const Dataset at30 = YawRateData(12, 8, 30, 3);
+  const Dataset at15 = YawRateData(12, 8, 15, 3);  // the same motion, half the frames
   ModelConfig c;
   TrainParams p;
   p.progress = false;
@@ -62,13 +100,24 @@ TEST(FrameRate, GruTrainedAt30PredictsFifteenFpsVideosByResampling) {
     ASSERT_EQ(p15.size(), s15.frames.size());
     e15 += AlignedMedianDeg(s15, p15) / 4;
   }
+  // Causal prediction through the resampling still looks only back.
+  PredictOptions causal;
+  causal.causal = true;
+  Sequence head = at15.sequences[8];
+  head.frames.resize(50);
+  const auto whole = m.Predict(at15.sequences[8], nullptr, causal);
+  const auto part = m.Predict(head, nullptr, causal);
+  for (size_t i = 0; i < head.frames.size(); ++i) {
+    ASSERT_TRUE(whole[i] && part[i]) << i;
+    EXPECT_LT(GeodesicDistanceDeg(*whole[i], *part[i]), 1e-6) << "frame " << i;
+  }
   ModelInternals::Of(m)->config.fps = 0;  // unknown: the video as it comes
   for (int v = 8; v < 12; ++v)
     e15_raw += AlignedMedianDeg(at15.sequences[v], m.Predict(at15.sequences[v])) / 4;
   std::printf("held-out median error: 30 fps %.2f deg, 15 fps resampled %.2f deg, "
               "15 fps not resampled %.2f deg\n", e30, e15, e15_raw);
   EXPECT_LT(e15, e30 + 1.0);
-  EXPECT_LT(e15, 0.7 * e15_raw);
+  EXPECT_LT(e15, 0.5 * e15_raw);  // the resampling is what makes 15 fps work
 }
 
 // The model file with its header's config rewritten by `edit` (and the
@@ -113,10 +162,10 @@ TEST(FrameRate, TheModelFileKeepsItAndAFileWithoutItLoadsAsUnknown) {
   EXPECT_EQ(back.config().fps, 0);
   EditHeader(path, [](nlohmann::json* h) { (*h)["config"]["fps"] = -3; });
   EXPECT_FALSE(Model::Load(path, &back, &err));
-  EXPECT_NE(err.find("fps"), std::string::npos) << err;
-  Model shipped;
-  ASSERT_TRUE(Model::Load(DefaultModelPath(), &shipped, &err)) << err;
-  EXPECT_GE(shipped.config().fps, 0);
+  EXPECT_NE(err.find("fps must be >= 0"), std::string::npos) << err;
+  Model shipped;  // a file written without the key
+  ASSERT_TRUE(Model::Load(WC_SOURCE_DIR "/models/default.wcm", &shipped, &err)) << err;
+  EXPECT_EQ(shipped.config().fps, 0);
 }
 
 TEST(FrameRate, TrainResamplesAMixOfRatesAndTrainOnSplitRefusesIt) {

@@ -119,6 +119,13 @@ bool FpsDiffers(double a, double b);
 // strictly increasing times.
 Sequence ResampleSequence(const Sequence& seq, double fps);
 
+// Resamples every video of `data` whose rate differs from the dataset's
+// (MeasureFps) by more than 5% to that rate; returns one note per such video
+// ("video 'v3' runs at 15 frames/s: resampled to 30").
+std::vector<std::string> ResampleToOneRate(Dataset* data);
+// Whether every video's rate is within 5% of the dataset's (nothing to resample).
+bool HasOneRate(const Dataset& data);
+
 // The mapping back: rotations at the resampled frames' `resampled_times`
 // (increasing) to each frame of `original`. Offline (causal false), frame t
 // gets the slerp between the two resampled predictions around it (nullopt

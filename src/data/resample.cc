@@ -2,6 +2,7 @@
 // mapping per-frame results of the resampled video back to its frames.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "wristcompass/sequence.h"
@@ -119,6 +120,28 @@ Sequence ResampleSequence(const Sequence& seq, double fps) {
     out.frames.push_back(std::move(f));
   }
   return out;
+}
+
+bool HasOneRate(const Dataset& data) {
+  const double fps = MeasureFps(data);
+  for (const Sequence& seq : data.sequences)
+    if (FpsDiffers(MeasureFps(seq), fps)) return false;
+  return true;
+}
+
+std::vector<std::string> ResampleToOneRate(Dataset* data) {
+  const double fps = MeasureFps(*data);
+  std::vector<std::string> notes;
+  for (Sequence& seq : data->sequences) {
+    const double own = MeasureFps(seq);
+    if (!FpsDiffers(own, fps)) continue;
+    char line[256];
+    std::snprintf(line, sizeof line, "video '%s' runs at %.3g frames/s: resampled to %.3g",
+                  seq.video.c_str(), own, fps);
+    notes.push_back(line);
+    seq = ResampleSequence(seq, fps);
+  }
+  return notes;
 }
 
 std::vector<std::optional<Mat3>> MapToOriginalFrames(

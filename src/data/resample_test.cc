@@ -46,6 +46,20 @@ TEST(Resample, MeasuresTheMedianRate) {
   EXPECT_FALSE(FpsDiffers(0, 15));
 }
 
+TEST(Resample, ResampleToOneRateBringsOtherRatesToTheDatasets) {
+  Dataset d;
+  d.sequences = {Smooth(30, 1), Smooth(30, 1), Smooth(15, 1)};
+  d.sequences[1].video = "w";
+  d.sequences[2].video = "slow";
+  EXPECT_FALSE(HasOneRate(d));
+  const auto notes = ResampleToOneRate(&d);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_EQ(notes[0], "video 'slow' runs at 15 frames/s: resampled to 30");
+  EXPECT_EQ(d.sequences[2].frames.size(), 31u);
+  EXPECT_TRUE(HasOneRate(d));
+  EXPECT_TRUE(ResampleToOneRate(&d).empty());
+}
+
 TEST(Resample, SameRateIsTheIdentity) {
   const Sequence s = Smooth(30, 3);
   const Sequence r = ResampleSequence(s, 30);

@@ -417,12 +417,20 @@ bool FoldRows(const Plan& plan, const std::vector<Method>& methods, const std::v
 
 }  // namespace
 
-bool RunAblation(const Dataset& data, const Dataset* test,
+bool RunAblation(const Dataset& original, const Dataset* test,
                  const AblationParams& params, AblationReport* report,
                  std::string* error) {
   *report = AblationReport();
   const auto t0 = std::chrono::steady_clock::now();
   if (!params.IsValid(error)) return false;
+  // One frame rate for training (as Train): the others are resampled to it.
+  Dataset resampled;
+  const bool mixed = !HasOneRate(original);
+  if (mixed) {
+    resampled = original;
+    for (std::string& note : ResampleToOneRate(&resampled)) report->notes.push_back(std::move(note));
+  }
+  const Dataset& data = mixed ? resampled : original;
   const bool wrists_only = data.wrists_only || (test && test->wrists_only);
   const std::vector<Method> methods = Methods(params, wrists_only, &report->notes);
   Plan plan{data, test, {}, {}, {}, std::vector<int>(data.sequences.size())};

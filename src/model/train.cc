@@ -253,20 +253,12 @@ bool Train(const Dataset& original, const ModelConfig& config,
            const TrainParams& params, Model* model, TrainSummary* summary,
            std::string* error) {
   // Videos of another rate than the data's are resampled to it.
-  const double fps = MeasureFps(original);
   Dataset resampled;
-  bool mixed = false;
-  for (const Sequence& seq : original.sequences) mixed |= FpsDiffers(MeasureFps(seq), fps);
+  const bool mixed = !HasOneRate(original);
   if (mixed) {
     resampled = original;
-    for (Sequence& seq : resampled.sequences) {
-      const double own = MeasureFps(seq);
-      if (!FpsDiffers(own, fps)) continue;
-      if (params.progress)
-        std::fprintf(stderr, "train: video '%s' runs at %.3g frames/s: resampled to %.3g\n",
-                     seq.video.c_str(), own, fps);
-      seq = ResampleSequence(seq, fps);
-    }
+    for (const std::string& note : ResampleToOneRate(&resampled))
+      if (params.progress) std::fprintf(stderr, "train: %s\n", note.c_str());
   }
   const Dataset& data = mixed ? resampled : original;
   std::vector<FrameRef> candidates;

@@ -67,6 +67,23 @@ TEST(Cli, SimulateTrainPredictEval) {
     EXPECT_EQ(epochs.at(best - 1).at("val_deg").get<double>(),
               summary.at("best_val_deg").get<double>());
     EXPECT_GT(epochs.at(0).at("train_loss_deg").get<double>(), 0);
+    EXPECT_NEAR(summary.at("fps").get<double>(), 30, 1e-6);
+  }
+  EXPECT_NE(t.err.find("W=12 at 30 frames/s"), std::string::npos) << t.err;
+  {  // a 15 frames/s copy of the test videos: predicted at 30, one rotation per own frame
+    wc::Dataset test, slow;
+    std::string err;
+    ASSERT_TRUE(wc::ReadSequenceCsv(d + "/test.csv", &test, &err)) << err;
+    slow = test;
+    for (auto& seq : slow.sequences) seq = wc::ResampleSequence(seq, 15);
+    ASSERT_TRUE(wc::WriteSequenceCsv(d + "/slow.csv", slow, &err)) << err;
+    CliRun ps = Exec("predict " + d + "/m.wcm " + d + "/slow.csv -o " + d + "/slow_pred.csv");
+    ASSERT_EQ(ps.code, 0) << ps.err;
+    EXPECT_NE(ps.err.find("runs at 15 frames/s, the model at 30: predicted at the model's rate"),
+              std::string::npos) << ps.err;
+    wc::Dataset pred;
+    ASSERT_TRUE(wc::ReadSequenceCsv(d + "/slow_pred.csv", &pred, &err)) << err;
+    EXPECT_EQ(pred.NumFrames(), slow.NumFrames());
   }
   CliRun p = Exec("predict " + d + "/m.wcm " + d + "/test.csv -o " + d + "/pred.csv");
   ASSERT_EQ(p.code, 0) << p.err;

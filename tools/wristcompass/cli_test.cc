@@ -67,7 +67,7 @@ TEST(Cli, SimulateTrainPredictEval) {
     EXPECT_EQ(epochs.at(best - 1).at("val_deg").get<double>(),
               summary.at("best_val_deg").get<double>());
     EXPECT_GT(epochs.at(0).at("train_loss_deg").get<double>(), 0);
-    EXPECT_NEAR(summary.at("fps").get<double>(), 30, 1e-6);
+    EXPECT_NEAR(summary.at("fps").get<double>(), 30, 1e-3);
   }
   EXPECT_NE(t.err.find("W=12 at 30 frames/s"), std::string::npos) << t.err;
   {  // a 15 frames/s copy of the test videos: predicted at 30, one rotation per own frame

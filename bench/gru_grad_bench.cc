@@ -54,9 +54,12 @@ int main(int argc, char** argv) {
   int runs = 5, n = 5210, D = 4;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--runs") runs = std::atoi(argv[i + 1]);
-    else if (a == "--windows") n = std::atoi(argv[i + 1]);
-    else if (a == "--dim") D = std::atoi(argv[i + 1]);
+    if (a == "--runs")
+      runs = std::atoi(argv[i + 1]);
+    else if (a == "--windows")
+      n = std::atoi(argv[i + 1]);
+    else if (a == "--dim")
+      D = std::atoi(argv[i + 1]);
   }
   if (runs < 1 || n < 1 || D < 1) {
     std::fprintf(stderr, "usage: gru_grad_bench [--runs N] [--windows N] [--dim D]\n");
@@ -79,10 +82,11 @@ int main(int argc, char** argv) {
   for (auto& g : grads) grad_ptrs.push_back(g.data());
 
   std::printf("CPU: %s\n", wc::bench::CpuAndBuild().c_str());
-  std::printf("GRU %d layers, hidden %d, W=%d, D=%d, %d windows, batch %d: seconds per epoch of\n"
-              "loss + gradient (no optimiser step), medians of %d runs (wall times in brackets);\n"
-              "cpu = the process's CPU time, all threads (libtorch's OpenMP threads spin)\n",
-              L, H, W, D, n, B, runs);
+  std::printf(
+      "GRU %d layers, hidden %d, W=%d, D=%d, %d windows, batch %d: seconds per epoch of\n"
+      "loss + gradient (no optimiser step), medians of %d runs (wall times in brackets);\n"
+      "cpu = the process's CPU time, all threads (libtorch's OpenMP threads spin)\n",
+      L, H, W, D, n, B, runs);
   std::printf("%-22s %7s %10s %10s\n", "implementation", "threads", "wall (s)", "cpu (s)");
   for (int threads : {1, 2}) {
     wc::GruGradient grad(D, H, L, threads);

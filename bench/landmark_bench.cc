@@ -42,8 +42,8 @@ std::shared_ptr<wc::vision::Model> Load(const std::string& name, std::string* er
 // Where a model's time goes, one thread: per op type, the mean wall ms per
 // run of an op-by-op executor and its share; beside it, the median of the
 // same model run as one graph (the two alternate, 30 runs each).
-bool Profile(std::shared_ptr<const wc::vision::Model> model,
-             const wc::vision::XnnOptions& options, const char* label, std::string* error) {
+bool Profile(std::shared_ptr<const wc::vision::Model> model, const wc::vision::XnnOptions& options,
+             const char* label, std::string* error) {
   std::unique_ptr<wc::vision::Executor> graph, by_op;
   wc::vision::XnnOptions profile = options;
   profile.profile = true;
@@ -79,8 +79,8 @@ bool Profile(std::shared_ptr<const wc::vision::Model> model,
 
 void PrintRow(const char* name, const wc::vision::LandmarkAgreement& a) {
   std::printf("%-6s %6lld %8.3f %8.3f %8.2f %9.2f %8.2f %9lld %10lld %9.2f %9.2f   x%.2f\n", name,
-              static_cast<long long>(a.crops), a.median_px, a.p95_px, a.max_px,
-              a.world_median_mm, a.world_p95_mm, static_cast<long long>(a.presence_flips),
+              static_cast<long long>(a.crops), a.median_px, a.p95_px, a.max_px, a.world_median_mm,
+              a.world_p95_mm, static_cast<long long>(a.presence_flips),
               static_cast<long long>(a.handedness_flips), a.reference_ms, a.candidate_ms,
               a.reference_ms / a.candidate_ms);
 }
@@ -93,19 +93,26 @@ int main(int argc, char** argv) {
   bool profile = false, avx2_kernels = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--avx2-kernels") avx2_kernels = true;
-    else if (a == "--calibrate" && i + 1 < argc) calibrate_out = argv[++i];
-    else if (a == "--int8" && i + 1 < argc) int8_ranges = argv[++i];
-    else if (a == "--profile") profile = true;
-    else if (!a.empty() && a[0] != '-') videos.push_back(a);
-    else videos.clear(), i = argc;
+    if (a == "--avx2-kernels")
+      avx2_kernels = true;
+    else if (a == "--calibrate" && i + 1 < argc)
+      calibrate_out = argv[++i];
+    else if (a == "--int8" && i + 1 < argc)
+      int8_ranges = argv[++i];
+    else if (a == "--profile")
+      profile = true;
+    else if (!a.empty() && a[0] != '-')
+      videos.push_back(a);
+    else
+      videos.clear(), i = argc;
   }
   const bool calibrating = !calibrate_out.empty();
   if ((videos.empty() && !profile) || (calibrating && (!int8_ranges.empty() || profile))) {
-    std::fprintf(stderr,
-                 "usage: wristcompass-landmark-bench [--profile] [--int8 RANGES.json] [--avx2-kernels]\n"
-                 "                                  [VIDEO...]\n"
-                 "       wristcompass-landmark-bench --calibrate RANGES.json VIDEO...\n");
+    std::fprintf(
+        stderr,
+        "usage: wristcompass-landmark-bench [--profile] [--int8 RANGES.json] [--avx2-kernels]\n"
+        "                                  [VIDEO...]\n"
+        "       wristcompass-landmark-bench --calibrate RANGES.json VIDEO...\n");
     return 2;
   }
   std::string error;
@@ -127,8 +134,7 @@ int main(int argc, char** argv) {
   const auto lite = Load("hand_landmark_lite", &error);
   if (!lite) return Fail(error);
   wc::vision::Int8Calibration calibration;
-  if (!int8_ranges.empty() && !calibration.FromFile(int8_ranges, &error))
-    return Fail(error);
+  if (!int8_ranges.empty() && !calibration.FromFile(int8_ranges, &error)) return Fail(error);
   wc::vision::XnnOptions int8;
   int8.int8 = &calibration;
   std::unique_ptr<HandLandmarker> reference, candidates[2];
@@ -149,9 +155,10 @@ int main(int argc, char** argv) {
     std::printf("\n");
   }
   if (videos.empty()) return 0;
-  std::printf("against the full float32 model on the tracked crops of %zu videos, one thread; "
-              "px and mm: per crop, the mean over 21 landmarks\n",
-              videos.size());
+  std::printf(
+      "against the full float32 model on the tracked crops of %zu videos, one thread; "
+      "px and mm: per crop, the mean over 21 landmarks\n",
+      videos.size());
   std::printf("%-6s %6s %8s %8s %8s %9s %8s %9s %10s %9s %9s\n", "model", "crops", "med px",
               "p95 px", "max px", "med mm", "p95 mm", "presence", "handedness", "full ms",
               "this ms");
@@ -159,13 +166,14 @@ int main(int argc, char** argv) {
   for (int c = 0; c < 2; ++c) {
     if (!candidates[c]) continue;
     wc::vision::LandmarkAgreement a;
-    if (!wc::vision::CompareLandmarkers(videos, tracking, reference.get(), candidates[c].get(),
-                                        &a, &error))
+    if (!wc::vision::CompareLandmarkers(videos, tracking, reference.get(), candidates[c].get(), &a,
+                                        &error))
       return Fail(error);
     PrintRow(names[c], a);
     std::fflush(stdout);
   }
-  std::printf("(presence, handedness: crops whose decision at 0.5 differs from the full "
-              "model's)\n");
+  std::printf(
+      "(presence, handedness: crops whose decision at 0.5 differs from the full "
+      "model's)\n");
   return 0;
 }

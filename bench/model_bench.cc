@@ -55,8 +55,10 @@ int main(int argc, char** argv) {
   size_t n = 5210;  // the paper's TACO frame count: one window per frame
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
-    if (a == "--repeats" && i + 1 < argc) repeats = std::atoi(argv[++i]);
-    else if (a == "--windows" && i + 1 < argc) n = std::strtoul(argv[++i], nullptr, 10);
+    if (a == "--repeats" && i + 1 < argc)
+      repeats = std::atoi(argv[++i]);
+    else if (a == "--windows" && i + 1 < argc)
+      n = std::strtoul(argv[++i], nullptr, 10);
     else {
       std::fprintf(stderr, "usage: wristcompass-bench [--repeats N] [--windows N]\n");
       return a == "--help" ? 0 : 2;
@@ -90,11 +92,13 @@ int main(int argc, char** argv) {
     out.write(reinterpret_cast<const char*>(y.data()), y.size() * sizeof(float));
   }
   std::printf("CPU: %s\n", wc::bench::CpuAndBuild().c_str());
-  std::printf("WristCompass GRU (2 layers, hidden 128, W=12, 4D), %zu windows, batch 64, Adam; medians of %d\n",
-              n, repeats);
+  std::printf(
+      "WristCompass GRU (2 layers, hidden 128, W=12, 4D), %zu windows, batch 64, Adam; medians of "
+      "%d\n",
+      n, repeats);
   const std::string throughput = "windows/s (" + std::to_string(batch) + ")";
-  std::printf("%-8s %-22s %12s %16s %16s\n", "threads", "implementation", "epoch (s)", "1 window (ms)",
-              throughput.c_str());
+  std::printf("%-8s %-22s %12s %16s %16s\n", "threads", "implementation", "epoch (s)",
+              "1 window (ms)", throughput.c_str());
   for (int threads : {1, 2}) {
     wc::PinLibraryThreads();
     wc::ModelConfig cfg;
@@ -157,10 +161,10 @@ int main(int argc, char** argv) {
       tt.push_back(Seconds(t0, Clock::now()));
     }
     const char* train_kind = trainer.fast_path() ? "ours (fused)" : "ours (libtorch grad)";
-    std::printf("%-8d %-22s %12.3f %16.4f %16.0f\n", threads, train_kind, ours.epoch_s, ours.single_ms,
-                ours.windows_per_s);
-    std::printf("%-8d %-22s %12.3f %16.4f %16.0f\n", threads, "libtorch (autograd)", MedianOf(ep_autograd),
-                1e3 * MedianOf(tl), batch / MedianOf(tt));
+    std::printf("%-8d %-22s %12.3f %16.4f %16.0f\n", threads, train_kind, ours.epoch_s,
+                ours.single_ms, ours.windows_per_s);
+    std::printf("%-8d %-22s %12.3f %16.4f %16.0f\n", threads, "libtorch (autograd)",
+                MedianOf(ep_autograd), 1e3 * MedianOf(tl), batch / MedianOf(tt));
     const std::string py = RunPython(tmpl, threads, repeats);
     if (py.empty()) {
       std::printf("%-8d %-22s  (could not run /usr/bin/python3 with torch)\n", threads, "PyTorch");
@@ -168,10 +172,12 @@ int main(int argc, char** argv) {
     }
     const auto j = nlohmann::json::parse(py);
     Figures ref{j["epoch_s"], j["single_window_ms"], j["windows_per_s"]};
-    std::printf("%-8d %-22s %12.3f %16.4f %16.0f\n", threads, ("PyTorch " + j["torch"].get<std::string>()).c_str(),
-                ref.epoch_s, ref.single_ms, ref.windows_per_s);
-    std::printf("%-8d %-22s %11.2fx %15.2fx %15.2fx\n", threads, "ratio PyTorch/ours", ref.epoch_s / ours.epoch_s,
-                ref.single_ms / ours.single_ms, ours.windows_per_s / ref.windows_per_s);
+    std::printf("%-8d %-22s %12.3f %16.4f %16.0f\n", threads,
+                ("PyTorch " + j["torch"].get<std::string>()).c_str(), ref.epoch_s, ref.single_ms,
+                ref.windows_per_s);
+    std::printf("%-8d %-22s %11.2fx %15.2fx %15.2fx\n", threads, "ratio PyTorch/ours",
+                ref.epoch_s / ours.epoch_s, ref.single_ms / ours.single_ms,
+                ours.windows_per_s / ref.windows_per_s);
   }
   std::remove(tmpl);
   return 0;

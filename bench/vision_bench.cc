@@ -66,14 +66,15 @@ bool MakeVideo(const std::string& path) {
       "crop=1920:1080:x='140+140*sin(t*1.3)':y='650+50*sin(t*2.1)',setsar=1[a];"
       "[1:v]scale=2160:1348,crop=1920:1080:x='120+100*sin(t)':y='134+60*sin(t*1.7)',"
       "setsar=1[b];[a][b]concat=n=2:v=1[v]\" -map \"[v]\" -c:v libx264 -preset veryfast "
-      "-crf 20 -pix_fmt yuv420p '" + path + "'";
+      "-crf 20 -pix_fmt yuv420p '" +
+      path + "'";
   std::fprintf(stderr, "vision-bench: making %s with ffmpeg\n", path.c_str());
   return std::system(cmd.c_str()) == 0;
 }
 
 struct Row {
-  double decode = 0, palm = 0, landmark = 0, pnp = 0, gru = 0, gru_online = 0, fps = 0,
-         fps_gru = 0, visual = 0, cpu_visual = 0, fps_visual = 0;
+  double decode = 0, palm = 0, landmark = 0, pnp = 0, gru = 0, gru_online = 0, fps = 0, fps_gru = 0,
+         visual = 0, cpu_visual = 0, fps_visual = 0;
   double hands_per_frame = 0, palm_frames = 0;
   // CPU ms per frame: the tracking thread, and the whole process (decoding
   // threads and XNNPACK workers included).
@@ -149,10 +150,11 @@ bool PalmPolicy(const std::string& video, const std::string& variant, int palm_e
   std::printf("\npalm detection policy, 2 threads, %d frames alternating (decode excluded):\n",
               frames);
   for (int m = 0; m < 2; ++m)
-    std::printf("palm every %-3d %7.2f ms/frame mean  x%.2f  palm on %5.1f%% of frames, "
-                "%.2f hands per frame\n",
-                m == 0 ? 1 : palm_every, total_ms[m] / frames, total_ms[0] / total_ms[m],
-                100.0 * palm_calls[m] / frames, double(hands[m]) / frames);
+    std::printf(
+        "palm every %-3d %7.2f ms/frame mean  x%.2f  palm on %5.1f%% of frames, "
+        "%.2f hands per frame\n",
+        m == 0 ? 1 : palm_every, total_ms[m] / frames, total_ms[0] / total_ms[m],
+        100.0 * palm_calls[m] / frames, double(hands[m]) / frames);
   std::printf("frames where palm every %d has fewer hands: %d (%.2f%%)\n", palm_every, fewer,
               100.0 * fewer / frames);
   return true;
@@ -166,11 +168,16 @@ int main(int argc, char** argv) {
   bool avx2_kernels = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--model" && i + 1 < argc) variant = argv[++i];
-    else if (arg == "--repeats" && i + 1 < argc) repeats = std::atoi(argv[++i]);
-    else if (arg == "--palm-every" && i + 1 < argc) palm_every = std::atoi(argv[++i]);
-    else if (arg == "--avx2-kernels") avx2_kernels = true;
-    else if (!arg.empty() && arg[0] != '-') video = arg;
+    if (arg == "--model" && i + 1 < argc)
+      variant = argv[++i];
+    else if (arg == "--repeats" && i + 1 < argc)
+      repeats = std::atoi(argv[++i]);
+    else if (arg == "--palm-every" && i + 1 < argc)
+      palm_every = std::atoi(argv[++i]);
+    else if (arg == "--avx2-kernels")
+      avx2_kernels = true;
+    else if (!arg.empty() && arg[0] != '-')
+      video = arg;
     else {
       std::fprintf(stderr,
                    "usage: %s [VIDEO] [--model full|lite] [--repeats N] [--palm-every K] "
@@ -271,8 +278,8 @@ int main(int argc, char** argv) {
     for (int i = 0; i < repeats; ++i) landmarker->Run(first, roi, &hand, &error);
     const double per_hand = MsSince(t) / repeats;
     r.cpu_landmark = (CpuMs(CLOCK_PROCESS_CPUTIME_ID) - cpu) / repeats;
-    const wc::Intrinsics k = wc::IntrinsicsFromFov(wc::kDefaultHorizontalFovDeg, first.cols,
-                                                   first.rows);
+    const wc::Intrinsics k =
+        wc::IntrinsicsFromFov(wc::kDefaultHorizontalFovDeg, first.cols, first.rows);
     std::array<wc::Vec3, wc::kJointsPerHand> camera;
     t = Clock::now();
     for (int i = 0; i < repeats * 10; ++i) wc::LiftHand(hand.world, hand.image, k, &camera);
@@ -317,17 +324,16 @@ int main(int argc, char** argv) {
     // Again with the visual rotation in the pass, on the tracking thread.
     auto visual = wc::VisualRotation::Create(wc::VisualOptions(), &error);
     std::vector<double> visual_ms, visual_cpu;
-    const wc::FrameObserver observe = [&](const wc::ImageView& image, const wc::Intrinsics& k,
-                                          const wc::Frame& f,
-                                          const std::vector<wc::HandObservation>& hands,
-                                          std::string* err) {
-      wc::VisualStep step;
-      const double cpu0 = CpuMs(CLOCK_THREAD_CPUTIME_ID);
-      if (!visual->Process(image, k, hands, f.index, f.time, &step, err)) return false;
-      visual_cpu.push_back(CpuMs(CLOCK_THREAD_CPUTIME_ID) - cpu0);
-      visual_ms.push_back(visual->last_ms());
-      return true;
-    };
+    const wc::FrameObserver observe =
+        [&](const wc::ImageView& image, const wc::Intrinsics& k, const wc::Frame& f,
+            const std::vector<wc::HandObservation>& hands, std::string* err) {
+          wc::VisualStep step;
+          const double cpu0 = CpuMs(CLOCK_THREAD_CPUTIME_ID);
+          if (!visual->Process(image, k, hands, f.index, f.time, &step, err)) return false;
+          visual_cpu.push_back(CpuMs(CLOCK_THREAD_CPUTIME_ID) - cpu0);
+          visual_ms.push_back(visual->last_ms());
+          return true;
+        };
     wc::Sequence with_visual;
     if (!visual ||
         !wc::ExtractSequence(video, options, nullptr, observe, &with_visual, &stats, &error)) {
@@ -337,9 +343,10 @@ int main(int argc, char** argv) {
     r.visual = wc::Median(visual_ms);
     r.cpu_visual = wc::Median(visual_cpu);
     r.fps_visual = stats.frames / stats.seconds;
-    std::printf("threads %d: landmark %.2f ms per hand (alone), %.2f hands per frame, "
-                "palm detection on %.0f%% of frames\n",
-                threads, per_hand, r.hands_per_frame, 100 * r.palm_frames);
+    std::printf(
+        "threads %d: landmark %.2f ms per hand (alone), %.2f hands per frame, "
+        "palm detection on %.0f%% of frames\n",
+        threads, per_hand, r.hands_per_frame, 100 * r.palm_frames);
     std::fflush(stdout);
   }
   std::printf("\n%-44s %10s %10s\n", "stage (ms per frame)", "1 thread", "2 threads");

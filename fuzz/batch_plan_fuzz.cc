@@ -5,8 +5,8 @@
 #include "wristcompass/batch.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const auto paths = wc::fuzz::WriteFiles(
-      data, size, {"plan.json", "manifest.jsonl", "records/000000.json"});
+  const auto paths =
+      wc::fuzz::WriteFiles(data, size, {"plan.json", "manifest.jsonl", "records/000000.json"});
   wc::BatchPlan plan;
   std::string error;
   if (wc::ReadBatchPlan(wc::fuzz::ScratchDir(), &plan, &error)) plan.ShardFrames();

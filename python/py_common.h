@@ -37,8 +37,9 @@ inline py::object StrArray(const std::vector<std::string>& v) {
 // arrays[key] as a C-order array of shape (n, shape...), or ValueError naming
 // the key and the dimension that does not fit.
 template <typename T>
-py::array_t<T, py::array::c_style | py::array::forcecast> Field(
-    const py::dict& d, const char* key, std::vector<py::ssize_t> shape, py::ssize_t n) {
+py::array_t<T, py::array::c_style | py::array::forcecast> Field(const py::dict& d, const char* key,
+                                                                std::vector<py::ssize_t> shape,
+                                                                py::ssize_t n) {
   if (!d.contains(key)) Raise(std::string("arrays: missing key '") + key + "'");
   auto a = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(d[key]);
   if (!a) Raise(std::string("arrays['") + key + "']: not convertible to a numeric array");

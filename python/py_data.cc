@@ -48,11 +48,10 @@ void WriteCsv(const std::string& path, const py::dict& arrays, bool ground_truth
   if (!WriteSequenceCsv(path, data, options, &error)) Raise(error);
 }
 
-py::dict ReadFormatPy(const std::string& name, const std::vector<std::string>& inputs,
-                      double fps, const std::string& video, bool upright,
-                      double min_pose_coverage, double min_constant_baseline_deg,
-                      const std::string& camera, const std::string& stream,
-                      const std::string& hands,
+py::dict ReadFormatPy(const std::string& name, const std::vector<std::string>& inputs, double fps,
+                      const std::string& video, bool upright, double min_pose_coverage,
+                      double min_constant_baseline_deg, const std::string& camera,
+                      const std::string& stream, const std::string& hands,
                       const std::optional<std::array<double, 3>>& mano_j0_left,
                       const std::optional<std::array<double, 3>>& mano_j0_right,
                       double max_join_gap) {
@@ -228,8 +227,7 @@ Dataset FromArrays(const py::dict& d) {
         hand.joints[j] = Vec3(src.at(i, j, 0), src.at(i, j, 1), src.at(i, j, 2));
       hand.present = hand.joints[0].allFinite();
       if (hand.present)
-        for (int j = 1; j < kJointsPerHand; ++j)
-          fingers_missing |= !hand.joints[j].allFinite();
+        for (int j = 1; j < kJointsPerHand; ++j) fingers_missing |= !hand.joints[j].allFinite();
     }
     if (has_rot) {
       Mat3 R;
@@ -239,8 +237,7 @@ Dataset FromArrays(const py::dict& d) {
     }
     data.sequences[it->second].frames.push_back(std::move(f));
   }
-  data.wrists_only = d.contains("wrists_only") ? py::cast<bool>(d["wrists_only"])
-                                                : fingers_missing;
+  data.wrists_only = d.contains("wrists_only") ? py::cast<bool>(d["wrists_only"]) : fingers_missing;
   std::string error;
   if (!data.IsValid(&error)) Raise("arrays: " + error);
   return data;
@@ -279,8 +276,8 @@ Raises
 ValueError
     With the file, line and column of the first problem.)");
 
-  m.def("write_csv", &WriteCsv, py::arg("path"), py::arg("arrays"),
-        py::arg("ground_truth") = true, R"(Write frame arrays as a WristCompass CSV, atomically.
+  m.def("write_csv", &WriteCsv, py::arg("path"), py::arg("arrays"), py::arg("ground_truth") = true,
+        R"(Write frame arrays as a WristCompass CSV, atomically.
 
 Parameters
 ----------
@@ -292,11 +289,11 @@ arrays : dict
 ground_truth : bool, optional
     Write the qw, qx, qy, qz columns from `world_R_cam` (default True).)");
 
-  m.def("read_format", &ReadFormatPy, py::arg("name"), py::arg("inputs"),
-        py::arg("fps") = 30.0, py::arg("video") = "", py::arg("upright") = true,
-        py::arg("min_pose_coverage") = 0.7, py::arg("min_constant_baseline_deg") = 10.0,
-        py::arg("camera") = "", py::arg("stream") = "", py::arg("hands") = "umetrack",
-        py::arg("mano_j0_left") = py::none(), py::arg("mano_j0_right") = py::none(),
+  m.def("read_format", &ReadFormatPy, py::arg("name"), py::arg("inputs"), py::arg("fps") = 30.0,
+        py::arg("video") = "", py::arg("upright") = true, py::arg("min_pose_coverage") = 0.7,
+        py::arg("min_constant_baseline_deg") = 10.0, py::arg("camera") = "", py::arg("stream") = "",
+        py::arg("hands") = "umetrack", py::arg("mano_j0_left") = py::none(),
+        py::arg("mano_j0_right") = py::none(),
         py::arg("max_join_gap") = FormatOptions().max_join_gap_s,
         R"(Read any registered input format (`wristcompass convert --list`).
 
@@ -340,8 +337,8 @@ arrays : dict
 video : str, optional
     The video to write, for single-video formats (tum, epic-fields).)");
 
-  m.def("features", &Features, py::arg("arrays"), py::arg("kind") = "4d",
-        py::arg("smooth") = false, R"(Per-frame features (paper eq. 1 or the 126-D joints).
+  m.def("features", &Features, py::arg("arrays"), py::arg("kind") = "4d", py::arg("smooth") = false,
+        R"(Per-frame features (paper eq. 1 or the 126-D joints).
 
 Parameters
 ----------
@@ -358,7 +355,6 @@ Returns
 ndarray of float64, shape (N, 4) or (N, 126)
     Raw (unnormalised) features; NaN rows where the frame is not valid
     (a needed hand absent).)");
-
 
   m.def("simulate", &SimulatePy, py::arg("preset") = "taco", py::arg("seed") = 0,
         py::arg("subjects") = py::none(), py::arg("videos") = py::none(),

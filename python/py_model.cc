@@ -74,18 +74,21 @@ py::array_t<double> Predict(const std::string& model_path, const py::dict& array
 // train(...) -> (Model, summary dict): the CLI's `train`, the same checks.
 py::tuple TrainPy(const py::object& arrays, const std::string& arch, const std::string& features,
                   int window, std::optional<int> epochs, std::optional<int> patience,
-                  std::optional<int> batch, std::optional<double> lr, uint64_t seed,
-                  int ensemble, int threads, const std::string& target, bool smooth,
-                  double output_smoothing, double output_gain, bool progress) {
+                  std::optional<int> batch, std::optional<double> lr, uint64_t seed, int ensemble,
+                  int threads, const std::string& target, bool smooth, double output_smoothing,
+                  double output_gain, bool progress) {
   Dataset data;
   std::string error;
   std::vector<py::dict> parts;
-  if (py::isinstance<py::dict>(arrays)) parts.push_back(arrays.cast<py::dict>());
-  else for (const py::handle& h : arrays) parts.push_back(h.cast<py::dict>());
+  if (py::isinstance<py::dict>(arrays))
+    parts.push_back(arrays.cast<py::dict>());
+  else
+    for (const py::handle& h : arrays) parts.push_back(h.cast<py::dict>());
   for (const py::dict& part : parts)
     if (!AppendDataset(FromArrays(part), &data, &error)) Raise(error);
   ModelConfig c = DefaultModelConfig();
-  if (!ParseArch(arch, &c.arch)) Raise("arch: expected gru, mlp, nn or constant, got '" + arch + "'");
+  if (!ParseArch(arch, &c.arch))
+    Raise("arch: expected gru, mlp, nn or constant, got '" + arch + "'");
   if (!ParseFeatureKind(features, &c.features.kind))
     Raise("features: expected 4d or 126d, got '" + features + "'");
   if (!ParseTargetMode(target, &c.target))
@@ -111,8 +114,8 @@ py::tuple TrainPy(const py::object& arrays, const std::string& arch, const std::
     ok = Train(data, c, p, &model, &s, &error);
   }
   if (!ok) Raise(error);
-  const py::object summary =
-      py::module_::import("json").attr("loads")(TrainSummaryJson(s, model.config(), p));  // = train --json
+  const py::object summary = py::module_::import("json").attr("loads")(
+      TrainSummaryJson(s, model.config(), p));  // = train --json
   return py::make_tuple(PyModel(std::move(model)), summary);
 }
 
@@ -185,8 +188,8 @@ class PyOnlinePredictor {
 }  // namespace
 
 void BindModel(py::module_& m) {
-  m.def("predict", &Predict, py::arg("model_path"), py::arg("arrays"),
-        py::arg("causal") = false, py::arg("prior_frames") = PredictOptions().prior_frames,
+  m.def("predict", &Predict, py::arg("model_path"), py::arg("arrays"), py::arg("causal") = false,
+        py::arg("prior_frames") = PredictOptions().prior_frames,
         R"(Predict world_R_cam with a trained model file.
 
 Parameters
@@ -208,8 +211,8 @@ ndarray of float64, shape (N, 3, 3)
     Predicted camera-to-world rotations, NaN where the frame has no
     prediction (not valid for the model's features).)");
 
-  m.def("evaluate", &EvaluatePy, py::arg("truth"), py::arg("pred"),
-        py::arg("per_frame") = false, R"(Procrustes-aligned geodesic errors per video.
+  m.def("evaluate", &EvaluatePy, py::arg("truth"), py::arg("pred"), py::arg("per_frame") = false,
+        R"(Procrustes-aligned geodesic errors per video.
 
 Parameters
 ----------
@@ -225,7 +228,6 @@ Returns
 dict
     The report of `wristcompass eval --json` (median_deg, video_median_deg,
     constant_median_deg, frames, per_video, ...).)");
-
 
   py::class_<PyModel>(m, "Model", R"(A trained model, loaded once and used for many predictions.
 
@@ -264,8 +266,8 @@ Returns
         py::arg("window") = 12, py::arg("epochs") = py::none(), py::arg("patience") = py::none(),
         py::arg("batch") = py::none(), py::arg("lr") = py::none(), py::arg("seed") = 0,
         py::arg("ensemble") = 1, py::arg("threads") = 0, py::arg("target") = "relative",
-        py::arg("smooth") = false, py::arg("output_smoothing") = 0.0,
-        py::arg("output_gain") = 1.0, py::arg("progress") = false,
+        py::arg("smooth") = false, py::arg("output_smoothing") = 0.0, py::arg("output_gain") = 1.0,
+        py::arg("progress") = false,
         R"(Train a model, as `wristcompass train` (the same defaults and checks).
 
 Parameters
@@ -285,7 +287,6 @@ Returns
     configuration, train_windows, val_windows, parameters, epochs_run,
     best_epoch, best_val_deg, seconds, and "epochs", per epoch a dict of
     train_loss_deg and val_deg (the learning curve).)");
-
 
   py::class_<PyOnlinePredictor>(m, "OnlinePredictor", R"(Causal prediction one frame at a time (e.g.
 fed by HandTracker on a live camera): the same rotations as predict(...,

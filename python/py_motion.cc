@@ -23,7 +23,8 @@ py::dict VisualPy(const std::string& input, const std::optional<std::vector<doub
   VisualOptions options;
   if (solver != "rotation" && solver != "essential")
     Raise("solver: expected 'rotation' or 'essential', got '" + solver + "'");
-  options.solver = solver == "essential" ? RotationSolver::kEssential : RotationSolver::kRotationOnly;
+  options.solver =
+      solver == "essential" ? RotationSolver::kEssential : RotationSolver::kRotationOnly;
   options.mask_top = mask_top;
   options.mask_bottom = mask_bottom;
   options.mask_hands = mask_hands;
@@ -100,8 +101,8 @@ py::array_t<double> FusePy(const py::dict& visual, const py::object& hands, doub
   Sequence measured;
   if (!hands.is_none()) {
     const Dataset data = FromArrays(hands.cast<py::dict>());
-    if (data.sequences.size() > 1) Raise("hands: expected one video, got " +
-                                         std::to_string(data.sequences.size()));
+    if (data.sequences.size() > 1)
+      Raise("hands: expected one video, got " + std::to_string(data.sequences.size()));
     if (!data.sequences.empty()) measured = data.sequences[0];
   }
   FusionOptions options;
@@ -172,7 +173,6 @@ Returns
 -------
 ndarray (N, 3, 3)
     world_R_cam for every frame of the visual track.)");
-
 }
 
 }  // namespace wc::python

@@ -139,9 +139,8 @@ void CameraOptions(const std::optional<std::vector<double>>& intrinsics,
   }
   if (intrinsics) {
     const std::vector<double>& v = *intrinsics;
-    if (v.size() != 4 || !std::all_of(v.begin(), v.end(), [](double x) {
-          return std::isfinite(x) && x > 0;
-        }))
+    if (v.size() != 4 ||
+        !std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x) && x > 0; }))
       Raise("intrinsics: expected 4 positive numbers (fx, fy, cx, cy)");
     out->intrinsics.fx = v[0];
     out->intrinsics.fy = v[1];
@@ -209,22 +208,19 @@ Returns
     the run's statistics: frames, skipped (undecodable frames), with_right,
     with_left, with_both, seconds, intrinsics (as used).)");
 
-
   m.def("cache_dir", &vision::CacheDir,
         "The folder of the MediaPipe models (models/) and test photos (images/).");
 
   m.def("read_image", &ReadImage, py::arg("path"),
         R"(Decode one image file to an (H, W, 3) uint8 BGR array (OpenCV).)");
 
-
   py::class_<PyHandTracker>(m, "HandTracker", R"(The video front end one frame at a time, for
 frames decoded elsewhere. Frames must be BGR, uint8, (H, W, 3).)")
       .def(py::init<const std::string&, int, bool, bool, int>(), py::arg("hand_model") = "full",
            py::arg("threads") = 2, py::arg("mirrored") = false, py::arg("tracking") = true,
            py::arg("palm_every") = 1)
-      .def("process", &PyHandTracker::Process, py::arg("image"),
-           py::arg("intrinsics") = py::none(), py::arg("fov") = kDefaultHorizontalFovDeg,
-           py::arg("distortion") = py::none(),
+      .def("process", &PyHandTracker::Process, py::arg("image"), py::arg("intrinsics") = py::none(),
+           py::arg("fov") = kDefaultHorizontalFovDeg, py::arg("distortion") = py::none(),
            R"(Find and lift the hands of the next frame.
 
 Returns
@@ -235,7 +231,6 @@ list of dict
     frame (NaN if lifting failed), world (21, 3) the model's metric hand,
     reprojection_rms (pixels).)")
       .def("reset", &PyHandTracker::Reset, "Forget the tracked hands (e.g. at a cut).");
-
 }
 
 }  // namespace wc::python

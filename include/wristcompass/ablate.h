@@ -24,11 +24,11 @@ namespace wc {
 struct AblationParams {
   int folds = 5;
   int seeds = 5;
-  uint64_t seed = 0;            // first seed; folds are dealt with this seed
-  TrainParams train;            // epochs, patience, batch size ...
+  uint64_t seed = 0;  // first seed; folds are dealt with this seed
+  TrainParams train;  // epochs, patience, batch size ...
   std::vector<int> windows = {32, 16, 12};
-  bool paper_protocol = true;   // also run the frame-level protocol
-  int jobs = 0;                 // trainings in parallel (0 = cores), 1 thread each
+  bool paper_protocol = true;  // also run the frame-level protocol
+  int jobs = 0;                // trainings in parallel (0 = cores), 1 thread each
   // Videos added to every held-out-subject and zero-shot training set, never
   // evaluated (e.g. simulated videos beside real ones); null: none.
   const Dataset* extra_train = nullptr;
@@ -80,9 +80,8 @@ struct AblationReport {
 };
 
 // `test` may be null (no zero-shot rows).
-bool RunAblation(const Dataset& train, const Dataset* test,
-                 const AblationParams& params, AblationReport* report,
-                 std::string* error);
+bool RunAblation(const Dataset& train, const Dataset* test, const AblationParams& params,
+                 AblationReport* report, std::string* error);
 std::string AblationText(const AblationReport& report);
 std::string AblationJson(const AblationReport& report);
 
@@ -105,7 +104,7 @@ std::vector<TransferRecipe> DefaultTransferRecipes();
 struct TransferParams {
   uint64_t seed = 1;
   TrainParams train = DefaultTrainParams();
-  ModelConfig config = DefaultModelConfig();  // of the regime-trained models
+  ModelConfig config = DefaultModelConfig();                       // of the regime-trained models
   std::vector<TransferRecipe> recipes = DefaultTransferRecipes();  // random-preset models
   int jobs = 0;          // trainings in parallel (0 = cores), 1 thread each
   int train_stride = 1;  // keep one training video in this many (1 = all; quick runs)
@@ -119,8 +118,8 @@ struct TransferParams {
 struct TransferRow {
   std::string factor, trained_on, tested_on;
   int videos = 0, frames = 0;
-  double constant_deg = 0;  // the constant baseline on the test frames
-  double regime_deg = 0;    // trained on `trained_on`
+  double constant_deg = 0;         // the constant baseline on the test frames
+  double regime_deg = 0;           // trained on `trained_on`
   std::vector<double> random_deg;  // trained on the randomised preset, per recipe
 };
 

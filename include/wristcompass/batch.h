@@ -34,9 +34,9 @@ struct BatchPlanOptions {
   std::string command = "extract";  // extract or run: the CLI subcommand per video
   // The subcommand's own options, after "VIDEO -o OUT" (checked by the CLI).
   std::vector<std::string> args;
-  int shards = 1;                   // array tasks; at most the number of videos
-  int threads_per_task = 1;         // the command's --threads and --cpus-per-task
-  std::string executable;           // absolute path of the wristcompass binary
+  int shards = 1;                           // array tasks; at most the number of videos
+  int threads_per_task = 1;                 // the command's --threads and --cpus-per-task
+  std::string executable;                   // absolute path of the wristcompass binary
   std::vector<std::string> sbatch_options;  // more #SBATCH lines, e.g. "--partition=cpu"
   // A camera table (ReadCameraTable): each video's argv gets its row's
   // --intrinsics, checked at plan time against the video's frames. Not with
@@ -46,22 +46,22 @@ struct BatchPlanOptions {
 };
 
 struct BatchVideo {
-  int64_t index = 0;        // position in the manifest: the merge's order
+  int64_t index = 0;  // position in the manifest: the merge's order
   int shard = 0;
-  std::string path;         // absolute
-  std::string id;           // the video id (VideoIdOf)
-  int64_t size = 0;         // bytes (a folder: of its files)
-  int64_t frames = -1;      // from the container without decoding; -1: unknown
-  std::string output;       // absolute
+  std::string path;               // absolute
+  std::string id;                 // the video id (VideoIdOf)
+  int64_t size = 0;               // bytes (a folder: of its files)
+  int64_t frames = -1;            // from the container without decoding; -1: unknown
+  std::string output;             // absolute
   std::vector<std::string> argv;  // the exact command
   // With a camera table: "<table>:<line>", the row of the argv's --intrinsics.
   std::string camera;
 };
 
 struct BatchPlan {
-  std::string dir;          // absolute
+  std::string dir;  // absolute
   BatchPlanOptions options;
-  int64_t mem_mb = 0;       // --mem of each array task
+  int64_t mem_mb = 0;  // --mem of each array task
   std::vector<BatchVideo> videos;
   std::vector<int64_t> ShardFrames() const;  // known frames per shard
 };
@@ -109,8 +109,8 @@ struct BatchTaskSummary {
 };
 // Called before each video of a task (result null) and after it;
 // `done_before`: skipped, its old record as the result.
-using BatchProgress = std::function<void(const BatchVideo& video, const BatchRecord* result,
-                                         bool done_before)>;
+using BatchProgress =
+    std::function<void(const BatchVideo& video, const BatchRecord* result, bool done_before)>;
 
 // Processes shard `shard`: skips every video that is done (see the
 // invariant above), runs the others one after another and records each.

@@ -61,8 +61,8 @@ bool ParseDistortion(const std::string& text, Intrinsics* out, std::string* erro
 // the corners); the errors are over rays inside it, in calibration pixels.
 struct CameraFit {
   double rms_px = 0, max_px = 0;
-  double radius_px = 0;       // 0: no fit (the file's own model is exact)
-  double max_theta_deg = 0;   // the ray angle at radius_px
+  double radius_px = 0;      // 0: no fit (the file's own model is exact)
+  double max_theta_deg = 0;  // the ray angle at radius_px
 };
 struct CameraCalibration {
   Intrinsics intrinsics;

@@ -40,8 +40,7 @@ struct CameraTable {
   bool Lookup(const std::string& input, const CameraTableRow** row, std::string* error) const;
   // False with "<path>:<line>: video 'X' has WxH frames, the row says WxH"
   // when width x height (the decoded frames') is not the row's size.
-  bool CheckFrameSize(const CameraTableRow& row, int width, int height,
-                      std::string* error) const;
+  bool CheckFrameSize(const CameraTableRow& row, int width, int height, std::string* error) const;
 };
 // Reads a camera table and checks it (IsValid). False naming the file (it
 // cannot be opened, has no rows) or "<path>:<line>: ..." (a missing column

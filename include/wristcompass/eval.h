@@ -24,13 +24,13 @@ namespace wc {
 
 struct VideoEval {
   std::string video, subject, activity;
-  int frames = 0;              // frames with gt and a prediction
-  int gt_frames = 0;           // frames with gt
-  double median_deg = 0;       // WristCompass, aligned
+  int frames = 0;         // frames with gt and a prediction
+  int gt_frames = 0;      // frames with gt
+  double median_deg = 0;  // WristCompass, aligned
   double constant_median_deg = 0;
   double blended_median_deg = 0;
-  std::vector<int> frame_index;    // Frame::index of each evaluated frame
-  std::vector<double> error_deg;   // aligned error of each evaluated frame
+  std::vector<int> frame_index;   // Frame::index of each evaluated frame
+  std::vector<double> error_deg;  // aligned error of each evaluated frame
   std::vector<double> constant_error_deg;
   std::vector<double> yaw_deg, pitch_deg, roll_deg;  // per-axis |error|
   Mat3 gtworld_R_predworld = Mat3::Identity();
@@ -47,9 +47,9 @@ struct EvalReport {
   double video_median_deg = 0;     // median of per-video medians
   double constant_median_deg = 0;  // pooled, same frames
   double constant_video_median_deg = 0;
-  double blended_median_deg = 0;   // pooled over all gt frames
+  double blended_median_deg = 0;  // pooled over all gt frames
   double blended_video_median_deg = 0;
-  double coverage = 0;             // frames / gt_frames
+  double coverage = 0;  // frames / gt_frames
   // Ground-truth videos with no prediction at all: their labelled frames count
   // in gt_frames (lowering the coverage), never silently dropped.
   std::vector<std::string> missing_videos;
@@ -69,8 +69,7 @@ const char* MotionStratum(double constant_median_deg);
 // `truth` holds ground truth, `pred` predictions (world_R_cam per frame);
 // frames are matched by (video, frame index). Fails when no video of `pred`
 // matches or no frame has both.
-bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report,
-              std::string* error);
+bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report, std::string* error);
 
 // The JSON document written by `wristcompass eval --json` (stable keys:
 // median_deg, video_median_deg, constant_median_deg, frames, per_video,

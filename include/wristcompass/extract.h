@@ -18,18 +18,18 @@ namespace wc {
 
 struct ExtractOptions {
   HandTrackerOptions tracker;
-  bool has_intrinsics = false;   // else fx..cy from IntrinsicsFromFov(fov_deg, ...)
-  Intrinsics intrinsics;         // its distortion applies either way
+  bool has_intrinsics = false;  // else fx..cy from IntrinsicsFromFov(fov_deg, ...)
+  Intrinsics intrinsics;        // its distortion applies either way
   // The image size `intrinsics` are for, when not the frames' own (e.g. from
   // ReadCameraFile): they are rescaled to the frames. 0: the frames' size.
   int intrinsics_width = 0, intrinsics_height = 0;
   // A fitted lens holds within this radius of the principal point, in pixels
   // of intrinsics_width (CameraFit::radius_px); 0: everywhere.
   double valid_radius_px = 0;
-  CameraFit camera_fit;          // of the camera file's lens, when it was fitted
+  CameraFit camera_fit;  // of the camera file's lens, when it was fitted
   double fov_deg = kDefaultHorizontalFovDeg;
-  double image_fps = 30.0;       // for a folder of images
-  std::string overlay;           // empty: none
+  double image_fps = 30.0;  // for a folder of images
+  std::string overlay;      // empty: none
   // The tracker's options, fov_deg in (1, 179), image_fps > 0, finite
   // positive focal lengths and finite principal point when has_intrinsics,
   // image sizes >= 0. ExtractSequence refuses what fails it.
@@ -49,10 +49,10 @@ bool UseCameraFile(const std::string& path, ExtractOptions* options, std::string
 struct ExtractStats {
   int64_t frames = 0, skipped = 0;
   int64_t with_right = 0, with_left = 0, with_both = 0;
-  int64_t palm_frames = 0;       // frames on which palm detection ran
-  double seconds = 0;            // wall clock, end to end
+  int64_t palm_frames = 0;  // frames on which palm detection ran
+  double seconds = 0;       // wall clock, end to end
   double decode_ms = 0, palm_ms = 0, landmark_ms = 0, lift_ms = 0;  // totals
-  Intrinsics intrinsics;         // as used
+  Intrinsics intrinsics;                                            // as used
   std::vector<std::string> notes;  // the tracker's notes (HandTracker::notes)
 };
 
@@ -81,7 +81,7 @@ bool ExtractSequence(const std::string& input, const ExtractOptions& options,
 // shares the decoding and the hands). With `out` null the frames are not kept:
 // memory does not grow with the video (the observer streams them).
 bool ExtractSequence(const std::string& input, const ExtractOptions& options,
-                     const ExtractProgress& progress, const FrameObserver& observer,
-                     Sequence* out, ExtractStats* stats, std::string* error);
+                     const ExtractProgress& progress, const FrameObserver& observer, Sequence* out,
+                     ExtractStats* stats, std::string* error);
 
 }  // namespace wc

@@ -20,8 +20,8 @@
 namespace wc {
 
 enum class FeatureKind { k4D, k126D };
-int FeatureDim(FeatureKind kind);                      // 4 or 126
-const char* FeatureName(FeatureKind kind);             // "4d" or "126d"
+int FeatureDim(FeatureKind kind);           // 4 or 126
+const char* FeatureName(FeatureKind kind);  // "4d" or "126d"
 bool ParseFeatureKind(const std::string& s, FeatureKind* kind);
 
 // Writes FeatureDim(kind) values; false (and nothing written) when the frame is
@@ -44,8 +44,7 @@ struct VideoFeatures {
   std::vector<int> frames;  // indices into Sequence::frames, increasing
   Eigen::MatrixXd x;        // frames.size() x dim, raw (unnormalised)
 };
-VideoFeatures ExtractVideoFeatures(const Sequence& seq,
-                                   const FeatureOptions& options);
+VideoFeatures ExtractVideoFeatures(const Sequence& seq, const FeatureOptions& options);
 
 // z-score statistics. Invariant: mean.size() == std.size() == dim, std > 0
 // (a constant feature gets std 1).
@@ -62,13 +61,12 @@ void NormaliseRow(const double* raw, const FeatureStats& stats, float* out);
 // z-score with `stats`, then subtract this video's own mean: the matrix the
 // models read. Rows as in `video.frames`. An empty matrix when `stats` does
 // not have the feature's dimension.
-Eigen::MatrixXf NormaliseVideo(const VideoFeatures& video,
-                               const FeatureStats& stats, bool centre = true);
+Eigen::MatrixXf NormaliseVideo(const VideoFeatures& video, const FeatureStats& stats,
+                               bool centre = true);
 
 // The window ending at valid row `row` (inclusive): rows row-W+1 .. row. Rows
 // before the first are the first row repeated, so every valid frame has a
 // window. Writes W x dim floats, oldest first.
-void GatherWindow(const Eigen::MatrixXf& normalised, int row, int window,
-                  float* out);
+void GatherWindow(const Eigen::MatrixXf& normalised, int row, int window, float* out);
 
 }  // namespace wc

@@ -110,11 +110,11 @@ namespace wc {
 
 struct FormatOptions {
   static constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
-  double fps = 30.0;        // frame index <-> time where a format lacks one
-  std::string video;        // readers: video id override; writers: which video
-  bool upright = true;      // HOT3D / Aria: upright camera frame (see above)
-  std::string camera;       // HOT3D / Aria label; "" = camera-rgb / slam-left
-  std::string stream;       // HOT3D stream id; "" = 214-1 (Aria) / 1201-1
+  double fps = 30.0;                     // frame index <-> time where a format lacks one
+  std::string video;                     // readers: video id override; writers: which video
+  bool upright = true;                   // HOT3D / Aria: upright camera frame (see above)
+  std::string camera;                    // HOT3D / Aria label; "" = camera-rgb / slam-left
+  std::string stream;                    // HOT3D stream id; "" = 214-1 (Aria) / 1201-1
   std::string hot3d_hands = "umetrack";  // or "mano" (needs mano_j0_*)
   // MANO root joint J0(betas) of the rest template, metres, NaN = unknown; it
   // is added unrotated (smplx turns the hand about J0): wrist = transl + J0.
@@ -131,37 +131,32 @@ struct ReadReport {
 };
 
 // ---- Readers (each fills `out`, replacing its contents) ---------------------
-bool ReadHot3d(const std::string& sequence_dir, const FormatOptions& options,
-               Dataset* out, std::string* error);
+bool ReadHot3d(const std::string& sequence_dir, const FormatOptions& options, Dataset* out,
+               std::string* error);
 // Files in any order: trajectory CSV, hands CSV, online_calibration.jsonl.
-bool ReadAriaMps(const std::vector<std::string>& files,
-                 const FormatOptions& options, Dataset* out,
+bool ReadAriaMps(const std::vector<std::string>& files, const FormatOptions& options, Dataset* out,
                  std::string* error);
 // `keypoints_csv` may be empty: then the frames carry only ground truth.
-bool ReadEpicFields(const std::vector<std::string>& json_files,
-                    const std::string& keypoints_csv,
-                    const FormatOptions& options, Dataset* out,
-                    ReadReport* report, std::string* error);
-// `extrinsics` are egocentric_frame_extrinsic.npy files (or their folders).
-bool ReadTaco(const std::vector<std::string>& extrinsics,
-              const std::string& keypoints_csv, const FormatOptions& options,
-              Dataset* out, std::string* error);
-// Per-image JSON files, or folders of them (sorted by frame).
-bool ReadWilorHamer(const std::vector<std::string>& inputs,
-                    const FormatOptions& options, Dataset* out,
+bool ReadEpicFields(const std::vector<std::string>& json_files, const std::string& keypoints_csv,
+                    const FormatOptions& options, Dataset* out, ReadReport* report,
                     std::string* error);
+// `extrinsics` are egocentric_frame_extrinsic.npy files (or their folders).
+bool ReadTaco(const std::vector<std::string>& extrinsics, const std::string& keypoints_csv,
+              const FormatOptions& options, Dataset* out, std::string* error);
+// Per-image JSON files, or folders of them (sorted by frame).
+bool ReadWilorHamer(const std::vector<std::string>& inputs, const FormatOptions& options,
+                    Dataset* out, std::string* error);
 // The cam_space folder, or its <first>_<last>.json files under 0/ and 1/.
-bool ReadHawor(const std::vector<std::string>& inputs,
-               const FormatOptions& options, Dataset* out, std::string* error);
+bool ReadHawor(const std::vector<std::string>& inputs, const FormatOptions& options, Dataset* out,
+               std::string* error);
 // Readers of the outputs, for round trips and for importing trajectories.
-bool ReadTum(const std::string& path, const FormatOptions& options,
-             Dataset* out, std::string* error);
-bool ReadColmapImages(const std::string& path, const FormatOptions& options,
-                      Dataset* out, std::string* error);
+bool ReadTum(const std::string& path, const FormatOptions& options, Dataset* out,
+             std::string* error);
+bool ReadColmapImages(const std::string& path, const FormatOptions& options, Dataset* out,
+                      std::string* error);
 
 // ---- Writers (atomic; frames without world_R_cam are skipped) -------------
-bool WriteTum(const std::string& path, const Sequence& sequence,
-              std::string* error);
+bool WriteTum(const std::string& path, const Sequence& sequence, std::string* error);
 
 // Rotations written as they come, for streams (`run`): memory does not grow
 // with the rows. "csv": video,frame,time,qw,qx,qy,qz (world_R_cam, scalar
@@ -170,8 +165,7 @@ bool WriteTum(const std::string& path, const Sequence& sequence,
 class RotationWriter {
  public:
   // Null (with the reason) for a format other than csv or tum.
-  static std::unique_ptr<RotationWriter> Create(const std::string& path,
-                                                const std::string& format,
+  static std::unique_ptr<RotationWriter> Create(const std::string& path, const std::string& format,
                                                 const std::string& video, std::string* error);
   ~RotationWriter();
   void Write(int64_t frame, double time, const std::optional<Mat3>& world_R_cam);
@@ -182,15 +176,13 @@ class RotationWriter {
   struct State;
   std::unique_ptr<State> state_;
 };
-bool WriteColmapImages(const std::string& path, const Dataset& data,
-                       std::string* error);
-bool WriteEpicFieldsJson(const std::string& path, const Sequence& sequence,
-                         std::string* error);
+bool WriteColmapImages(const std::string& path, const Dataset& data, std::string* error);
+bool WriteEpicFieldsJson(const std::string& path, const Sequence& sequence, std::string* error);
 
 // ---- Registry: `wristcompass convert --from NAME` / `--to NAME` -------------
 struct FormatInfo {
-  std::string name;     // e.g. "hot3d"
-  std::string inputs;   // what the reader takes, for --help
+  std::string name;    // e.g. "hot3d"
+  std::string inputs;  // what the reader takes, for --help
   std::string summary;
   bool readable = false, writable = false;
 };
@@ -198,12 +190,10 @@ const std::vector<FormatInfo>& Formats();
 // `inputs` as the per-format reader above; for epic-fields and taco a
 // WristCompass CSV among the inputs is the keypoints file.
 bool ReadFormat(const std::string& name, const std::vector<std::string>& inputs,
-                const FormatOptions& options, Dataset* out, ReadReport* report,
-                std::string* error);
+                const FormatOptions& options, Dataset* out, ReadReport* report, std::string* error);
 // Single-video formats (tum, epic-fields) need one video in `data` or
 // FormatOptions::video naming one.
-bool WriteFormat(const std::string& name, const std::string& path,
-                 const Dataset& data, const FormatOptions& options,
-                 std::string* error);
+bool WriteFormat(const std::string& name, const std::string& path, const Dataset& data,
+                 const FormatOptions& options, std::string* error);
 
 }  // namespace wc

@@ -109,19 +109,17 @@ Mat3 FromYawPitchRoll(const YawPitchRoll& ypr);
 struct KalmanParams {
   // Process noise: continuous white acceleration of spectral density
   // accel_sigma^2 (so over dt the velocity variance grows by accel_sigma^2 dt).
-  double accel_sigma = 2.0;    // m/s^2 per sqrt(Hz)
-  double measure_sigma = 0.01; // measurement noise, m
+  double accel_sigma = 2.0;     // m/s^2 per sqrt(Hz)
+  double measure_sigma = 0.01;  // measurement noise, m
 };
 std::vector<Vec3> SmoothTrackRts(const std::vector<double>& times,
-                                 const std::vector<Vec3>& positions,
-                                 const std::vector<bool>& has,
+                                 const std::vector<Vec3>& positions, const std::vector<bool>& has,
                                  const KalmanParams& params);
 // The causal half of the above: the forward Kalman filter estimate at each
 // sample using only samples up to it (for live use). Same inputs and rules;
 // NaN before the first detection, where a causal filter knows nothing.
 std::vector<Vec3> FilterTrackKalman(const std::vector<double>& times,
                                     const std::vector<Vec3>& positions,
-                                    const std::vector<bool>& has,
-                                    const KalmanParams& params);
+                                    const std::vector<bool>& has, const KalmanParams& params);
 
 }  // namespace wc

@@ -22,7 +22,7 @@ struct HandTrackerOptions {
   // Folder with {palm_detection,hand_landmark}_{full,lite}.tflite; empty means
   // the cache filled by scripts/fetch_models.
   std::string model_dir;
-  bool lite = false;     // the lite models (faster, less accurate)
+  bool lite = false;  // the lite models (faster, less accurate)
   // XNNPACK threads of palm detection and of a lone hand's landmarks; with 2
   // or more and `parallel_hands`, two tracked hands run at once, one thread
   // each (else each hand's inference is split over the threads).
@@ -62,13 +62,13 @@ bool SetHandModel(const std::string& name, HandTrackerOptions* options, std::str
 
 // One hand found in a frame: what the overlay draws and tests inspect.
 struct HandObservation {
-  bool right = false;          // the wearer's right hand (after resolution)
-  double right_score = 0.5;    // P(right hand), averaged along the track
-  double presence = 0;         // landmark model's hand presence
-  std::array<Eigen::Vector2d, kJointsPerHand> image;   // pixels
-  std::array<Vec3, kJointsPerHand> world;              // model's metric hand, metres
-  std::array<Vec3, kJointsPerHand> camera;             // lifted, camera frame, metres
-  double reprojection_rms = 0;  // pixels, of `camera` against `image`
+  bool right = false;                                 // the wearer's right hand (after resolution)
+  double right_score = 0.5;                           // P(right hand), averaged along the track
+  double presence = 0;                                // landmark model's hand presence
+  std::array<Eigen::Vector2d, kJointsPerHand> image;  // pixels
+  std::array<Vec3, kJointsPerHand> world;             // model's metric hand, metres
+  std::array<Vec3, kJointsPerHand> camera;            // lifted, camera frame, metres
+  double reprojection_rms = 0;                        // pixels, of `camera` against `image`
 };
 
 // Milliseconds spent per stage in the last Process() call.
@@ -79,8 +79,7 @@ struct StageTimes {
 class HandTracker {
  public:
   // Loads both models; fails with a message naming a missing or bad file.
-  static std::unique_ptr<HandTracker> Create(const HandTrackerOptions& options,
-                                             std::string* error);
+  static std::unique_ptr<HandTracker> Create(const HandTrackerOptions& options, std::string* error);
   virtual ~HandTracker() = default;
 
   // Processes the next frame and fills frame->right / frame->left (index and

@@ -24,27 +24,27 @@ struct LabelOptions {
   // serves both. Without intrinsics COLMAP calibrates the camera itself
   // (SIMPLE_RADIAL, refined); with them they are held fixed.
   ExtractOptions video;
-  int step = 5;                // SfM on every step-th decoded frame
+  int step = 5;                       // SfM on every step-th decoded frame
   int mask_top = 0, mask_bottom = 0;  // pixel rows masked (burned-in overlays)
-  std::string mask_image;      // optional: zero pixels are never features
-  bool mask_hands = true;      // the tracked hands and forearms, dilated
+  std::string mask_image;             // optional: zero pixels are never features
+  bool mask_hands = true;             // the tracked hands and forearms, dilated
   // Frames between two registered keyframes at most this many frames apart
   // are interpolated (slerp); others stay unlabelled. 0: 2 * step.
   int max_gap = 0;
-  double min_registered = 0.6;  // fraction of keyframes; fewer is an error
-  int max_image_size = 1280;    // SIFT on frames scaled down to this
-  int threads = 1;              // COLMAP's threads
+  double min_registered = 0.6;    // fraction of keyframes; fewer is an error
+  int max_image_size = 1280;      // SIFT on frames scaled down to this
+  int threads = 1;                // COLMAP's threads
   std::string colmap = "colmap";  // the executable
-  std::string workdir;          // kept there when given; else a temporary one
+  std::string workdir;            // kept there when given; else a temporary one
   bool IsValid(std::string* error) const;
 };
 
 // What a user needs to trust a label.
 struct LabelStats {
   int64_t frames = 0, keyframes = 0, registered = 0, labelled = 0;
-  int models = 0;                  // COLMAP models found (the largest is used)
-  int64_t points = 0;              // 3D points of the model used
-  double mean_reprojection_px = 0; // over all its observations
+  int models = 0;                   // COLMAP models found (the largest is used)
+  int64_t points = 0;               // 3D points of the model used
+  double mean_reprojection_px = 0;  // over all its observations
   double seconds = 0, colmap_seconds = 0;
   double registered_fraction() const {
     return keyframes ? static_cast<double>(registered) / keyframes : 0;

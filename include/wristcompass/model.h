@@ -49,12 +49,12 @@ struct OutputOptions {
 
 struct ModelConfig {
   Arch arch = Arch::kGru;
-  FeatureOptions features;     // 4D by default; smoothing off
-  int window = 12;             // W (gru only; mlp/nn/constant use 1)
+  FeatureOptions features;  // 4D by default; smoothing off
+  int window = 12;          // W (gru only; mlp/nn/constant use 1)
   int hidden = 128;
   int layers = 2;
   TargetMode target = TargetMode::kRelative;
-  OutputOptions output;        // saved with the model; Predict may override
+  OutputOptions output;  // saved with the model; Predict may override
   // Frames per second of the training videos (Train measures it); 0: unknown.
   // Predict resamples a video of another rate (more than 5% off) to it.
   double fps = 0;
@@ -66,12 +66,12 @@ struct TrainParams {
   double learning_rate = 5e-4;  // Adam
   int batch_size = 64;
   int max_epochs = 40;
-  int patience = 6;             // early stopping: epochs without val gain
-  double val_fraction = 0.2;    // frame-level, stratified by subject
+  int patience = 6;           // early stopping: epochs without val gain
+  double val_fraction = 0.2;  // frame-level, stratified by subject
   uint64_t seed = 0;
-  int ensemble = 1;             // K members trained with seeds seed..seed+K-1
-  int threads = 0;              // GRU gradient threads; 0 = all cores
-  bool progress = true;         // one line per epoch on stderr
+  int ensemble = 1;      // K members trained with seeds seed..seed+K-1
+  int threads = 0;       // GRU gradient threads; 0 = all cores
+  bool progress = true;  // one line per epoch on stderr
   // Fine-tuning: start every member from this model's first member and
   // normalise with its feature statistics. Its arch, features, window, size
   // and target must be the configuration's. Null: fresh weights.
@@ -86,10 +86,10 @@ struct TrainSummary {
   size_t train_windows = 0, val_windows = 0;
   size_t parameters = 0;
   int epochs_run = 0, best_epoch = 0;
-  double best_val_deg = 0;      // median geodesic error on validation windows
+  double best_val_deg = 0;  // median geodesic error on validation windows
   double seconds = 0, seconds_per_epoch = 0;
   std::vector<double> train_loss_deg, val_deg;  // per epoch (member 0)
-  std::string label;            // e.g. "gru 4d W=12" (set by TrainSummaryJson's reader)
+  std::string label;  // e.g. "gru 4d W=12" (set by TrainSummaryJson's reader)
 };
 
 // `train --json`: the summary with the configuration and one entry per epoch
@@ -191,15 +191,14 @@ std::string DefaultModelPath();
 // fps is the data's (MeasureFps); videos whose rate differs from it by more
 // than 5% are first resampled to it (a note on stderr when progress is on).
 // TrainOnSplit, whose frames are given, refuses such a mix instead.
-bool Train(const Dataset& data, const ModelConfig& config,
-           const TrainParams& params, Model* model, TrainSummary* summary,
-           std::string* error);
+bool Train(const Dataset& data, const ModelConfig& config, const TrainParams& params, Model* model,
+           TrainSummary* summary, std::string* error);
 // As Train(), with the training and validation frames given explicitly
 // (the paper's protocol evaluates on the same frame-level split).
 bool TrainOnSplit(const Dataset& data, const std::vector<FrameRef>& train,
                   const std::vector<FrameRef>& val, const ModelConfig& config,
-                  const TrainParams& params, Model* model,
-                  TrainSummary* summary, std::string* error);
+                  const TrainParams& params, Model* model, TrainSummary* summary,
+                  std::string* error);
 
 // The streaming form of Predict(seq, nullptr, {causal}): frames go in one at
 // a time (e.g. from a HandTracker on a live camera) and each gets its
@@ -212,8 +211,7 @@ class OnlinePredictor {
   // The stream's rate is measured from its frames' times (the median of its
   // first intervals); when the model's fps is known and the stream's differs
   // by more than 5%, Push refuses: it returns nullopt and error() says why.
-  static std::unique_ptr<OnlinePredictor> Create(const Model& model,
-                                                 const PredictOptions& options,
+  static std::unique_ptr<OnlinePredictor> Create(const Model& model, const PredictOptions& options,
                                                  std::string* error);
   ~OnlinePredictor();
   // world_R_cam of this frame (in the model's frame, as Predict), or nullopt

@@ -60,7 +60,7 @@ struct VisualOptions {
   // Corners further from the principal point than this fraction of the frame's
   // width are dropped (a fitted lens's limit; see UseLensLimit). 0: none.
   double valid_radius_fraction = 0;
-  uint64_t seed = 1;       // RANSAC's random stream (results repeat exactly)
+  uint64_t seed = 1;  // RANSAC's random stream (results repeat exactly)
   // A stress test of vision: on frames hide_from..hide_to (inclusive) the
   // view outside the tracked hands' landmark hulls is blanked (as when the
   // hands and what they hold fill it) or blurred (Gaussian, sigma 1/50 of the
@@ -85,13 +85,13 @@ void UseLensLimit(const ExtractOptions& video, VisualOptions* options);
 struct VisualStep {
   int64_t index = 0;
   double time = 0;
-  bool valid = false;     // false: vision is blind on this frame (prev_R_cam = I)
+  bool valid = false;  // false: vision is blind on this frame (prev_R_cam = I)
   Mat3 prev_R_cam = Mat3::Identity();
-  bool keyframe = false;  // a keyframe starts at this frame
-  int tracked = 0;        // corners tracked from the keyframe
-  int inliers = 0;        // of them, consistent with the rotation
+  bool keyframe = false;    // a keyframe starts at this frame
+  int tracked = 0;          // corners tracked from the keyframe
+  int inliers = 0;          // of them, consistent with the rotation
   double residual_deg = 0;  // RMS angle of the inliers to the model
-  double spread = 0;      // inliers' spread over the view, in [0, 1]
+  double spread = 0;        // inliers' spread over the view, in [0, 1]
   // In [0, 1]: 1 for a well-spread, well-populated fit; 0 when blind.
   double confidence = 0;
 };
@@ -103,8 +103,7 @@ struct VisualTrack {
 
 class VisualRotation {
  public:
-  static std::unique_ptr<VisualRotation> Create(const VisualOptions& options,
-                                                std::string* error);
+  static std::unique_ptr<VisualRotation> Create(const VisualOptions& options, std::string* error);
   virtual ~VisualRotation() = default;
   // The next frame of one video, with its lens and the hands found in it (to
   // mask; may be empty). The first frame, and every frame after a blind one,
@@ -170,8 +169,9 @@ struct FusionStats {
 // frames it predicts, matched by frame index; may have none) with the visual
 // track of the same video. Output: every frame of the track, world_R_cam in
 // the hand model's world offline, in the first camera's frame when causal or
-// when there is no hand measurement (one rotation apart; eval aligns it). `hand_spread_deg`, when not empty, is aligned with
-// hands.frames. False when the track is empty or has non-increasing indices.
+// when there is no hand measurement (one rotation apart; eval aligns it). `hand_spread_deg`, when
+// not empty, is aligned with hands.frames. False when the track is empty or has non-increasing
+// indices.
 bool FuseRotations(const Sequence& hands, const std::vector<double>& hand_spread_deg,
                    const VisualTrack& visual, const FusionOptions& options, Sequence* out,
                    FusionStats* stats, std::string* error);
@@ -183,8 +183,7 @@ bool FuseRotations(const Sequence& hands, const std::vector<double>& hand_spread
 class CausalFusion {
  public:
   // Null (with the reason) when the options are not valid; causal is implied.
-  static std::unique_ptr<CausalFusion> Create(const FusionOptions& options,
-                                              std::string* error);
+  static std::unique_ptr<CausalFusion> Create(const FusionOptions& options, std::string* error);
   ~CausalFusion();
   // `hand_spread_deg`: the ensemble's spread of `hand`, NaN when none. False
   // when the frame index does not follow the previous one.
@@ -203,7 +202,7 @@ class CausalFusion {
 // hands' frames in dataset order (PredictDataset's). False naming a video of
 // `hands` that has no visual track, or a bad track. `total` sums the videos'.
 bool FuseDataset(const Dataset& hands, const std::vector<double>* spread_deg,
-                 const std::vector<VisualTrack>& visual, const FusionOptions& options,
-                 Dataset* out, FusionStats* total, std::string* error);
+                 const std::vector<VisualTrack>& visual, const FusionOptions& options, Dataset* out,
+                 FusionStats* total, std::string* error);
 
 }  // namespace wc

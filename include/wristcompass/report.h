@@ -30,10 +30,10 @@ namespace wc {
 // Both are differences across +-half_window_s, positions first moving-
 // medianed over the same half-width (keypoint outliers).
 struct MotionSeries {
-  std::vector<int> frames;                 // indices into Sequence::frames (with gt)
-  std::vector<double> time;                // s
-  std::vector<double> head_speed_deg_s;    // NaN where undefined
-  std::vector<double> wrist_speed_m_s;     // NaN if no wrist seen
+  std::vector<int> frames;                   // indices into Sequence::frames (with gt)
+  std::vector<double> time;                  // s
+  std::vector<double> head_speed_deg_s;      // NaN where undefined
+  std::vector<double> wrist_speed_m_s;       // NaN if no wrist seen
   std::vector<double> interwrist_speed_m_s;  // NaN unless both wrists seen
 };
 MotionSeries ComputeMotionSeries(const Sequence& seq, double half_window_s = 0.15);
@@ -76,17 +76,16 @@ std::vector<Stretch> FindDecouplingStretches(const MotionSeries& motion,
 // ---- Ensemble spread against error -----------------------------------------
 struct SpreadErrorStats {
   int frames = 0;
-  double spearman = NAN;              // rank correlation, average ranks for ties
+  double spearman = NAN;  // rank correlation, average ranks for ties
   double spread_q1_deg = NAN, spread_q3_deg = NAN, median_spread_deg = NAN;
   int low_frames = 0, high_frames = 0;  // spread <= Q1, spread >= Q3
   double low_median_error_deg = NAN, high_median_error_deg = NAN;
-  double median_error_deg = NAN;       // all frames
+  double median_error_deg = NAN;  // all frames
 };
 // Pairs with a non-finite member are dropped; fails with fewer than 4 pairs
 // or different lengths.
-bool MeasureSpreadError(const std::vector<double>& spread_deg,
-                        const std::vector<double>& error_deg, SpreadErrorStats* stats,
-                        std::string* error);
+bool MeasureSpreadError(const std::vector<double>& spread_deg, const std::vector<double>& error_deg,
+                        SpreadErrorStats* stats, std::string* error);
 // Pairs with a non-finite member are dropped; NaN for fewer than 2 pairs,
 // different lengths or a constant input.
 double SpearmanRho(const std::vector<double>& a, const std::vector<double>& b);
@@ -97,13 +96,12 @@ double Quantile(std::vector<double> values, double q);
 // The `spread_deg` column of a prediction file (one of
 // Dataset::extra_columns), one value per frame in dataset order, NaN where
 // empty. False, with a message naming the frame, if absent or not a number.
-bool SpreadColumn(const Dataset& pred, std::vector<double>* spread_deg,
-                  std::string* error);
+bool SpreadColumn(const Dataset& pred, std::vector<double>* spread_deg, std::string* error);
 // For every frame the evaluation scored: that frame's spread (given in
 // dataset order of `pred`) and its aligned error, matched by (video, frame).
 void PairSpreadWithError(const EvalReport& report, const Dataset& pred,
-                         const std::vector<double>& spread_deg,
-                         std::vector<double>* spread_out, std::vector<double>* error_out);
+                         const std::vector<double>& spread_deg, std::vector<double>* spread_out,
+                         std::vector<double>* error_out);
 std::string SpreadErrorText(const SpreadErrorStats& stats);
 
 // The held-out measurement: the subjects are sorted by name and the LAST
@@ -118,8 +116,8 @@ struct HeldOutSpreadParams {
 };
 struct HeldOutSpreadResult {
   std::vector<std::string> train_subjects, test_subjects;
-  Dataset test, pred;               // held-out ground truth, its predictions
-  std::vector<double> spread_deg;   // per frame of `pred`, dataset order
+  Dataset test, pred;              // held-out ground truth, its predictions
+  std::vector<double> spread_deg;  // per frame of `pred`, dataset order
   EvalReport eval;
   TrainSummary train;
   SpreadErrorStats stats;
@@ -133,11 +131,11 @@ struct ReportInputs {
   // (PRED.csv, DATA.csv) pairs: predictions as written by `predict` (with
   // spread_deg for an ensemble) and the ground truth they were evaluated on.
   std::vector<std::pair<std::string, std::string>> pred_data;
-  std::string ablation_json;               // `wristcompass ablate --json`
+  std::string ablation_json;                // `wristcompass ablate --json`
   std::vector<std::string> seed_eval_json;  // same data, other seeds
-  std::string model;                       // model file, for the configuration
-  std::vector<std::string> train_json;     // `train --json` summaries: learning curves
-  std::string command_line;                // recorded verbatim
+  std::string model;                        // model file, for the configuration
+  std::vector<std::string> train_json;      // `train --json` summaries: learning curves
+  std::string command_line;                 // recorded verbatim
 };
 struct ReportOptions {
   std::string html_path;
@@ -160,7 +158,7 @@ struct ReportSummary {
 // Reads the inputs, checks that the predictions reproduce EVAL.json's errors
 // (so that the figures show the evaluated run), writes the HTML atomically and
 // the SVGs. Fails with one line naming the file and what was wrong.
-bool WriteReport(const ReportInputs& inputs, const ReportOptions& options,
-                 ReportSummary* summary, std::string* error);
+bool WriteReport(const ReportInputs& inputs, const ReportOptions& options, ReportSummary* summary,
+                 std::string* error);
 
 }  // namespace wc

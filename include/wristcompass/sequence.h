@@ -36,8 +36,8 @@ struct Hand {
 };
 
 struct Frame {
-  int64_t index = 0;   // frame index in the source video (strictly increasing)
-  double time = 0.0;   // seconds from the video's start
+  int64_t index = 0;  // frame index in the source video (strictly increasing)
+  double time = 0.0;  // seconds from the video's start
   Hand right, left;
   std::optional<Mat3> world_R_cam;  // ground truth or prediction
   // This frame's own activity label where it differs from its video's
@@ -90,10 +90,9 @@ struct CsvWriteOptions {
 };
 // Writes atomically (temporary file, then rename): a failure never leaves a
 // half-written `path`.
-bool WriteSequenceCsv(const std::string& path, const Dataset& data,
-                      const CsvWriteOptions& options, std::string* error);
-inline bool WriteSequenceCsv(const std::string& path, const Dataset& data,
-                             std::string* error) {
+bool WriteSequenceCsv(const std::string& path, const Dataset& data, const CsvWriteOptions& options,
+                      std::string* error);
+inline bool WriteSequenceCsv(const std::string& path, const Dataset& data, std::string* error) {
   return WriteSequenceCsv(path, data, CsvWriteOptions(), error);
 }
 
@@ -138,8 +137,7 @@ std::vector<std::optional<Mat3>> MapToOriginalFrames(
 // The same for a per-frame scalar (linear; NaN where either is NaN).
 std::vector<double> MapToOriginalFrames(const Sequence& original,
                                         const std::vector<double>& resampled_times,
-                                        const std::vector<double>& resampled,
-                                        bool causal = false);
+                                        const std::vector<double>& resampled, bool causal = false);
 
 // ---- Splits ---------------------------------------------------------------
 // A reference to one frame: sequence index and frame index within it.
@@ -152,15 +150,13 @@ struct FrameRef {
 // the frames goes to validation (so windows of one video fall on both sides).
 // Frames are the given candidates (e.g. frames with both wrists). Deterministic
 // for a seed.
-void FrameLevelSplit(const std::vector<FrameRef>& candidates,
-                     const Dataset& data, double fraction, uint64_t seed,
-                     std::vector<FrameRef>* train, std::vector<FrameRef>* val);
+void FrameLevelSplit(const std::vector<FrameRef>& candidates, const Dataset& data, double fraction,
+                     uint64_t seed, std::vector<FrameRef>* train, std::vector<FrameRef>* val);
 
 // Subject-level k-fold: subjects are shuffled with the seed and dealt into k
 // folds; returns, per fold, the sequence indices whose subject is held out.
 // Sequences with an empty subject are treated as their own subject (video id).
-std::vector<std::vector<int>> SubjectFolds(const Dataset& data, int k,
-                                           uint64_t seed);
+std::vector<std::vector<int>> SubjectFolds(const Dataset& data, int k, uint64_t seed);
 
 // Sets each video's subject to the block of contiguous video ids it falls in:
 // the ids sorted (as strings) and dealt into `blocks` runs of near-equal size,

@@ -28,11 +28,11 @@ enum class CameraMount { kHelmet, kChest };
 // here; wide enough to hold both presets and more. A subject's anthropometry,
 // head gain and lag, neck limits and hand size are drawn as in every preset.
 struct SimRanges {
-  double chest_prob = 0.4;                         // else a helmet (head) camera
+  double chest_prob = 0.4;  // else a helmet (head) camera
   double head_motion_scale[2] = {0.5, 1.6};
   double glance_scale[2] = {0.3, 2.5};
-  double kitchen_prob = 0.5;                       // else a table
-  double body_turns_per_minute[2] = {0.0, 3.0};    // kitchens only
+  double kitchen_prob = 0.5;                     // else a table
+  double body_turns_per_minute[2] = {0.0, 3.0};  // kitchens only
   double body_turn_deg[2] = {15.0, 60.0};
   double detect_prob[2] = {0.80, 0.999};
   double dropout_burst_frames[2] = {2.0, 30.0};
@@ -40,8 +40,8 @@ struct SimRanges {
   double depth_sigma_rel[2] = {0.02, 0.10};
   double outlier_rate[2] = {0.0, 0.02};
   double swap_rate[2] = {0.0, 0.005};
-  std::vector<double> fps = {24, 30, 60};          // one of, equally likely
-  double horizontal_fov_deg[2] = {60.0, 120.0};    // sets focal_px at 1280x720
+  std::vector<double> fps = {24, 30, 60};        // one of, equally likely
+  double horizontal_fov_deg[2] = {60.0, 120.0};  // sets focal_px at 1280x720
 };
 
 struct SimParams {
@@ -64,7 +64,7 @@ struct SimParams {
   double depth_sigma_rel = 0.04;
   double outlier_rate = 0.005;
   double swap_rate = 0.001;
-  double focal_px = 600.0;               // intrinsics used for the noise model
+  double focal_px = 600.0;  // intrinsics used for the noise model
   double image_width = 1280, image_height = 720;
   // Head motion scale (1 = the preset's calibrated amount): multiplies the
   // head's share of every gaze shift (capped below 1, the eyes take the rest)
@@ -115,7 +115,6 @@ std::string SimActivityKind(const std::string& activity);
 
 // Fails (one-line message) on invalid parameters: unknown activity, no
 // subjects, non-positive fps, bad duration range, probabilities outside [0,1].
-bool Simulate(const SimParams& params, uint64_t seed, Dataset* out,
-              std::string* error);
+bool Simulate(const SimParams& params, uint64_t seed, Dataset* out, std::string* error);
 
 }  // namespace wc

@@ -23,9 +23,9 @@ namespace wc {
 class FrameReader {
  public:
   struct Info {
-    int width = 0, height = 0;   // of the first frame
-    double fps = 0;              // video rate, or the rate given for images
-    int64_t frame_count = -1;    // -1 when unknown
+    int width = 0, height = 0;  // of the first frame
+    double fps = 0;             // video rate, or the rate given for images
+    int64_t frame_count = -1;   // -1 when unknown
     bool is_video = false;
   };
   // `image_fps` sets the times of an image folder's frames.
@@ -36,9 +36,9 @@ class FrameReader {
   // The next good frame, its index in the source and its time (s); false at
   // the end. `image` stays valid until the next call.
   virtual bool Next(ImageView* image, int64_t* index, double* time) = 0;
-  virtual int64_t skipped() const = 0;           // undecodable frames so far
+  virtual int64_t skipped() const = 0;  // undecodable frames so far
   virtual std::string last_skip_reason() const = 0;
-  virtual double decode_ms() const = 0;          // total decoding time so far
+  virtual double decode_ms() const = 0;  // total decoding time so far
 };
 
 // The number of frames of a video (from the container's header: nothing is

@@ -18,8 +18,8 @@ bool FirstNotDone(const BatchPlan& plan, const std::vector<BatchRecord>& status,
   const BatchVideo& v = plan.videos[first];
   const BatchRecord& r = status[first];
   *error = std::to_string(not_done) + " of " + std::to_string(status.size()) +
-           " videos are not done; the first: " + std::to_string(v.index) + " " + v.id +
-           " (shard " + std::to_string(v.shard) + "): " + BatchStateName(r.state) +
+           " videos are not done; the first: " + std::to_string(v.index) + " " + v.id + " (shard " +
+           std::to_string(v.shard) + "): " + BatchStateName(r.state) +
            (r.error.empty() ? "" : ": " + r.error) + " (see batch status)";
   return true;
 }
@@ -42,8 +42,7 @@ bool AppendBody(const std::string& path, std::string* header, std::ostream& out,
     return false;
   }
   std::vector<char> buf(1 << 20);
-  while (in.read(buf.data(), buf.size()) || in.gcount() > 0)
-    out.write(buf.data(), in.gcount());
+  while (in.read(buf.data(), buf.size()) || in.gcount() > 0) out.write(buf.data(), in.gcount());
   return true;
 }
 

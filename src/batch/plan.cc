@@ -52,9 +52,8 @@ void AssignShards(int shards, std::vector<BatchVideo>* videos) {
   auto weight = [&](const BatchVideo& v) { return v.frames >= 0 ? double(v.frames) : fallback; };
   std::vector<size_t> order(videos->size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    return weight((*videos)[a]) > weight((*videos)[b]);
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return weight((*videos)[a]) > weight((*videos)[b]); });
   std::vector<double> load(shards, 0.0);
   for (size_t i : order) {
     const int s = static_cast<int>(std::min_element(load.begin(), load.end()) - load.begin());
@@ -108,21 +107,25 @@ bool BatchPlanOptions::IsValid(std::string* error) const {
   if (shards < 1) return Fail(error, "--shards must be at least 1");
   if (threads_per_task < 1) return Fail(error, "--per-task-threads must be at least 1");
   if (executable.empty() || executable[0] != '/')
-    return Fail(error, "the wristcompass executable must be an absolute path: '" + executable + "'");
+    return Fail(error,
+                "the wristcompass executable must be an absolute path: '" + executable + "'");
   for (const std::string& extra : sbatch_options)
     if (extra.rfind("--", 0) != 0 || extra.find('\n') != std::string::npos)
-      return Fail(error, "--sbatch '" + extra + "': expected one sbatch option such as "
-                         "--partition=cpu");
+      return Fail(error, "--sbatch '" + extra +
+                             "': expected one sbatch option such as "
+                             "--partition=cpu");
   for (const std::string& a : args)
     if (a == "--cameras" || a.rfind("--cameras=", 0) == 0)
-      return Fail(error, "after --: --cameras is batch plan's own (batch plan --cameras FILE "
-                         "records each video's row in the plan)");
+      return Fail(error,
+                  "after --: --cameras is batch plan's own (batch plan --cameras FILE "
+                  "records each video's row in the plan)");
   if (!cameras.empty())
     for (const char* one : {"--camera", "--intrinsics", "--fov"})
       for (const std::string& a : args)
         if (a == one || a.rfind(std::string(one) + "=", 0) == 0)
-          return Fail(error, std::string(one) + " cannot apply with --cameras (each video's "
-                                                "camera is its row of the table)");
+          return Fail(error, std::string(one) +
+                                 " cannot apply with --cameras (each video's "
+                                 "camera is its row of the table)");
   return true;
 }
 
@@ -150,8 +153,9 @@ bool PlanBatch(const std::vector<std::string>& inputs, const BatchPlanOptions& o
   plan->dir = fs::absolute(dir, ec).lexically_normal().string();
   while (plan->dir.size() > 1 && plan->dir.back() == '/') plan->dir.pop_back();
   if (plan->dir.find_first_of(" \t\n%'\"") != std::string::npos)
-    return Fail(error, dir + ": the plan folder's path must not hold spaces, quotes or '%' "
-                             "(sbatch's --output takes it as it is)");
+    return Fail(error, dir +
+                           ": the plan folder's path must not hold spaces, quotes or '%' "
+                           "(sbatch's --output takes it as it is)");
   if (fs::exists(PlanFile(plan->dir), ec))
     return Fail(error, dir + ": already holds a plan (plan.json); choose another folder");
   CameraTable table;
@@ -180,8 +184,13 @@ bool PlanBatch(const std::vector<std::string>& inputs, const BatchPlanOptions& o
     v.size = InputSize(v.path);
     v.frames = ProbeFrameCount(v.path);
     v.output = OutputFile(plan->dir, v.index);
-    v.argv = {options.executable, options.command, v.path, "-o", v.output,
-              "--threads", std::to_string(options.threads_per_task)};
+    v.argv = {options.executable,
+              options.command,
+              v.path,
+              "-o",
+              v.output,
+              "--threads",
+              std::to_string(options.threads_per_task)};
     v.argv.insert(v.argv.end(), options.args.begin(), options.args.end());
     if (!options.cameras.empty()) {
       const CameraTableRow& row = *table.Find(input);
@@ -190,10 +199,9 @@ bool PlanBatch(const std::vector<std::string>& inputs, const BatchPlanOptions& o
           !table.CheckFrameSize(row, width, height, error))
         return false;
       const Intrinsics& k = row.intrinsics;
-      v.argv.insert(v.argv.end(), {"--intrinsics", ShortestNumber(k.fx) + "," +
-                                                       ShortestNumber(k.fy) + "," +
-                                                       ShortestNumber(k.cx) + "," +
-                                                       ShortestNumber(k.cy)});
+      v.argv.insert(v.argv.end(),
+                    {"--intrinsics", ShortestNumber(k.fx) + "," + ShortestNumber(k.fy) + "," +
+                                         ShortestNumber(k.cx) + "," + ShortestNumber(k.cy)});
       v.camera = plan->options.cameras + ":" + std::to_string(row.line);
     }
     plan->videos.push_back(std::move(v));
@@ -212,16 +220,20 @@ bool WriteBatchPlan(const BatchPlan& plan, std::string* error) {
     if (ec) return Fail(error, plan.dir + "/" + sub + ": cannot create (" + ec.message() + ")");
   }
   const BatchPlanOptions& o = plan.options;
-  json settings = {{"wristcompass", Version()}, {"command", o.command}, {"args", o.args},
-                   {"shards", o.shards}, {"threads_per_task", o.threads_per_task},
-                   {"executable", o.executable}, {"sbatch_options", o.sbatch_options},
-                   {"mem_mb", plan.mem_mb}, {"videos", plan.videos.size()}};
+  json settings = {{"wristcompass", Version()},
+                   {"command", o.command},
+                   {"args", o.args},
+                   {"shards", o.shards},
+                   {"threads_per_task", o.threads_per_task},
+                   {"executable", o.executable},
+                   {"sbatch_options", o.sbatch_options},
+                   {"mem_mb", plan.mem_mb},
+                   {"videos", plan.videos.size()}};
   if (!o.cameras.empty()) settings["cameras"] = o.cameras;
   std::string manifest;
   for (const BatchVideo& v : plan.videos) {
-    json line = {{"index", v.index}, {"shard", v.shard}, {"id", v.id}, {"path", v.path},
-                 {"size", v.size}, {"frames", v.frames}, {"output", v.output},
-                 {"argv", v.argv}};
+    json line = {{"index", v.index}, {"shard", v.shard},   {"id", v.id},         {"path", v.path},
+                 {"size", v.size},   {"frames", v.frames}, {"output", v.output}, {"argv", v.argv}};
     if (!v.camera.empty()) line["camera"] = v.camera;
     manifest += line.dump() + "\n";
   }
@@ -278,8 +290,9 @@ bool ReadBatchPlan(const std::string& dir, BatchPlan* plan, std::string* error) 
     } catch (const std::exception& e) {
       return Fail(error, where + e.what());
     }
-    if (v.index != n - 1) return Fail(error, where + "index " + std::to_string(v.index) +
-                                                 ", expected " + std::to_string(n - 1));
+    if (v.index != n - 1)
+      return Fail(error, where + "index " + std::to_string(v.index) + ", expected " +
+                             std::to_string(n - 1));
     if (v.shard < 0 || v.shard >= plan->options.shards)
       return Fail(error, where + "shard " + std::to_string(v.shard) + " outside 0.." +
                              std::to_string(plan->options.shards - 1));

@@ -149,11 +149,19 @@ BatchRecord ReadRecord(const std::string& path) {
 
 bool WriteRecord(const std::string& path, const BatchVideo& video, const BatchRecord& r,
                  std::string* error) {
-  json j = {{"index", video.index}, {"id", video.id}, {"state", BatchStateName(r.state)},
-            {"key", r.key}, {"job", r.job}, {"host", r.host}, {"finished", r.finished},
-            {"video_sha256", r.video_sha256}, {"video_size", r.video_size},
-            {"video_mtime_ns", r.video_mtime_ns}, {"seconds", r.seconds},
-            {"peak_rss_kb", r.peak_rss_kb}, {"exit_code", r.exit_code}};
+  json j = {{"index", video.index},
+            {"id", video.id},
+            {"state", BatchStateName(r.state)},
+            {"key", r.key},
+            {"job", r.job},
+            {"host", r.host},
+            {"finished", r.finished},
+            {"video_sha256", r.video_sha256},
+            {"video_size", r.video_size},
+            {"video_mtime_ns", r.video_mtime_ns},
+            {"seconds", r.seconds},
+            {"peak_rss_kb", r.peak_rss_kb},
+            {"exit_code", r.exit_code}};
   if (r.state == BatchState::kDone) {
     j["output_size"] = r.output_size;
     j["output_sha256"] = r.output_sha256;

@@ -61,8 +61,8 @@ std::string ErrorFromLog(const std::string& log) {
 bool OutputMatches(const BatchVideo& v, const BatchRecord& r) {
   std::string hex, err;
   uint64_t size = 0;
-  return Sha256File(v.output, &hex, &size, &err) &&
-         static_cast<int64_t>(size) == r.output_size && hex == r.output_sha256;
+  return Sha256File(v.output, &hex, &size, &err) && static_cast<int64_t>(size) == r.output_size &&
+         hex == r.output_sha256;
 }
 
 // Runs one video and says how it went (never throws, never stops the task).

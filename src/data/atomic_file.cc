@@ -107,22 +107,20 @@ bool AtomicFile::Commit(std::string* error) {
   out_.rdbuf(nullptr);
   buffer_.reset();
   if (!good) {
-    *error = path_ + ": write failed (" +
-             (write_errno ? std::strerror(write_errno) : "I/O error") + ")";
+    *error =
+        path_ + ": write failed (" + (write_errno ? std::strerror(write_errno) : "I/O error") + ")";
     std::remove(tmp_.c_str());
     return false;
   }
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
-    *error = path_ + ": cannot rename temporary file into place (" +
-             std::strerror(errno) + ")";
+    *error = path_ + ": cannot rename temporary file into place (" + std::strerror(errno) + ")";
     std::remove(tmp_.c_str());
     return false;
   }
   return true;
 }
 
-bool WriteFileAtomic(const std::string& path, const std::string& content,
-                     std::string* error) {
+bool WriteFileAtomic(const std::string& path, const std::string& content, std::string* error) {
   AtomicFile f(path);
   f.stream() << content;
   return f.Commit(error);

@@ -38,7 +38,6 @@ class AtomicFile {
   int open_errno_ = 0;  // why the temporary file could not be created
 };
 
-bool WriteFileAtomic(const std::string& path, const std::string& content,
-                     std::string* error);
+bool WriteFileAtomic(const std::string& path, const std::string& content, std::string* error);
 
 }  // namespace wc

@@ -85,10 +85,14 @@ Num ParseNumber(std::string_view s, double* v) {
 
 const char* NumProblem(Num n) {
   switch (n) {
-    case Num::kBad: return "not a number";
-    case Num::kInfinite: return "not finite";
-    case Num::kOutOfRange: return "out of range";
-    default: return "missing";
+    case Num::kBad:
+      return "not a number";
+    case Num::kInfinite:
+      return "not finite";
+    case Num::kOutOfRange:
+      return "out of range";
+    default:
+      return "missing";
   }
 }
 
@@ -230,9 +234,9 @@ struct Layout {
   size_t num_fields = 0;
 };
 
-bool ParseHeader(const std::string& path, const std::vector<std::string_view>& header,
-                 Layout* L, std::vector<std::string>* extra_names,
-                 std::vector<std::string>* names, std::string* error) {
+bool ParseHeader(const std::string& path, const std::vector<std::string_view>& header, Layout* L,
+                 std::vector<std::string>* extra_names, std::vector<std::string>* names,
+                 std::string* error) {
   std::memset(L->joint, -1, sizeof L->joint);
   L->num_fields = header.size();
   std::unordered_map<std::string, int> seen;
@@ -249,15 +253,24 @@ bool ParseHeader(const std::string& path, const std::vector<std::string_view>& h
       return false;
     }
     const int idx = static_cast<int>(i);
-    if (name == "video") L->video = idx;
-    else if (name == "frame") L->frame = idx;
-    else if (name == "time") L->time = idx;
-    else if (name == "subject") L->subject = idx;
-    else if (name == "activity") L->activity = idx;
-    else if (name == "qw") L->quat[0] = idx;
-    else if (name == "qx") L->quat[1] = idx;
-    else if (name == "qy") L->quat[2] = idx;
-    else if (name == "qz") L->quat[3] = idx;
+    if (name == "video")
+      L->video = idx;
+    else if (name == "frame")
+      L->frame = idx;
+    else if (name == "time")
+      L->time = idx;
+    else if (name == "subject")
+      L->subject = idx;
+    else if (name == "activity")
+      L->activity = idx;
+    else if (name == "qw")
+      L->quat[0] = idx;
+    else if (name == "qx")
+      L->quat[1] = idx;
+    else if (name == "qy")
+      L->quat[2] = idx;
+    else if (name == "qz")
+      L->quat[3] = idx;
     else {
       const auto it = JointColumns().find(name);
       if (it != JointColumns().end()) {
@@ -287,7 +300,9 @@ bool ParseHeader(const std::string& path, const std::vector<std::string_view>& h
       for (int a = 0; a < 3; ++a)
         if (L->joint[h][j][a] < 0)
           return missing(JointColumn(h, j, a),
-                         j > 0 || !L->wrists_only ? " (a file with finger joints needs all 126 joint columns)" : "");
+                         j > 0 || !L->wrists_only
+                             ? " (a file with finger joints needs all 126 joint columns)"
+                             : "");
   if (nq > 0 && nq < 4)
     for (int c = 0; c < 4; ++c)
       if (L->quat[c] < 0) return missing(kQuatNames[c], " (ground truth needs all of qw,qx,qy,qz)");
@@ -306,9 +321,17 @@ class RowReader {
   RowReader(const std::string& path, const Layout& layout, const std::vector<std::string>& names,
             std::unordered_map<std::string, size_t> rows_of_video, Dataset* data,
             std::string* error)
-      : path_(path), L_(layout), names_(names), rows_of_video_(std::move(rows_of_video)),
-        joints_(layout.no_hands ? 0 : layout.wrists_only ? 1 : kJointsPerHand),
-        per_hand_(joints_ * 3), stem_(FileStem(path)), data_(data), error_(error) {}
+      : path_(path),
+        L_(layout),
+        names_(names),
+        rows_of_video_(std::move(rows_of_video)),
+        joints_(layout.no_hands      ? 0
+                : layout.wrists_only ? 1
+                                     : kJointsPerHand),
+        per_hand_(joints_ * 3),
+        stem_(FileStem(path)),
+        data_(data),
+        error_(error) {}
 
   // One record read at `line` (a blank line is skipped).
   bool Read(const std::vector<std::string_view>& fields, long line) {
@@ -318,8 +341,8 @@ class RowReader {
     bool inserted;
     Frame frame;
     if (!CheckFieldCount() || !FindVideo(&inserted) || !ReadActivity(&frame) ||
-        !ReadFrameIndex(inserted, &frame) || !ReadTime(&frame) ||
-        !ReadHand(0, &frame.right) || !ReadHand(1, &frame.left) || !ReadGroundTruth(&frame))
+        !ReadFrameIndex(inserted, &frame) || !ReadTime(&frame) || !ReadHand(0, &frame.right) ||
+        !ReadHand(1, &frame.left) || !ReadGroundTruth(&frame))
       return false;
     ReadExtras(&frame);
     data_->sequences[current_].frames.push_back(std::move(frame));
@@ -440,9 +463,10 @@ class RowReader {
     }
     for (int j = joints_; j < kJointsPerHand; ++j) hand->joints[j].setConstant(kNaN);
     if (filled > 0 && filled < per_hand_)
-      return Fail(first_missing, std::string(kHandNames[h]) + " hand partially given: empty here but column '" +
-                                     names_[first_filled] + "' has a value (a missing hand is empty in all " +
-                                     std::to_string(per_hand_) + " of its columns)");
+      return Fail(first_missing,
+                  std::string(kHandNames[h]) + " hand partially given: empty here but column '" +
+                      names_[first_filled] + "' has a value (a missing hand is empty in all " +
+                      std::to_string(per_hand_) + " of its columns)");
     hand->present = per_hand_ > 0 && filled == per_hand_;
     if (!hand->present)
       for (Vec3& p : hand->joints) p.setConstant(kNaN);
@@ -468,14 +492,16 @@ class RowReader {
     }
     if (filled > 0 && filled < 4)
       return Fail(first_missing, "ground truth partially given: empty here but column '" +
-                                     names_[first_filled] + "' has a value (give all of qw,qx,qy,qz or none)");
+                                     names_[first_filled] +
+                                     "' has a value (give all of qw,qx,qy,qz or none)");
     if (filled < 4) return true;
     const QuatWxyz quat{q[0], q[1], q[2], q[3]};
     if (!IsUnitQuat(quat, 1e-3)) {
       char buf[160];
-      std::snprintf(buf, sizeof buf,
-                    "quaternion (qw,qx,qy,qz) = (%.6g, %.6g, %.6g, %.6g) has norm %.6g, not 1 within 1e-3",
-                    q[0], q[1], q[2], q[3], std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]));
+      std::snprintf(
+          buf, sizeof buf,
+          "quaternion (qw,qx,qy,qz) = (%.6g, %.6g, %.6g, %.6g) has norm %.6g, not 1 within 1e-3",
+          q[0], q[1], q[2], q[3], std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]));
       return Fail(L_.quat[0], buf);
     }
     frame->world_R_cam = QuatToMatrix(quat);
@@ -611,8 +637,8 @@ void AppendInt(std::string* out, int64_t v) {
 
 }  // namespace
 
-bool WriteSequenceCsv(const std::string& path, const Dataset& data,
-                      const CsvWriteOptions& options, std::string* error) {
+bool WriteSequenceCsv(const std::string& path, const Dataset& data, const CsvWriteOptions& options,
+                      std::string* error) {
   std::string why;
   if (!data.IsValid(&why)) {
     *error = path + ": not written: " + why;
@@ -631,7 +657,8 @@ bool WriteSequenceCsv(const std::string& path, const Dataset& data,
   for (const auto& [name, values] : options.appended) {
     if (values.size() != num_frames) {
       *error = path + ": not written: appended column '" + name + "' has " +
-               std::to_string(values.size()) + " values for " + std::to_string(num_frames) + " frames";
+               std::to_string(values.size()) + " values for " + std::to_string(num_frames) +
+               " frames";
       return false;
     }
     header.push_back(name);

@@ -142,7 +142,9 @@ TEST(Csv, RoundTripWristsOnly) {
   const std::string text = Slurp(path);
   EXPECT_EQ(text.find("r1_x"), std::string::npos);
   EXPECT_EQ(text.rfind("video,frame,time,subject,activity,r0_x,r0_y,r0_z,l0_x,l0_y,l0_z,"
-                       "qw,qx,qy,qz,note,conf\n", 0), 0u);
+                       "qw,qx,qy,qz,note,conf\n",
+                       0),
+            0u);
   Dataset back;
   ASSERT_TRUE(ReadSequenceCsv(path, &back, &error)) << error;
   EXPECT_TRUE(back.wrists_only);
@@ -215,7 +217,8 @@ TEST(Csv, WriterPrecisionAndNumberFormat) {
   EXPECT_NEAR(g.time, f.time, 1e-9 * f.time);
   for (int j = 0; j < kJointsPerHand; ++j) {
     for (int a = 0; a < 3; ++a) {
-      EXPECT_NEAR(g.right.joints[j][a], f.right.joints[j][a], 1e-9 * std::abs(f.right.joints[j][a]));
+      EXPECT_NEAR(g.right.joints[j][a], f.right.joints[j][a],
+                  1e-9 * std::abs(f.right.joints[j][a]));
       EXPECT_NEAR(g.left.joints[j][a], f.left.joints[j][a], 1e-9 * std::abs(f.left.joints[j][a]));
     }
   }
@@ -333,8 +336,9 @@ TEST(Csv, UnsetJointsAreNaNByConstruction) {
   EXPECT_FALSE(fresh.present);
   for (const Vec3& j : fresh.joints) EXPECT_TRUE(j.array().isNaN().all());
   Dataset d;
-  ASSERT_EQ(ReadError("nan_joints", std::string(kWristHeader) + "v,0,0.0,,,0.1,0.2,0.3,,,,,,,\n",
-                      &d), "");
+  ASSERT_EQ(
+      ReadError("nan_joints", std::string(kWristHeader) + "v,0,0.0,,,0.1,0.2,0.3,,,,,,,\n", &d),
+      "");
   const Frame& f = d.sequences[0].frames[0];
   ASSERT_TRUE(f.right.present);
   for (int j = 1; j < kJointsPerHand; ++j)
@@ -358,8 +362,11 @@ TEST(Csv, FullHandsWithoutGroundTruthColumns) {
 TEST(Csv, RotationsOnlyFileIsAPredictionFile) {
   // `run -o` writes video,frame,time,qw,qx,qy,qz: eval must read it as it is.
   Dataset d;
-  ASSERT_EQ(ReadError("rot", "video,frame,time,qw,qx,qy,qz\n\"a, b\",0,0,1,0,0,0\n"
-                      "\"a, b\",1,0.03,0.7071068,0.7071068,0,0\n\"a, b\",2,0.06,,,,\n", &d), "");
+  ASSERT_EQ(ReadError("rot",
+                      "video,frame,time,qw,qx,qy,qz\n\"a, b\",0,0,1,0,0,0\n"
+                      "\"a, b\",1,0.03,0.7071068,0.7071068,0,0\n\"a, b\",2,0.06,,,,\n",
+                      &d),
+            "");
   ASSERT_EQ(d.sequences.size(), 1u);
   EXPECT_EQ(d.sequences[0].video, "a, b");
   EXPECT_TRUE(d.wrists_only);
@@ -369,7 +376,8 @@ TEST(Csv, RotationsOnlyFileIsAPredictionFile) {
     EXPECT_FALSE(f.left.present);
   }
   ASSERT_TRUE(d.sequences[0].frames[1].world_R_cam);
-  EXPECT_NEAR(GeodesicDistanceDeg(*d.sequences[0].frames[1].world_R_cam, Mat3::Identity()), 90, 1e-4);
+  EXPECT_NEAR(GeodesicDistanceDeg(*d.sequences[0].frames[1].world_R_cam, Mat3::Identity()), 90,
+              1e-4);
   EXPECT_FALSE(d.sequences[0].frames[2].world_R_cam);
   // Without rotations, hand columns are still required.
   EXPECT_NE(ReadError("none", "video,frame,time\nv,0,0\n", &d).find("column 'r0_x': missing"),
@@ -378,7 +386,10 @@ TEST(Csv, RotationsOnlyFileIsAPredictionFile) {
 
 TEST(Csv, NoVideoColumnMeansOneVideoNamedAfterTheFile) {
   Dataset d;
-  ASSERT_EQ(ReadError("single", "frame,time,r0_x,r0_y,r0_z,l0_x,l0_y,l0_z\n0,0,1,2,3,4,5,6\n1,0.1,1,2,3,,,\n", &d), "");
+  ASSERT_EQ(
+      ReadError("single",
+                "frame,time,r0_x,r0_y,r0_z,l0_x,l0_y,l0_z\n0,0,1,2,3,4,5,6\n1,0.1,1,2,3,,,\n", &d),
+      "");
   ASSERT_EQ(d.sequences.size(), 1u);
   EXPECT_EQ(d.sequences[0].video, "single");
   EXPECT_EQ(d.sequences[0].frames.size(), 2u);
@@ -442,7 +453,8 @@ TEST(Csv, ActivityMayChangeWithinAVideoAndRoundTrips) {
 
 TEST(Csv, IntegralFloatFrameIndexIsAccepted) {
   Dataset d;
-  ASSERT_EQ(ReadError("floatframe", std::string(kWristHeader) + "v,12.0,0,,,1,2,3,4,5,6,,,,\n", &d), "");
+  ASSERT_EQ(ReadError("floatframe", std::string(kWristHeader) + "v,12.0,0,,,1,2,3,4,5,6,,,,\n", &d),
+            "");
   EXPECT_EQ(d.sequences[0].frames[0].index, 12);
 }
 
@@ -458,16 +470,21 @@ TEST(Csv, RejectsBadInputNamingLineAndColumn) {
   const std::string h = kWristHeader;
   const std::string ok1 = "v,0,0.0,S1,a,1,2,3,4,5,6,1,0,0,0\n";
   const std::vector<BadCase> cases = {
-      {"nonnumber", h + ok1 + "v,1,0.1,S1,a,1,abc,3,4,5,6,1,0,0,0\n", ":3: column 'r0_y': not a number: 'abc'"},
-      {"infinity", h + ok1 + "v,1,0.1,S1,a,1,2,3,inf,5,6,1,0,0,0\n", ":3: column 'l0_x': not finite: 'inf'"},
+      {"nonnumber", h + ok1 + "v,1,0.1,S1,a,1,abc,3,4,5,6,1,0,0,0\n",
+       ":3: column 'r0_y': not a number: 'abc'"},
+      {"infinity", h + ok1 + "v,1,0.1,S1,a,1,2,3,inf,5,6,1,0,0,0\n",
+       ":3: column 'l0_x': not finite: 'inf'"},
       {"neginf", h + "v,0,0.0,S1,a,1,2,3,4,5,-Infinity,1,0,0,0\n", ":2: column 'l0_z': not finite"},
       {"overflow", h + "v,0,0.0,S1,a,1,2,1e999,4,5,6,1,0,0,0\n", ":2: column 'r0_z': out of range"},
-      {"badtime", h + ok1 + "v,1,soon,S1,a,1,2,3,4,5,6,1,0,0,0\n", ":3: column 'time': not a number: 'soon'"},
+      {"badtime", h + ok1 + "v,1,soon,S1,a,1,2,3,4,5,6,1,0,0,0\n",
+       ":3: column 'time': not a number: 'soon'"},
       {"inftime", h + ok1 + "v,1,inf,S1,a,1,2,3,4,5,6,1,0,0,0\n", ":3: column 'time': not finite"},
       {"emptytime", h + ok1 + "v,1,,S1,a,1,2,3,4,5,6,1,0,0,0\n", ":3: column 'time': empty"},
-      {"nantime", h + ok1 + "v,1,nan,S1,a,1,2,3,4,5,6,1,0,0,0\n", ":3: column 'time': empty or nan"},
+      {"nantime", h + ok1 + "v,1,nan,S1,a,1,2,3,4,5,6,1,0,0,0\n",
+       ":3: column 'time': empty or nan"},
       {"emptyframe", h + ok1 + "v,,0.1,S1,a,1,2,3,4,5,6,1,0,0,0\n", ":3: column 'frame': empty"},
-      {"fracframe", h + "v,1.5,0.1,S1,a,1,2,3,4,5,6,1,0,0,0\n", ":2: column 'frame': not an integer: '1.5'"},
+      {"fracframe", h + "v,1.5,0.1,S1,a,1,2,3,4,5,6,1,0,0,0\n",
+       ":2: column 'frame': not an integer: '1.5'"},
       {"dupframe", h + ok1 + "w,0,0,S1,a,1,2,3,4,5,6,,,,\n" + "v,0,0.1,S1,a,1,2,3,4,5,6,1,0,0,0\n",
        ":4: column 'frame': frame 0 of video 'v' repeats frame 0 on line 2"},
       {"decframe", h + "v,5,0.0,S1,a,1,2,3,4,5,6,1,0,0,0\nv,3,0.1,S1,a,1,2,3,4,5,6,1,0,0,0\n",
@@ -486,13 +503,18 @@ TEST(Csv, RejectsBadInputNamingLineAndColumn) {
        ":3: column 'qw': quaternion (qw,qx,qy,qz) = (0, 0, 0, 0) has norm 0, not 1 within 1e-3"},
       {"nonunitquat", h + ok1 + "v,1,0.1,S1,a,1,2,3,4,5,6,0.9,0,0,0.1\n",
        ":3: column 'qw': quaternion (qw,qx,qy,qz) = (0.9, 0, 0, 0.1) has norm 0.905539"},
-      {"badquat", h + ok1 + "v,1,0.1,S1,a,1,2,3,4,5,6,1,0,zero,0\n", ":3: column 'qy': not a number: 'zero'"},
-      {"emptyvideo", h + ok1 + ",1,0.1,S1,a,1,2,3,4,5,6,1,0,0,0\n", ":3: column 'video': empty video id"},
+      {"badquat", h + ok1 + "v,1,0.1,S1,a,1,2,3,4,5,6,1,0,zero,0\n",
+       ":3: column 'qy': not a number: 'zero'"},
+      {"emptyvideo", h + ok1 + ",1,0.1,S1,a,1,2,3,4,5,6,1,0,0,0\n",
+       ":3: column 'video': empty video id"},
       {"fewfields", h + ok1 + "v,1,0.1,S1,a,1,2,3,4,5,6,1,0\n",
        ":3: column 'qy': missing: the row has 13 fields, the header 15"},
-      {"manyfields", h + ok1 + "v,1,0.1,S1,a,1,2,3,4,5,6,1,0,0,0,9\n", ":3: the row has 16 fields, the header 15"},
-      {"unterminated", h + ok1 + "\"v,1,0.1,S1,a,1,2,3,4,5,6,1,0,0,0\n", ":3: unterminated quoted field"},
-      {"afterquote", h + ok1 + "\"v\"x,1,0.1,S1,a,1,2,3,4,5,6,1,0,0,0\n", ":3: text after the closing quote"},
+      {"manyfields", h + ok1 + "v,1,0.1,S1,a,1,2,3,4,5,6,1,0,0,0,9\n",
+       ":3: the row has 16 fields, the header 15"},
+      {"unterminated", h + ok1 + "\"v,1,0.1,S1,a,1,2,3,4,5,6,1,0,0,0\n",
+       ":3: unterminated quoted field"},
+      {"afterquote", h + ok1 + "\"v\"x,1,0.1,S1,a,1,2,3,4,5,6,1,0,0,0\n",
+       ":3: text after the closing quote"},
       {"notime", "video,frame,r0_x,r0_y,r0_z,l0_x,l0_y,l0_z\nv,0,1,2,3,4,5,6\n",
        ":1: column 'time': missing from the header"},
       {"noframe", "video,time,r0_x,r0_y,r0_z,l0_x,l0_y,l0_z\nv,0,1,2,3,4,5,6\n",
@@ -501,7 +523,8 @@ TEST(Csv, RejectsBadInputNamingLineAndColumn) {
        ":1: column 'r0_y': missing from the header"},
       {"fingers", "video,frame,time,r0_x,r0_y,r0_z,r1_x,l0_x,l0_y,l0_z\nv,0,0,1,2,3,1,4,5,6\n",
        ":1: column 'r1_y': missing from the header (a file with finger joints needs all 126"},
-      {"halfquat", "video,frame,time,r0_x,r0_y,r0_z,l0_x,l0_y,l0_z,qw,qx,qy\nv,0,0,1,2,3,4,5,6,1,0,0\n",
+      {"halfquat",
+       "video,frame,time,r0_x,r0_y,r0_z,l0_x,l0_y,l0_z,qw,qx,qy\nv,0,0,1,2,3,4,5,6,1,0,0\n",
        ":1: column 'qz': missing from the header (ground truth needs all of qw,qx,qy,qz)"},
       {"dupcolumn", "video,frame,time,r0_x,r0_y,r0_z,l0_x,l0_y,l0_z,time\nv,0,0,1,2,3,4,5,6,0\n",
        ":1: column 'time': appears twice in the header"},
@@ -658,7 +681,8 @@ TEST(Csv, RoundTripsThirtyMegabytes) {
         f.right.joints[j] = Vec3(u(rng), u(rng), u(rng));
         f.left.joints[j] = Vec3(u(rng), u(rng), u(rng));
       }
-      f.world_R_cam = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+      f.world_R_cam =
+          Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
       s.frames.push_back(f);
     }
     d.sequences.push_back(s);
@@ -677,14 +701,16 @@ TEST(Csv, RoundTripsThirtyMegabytes) {
   const double mb = Slurp(path).size() / 1e6;
   const double write_s = double(c1 - c0) / CLOCKS_PER_SEC;
   const double read_s = double(c2 - c1) / CLOCKS_PER_SEC;
-  std::printf("  %.1f MB, %zu frames: write %.3f s, read %.3f s (CPU)\n", mb, back.NumFrames(), write_s,
-              read_s);
+  std::printf("  %.1f MB, %zu frames: write %.3f s, read %.3f s (CPU)\n", mb, back.NumFrames(),
+              write_s, read_s);
   EXPECT_GT(mb, 30.0);
   EXPECT_EQ(back.NumFrames(), 20000u);
   ASSERT_EQ(back.sequences.size(), d.sequences.size());
   EXPECT_EQ(back.sequences[9].video, "video_9");
-  EXPECT_LT((back.sequences[9].frames[1999].left.joints[20] -
-             d.sequences[9].frames[1999].left.joints[20]).norm(), 1e-6);
+  EXPECT_LT(
+      (back.sequences[9].frames[1999].left.joints[20] - d.sequences[9].frames[1999].left.joints[20])
+          .norm(),
+      1e-6);
   if (!keep) std::remove(path.c_str());
 }
 

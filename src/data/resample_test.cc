@@ -104,9 +104,10 @@ TEST(Resample, ThirtyToFifteenToThirtyIsClose) {
   ASSERT_EQ(again.frames.size(), s.frames.size());
   double worst_deg = 0, worst_m = 0;
   for (size_t i = 0; i < s.frames.size(); ++i) {
-    worst_deg = std::max(worst_deg, GeodesicDistanceDeg(*again.frames[i].world_R_cam,
-                                                        *s.frames[i].world_R_cam));
-    worst_m = std::max(worst_m, (again.frames[i].right.joints[0] - s.frames[i].right.joints[0]).norm());
+    worst_deg = std::max(
+        worst_deg, GeodesicDistanceDeg(*again.frames[i].world_R_cam, *s.frames[i].world_R_cam));
+    worst_m =
+        std::max(worst_m, (again.frames[i].right.joints[0] - s.frames[i].right.joints[0]).norm());
   }
   EXPECT_LT(worst_deg, 0.2);
   EXPECT_LT(worst_m, 1e-3);

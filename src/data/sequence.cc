@@ -106,7 +106,8 @@ Dataset Subset(const Dataset& data, const std::vector<int>& sequences) {
   out.extra_columns = data.extra_columns;
   out.sequences.reserve(sequences.size());
   for (int i : sequences)
-    if (i >= 0 && i < static_cast<int>(data.sequences.size())) out.sequences.push_back(data.sequences[i]);
+    if (i >= 0 && i < static_cast<int>(data.sequences.size()))
+      out.sequences.push_back(data.sequences[i]);
   return out;
 }
 

@@ -25,7 +25,6 @@ class Sha256 {
 
 std::string Sha256Hex(const std::string& bytes);
 // False (with "<path>: <reason>") when the file cannot be read.
-bool Sha256File(const std::string& path, std::string* hex, uint64_t* size,
-                std::string* error);
+bool Sha256File(const std::string& path, std::string* hex, uint64_t* size, std::string* error);
 
 }  // namespace wc

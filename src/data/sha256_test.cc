@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-
 #include "testing/scratch_dir.h"
 
 namespace wc {
@@ -39,7 +38,8 @@ TEST(Sha256, IncrementalEqualsOneShotAndBytesAbove127) {
   EXPECT_EQ(Sha256Hex(all), "f3a25aa93aa2fbba28d79260535bbd6a5eb0fc1c24a8b0f04e12b484c1dfe363");
   for (size_t chunk : {1, 7, 63, 64, 100}) {
     Sha256 s;
-    for (size_t i = 0; i < all.size(); i += chunk) s.Update(all.data() + i, std::min(chunk, all.size() - i));
+    for (size_t i = 0; i < all.size(); i += chunk)
+      s.Update(all.data() + i, std::min(chunk, all.size() - i));
     EXPECT_EQ(s.HexDigest(), Sha256Hex(all)) << chunk;
   }
 }

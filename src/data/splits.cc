@@ -46,9 +46,8 @@ std::string SubjectKey(const Sequence& s) {
 
 }  // namespace
 
-void FrameLevelSplit(const std::vector<FrameRef>& candidates, const Dataset& data,
-                     double fraction, uint64_t seed, std::vector<FrameRef>* train,
-                     std::vector<FrameRef>* val) {
+void FrameLevelSplit(const std::vector<FrameRef>& candidates, const Dataset& data, double fraction,
+                     uint64_t seed, std::vector<FrameRef>* train, std::vector<FrameRef>* val) {
   train->clear();
   val->clear();
   fraction = std::clamp(fraction, 0.0, 1.0);
@@ -99,9 +98,8 @@ void SubjectsFromIdBlocks(Dataset* data, int blocks) {
   if (n == 0 || blocks < 1) return;
   std::vector<int> order(n);
   for (int i = 0; i < n; ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return data->sequences[a].video < data->sequences[b].video;
-  });
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return data->sequences[a].video < data->sequences[b].video; });
   blocks = std::min(blocks, n);
   for (int rank = 0; rank < n; ++rank)
     data->sequences[order[rank]].subject =

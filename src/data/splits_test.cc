@@ -47,8 +47,8 @@ int64_t Key(const FrameRef& r) { return (int64_t{r.sequence} << 32) | r.frame; }
 
 TEST(FrameLevelSplit, StratifiedBySubjectAndAPartition) {
   // S1 has 3 videos (300 frames), S2 one of 55, S3 two of 120 in total.
-  const Dataset d = MakeDataset({{"S1", 100}, {"S2", 55}, {"S1", 150}, {"S3", 60},
-                                 {"S1", 50}, {"S3", 60}});
+  const Dataset d =
+      MakeDataset({{"S1", 100}, {"S2", 55}, {"S1", 150}, {"S3", 60}, {"S1", 50}, {"S3", 60}});
   const std::vector<FrameRef> cand = AllFrames(d);
   std::vector<FrameRef> train, val;
   FrameLevelSplit(cand, d, 0.2, 42, &train, &val);
@@ -142,8 +142,18 @@ TEST(FrameLevelSplit, ExtremeFractionsAndSubsetsOfCandidates) {
 
 TEST(SubjectFolds, PartitionTheSubjects) {
   // 7 subjects (S0..S4 plus two sequences with no subject), 12 sequences.
-  const Dataset d = MakeDataset({{"S0", 5}, {"S1", 5}, {"S2", 5}, {"S0", 5}, {"S3", 5}, {"S4", 5},
-                                 {"", 5}, {"S1", 5}, {"", 5}, {"S2", 5}, {"S3", 5}, {"S0", 5}});
+  const Dataset d = MakeDataset({{"S0", 5},
+                                 {"S1", 5},
+                                 {"S2", 5},
+                                 {"S0", 5},
+                                 {"S3", 5},
+                                 {"S4", 5},
+                                 {"", 5},
+                                 {"S1", 5},
+                                 {"", 5},
+                                 {"S2", 5},
+                                 {"S3", 5},
+                                 {"S0", 5}});
   const auto folds = SubjectFolds(d, 3, 11);
   ASSERT_EQ(folds.size(), 3u);
   std::map<int, int> fold_of_sequence;
@@ -187,8 +197,8 @@ TEST(SubjectFolds, DeterministicForASeed) {
 
 TEST(SubjectsFromIdBlocks, ContiguousSortedBlocksOfNearEqualSize) {
   Dataset d;
-  for (const char* id : {"clip-007", "clip-001", "clip-010", "clip-003", "clip-004", "clip-002",
-                         "clip-009"}) {
+  for (const char* id :
+       {"clip-007", "clip-001", "clip-010", "clip-003", "clip-004", "clip-002", "clip-009"}) {
     Sequence s;
     s.video = id;
     s.subject = "old";

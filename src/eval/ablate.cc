@@ -26,8 +26,8 @@ struct Method {
   ModelConfig config;
   bool neural = true;
   bool fold_4d = false, fold_126d = false;  // rows of supplement A
-  int filtered_from = -1;  // >= 0: that method's predictions, output-filtered
-  bool fine_tune = false;  // trained from AblationParams::init
+  int filtered_from = -1;                   // >= 0: that method's predictions, output-filtered
+  bool fine_tune = false;                   // trained from AblationParams::init
 };
 
 std::vector<Method> Methods(const AblationParams& p, bool wrists_only,
@@ -89,8 +89,8 @@ std::vector<Method> Methods(const AblationParams& p, bool wrists_only,
 struct Job {
   int method = 0, seed = 0, fold = -1;
   std::string protocol;
-  const Dataset* eval_data = nullptr;     // the dataset the predictions index
-  std::vector<int> eval_sequences;        // indices into *eval_data
+  const Dataset* eval_data = nullptr;  // the dataset the predictions index
+  std::vector<int> eval_sequences;     // indices into *eval_data
   // Training input: sequences of the training file (Train), or explicit
   // frame refs (TrainOnSplit). Subsets are made in the worker, not up front.
   std::vector<int> train_sequences;
@@ -152,7 +152,8 @@ bool MakeFolds(const Dataset& data, const AblationParams& params,
   bool empty_fold = static_cast<int>(folds->size()) < params.folds;
   for (const auto& f : *folds) empty_fold = empty_fold || f.empty();
   if (empty_fold) {
-    *error = "cannot make " + std::to_string(params.folds) + " subject folds: the data has fewer subjects";
+    *error = "cannot make " + std::to_string(params.folds) +
+             " subject folds: the data has fewer subjects";
     return false;
   }
   return true;
@@ -202,7 +203,8 @@ Job HeldOutJob(const Plan& plan, int method, int seed, int fold) {
 Job ZeroShotJob(const Plan& plan, int method, int seed) {
   Job j = NewJob(method, seed, kZeroShot, plan.test);
   j.eval_sequences.resize(plan.test->sequences.size());
-  for (size_t i = 0; i < plan.test->sequences.size(); ++i) j.eval_sequences[i] = static_cast<int>(i);
+  for (size_t i = 0; i < plan.test->sequences.size(); ++i)
+    j.eval_sequences[i] = static_cast<int>(i);
   j.train_all = true;
   return j;
 }
@@ -371,8 +373,8 @@ bool AggregateRows(const Plan& plan, const std::vector<Method>& methods,
 }
 
 // Supplement A on one fold: GRU 4D (m4) vs GRU 126D (m126) on its videos.
-bool FoldRowOf(const Plan& plan, const std::vector<Job>& jobs, int m4, int m126, int f,
-               int seeds, FoldRow* fr, std::string* error) {
+bool FoldRowOf(const Plan& plan, const std::vector<Job>& jobs, int m4, int m126, int f, int seeds,
+               FoldRow* fr, std::string* error) {
   const Dataset& data = plan.data;
   fr->fold = f;
   std::vector<double> a, b;
@@ -417,9 +419,8 @@ bool FoldRows(const Plan& plan, const std::vector<Method>& methods, const std::v
 
 }  // namespace
 
-bool RunAblation(const Dataset& original, const Dataset* test,
-                 const AblationParams& params, AblationReport* report,
-                 std::string* error) {
+bool RunAblation(const Dataset& original, const Dataset* test, const AblationParams& params,
+                 AblationReport* report, std::string* error) {
   *report = AblationReport();
   const auto t0 = std::chrono::steady_clock::now();
   if (!params.IsValid(error)) return false;
@@ -428,7 +429,8 @@ bool RunAblation(const Dataset& original, const Dataset* test,
   const bool mixed = !HasOneRate(original);
   if (mixed) {
     resampled = original;
-    for (std::string& note : ResampleToOneRate(&resampled)) report->notes.push_back(std::move(note));
+    for (std::string& note : ResampleToOneRate(&resampled))
+      report->notes.push_back(std::move(note));
   }
   const Dataset& data = mixed ? resampled : original;
   const bool wrists_only = data.wrists_only || (test && test->wrists_only);
@@ -473,28 +475,30 @@ std::string AblationText(const AblationReport& r) {
     o << buf;
     if (row.per_motion.size() > 1)
       for (const auto& [name, st] : row.per_motion) {
-        std::snprintf(buf, sizeof buf, "      %-32s %6.2f vs constant %6.2f (%d videos, %d frames)\n",
-                      name.c_str(), st.mean_deg, st.constant_deg, st.videos, st.frames);
+        std::snprintf(buf, sizeof buf,
+                      "      %-32s %6.2f vs constant %6.2f (%d videos, %d frames)\n", name.c_str(),
+                      st.mean_deg, st.constant_deg, st.videos, st.frames);
         o << buf;
       }
   }
   if (!r.folds.empty()) {
     o << "\nSupplement A: GRU W=12, 4D vs 126D, per held-out-subject fold (mean over seeds)\n";
-    std::snprintf(buf, sizeof buf, "  %-6s %9s %8s %10s %10s %8s\n", "fold", "subjects", "frames", "4D (deg)",
-                  "126D (deg)", "delta");
+    std::snprintf(buf, sizeof buf, "  %-6s %9s %8s %10s %10s %8s\n", "fold", "subjects", "frames",
+                  "4D (deg)", "126D (deg)", "delta");
     o << buf;
     int wins = 0;
     std::vector<double> a, b;
     for (const FoldRow& f : r.folds) {
-      std::snprintf(buf, sizeof buf, "  %-6d %9d %8d %10.2f %10.2f %+8.2f\n", f.fold, f.subjects, f.frames,
-                    f.gru4d_deg, f.gru126d_deg, f.delta_deg);
+      std::snprintf(buf, sizeof buf, "  %-6d %9d %8d %10.2f %10.2f %+8.2f\n", f.fold, f.subjects,
+                    f.frames, f.gru4d_deg, f.gru126d_deg, f.delta_deg);
       o << buf;
       wins += f.delta_deg < 0;
       a.push_back(f.gru4d_deg);
       b.push_back(f.gru126d_deg);
     }
-    std::snprintf(buf, sizeof buf, "  %-6s %9s %8s %10.2f %10.2f %+8.2f   (4D wins %d of %zu folds)\n",
-                  "mean", "", "", MeanOf(a), MeanOf(b), MeanOf(a) - MeanOf(b), wins, r.folds.size());
+    std::snprintf(buf, sizeof buf,
+                  "  %-6s %9s %8s %10.2f %10.2f %+8.2f   (4D wins %d of %zu folds)\n", "mean", "",
+                  "", MeanOf(a), MeanOf(b), MeanOf(a) - MeanOf(b), wins, r.folds.size());
     o << buf;
   }
   for (const auto& n : r.notes) o << "note: " << n << "\n";

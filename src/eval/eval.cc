@@ -44,19 +44,17 @@ struct Pooled {
 };
 
 // Errors of a set of predictions against ground truth after one alignment.
-std::vector<double> AlignedErrors(const std::vector<Mat3>& pred,
-                                  const std::vector<Mat3>& gt, Mat3* G) {
+std::vector<double> AlignedErrors(const std::vector<Mat3>& pred, const std::vector<Mat3>& gt,
+                                  Mat3* G) {
   *G = ProcrustesAlign(pred, gt);
   std::vector<double> e(pred.size());
-  for (size_t i = 0; i < pred.size(); ++i)
-    e[i] = GeodesicDistanceDeg(*G * pred[i], gt[i]);
+  for (size_t i = 0; i < pred.size(); ++i) e[i] = GeodesicDistanceDeg(*G * pred[i], gt[i]);
   return e;
 }
 
 }  // namespace
 
-bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report,
-              std::string* error) {
+bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report, std::string* error) {
   *report = EvalReport();
   Pooled all;
   std::vector<double> blended_all, yaw_all, pitch_all, roll_all;
@@ -79,7 +77,7 @@ bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report,
     v.subject = ts.subject;
     v.activity = ts.activity;
     std::vector<Mat3> P, T, T_all;
-    std::vector<const Mat3*> P_all;  // nullptr where no prediction
+    std::vector<const Mat3*> P_all;            // nullptr where no prediction
     std::vector<const std::string*> activity;  // each evaluated frame's own label
     for (const Frame& f : ts.frames) {
       if (!f.world_R_cam) continue;
@@ -274,15 +272,18 @@ std::string EvalReportText(const EvalReport& r) {
     std::snprintf(buf, sizeof buf, "  %-34s %9.2f %12.2f\n", name, a, b);
     o << buf;
   };
-  std::snprintf(buf, sizeof buf,
-                "WristCompass evaluation: %d videos, %d frames evaluated of %d with ground truth (%.0f%%)\n",
-                r.videos, r.frames, r.gt_frames, 100.0 * r.coverage);
+  std::snprintf(
+      buf, sizeof buf,
+      "WristCompass evaluation: %d videos, %d frames evaluated of %d with ground truth (%.0f%%)\n",
+      r.videos, r.frames, r.gt_frames, 100.0 * r.coverage);
   o << buf;
-  std::snprintf(buf, sizeof buf, "  %-34s %9s %12s\n", "geodesic error (deg)", "model", "constant-R");
+  std::snprintf(buf, sizeof buf, "  %-34s %9s %12s\n", "geodesic error (deg)", "model",
+                "constant-R");
   o << buf;
   line("median over frames", r.median_deg, r.constant_median_deg);
   line("median of per-video medians", r.video_median_deg, r.constant_video_median_deg);
-  std::snprintf(buf, sizeof buf, "  %-34s %9.2f\n", "blended, all gt frames (supp. C)", r.blended_median_deg);
+  std::snprintf(buf, sizeof buf, "  %-34s %9.2f\n", "blended, all gt frames (supp. C)",
+                r.blended_median_deg);
   o << buf;
   std::snprintf(buf, sizeof buf, "  per axis (median |error|): yaw %.2f  pitch %.2f  roll %.2f\n",
                 r.yaw_median_deg, r.pitch_median_deg, r.roll_median_deg);
@@ -291,7 +292,8 @@ std::string EvalReportText(const EvalReport& r) {
     if (g.size() <= 1) return;
     int beats = 0;
     for (const auto& kv : g) beats += kv.second.median_deg < kv.second.constant_median_deg;
-    std::snprintf(buf, sizeof buf, "  per %s (model beats constant on %d of %zu):\n", title, beats, g.size());
+    std::snprintf(buf, sizeof buf, "  per %s (model beats constant on %d of %zu):\n", title, beats,
+                  g.size());
     o << buf;
     for (const auto& [name, e] : g) {
       std::snprintf(buf, sizeof buf, "    %-24s %6d frames %9.2f %12.2f\n",

@@ -16,8 +16,8 @@ Mat3 Rot(double yaw, double pitch, double roll) {
 }
 
 // One video whose gt yaw sweeps +-30 degrees.
-Dataset SweepVideo(const std::string& name, const std::string& subject,
-                   const std::string& activity, int n) {
+Dataset SweepVideo(const std::string& name, const std::string& subject, const std::string& activity,
+                   int n) {
   Dataset d;
   Sequence s;
   s.video = name;

@@ -43,18 +43,25 @@ std::vector<Factor> Factors() {
   const Regime taco{"taco (helmet, table, 30 fps)", same};
   return {
       {"none (new subjects)", taco, {"taco", same}},
-      {"camera mount", taco, {"chest camera", [](SimParams* p) { p->mount = CameraMount::kChest; }}},
-      {"head motion", {"head motion x0.6", [](SimParams* p) { p->head_motion_scale = 0.6; }},
+      {"camera mount",
+       taco,
+       {"chest camera", [](SimParams* p) { p->mount = CameraMount::kChest; }}},
+      {"head motion",
+       {"head motion x0.6", [](SimParams* p) { p->head_motion_scale = 0.6; }},
        {"head motion x1.5", [](SimParams* p) { p->head_motion_scale = 1.5; }}},
       {"glances", taco, {"glances x2.5", [](SimParams* p) { p->glance_scale = 2.5; }}},
-      {"work place", taco,
-       {"kitchen, 2 turns/min", [](SimParams* p) {
+      {"work place",
+       taco,
+       {"kitchen, 2 turns/min",
+        [](SimParams* p) {
           p->kitchen = true;
           p->body_turns_per_minute = 2;
           p->body_turn_deg = 36;
         }}},
-      {"detector", taco,
-       {"epic's detector noise", [](SimParams* p) {
+      {"detector",
+       taco,
+       {"epic's detector noise",
+        [](SimParams* p) {
           SimParams epic;
           SimPreset("epic", &epic);
           p->detect_prob = epic.detect_prob;
@@ -65,10 +72,13 @@ std::vector<Factor> Factors() {
           p->swap_rate = epic.swap_rate;
         }}},
       {"frame rate", taco, {"60 fps", [](SimParams* p) { p->fps = 60; }}},
-      {"field of view", taco,
+      {"field of view",
+       taco,
        {"fov 110 deg", [](SimParams* p) { p->focal_px = 640 / std::tan(DegToRad(55)); }}},
-      {"whole world", taco,
-       {"epic preset (kitchen, chest, turns, noise)", [](SimParams* p) {
+      {"whole world",
+       taco,
+       {"epic preset (kitchen, chest, turns, noise)",
+        [](SimParams* p) {
           SimPreset("epic", p);
           p->subjects = 12;
           p->videos = 24;
@@ -78,8 +88,7 @@ std::vector<Factor> Factors() {
   };
 }
 
-bool Simulated(const Regime& regime, bool test, uint64_t seed, Dataset* out,
-               std::string* error) {
+bool Simulated(const Regime& regime, bool test, uint64_t seed, Dataset* out, std::string* error) {
   SimParams p;
   SimPreset("taco", &p);
   if (test) p = TestSize(p);
@@ -109,8 +118,8 @@ bool TrainAll(const std::vector<Training>& trainings, const TransferParams& para
   pool.threads = params.jobs;
   if (params.progress)
     pool.on_done = [&](size_t i, const JobOutcome&, size_t finished) {
-      std::fprintf(stderr, "transfer: %zu of %zu trainings done (%d epochs, %.0f s)\n", finished,
-                   n, summaries[i].epochs_run, summaries[i].seconds);
+      std::fprintf(stderr, "transfer: %zu of %zu trainings done (%d epochs, %.0f s)\n", finished, n,
+                   summaries[i].epochs_run, summaries[i].seconds);
     };
   PinLibraryThreads();
   const std::vector<JobOutcome> out = RunJobs(n, pool, [&](size_t i, std::string* why) {
@@ -191,7 +200,8 @@ bool RunTransfer(const TransferParams& params, TransferReport* report, std::stri
   if (!Simulate(random, params.seed, &train_sets.back(), error)) return false;
   for (Dataset& d : train_sets) KeepEvery(params.train_stride, &d);
   std::vector<Training> trainings;
-  for (size_t i = 0; i < train_names.size(); ++i) trainings.push_back({&train_sets[i], params.config});
+  for (size_t i = 0; i < train_names.size(); ++i)
+    trainings.push_back({&train_sets[i], params.config});
   // One training per distinct recipe configuration: recipes that differ only
   // in how they predict (causal centring) share the model.
   std::vector<size_t> model_of(params.recipes.size());
@@ -222,8 +232,7 @@ bool RunTransfer(const TransferParams& params, TransferReport* report, std::stri
     TransferRow row;
     for (size_t r = 0; r < params.recipes.size(); ++r) {
       EvalReport randomised;
-      if (!Score(models[model_of[r]], test, &randomised, error,
-                 params.recipes[r].predict))
+      if (!Score(models[model_of[r]], test, &randomised, error, params.recipes[r].predict))
         return false;
       row.random_deg.push_back(randomised.median_deg);
     }
@@ -236,8 +245,7 @@ bool RunTransfer(const TransferParams& params, TransferReport* report, std::stri
     row.regime_deg = regime.median_deg;
     report->rows.push_back(row);
   }
-  report->seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return true;
 }
 
@@ -266,8 +274,8 @@ std::string TransferText(const TransferReport& report) {
   char line[400];
   const std::string first = report.recipes.empty() ? "" : report.recipes[0];
   std::snprintf(line, sizeof line, "%-20s %-30s %-42s %7s %9s %9s %6s %9s %6s\n", "factor",
-                "trained on", "tested on (new subjects)", "frames", "constant", "regime",
-                "ratio", "random", "ratio");
+                "trained on", "tested on (new subjects)", "frames", "constant", "regime", "ratio",
+                "random", "ratio");
   out << "Transfer, leave one factor out (median geodesic degrees; ratio = model / constant;\n"
       << "regime and random: " << first << ")\n"
       << line;
@@ -304,8 +312,8 @@ std::string TransferText(const TransferReport& report) {
     out << "\n";
   }
   if (!report.recipes.empty())
-    out << "degrades least (smallest worst ratio): "
-        << report.recipes[LeastDegradedRecipe(report)] << "\n";
+    out << "degrades least (smallest worst ratio): " << report.recipes[LeastDegradedRecipe(report)]
+        << "\n";
   std::snprintf(line, sizeof line, "%d trainings, %.0f s\n", report.trainings, report.seconds);
   out << line;
   return out.str();

@@ -102,7 +102,8 @@ bool ComputeFrameFeature(const Frame& frame, FeatureKind kind, double* out) {
     out[3] = d.z() / n;
     return true;
   }
-  if (!AllFinite(frame.right, kJointsPerHand) || !AllFinite(frame.left, kJointsPerHand)) return false;
+  if (!AllFinite(frame.right, kJointsPerHand) || !AllFinite(frame.left, kJointsPerHand))
+    return false;
   for (int h = 0; h < 2; ++h) {
     const Hand& hand = h == 0 ? frame.right : frame.left;
     for (int j = 0; j < kJointsPerHand; ++j)
@@ -125,7 +126,8 @@ VideoFeatures ExtractVideoFeatures(const Sequence& seq, const FeatureOptions& op
   for (size_t i = 0; i < n; ++i) {
     const Frame& raw = seq.frames[i];
     if (!raw.right.present || !raw.left.present) continue;
-    if (ComputeFrameFeature(source.Get(i), options.kind, f.data())) out.frames.push_back(static_cast<int>(i));
+    if (ComputeFrameFeature(source.Get(i), options.kind, f.data()))
+      out.frames.push_back(static_cast<int>(i));
   }
   const Eigen::Index m = static_cast<Eigen::Index>(out.frames.size());
   out.x.resize(m, dim);
@@ -138,8 +140,8 @@ VideoFeatures ExtractVideoFeatures(const Sequence& seq, const FeatureOptions& op
     for (Eigen::Index k = 0; k < b; ++k)
       ComputeFrameFeature(source.Get(out.frames[r0 + k]), options.kind, block.data() + k * dim);
     for (int c = 0; c < dim; ++c)
-      out.x.col(c).segment(r0, b) =
-          Eigen::Map<const Eigen::VectorXd, 0, Eigen::InnerStride<>>(block.data() + c, b, Eigen::InnerStride<>(dim));
+      out.x.col(c).segment(r0, b) = Eigen::Map<const Eigen::VectorXd, 0, Eigen::InnerStride<>>(
+          block.data() + c, b, Eigen::InnerStride<>(dim));
   }
   return out;
 }

@@ -14,7 +14,8 @@ namespace {
 Hand MakeHand(const Vec3& wrist, double spread = 0.01) {
   Hand h;
   h.present = true;
-  for (int j = 0; j < kJointsPerHand; ++j) h.joints[j] = wrist + Vec3(spread * j, -spread * j, 0.5 * spread * j);
+  for (int j = 0; j < kJointsPerHand; ++j)
+    h.joints[j] = wrist + Vec3(spread * j, -spread * j, 0.5 * spread * j);
   return h;
 }
 
@@ -65,12 +66,15 @@ TEST(Features, InvalidFramesWriteNothing) {
   EXPECT_FALSE(ComputeFrameFeature(MakeFrame(0, Missing(), l), FeatureKind::k4D, out));
   EXPECT_FALSE(ComputeFrameFeature(MakeFrame(0, Missing(), l), FeatureKind::k126D, out));
   // Wrists closer than 1 mm: the direction is noise.
-  EXPECT_FALSE(ComputeFrameFeature(MakeFrame(0, r, MakeHand(Vec3(0.0009, 0, 0.5))), FeatureKind::k4D, out));
-  EXPECT_TRUE(ComputeFrameFeature(MakeFrame(0, r, MakeHand(Vec3(0.0011, 0, 0.5))), FeatureKind::k4D, out));
+  EXPECT_FALSE(
+      ComputeFrameFeature(MakeFrame(0, r, MakeHand(Vec3(0.0009, 0, 0.5))), FeatureKind::k4D, out));
+  EXPECT_TRUE(
+      ComputeFrameFeature(MakeFrame(0, r, MakeHand(Vec3(0.0011, 0, 0.5))), FeatureKind::k4D, out));
   std::fill(out, out + 126, 42.0);
   // Wrists-only data: fingers unknown, so no 126D feature (but a 4D one).
   Hand rw = r, lw = l;
-  for (int j = 1; j < kJointsPerHand; ++j) rw.joints[j].setConstant(NAN), lw.joints[j].setConstant(NAN);
+  for (int j = 1; j < kJointsPerHand; ++j)
+    rw.joints[j].setConstant(NAN), lw.joints[j].setConstant(NAN);
   EXPECT_FALSE(ComputeFrameFeature(MakeFrame(0, rw, lw), FeatureKind::k126D, out));
   for (double v : out) EXPECT_EQ(v, 42.0);
   EXPECT_TRUE(ComputeFrameFeature(MakeFrame(0, rw, lw), FeatureKind::k4D, out));
@@ -132,11 +136,9 @@ TEST(Features, ExtractDropsInvalidFramesWithoutInterpolating) {
 TEST(Features, StatsArePooledAndConstantFeaturesGetUnitStd) {
   VideoFeatures a, b;
   a.x.resize(2, 3);
-  a.x << 1, 5, 10,
-         3, 5, 20;
+  a.x << 1, 5, 10, 3, 5, 20;
   b.x.resize(2, 3);
-  b.x << 5, 5, 30,
-         7, 5, 40;
+  b.x << 5, 5, 30, 7, 5, 40;
   a.frames = {0, 1};
   b.frames = {0, 1};
   const FeatureStats st = ComputeFeatureStats({a, b});
@@ -232,7 +234,8 @@ TEST(Features, SmoothingReducesJitterAndKeepsTheSameFrames) {
   Sequence noisy, clean;
   for (int i = 0; i < 300; ++i) {
     const double t = i / 30.0;
-    const Vec3 rw(-0.2 + 0.05 * std::sin(t), 0.1, 0.5), lw(0.2, 0.1 + 0.05 * std::cos(0.7 * t), 0.45);
+    const Vec3 rw(-0.2 + 0.05 * std::sin(t), 0.1, 0.5),
+        lw(0.2, 0.1 + 0.05 * std::cos(0.7 * t), 0.45);
     Frame c = MakeFrame(i, MakeHand(rw), MakeHand(lw));
     Frame f = c;
     for (Hand* h : {&f.right, &f.left})
@@ -267,7 +270,8 @@ TEST(Features, AHundredThousandFramesInOnePass) {
   std::uniform_real_distribution<double> u(-0.3, 0.3);
   s.frames.reserve(100000);
   for (int i = 0; i < 100000; ++i) {
-    Frame f = MakeFrame(i, MakeHand(Vec3(u(rng), u(rng), 0.5)), MakeHand(Vec3(u(rng), u(rng), 0.5)));
+    Frame f =
+        MakeFrame(i, MakeHand(Vec3(u(rng), u(rng), 0.5)), MakeHand(Vec3(u(rng), u(rng), 0.5)));
     if (i % 7 == 0) f.right = Missing();
     s.frames.push_back(f);
   }
@@ -280,8 +284,8 @@ TEST(Features, AHundredThousandFramesInOnePass) {
     const FeatureStats st = ComputeFeatureStats(videos);
     const Eigen::MatrixXf m = NormaliseVideo(videos[0], st, true);
     const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
-    std::printf("  %s: %lld valid of 100000 frames, extract+stats+normalise %.3f s CPU\n", FeatureName(kind),
-                static_cast<long long>(m.rows()), cpu);
+    std::printf("  %s: %lld valid of 100000 frames, extract+stats+normalise %.3f s CPU\n",
+                FeatureName(kind), static_cast<long long>(m.rows()), cpu);
     EXPECT_EQ(m.rows(), 100000 - 14286);
     EXPECT_EQ(m.cols(), kind == FeatureKind::k4D ? 4 : 126);
     EXPECT_TRUE(m.allFinite());

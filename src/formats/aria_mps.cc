@@ -20,12 +20,10 @@ struct TrajectorySample {
   Rigid world_T_device;
 };
 
-bool LoadTrajectory(const CsvTable& t, std::vector<TrajectorySample>* out,
-                    std::string* error) {
+bool LoadTrajectory(const CsvTable& t, std::vector<TrajectorySample>* out, std::string* error) {
   const std::vector<std::string> cols = {
-      "tracking_timestamp_us", "tx_world_device", "ty_world_device",
-      "tz_world_device",       "qx_world_device", "qy_world_device",
-      "qz_world_device",       "qw_world_device"};
+      "tracking_timestamp_us", "tx_world_device", "ty_world_device", "tz_world_device",
+      "qx_world_device",       "qy_world_device", "qz_world_device", "qw_world_device"};
   if (!t.Require(cols, error)) return false;
   for (size_t r = 0; r < t.rows(); ++r) {
     TrajectorySample s;
@@ -35,8 +33,8 @@ bool LoadTrajectory(const CsvTable& t, std::vector<TrajectorySample>* out,
       if (!t.Number(r, cols[k + 1], &v[k], error)) return false;
     // Scalar last on disk: qx, qy, qz, qw.
     if (!formats::QuatFromFile(v[6], v[3], v[4], v[5],
-                               t.Where(r, "qx_world_device..qw_world_device"),
-                               &s.world_T_device.R, error))
+                               t.Where(r, "qx_world_device..qw_world_device"), &s.world_T_device.R,
+                               error))
       return false;
     s.world_T_device.t = Vec3(v[0], v[1], v[2]);
     out->push_back(s);
@@ -80,8 +78,8 @@ bool LoadCalibration(const std::string& path, const std::string& label,
 
 template <typename T>
 const T& Nearest(const std::vector<T>& v, int64_t us) {
-  auto it = std::lower_bound(v.begin(), v.end(), us,
-                             [](const T& s, int64_t t) { return s.us < t; });
+  auto it =
+      std::lower_bound(v.begin(), v.end(), us, [](const T& s, int64_t t) { return s.us < t; });
   if (it == v.end()) return v.back();
   if (it == v.begin()) return *it;
   auto prev = it - 1;
@@ -90,8 +88,8 @@ const T& Nearest(const std::vector<T>& v, int64_t us) {
 
 }  // namespace
 
-bool ReadAriaMps(const std::vector<std::string>& files, const FormatOptions& options,
-                 Dataset* out, std::string* error) {
+bool ReadAriaMps(const std::vector<std::string>& files, const FormatOptions& options, Dataset* out,
+                 std::string* error) {
   std::string calib_path;
   CsvTable trajectory, hands;
   bool have_traj = false, have_hands = false;
@@ -109,15 +107,19 @@ bool ReadAriaMps(const std::vector<std::string>& files, const FormatOptions& opt
       hands = std::move(t);
       have_hands = true;
     } else {
-      *error = f + ":1: neither a closed_loop_trajectory (qw_world_device) nor a "
-                   "wrist_and_palm_poses (left_tracking_confidence) header";
+      *error = f +
+               ":1: neither a closed_loop_trajectory (qw_world_device) nor a "
+               "wrist_and_palm_poses (left_tracking_confidence) header";
       return false;
     }
   }
   if (!have_traj || !have_hands || calib_path.empty()) {
-    *error = std::string("aria-mps: need closed_loop_trajectory.csv, "
-                         "wrist_and_palm_poses.csv and online_calibration.jsonl; missing ") +
-             (!have_traj ? "the trajectory" : !have_hands ? "the hands" : "the calibration");
+    *error = std::string(
+                 "aria-mps: need closed_loop_trajectory.csv, "
+                 "wrist_and_palm_poses.csv and online_calibration.jsonl; missing ") +
+             (!have_traj    ? "the trajectory"
+              : !have_hands ? "the hands"
+                            : "the calibration");
     return false;
   }
   std::vector<TrajectorySample> traj;
@@ -128,11 +130,9 @@ bool ReadAriaMps(const std::vector<std::string>& files, const FormatOptions& opt
     return false;
 
   const bool landmarks = hands.Has("tx_left_landmark_0_device");
-  if (!hands.Require({"tracking_timestamp_us", "right_tracking_confidence"}, error))
-    return false;
+  if (!hands.Require({"tracking_timestamp_us", "right_tracking_confidence"}, error)) return false;
   Sequence seq;
-  seq.video = !options.video.empty() ? options.video
-                                     : formats::ParentName(hands.path(), 2);
+  seq.video = !options.video.empty() ? options.video : formats::ParentName(hands.path(), 2);
   int64_t first_us = 0;
   for (size_t r = 0; r < hands.rows(); ++r) {
     int64_t us = 0;
@@ -161,8 +161,7 @@ bool ReadAriaMps(const std::vector<std::string>& files, const FormatOptions& opt
         double v[3];
         const char* axes[3] = {"tx_", "ty_", "tz_"};
         for (int k = 0; k < 3; ++k)
-          if (!hands.Number(r, axes[k] + s + "_" + stem + "_device", &v[k], error))
-            return false;
+          if (!hands.Number(r, axes[k] + s + "_" + stem + "_device", &v[k], error)) return false;
         *p = cam_T_device * Vec3(v[0], v[1], v[2]);
         return true;
       };

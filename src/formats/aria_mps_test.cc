@@ -29,8 +29,8 @@ std::vector<std::string> WriteFixture(const ScratchDir& d, const std::string& ha
   traj << "graph_uid,tracking_timestamp_us,tx_world_device,ty_world_device,tz_world_device,"
           "qx_world_device,qy_world_device,qz_world_device,qw_world_device\n";
   for (int k = 0; k <= 200; ++k)  // 1 kHz, 1.0 .. 1.2 s; scalar last on disk
-    traj << "g," << 1000000 + 1000 * k << ",1,2,3," << kQx << "," << kQy << "," << kQz << ","
-         << kQw << "\n";
+    traj << "g," << 1000000 + 1000 * k << ",1,2,3," << kQx << "," << kQy << "," << kQz << "," << kQw
+         << "\n";
   std::ostringstream calib;
   calib << R"({"tracking_timestamp_us": 1000000, "CameraCalibrations": [)"
         << R"({"Label": "camera-slam-left", "T_Device_Camera": {"Translation": [0,0,0], )"
@@ -86,7 +86,8 @@ TEST(AriaMpsFixture, V3LandmarksMapToMediaPipeOrder) {
   for (const char* side : {"left", "right"}) {
     h << "," << side << "_tracking_confidence";
     for (int k = 0; k < 21; ++k)
-      for (const char* a : {"tx", "ty", "tz"}) h << "," << a << "_" << side << "_landmark_" << k << "_device";
+      for (const char* a : {"tx", "ty", "tz"})
+        h << "," << a << "_" << side << "_landmark_" << k << "_device";
   }
   h << "\n1000000";
   for (int s = 0; s < 2; ++s) {
@@ -106,11 +107,11 @@ TEST(AriaMpsFixture, V3LandmarksMapToMediaPipeOrder) {
     return Vec3(cam_R_device * (Vec3(0.01 * k, y, 0.3) - Vec3(0.1, 0, 0)));
   };
   const Frame& f = data.sequences[0].frames[0];
-  EXPECT_LT((f.right.joints[0] - cam(5, 0.1)).norm(), 1e-9);   // wrist = landmark 5
-  EXPECT_LT((f.right.joints[4] - cam(0, 0.1)).norm(), 1e-9);   // thumb tip = 0
-  EXPECT_LT((f.right.joints[8] - cam(1, 0.1)).norm(), 1e-9);   // index tip = 1
-  EXPECT_LT((f.right.joints[5] - cam(8, 0.1)).norm(), 1e-9);   // index MCP = 8
-  EXPECT_LT((f.left.joints[17] - cam(17, -0.1)).norm(), 1e-9); // pinky MCP = 17
+  EXPECT_LT((f.right.joints[0] - cam(5, 0.1)).norm(), 1e-9);    // wrist = landmark 5
+  EXPECT_LT((f.right.joints[4] - cam(0, 0.1)).norm(), 1e-9);    // thumb tip = 0
+  EXPECT_LT((f.right.joints[8] - cam(1, 0.1)).norm(), 1e-9);    // index tip = 1
+  EXPECT_LT((f.right.joints[5] - cam(8, 0.1)).norm(), 1e-9);    // index MCP = 8
+  EXPECT_LT((f.left.joints[17] - cam(17, -0.1)).norm(), 1e-9);  // pinky MCP = 17
   EXPECT_LT((f.left.joints[1] - 0.5 * (cam(5, -0.1) + cam(6, -0.1))).norm(), 1e-9);
 }
 
@@ -130,9 +131,10 @@ TEST(AriaMpsFixture, MalformedFilesNameFileLineAndField) {
   EXPECT_FALSE(ReadAriaMps(files, FormatOptions(), &data, &error));
   EXPECT_NE(error.find("missing the calibration"), std::string::npos) << error;
   files = WriteFixture(d, std::string(kV1Header) + "1000000,0.9,1,2,3,0,0,0,-1,0,0,0,0,0,0\n");
-  d.Write("mps/slam/online_calibration.jsonl",
-          "{\"tracking_timestamp_us\": 1, \"CameraCalibrations\": [{\"Label\": \"camera-rgb\", "
-          "\"T_Device_Camera\": {\"Translation\": [0, 0], \"UnitQuaternion\": [1, [0, 0, 0]]}}]}\n");
+  d.Write(
+      "mps/slam/online_calibration.jsonl",
+      "{\"tracking_timestamp_us\": 1, \"CameraCalibrations\": [{\"Label\": \"camera-rgb\", "
+      "\"T_Device_Camera\": {\"Translation\": [0, 0], \"UnitQuaternion\": [1, [0, 0, 0]]}}]}\n");
   EXPECT_FALSE(ReadAriaMps(files, FormatOptions(), &data, &error));
   EXPECT_NE(error.find("online_calibration.jsonl:1.CameraCalibrations[0].T_Device_Camera."
                        "Translation: expected an array of 3 numbers"),
@@ -145,10 +147,10 @@ TEST(AriaMpsSample, RealTrajectoryAndWristsInTheRgbCamera) {
   for (const char* hands : {"wrist_and_palm_poses.csv", "wrist_and_palm_poses_v2.csv"}) {
     Dataset data;
     std::string error;
-    ASSERT_TRUE(ReadAriaMps({kSample + "/trajectory/closed_loop_trajectory.csv",
-                             kSample + "/hand_tracking/" + hands,
-                             kSample + "/trajectory/online_calibration.jsonl"},
-                            FormatOptions(), &data, &error))
+    ASSERT_TRUE(ReadAriaMps(
+        {kSample + "/trajectory/closed_loop_trajectory.csv", kSample + "/hand_tracking/" + hands,
+         kSample + "/trajectory/online_calibration.jsonl"},
+        FormatOptions(), &data, &error))
         << error;
     ASSERT_TRUE(data.IsValid(&error)) << error;
     const Sequence& seq = data.sequences[0];
@@ -160,9 +162,9 @@ TEST(AriaMpsSample, RealTrajectoryAndWristsInTheRgbCamera) {
       if (!f.right.present) continue;
       ++right;
       EXPECT_TRUE(f.world_R_cam.has_value());
-      EXPECT_GT(f.right.wrist().z(), 0.1);   // in front of the RGB camera
+      EXPECT_GT(f.right.wrist().z(), 0.1);  // in front of the RGB camera
       EXPECT_LT(f.right.wrist().z(), 0.8);
-      EXPECT_GT(f.right.wrist().x(), 0.0);   // on the right of the upright image
+      EXPECT_GT(f.right.wrist().x(), 0.0);  // on the right of the upright image
     }
     EXPECT_EQ(right, 6) << hands;
     // Hand rows from 148.5 s, trajectory from 149.2 s: the early rows lack GT.

@@ -23,9 +23,8 @@ bool LoadKeypoints(const std::string& csv_path, Dataset* keypoints, Dataset* res
   return true;
 }
 
-bool FindKeypoints(const Dataset& keypoints, const std::string& csv_path,
-                   const std::string& video, bool single_pose_video,
-                   const Sequence** found, std::string* error) {
+bool FindKeypoints(const Dataset& keypoints, const std::string& csv_path, const std::string& video,
+                   bool single_pose_video, const Sequence** found, std::string* error) {
   const int i = keypoints.Find(video);
   if (i >= 0) {
     *found = &keypoints.sequences[i];
@@ -40,8 +39,8 @@ bool FindKeypoints(const Dataset& keypoints, const std::string& csv_path,
   return false;
 }
 
-Sequence JoinPoses(const std::map<int64_t, Mat3>& cam_R_world,
-                   const Sequence* keypoints, double fps, size_t* covered) {
+Sequence JoinPoses(const std::map<int64_t, Mat3>& cam_R_world, const Sequence* keypoints,
+                   double fps, size_t* covered) {
   Sequence seq;
   *covered = 0;
   if (keypoints) {
@@ -83,16 +82,13 @@ bool ReadPose(const Json& v, size_t n, const std::string& where, Mat3* cam_R_wor
   }
   for (int k = 0; k < 7; ++k) {
     double x = 0;
-    if (!formats::JsonNumber(v[k], where + "[" + std::to_string(k) + "]", &x, error))
-      return false;
+    if (!formats::JsonNumber(v[k], where + "[" + std::to_string(k) + "]", &x, error)) return false;
     p.push_back(x);
   }
-  return formats::QuatFromFile(p[0], p[1], p[2], p[3], where + "[0..3]", cam_R_world,
-                               error);
+  return formats::QuatFromFile(p[0], p[1], p[2], p[3], where + "[0..3]", cam_R_world, error);
 }
 
-bool FrameOfName(const Json& name, const std::string& where, int64_t* index,
-                 std::string* error) {
+bool FrameOfName(const Json& name, const std::string& where, int64_t* index, std::string* error) {
   if (!name.is_string()) {
     *error = where + ": frame name must be a string";
     return false;
@@ -104,8 +100,7 @@ bool FrameOfName(const Json& name, const std::string& where, int64_t* index,
   return true;
 }
 
-bool LoadEpicPoses(const std::string& path, std::map<int64_t, Mat3>* poses,
-                   std::string* error) {
+bool LoadEpicPoses(const std::string& path, std::map<int64_t, Mat3>* poses, std::string* error) {
   Json doc;
   const Json* images = nullptr;
   if (!formats::ParseJsonFile(path, &doc, error) ||
@@ -166,9 +161,9 @@ double ConstantBaselineDeg(const Sequence& seq) {
 
 }  // namespace
 
-bool ReadEpicFields(const std::vector<std::string>& json_files,
-                    const std::string& keypoints_csv, const FormatOptions& options,
-                    Dataset* out, ReadReport* report, std::string* error) {
+bool ReadEpicFields(const std::vector<std::string>& json_files, const std::string& keypoints_csv,
+                    const FormatOptions& options, Dataset* out, ReadReport* report,
+                    std::string* error) {
   if (json_files.empty()) {
     *error = "epic-fields: no JSON file given";
     return false;
@@ -178,13 +173,11 @@ bool ReadEpicFields(const std::vector<std::string>& json_files,
   for (const std::string& path : json_files) {
     std::map<int64_t, Mat3> poses;
     if (!LoadEpicPoses(path, &poses, error)) return false;
-    const std::string video = json_files.size() == 1 && !options.video.empty()
-                                  ? options.video
-                                  : formats::Stem(path);
+    const std::string video =
+        json_files.size() == 1 && !options.video.empty() ? options.video : formats::Stem(path);
     const Sequence* kp = nullptr;
-    if (!keypoints_csv.empty() &&
-        !formats::FindKeypoints(keypoints, keypoints_csv, video, json_files.size() == 1,
-                                &kp, error))
+    if (!keypoints_csv.empty() && !formats::FindKeypoints(keypoints, keypoints_csv, video,
+                                                          json_files.size() == 1, &kp, error))
       return false;
     size_t covered = 0;
     Sequence seq = formats::JoinPoses(poses, kp, options.fps, &covered);
@@ -194,8 +187,8 @@ bool ReadEpicFields(const std::vector<std::string>& json_files,
     const double baseline = ConstantBaselineDeg(seq);
     char note[256];
     std::snprintf(note, sizeof note,
-                  "%s: %zu frames, pose coverage %.1f%%, constant baseline %.2f deg",
-                  video.c_str(), seq.frames.size(), 100 * coverage, baseline);
+                  "%s: %zu frames, pose coverage %.1f%%, constant baseline %.2f deg", video.c_str(),
+                  seq.frames.size(), 100 * coverage, baseline);
     std::string verdict;
     if (coverage < options.min_pose_coverage)
       verdict = " -> dropped (coverage below " +
@@ -208,16 +201,15 @@ bool ReadEpicFields(const std::vector<std::string>& json_files,
   }
   if (result.sequences.empty()) {
     *error = "epic-fields: every video was dropped by the filters (coverage >= " +
-             formats::FormatDouble(options.min_pose_coverage) + ", baseline >= " +
-             formats::FormatDouble(options.min_constant_baseline_deg) + " deg)";
+             formats::FormatDouble(options.min_pose_coverage) +
+             ", baseline >= " + formats::FormatDouble(options.min_constant_baseline_deg) + " deg)";
     return false;
   }
   *out = std::move(result);
   return true;
 }
 
-bool WriteEpicFieldsJson(const std::string& path, const Sequence& sequence,
-                         std::string* error) {
+bool WriteEpicFieldsJson(const std::string& path, const Sequence& sequence, std::string* error) {
   std::string s = "{\n  \"images\": {";
   bool first = true;
   for (const Frame& f : sequence.frames) {

@@ -75,8 +75,7 @@ TEST(EpicFields, ListAndDictLayoutsAreWorldToCamera) {
       EXPECT_TRUE(f.right.present);
     }
     ASSERT_EQ(report.notes.size(), 1u);
-    EXPECT_NE(report.notes[0].find("pose coverage 100.0%"), std::string::npos)
-        << report.notes[0];
+    EXPECT_NE(report.notes[0].find("pose coverage 100.0%"), std::string::npos) << report.notes[0];
   }
 }
 
@@ -128,8 +127,9 @@ TEST(EpicFields, MalformedFilesNameFileAndJsonPath) {
     EXPECT_FALSE(ReadEpicFields({json}, "", FormatOptions(), &data, nullptr, &error));
     EXPECT_NE(error.find(what), std::string::npos) << error;
   };
-  expect(R"({"images": [[1, 0, 0, 0, 0, 0, 0, "frame_1.jpg"], [1, 0, "x", 0, 0, 0, 0, "frame_2.jpg"]]})",
-         "V.json: images[1][2]: expected a number");
+  expect(
+      R"({"images": [[1, 0, 0, 0, 0, 0, 0, "frame_1.jpg"], [1, 0, "x", 0, 0, 0, 0, "frame_2.jpg"]]})",
+      "V.json: images[1][2]: expected a number");
   expect(R"({"images": {"frame_1.jpg": [1, 0, 0, 0, 0, 0]}})",
          "V.json: images[\"frame_1.jpg\"]: expected [qw,qx,qy,qz,tx,ty,tz]");
   expect(R"({"images": [[1, 0, 0, 0, 0, 0, 0, "cover.jpg"]]})",
@@ -142,8 +142,8 @@ TEST(EpicFields, MalformedFilesNameFileAndJsonPath) {
   expect(R"({"images": [[1e999, 0, 0, 0, 0, 0, 0, "frame_1.jpg"]]})", "V.json: invalid JSON");
 }
 
-const std::string kTaco = std::string(WC_SOURCE_DIR) +
-                          "/src/formats/testdata/taco/Egocentric_Camera_Parameters";
+const std::string kTaco =
+    std::string(WC_SOURCE_DIR) + "/src/formats/testdata/taco/Egocentric_Camera_Parameters";
 
 TEST(Taco, PublishedLayoutIsWorldToCameraPerFrame) {
   // testdata/taco follows TACO-Instructions' layout exactly (no TACO sample is
@@ -169,8 +169,8 @@ TEST(Taco, PublishedLayoutIsWorldToCameraPerFrame) {
       EXPECT_NEAR(f.time, f.index / 30.0, 1e-12);
     }
   // With keypoints: frames 0..5 of the CSV, poses on 0..3 only.
-  ASSERT_TRUE(ReadTaco({kTaco + "/(stir, spoon, bowl)/20231105_019"}, kp, FormatOptions(),
-                       &data, &error))
+  ASSERT_TRUE(
+      ReadTaco({kTaco + "/(stir, spoon, bowl)/20231105_019"}, kp, FormatOptions(), &data, &error))
       << error;
   const Sequence& seq = data.sequences[0];
   ASSERT_EQ(seq.frames.size(), 6u);
@@ -195,8 +195,7 @@ TEST(Taco, BadArraysAreRejected) {
     std::string h = dict;
     while ((10 + h.size() + 1) % 64) h += ' ';
     h += '\n';
-    return std::string("\x93NUMPY\x01\x00", 8) + char(h.size() & 0xff) +
-           char(h.size() >> 8) + h;
+    return std::string("\x93NUMPY\x01\x00", 8) + char(h.size() & 0xff) + char(h.size() >> 8) + h;
   };
   d.Write("bad/shape/egocentric_frame_extrinsic.npy",
           header("{'descr': '<f8', 'fortran_order': False, 'shape': (2, 3, 4), }") +
@@ -205,13 +204,16 @@ TEST(Taco, BadArraysAreRejected) {
   EXPECT_NE(error.find("shape must be (N, 4, 4)"), std::string::npos) << error;
   // Found by fuzz/npy_fuzz.cc: a dimension too large for an integer threw out
   // of the reader (std::stoll), and products of large ones overflowed.
-  for (const char* shape : {"(666666666666666666666666666666, 4, 4)", "(4294967296, 4294967296, 4)"}) {
-    d.Write("bad/huge/egocentric_frame_extrinsic.npy",
-            header(std::string("{'descr': '<f8', 'fortran_order': False, 'shape': ") + shape +
-                   ", }") + std::string(16 * 8, '\0'));
+  for (const char* shape :
+       {"(666666666666666666666666666666, 4, 4)", "(4294967296, 4294967296, 4)"}) {
+    d.Write(
+        "bad/huge/egocentric_frame_extrinsic.npy",
+        header(std::string("{'descr': '<f8', 'fortran_order': False, 'shape': ") + shape + ", }") +
+            std::string(16 * 8, '\0'));
     EXPECT_FALSE(ReadTaco({d.path() + "/bad/huge"}, "", FormatOptions(), &data, &error));
     EXPECT_NE(error.find("egocentric_frame_extrinsic.npy: data truncated (shape"),
-              std::string::npos) << error;
+              std::string::npos)
+        << error;
   }
   // Shape () is one value: the data's length is checked for it too.
   d.Write("bad/scalar/egocentric_frame_extrinsic.npy",

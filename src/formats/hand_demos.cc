@@ -12,8 +12,7 @@ namespace {
 using formats::Json;
 
 // The first key of `names` present in `doc`, or nullptr.
-const Json* AnyOf(const Json& doc, std::initializer_list<const char*> names,
-                  std::string* found) {
+const Json* AnyOf(const Json& doc, std::initializer_list<const char*> names, std::string* found) {
   for (const char* n : names)
     if (doc.is_object() && doc.contains(n)) {
       *found = n;
@@ -41,8 +40,8 @@ Frame EmptyFrame(int64_t index, double fps) {
   return f;
 }
 
-bool Finish(std::map<int64_t, Frame>* frames, const std::string& video,
-            bool wrists_only, Dataset* out, std::string* error) {
+bool Finish(std::map<int64_t, Frame>* frames, const std::string& video, bool wrists_only,
+            Dataset* out, std::string* error) {
   if (frames->empty()) {
     *error = "no frame found in the inputs";
     return false;
@@ -76,7 +75,9 @@ bool ReadWilorHamer(const std::vector<std::string>& inputs, const FormatOptions&
     const Json* right = AnyOf(doc, {"all_right", "is_right", "right"}, &rname);
     if (!joints || !cam_t || !right) {
       *error = path + ": missing field '" +
-               std::string(!joints ? "all_joints" : !cam_t ? "all_cam_t" : "all_right") +
+               std::string(!joints  ? "all_joints"
+                           : !cam_t ? "all_cam_t"
+                                    : "all_right") +
                "'";
       return false;
     }
@@ -115,9 +116,8 @@ bool ReadWilorHamer(const std::vector<std::string>& inputs, const FormatOptions&
       hand.present = true;
       for (int k = 0; k < kJointsPerHand; ++k) {
         std::vector<double> p;
-        if (!formats::JsonNumbers(jd[k], 3,
-                                  path + ": " + kname + wd + "[" + std::to_string(k) + "]",
-                                  &p, error))
+        if (!formats::JsonNumbers(
+                jd[k], 3, path + ": " + kname + wd + "[" + std::to_string(k) + "]", &p, error))
           return false;
         if (mirror && is_right == 0) p[0] = -p[0];
         hand.joints[k] = Vec3(p[0] + t[0], p[1] + t[1], p[2] + t[2]);
@@ -125,15 +125,14 @@ bool ReadWilorHamer(const std::vector<std::string>& inputs, const FormatOptions&
     }
     frames.emplace(index, std::move(f));
   }
-  const std::string video =
-      !options.video.empty() ? options.video
-      : files.empty()        ? ""
-                             : formats::ParentName(files.front(), 1);
+  const std::string video = !options.video.empty() ? options.video
+                            : files.empty()        ? ""
+                                                   : formats::ParentName(files.front(), 1);
   return Finish(&frames, video, false, out, error);
 }
 
-bool ReadHawor(const std::vector<std::string>& inputs, const FormatOptions& options,
-               Dataset* out, std::string* error) {
+bool ReadHawor(const std::vector<std::string>& inputs, const FormatOptions& options, Dataset* out,
+               std::string* error) {
   std::vector<std::string> files;
   std::string video = options.video;
   for (const auto& in : inputs) {
@@ -147,8 +146,9 @@ bool ReadHawor(const std::vector<std::string>& inputs, const FormatOptions& opti
     }
   }
   if (std::isnan(options.mano_j0_left[0]) || std::isnan(options.mano_j0_right[0])) {
-    *error = "hawor: init_trans is the MANO translation, not the wrist; give the MANO "
-             "root joints J0 (--mano-j0-left/--mano-j0-right, metres)";
+    *error =
+        "hawor: init_trans is the MANO translation, not the wrist; give the MANO "
+        "root joints J0 (--mano-j0-left/--mano-j0-right, metres)";
     return false;
   }
   std::map<int64_t, Frame> frames;
@@ -182,8 +182,7 @@ bool ReadHawor(const std::vector<std::string>& inputs, const FormatOptions& opti
     for (int64_t i = 0; i < n; ++i) {
       std::vector<double> t;
       if (!formats::JsonNumbers((*trans)[0][i], 3,
-                                path + ": init_trans[0][" + std::to_string(i) + "]", &t,
-                                error))
+                                path + ": init_trans[0][" + std::to_string(i) + "]", &t, error))
         return false;
       auto it = frames.find(first + i);
       if (it == frames.end())

@@ -5,15 +5,13 @@
 
 namespace wc::formats {
 
-bool LoadUmeTrackProfile(const std::string& path, UmeTrackProfile* profile,
-                         std::string* error) {
+bool LoadUmeTrackProfile(const std::string& path, UmeTrackProfile* profile, std::string* error) {
   Json doc;
   if (!ParseJsonFile(path, &doc, error)) return false;
   const Json* model = nullptr;
   if (!JsonChild(doc, "hand_model", path, &model, error)) return false;
   const std::string where = path + ": hand_model";
-  auto rows = [&](const char* key, size_t n, int width, double scale,
-                  auto&& store) -> bool {
+  auto rows = [&](const char* key, size_t n, int width, double scale, auto&& store) -> bool {
     const Json* arr = nullptr;
     if (!JsonChild(*model, key, where, &arr, error)) return false;
     const std::string w = where + "." + key;
@@ -23,8 +21,7 @@ bool LoadUmeTrackProfile(const std::string& path, UmeTrackProfile* profile,
     }
     std::vector<double> v;
     for (size_t i = 0; i < n; ++i) {
-      if (!JsonNumbers((*arr)[i], width, w + "[" + std::to_string(i) + "]", &v,
-                       error))
+      if (!JsonNumbers((*arr)[i], width, w + "[" + std::to_string(i) + "]", &v, error))
         return false;
       for (double& x : v) x *= scale;
       store(i, v);
@@ -56,8 +53,8 @@ bool LoadUmeTrackProfile(const std::string& path, UmeTrackProfile* profile,
            for (int l = 0; l < kUmeTrackLandmarks; ++l)
              for (int k = 0; k < 3; ++k)
                if (profile->bone[l][k] < 0 || profile->bone[l][k] >= 17) {
-                 *error = where + ".landmark_rest_bone_indices[" +
-                          std::to_string(l) + "]: bone index out of 0..16";
+                 *error = where + ".landmark_rest_bone_indices[" + std::to_string(l) +
+                          "]: bone index out of 0..16";
                  return false;
                }
            return true;
@@ -97,8 +94,7 @@ std::array<Vec3, kUmeTrackLandmarks> UmeTrackLandmarks(
 }
 
 std::array<Vec3, kJointsPerHand> UmeTrackToMediaPipe(
-    const std::array<Vec3, kUmeTrackLandmarks>& landmarks,
-    const Vec3& thumb_cmc) {
+    const std::array<Vec3, kUmeTrackLandmarks>& landmarks, const Vec3& thumb_cmc) {
   std::array<Vec3, kJointsPerHand> out;
   for (int m = 0; m < kJointsPerHand; ++m) {
     const int u = kUmeTrackToMediaPipe[m];
@@ -108,8 +104,7 @@ std::array<Vec3, kJointsPerHand> UmeTrackToMediaPipe(
 }
 
 bool AriaCameraFromCalibration(const Json& record, const std::string& label,
-                               const std::string& where, Rigid* device_T_cam,
-                               std::string* error) {
+                               const std::string& where, Rigid* device_T_cam, std::string* error) {
   const Json* cams = nullptr;
   if (!JsonChild(record, "CameraCalibrations", where, &cams, error)) return false;
   if (!cams->is_array()) {
@@ -119,11 +114,9 @@ bool AriaCameraFromCalibration(const Json& record, const std::string& label,
   for (size_t i = 0; i < cams->size(); ++i) {
     const Json& c = (*cams)[i];
     if (!c.is_object() || !c.contains("Label") || c["Label"] != label) continue;
-    const std::string w =
-        where + ".CameraCalibrations[" + std::to_string(i) + "].T_Device_Camera";
+    const std::string w = where + ".CameraCalibrations[" + std::to_string(i) + "].T_Device_Camera";
     const Json *T = nullptr, *tr = nullptr, *q = nullptr;
-    if (!JsonChild(c, "T_Device_Camera", where + ".CameraCalibrations[" +
-                                              std::to_string(i) + "]",
+    if (!JsonChild(c, "T_Device_Camera", where + ".CameraCalibrations[" + std::to_string(i) + "]",
                    &T, error) ||
         !JsonChild(*T, "Translation", w, &tr, error) ||
         !JsonChild(*T, "UnitQuaternion", w, &q, error))
@@ -137,8 +130,7 @@ bool AriaCameraFromCalibration(const Json& record, const std::string& label,
     }
     if (!JsonNumber((*q)[0], w + ".UnitQuaternion[0]", &qw, error) ||
         !JsonNumbers((*q)[1], 3, w + ".UnitQuaternion[1]", &xyz, error) ||
-        !QuatFromFile(qw, xyz[0], xyz[1], xyz[2], w + ".UnitQuaternion",
-                      &device_T_cam->R, error))
+        !QuatFromFile(qw, xyz[0], xyz[1], xyz[2], w + ".UnitQuaternion", &device_T_cam->R, error))
       return false;
     device_T_cam->t = Vec3(t[0], t[1], t[2]);
     return true;

@@ -28,8 +28,7 @@ struct UmeTrackProfile {
   std::array<std::array<int, 3>, kUmeTrackLandmarks> bone;
   std::array<std::array<double, 3>, kUmeTrackLandmarks> weight;
 };
-bool LoadUmeTrackProfile(const std::string& path, UmeTrackProfile* profile,
-                         std::string* error);
+bool LoadUmeTrackProfile(const std::string& path, UmeTrackProfile* profile, std::string* error);
 
 // Landmarks (UmeTrack order) in the frame of `world_T_wrist`, for a hand of
 // the given side: the right hand mirrors the wrist frame's x column, as
@@ -40,14 +39,12 @@ std::array<Vec3, kUmeTrackLandmarks> UmeTrackLandmarks(
 
 // MediaPipe order from UmeTrack landmarks and the thumb CMC.
 std::array<Vec3, kJointsPerHand> UmeTrackToMediaPipe(
-    const std::array<Vec3, kUmeTrackLandmarks>& landmarks,
-    const Vec3& thumb_cmc);
+    const std::array<Vec3, kUmeTrackLandmarks>& landmarks, const Vec3& thumb_cmc);
 
 // Camera-to-device extrinsics of one Aria camera from an online_calibration
 // .jsonl record (CameraCalibrations[].T_Device_Camera, Label == label).
 bool AriaCameraFromCalibration(const Json& record, const std::string& label,
-                               const std::string& where, Rigid* device_T_cam,
-                               std::string* error);
+                               const std::string& where, Rigid* device_T_cam, std::string* error);
 
 // native_R_upright of HOT3D / Aria cameras: RotZ(-90 deg) (see formats.h).
 Mat3 NativeRUpright();

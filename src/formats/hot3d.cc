@@ -14,14 +14,13 @@ namespace wc {
 namespace {
 
 using formats::CsvTable;
-using formats::Json;
 using formats::JoinPath;
+using formats::Json;
 using formats::Rigid;
 
 // device_T_cam of the chosen camera, native sensor axes.
 bool LoadCamera(const std::string& dir, bool aria, const std::string& label,
-                const std::string& stream, Rigid* device_T_cam,
-                std::string* error) {
+                const std::string& stream, Rigid* device_T_cam, std::string* error) {
   if (aria) {
     const std::string path = JoinPath(dir, "mps/slam/online_calibration.jsonl");
     std::string text;
@@ -35,8 +34,7 @@ bool LoadCamera(const std::string& dir, bool aria, const std::string& label,
     // The first record: the extrinsics move by < 0.01 deg over a sequence.
     Json rec;
     return formats::ParseJsonText(line, path + ":1", &rec, error) &&
-           formats::AriaCameraFromCalibration(rec, label, path + ":1", device_T_cam,
-                                              error);
+           formats::AriaCameraFromCalibration(rec, label, path + ":1", device_T_cam, error);
   }
   const std::string path = JoinPath(dir, "camera_models.json");
   Json doc;
@@ -47,21 +45,20 @@ bool LoadCamera(const std::string& dir, bool aria, const std::string& label,
   }
   for (size_t i = 0; i < doc.size(); ++i) {
     const Json& c = doc[i];
-    const bool match = label.empty()
-                           ? c.contains("stream_id") && c["stream_id"] == stream
-                           : c.contains("label") && c["label"] == label;
+    const bool match = label.empty() ? c.contains("stream_id") && c["stream_id"] == stream
+                                     : c.contains("label") && c["label"] == label;
     if (!match) continue;
     const std::string w = path + ": [" + std::to_string(i) + "].T_Device_Camera";
     const Json *T = nullptr, *q = nullptr, *t = nullptr;
     std::vector<double> qv, tv;
-    if (!formats::JsonChild(c, "T_Device_Camera", path + ": [" + std::to_string(i) + "]",
-                            &T, error) ||
+    if (!formats::JsonChild(c, "T_Device_Camera", path + ": [" + std::to_string(i) + "]", &T,
+                            error) ||
         !formats::JsonChild(*T, "quaternion_wxyz", w, &q, error) ||
         !formats::JsonChild(*T, "translation_xyz", w, &t, error) ||
         !formats::JsonNumbers(*q, 4, w + ".quaternion_wxyz", &qv, error) ||
         !formats::JsonNumbers(*t, 3, w + ".translation_xyz", &tv, error) ||
-        !formats::QuatFromFile(qv[0], qv[1], qv[2], qv[3], w + ".quaternion_wxyz",
-                               &device_T_cam->R, error))
+        !formats::QuatFromFile(qv[0], qv[1], qv[2], qv[3], w + ".quaternion_wxyz", &device_T_cam->R,
+                               error))
       return false;
     device_T_cam->t = Vec3(tv[0], tv[1], tv[2]);
     return true;
@@ -73,17 +70,15 @@ bool LoadCamera(const std::string& dir, bool aria, const std::string& label,
 
 // Timestamps of `stream` whose mask is True in every mask file present;
 // `have_masks` false when there is no mask file at all.
-bool LoadMasks(const std::string& dir, const std::string& stream,
-               std::set<int64_t>* allowed, bool* have_masks,
-               std::string* error) {
+bool LoadMasks(const std::string& dir, const std::string& stream, std::set<int64_t>* allowed,
+               bool* have_masks, std::string* error) {
   *have_masks = false;
-  for (const char* name : {"masks/mask_hand_pose_available.csv",
-                           "masks/mask_headset_pose_available.csv"}) {
+  for (const char* name :
+       {"masks/mask_hand_pose_available.csv", "masks/mask_headset_pose_available.csv"}) {
     const std::string path = JoinPath(dir, name);
     if (!formats::IsRegularFile(path)) continue;
     CsvTable t;
-    if (!t.Load(path, ',', error) ||
-        !t.Require({"timestamp[ns]", "stream_id", "mask"}, error))
+    if (!t.Load(path, ',', error) || !t.Require({"timestamp[ns]", "stream_id", "mask"}, error))
       return false;
     std::set<int64_t> ok;
     const int cs = t.Column("stream_id"), cm = t.Column("mask");
@@ -115,9 +110,8 @@ bool LoadHeadset(const std::string& dir, std::map<int64_t, Rigid>* world_T_devic
                  std::string* error) {
   CsvTable t;
   const std::string path = JoinPath(dir, "headset_trajectory.csv");
-  const std::vector<std::string> cols = {"timestamp[ns]", "t_wo_x[m]", "t_wo_y[m]",
-                                         "t_wo_z[m]",     "q_wo_w",    "q_wo_x",
-                                         "q_wo_y",        "q_wo_z"};
+  const std::vector<std::string> cols = {"timestamp[ns]", "t_wo_x[m]", "t_wo_y[m]", "t_wo_z[m]",
+                                         "q_wo_w",        "q_wo_x",    "q_wo_y",    "q_wo_z"};
   if (!t.Load(path, ',', error) || !t.Require(cols, error)) return false;
   for (size_t r = 0; r < t.rows(); ++r) {
     int64_t ts = 0;
@@ -126,8 +120,7 @@ bool LoadHeadset(const std::string& dir, std::map<int64_t, Rigid>* world_T_devic
     for (int k = 0; k < 7; ++k)
       if (!t.Number(r, cols[k + 1], &v[k], error)) return false;
     Rigid T;
-    if (!formats::QuatFromFile(v[3], v[4], v[5], v[6], t.Where(r, "q_wo_w..q_wo_z"),
-                               &T.R, error))
+    if (!formats::QuatFromFile(v[3], v[4], v[5], v[6], t.Where(r, "q_wo_w..q_wo_z"), &T.R, error))
       return false;
     T.t = Vec3(v[0], v[1], v[2]);
     (*world_T_device)[ts] = T;
@@ -135,8 +128,7 @@ bool LoadHeadset(const std::string& dir, std::map<int64_t, Rigid>* world_T_devic
   return true;
 }
 
-bool ReadXform(const Json& hand, const std::string& where, Rigid* T,
-               std::string* error) {
+bool ReadXform(const Json& hand, const std::string& where, Rigid* T, std::string* error) {
   const Json *x = nullptr, *q = nullptr, *t = nullptr;
   std::vector<double> qv, tv;
   if (!formats::JsonChild(hand, "wrist_xform", where, &x, error) ||
@@ -144,8 +136,8 @@ bool ReadXform(const Json& hand, const std::string& where, Rigid* T,
       !formats::JsonChild(*x, "t_xyz", where + ".wrist_xform", &t, error) ||
       !formats::JsonNumbers(*q, 4, where + ".wrist_xform.q_wxyz", &qv, error) ||
       !formats::JsonNumbers(*t, 3, where + ".wrist_xform.t_xyz", &tv, error) ||
-      !formats::QuatFromFile(qv[0], qv[1], qv[2], qv[3], where + ".wrist_xform.q_wxyz",
-                             &T->R, error))
+      !formats::QuatFromFile(qv[0], qv[1], qv[2], qv[3], where + ".wrist_xform.q_wxyz", &T->R,
+                             error))
     return false;
   T->t = Vec3(tv[0], tv[1], tv[2]);
   return true;
@@ -168,10 +160,8 @@ bool ReadHot3d(const std::string& dir, const FormatOptions& options, Dataset* ou
     *error = meta_path + ": headset: unknown headset '" + headset + "'";
     return false;
   }
-  const std::string stream =
-      !options.stream.empty() ? options.stream : (aria ? "214-1" : "1201-1");
-  const std::string label =
-      !options.camera.empty() ? options.camera : (aria ? "camera-rgb" : "");
+  const std::string stream = !options.stream.empty() ? options.stream : (aria ? "214-1" : "1201-1");
+  const std::string label = !options.camera.empty() ? options.camera : (aria ? "camera-rgb" : "");
   Rigid device_T_cam;
   if (!LoadCamera(dir, aria, label, stream, &device_T_cam, error)) return false;
   if (options.upright) device_T_cam.R = device_T_cam.R * formats::NativeRUpright();
@@ -184,14 +174,12 @@ bool ReadHot3d(const std::string& dir, const FormatOptions& options, Dataset* ou
 
   const bool mano = options.hot3d_hands == "mano";
   if (!mano && options.hot3d_hands != "umetrack") {
-    *error = "hot3d: unknown hand model '" + options.hot3d_hands +
-             "' (umetrack or mano)";
+    *error = "hot3d: unknown hand model '" + options.hot3d_hands + "' (umetrack or mano)";
     return false;
   }
   formats::UmeTrackProfile profile;
-  if (!mano &&
-      !formats::LoadUmeTrackProfile(JoinPath(dir, "umetrack_hand_user_profile.json"),
-                                    &profile, error))
+  if (!mano && !formats::LoadUmeTrackProfile(JoinPath(dir, "umetrack_hand_user_profile.json"),
+                                             &profile, error))
     return false;
   if (mano && (std::isnan(options.mano_j0_left[0]) || std::isnan(options.mano_j0_right[0]))) {
     *error = JoinPath(dir, "mano_hand_pose_trajectory.jsonl") +
@@ -233,8 +221,7 @@ bool ReadHot3d(const std::string& dir, const FormatOptions& options, Dataset* ou
       const Json* angles = nullptr;
       std::vector<double> a;
       if (!formats::JsonChild((*poses)[side], "joint_angles", hw, &angles, error) ||
-          !formats::JsonNumbers(*angles, formats::kUmeTrackJoints, hw + ".joint_angles",
-                                &a, error))
+          !formats::JsonNumbers(*angles, formats::kUmeTrackJoints, hw + ".joint_angles", &a, error))
         return false;
       std::array<double, formats::kUmeTrackJoints> angle_array;
       std::copy(a.begin(), a.end(), angle_array.begin());
@@ -249,12 +236,11 @@ bool ReadHot3d(const std::string& dir, const FormatOptions& options, Dataset* ou
   };
   if (!formats::ForEachJsonLine(hands_path, read_record, error)) return false;
   if (rows.empty()) {
-    *error = hands_path + ": no frame of stream " + stream +
-             " has both a hand pose and a headset pose";
+    *error =
+        hands_path + ": no frame of stream " + stream + " has both a hand pose and a headset pose";
     return false;
   }
-  std::sort(rows.begin(), rows.end(),
-            [](const Row& a, const Row& b) { return a.ts < b.ts; });
+  std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.ts < b.ts; });
   Sequence seq;
   seq.video = !options.video.empty() ? options.video
               : meta.contains("recording_name") && meta["recording_name"].is_string()
@@ -267,9 +253,8 @@ bool ReadHot3d(const std::string& dir, const FormatOptions& options, Dataset* ou
     f.time = (r.ts - rows.front().ts) * 1e-9;
     f.index = std::llround(f.time * options.fps);
     if (!seq.frames.empty() && f.index <= seq.frames.back().index) {
-      *error = hands_path + ": timestamp_ns " + std::to_string(r.ts) +
-               " is within one frame (1/" + formats::FormatDouble(options.fps) +
-               " s) of the previous one; pick a single stream";
+      *error = hands_path + ": timestamp_ns " + std::to_string(r.ts) + " is within one frame (1/" +
+               formats::FormatDouble(options.fps) + " s) of the previous one; pick a single stream";
       return false;
     }
     f.left = r.left;

@@ -58,8 +58,8 @@ void WriteFixture(const ScratchDir& d, const std::string& trajectory_row_2 = "")
       traj << trajectory_row_2 << "\n";
       continue;
     }
-    traj << "7," << 1000000000 + k * 33333333LL << ",1,2,3," << kQw << "," << kQx << ","
-         << kQy << "," << kQz << "\n";
+    traj << "7," << 1000000000 + k * 33333333LL << ",1,2,3," << kQw << "," << kQx << "," << kQy
+         << "," << kQz << "\n";
   }
   d.Write("seq/headset_trajectory.csv", traj.str());
   std::ostringstream cams;
@@ -158,8 +158,7 @@ TEST(Hot3dFixture, MalformedFilesNameFileLineAndField) {
     Dataset data;
     std::string error;
     EXPECT_FALSE(ReadHot3d(d.path() + "/seq", FormatOptions(), &data, &error));
-    EXPECT_NE(error.find("headset_trajectory.csv:3: column q_wo_x"), std::string::npos)
-        << error;
+    EXPECT_NE(error.find("headset_trajectory.csv:3: column q_wo_x"), std::string::npos) << error;
   }
   {
     ScratchDir d;
@@ -289,8 +288,7 @@ TEST(Hot3dSample, AriaWristsInFrontAndHeadsetRotationMatchesTheTrajectory) {
   const Mat3 cam_R_device = seq.frames[0].world_R_cam->transpose() * devices[0];
   for (size_t i = 0; i < devices.size(); ++i)
     EXPECT_LT(AngleDeg(*seq.frames[i].world_R_cam * cam_R_device, devices[i]), 1e-6) << i;
-  const double clip_deg =
-      AngleDeg(*seq.frames.front().world_R_cam, *seq.frames.back().world_R_cam);
+  const double clip_deg = AngleDeg(*seq.frames.front().world_R_cam, *seq.frames.back().world_R_cam);
   EXPECT_NEAR(clip_deg, AngleDeg(devices.front(), devices.back()), 1e-6);
   EXPECT_GT(clip_deg, 3.0);
   EXPECT_LT(clip_deg, 5.0);

@@ -16,8 +16,7 @@
 
 namespace wc::formats {
 
-bool ReadTextFile(const std::string& path, std::string* text,
-                  std::string* error) {
+bool ReadTextFile(const std::string& path, std::string* text, std::string* error) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     *error = path + ": cannot open (" + std::strerror(errno) + ")";
@@ -120,9 +119,8 @@ bool CsvTable::Load(const std::string& path, char sep, std::string* error) {
       continue;
     }
     if (cells.size() != width) {
-      *error = path + ":" + std::to_string(number) + ": " +
-               std::to_string(cells.size()) + " fields, the header has " +
-               std::to_string(width);
+      *error = path + ":" + std::to_string(number) + ": " + std::to_string(cells.size()) +
+               " fields, the header has " + std::to_string(width);
       return false;
     }
     rows_.push_back(std::move(cells));
@@ -140,8 +138,7 @@ int CsvTable::Column(const std::string& name) const {
   return it == columns_.end() ? -1 : it->second;
 }
 
-bool CsvTable::Require(const std::vector<std::string>& names,
-                       std::string* error) const {
+bool CsvTable::Require(const std::vector<std::string>& names, std::string* error) const {
   for (const auto& n : names) {
     if (!Has(n)) {
       *error = path_ + ":1: missing column '" + n + "'";
@@ -155,8 +152,7 @@ std::string CsvTable::Where(size_t row, const std::string& column) const {
   return path_ + ":" + std::to_string(lines_[row]) + ": column " + column;
 }
 
-bool CsvTable::Number(size_t row, const std::string& name, double* v,
-                      std::string* error) const {
+bool CsvTable::Number(size_t row, const std::string& name, double* v, std::string* error) const {
   const int c = Column(name);
   if (c < 0) {
     *error = path_ + ":1: missing column '" + name + "'";
@@ -169,8 +165,7 @@ bool CsvTable::Number(size_t row, const std::string& name, double* v,
   return true;
 }
 
-bool CsvTable::Integer(size_t row, const std::string& name, int64_t* v,
-                       std::string* error) const {
+bool CsvTable::Integer(size_t row, const std::string& name, int64_t* v, std::string* error) const {
   const int c = Column(name);
   if (c < 0) {
     *error = path_ + ":1: missing column '" + name + "'";
@@ -183,8 +178,8 @@ bool CsvTable::Integer(size_t row, const std::string& name, int64_t* v,
   return true;
 }
 
-bool ParseJsonText(const std::string& text, const std::string& where,
-                   Json* out, std::string* error) {
+bool ParseJsonText(const std::string& text, const std::string& where, Json* out,
+                   std::string* error) {
   try {
     *out = Json::parse(text);
   } catch (const Json::parse_error& e) {
@@ -221,8 +216,8 @@ bool ForEachJsonLine(const std::string& path,
   return true;
 }
 
-bool JsonInteger(const Json& j, const std::string& key, const std::string& where,
-                 int64_t* v, std::string* error) {
+bool JsonInteger(const Json& j, const std::string& key, const std::string& where, int64_t* v,
+                 std::string* error) {
   const Json* child = nullptr;
   if (!JsonChild(j, key, where, &child, error)) return false;
   if (!child->is_number_integer()) {
@@ -233,8 +228,7 @@ bool JsonInteger(const Json& j, const std::string& key, const std::string& where
   return true;
 }
 
-bool JsonNumber(const Json& j, const std::string& where, double* v,
-                std::string* error) {
+bool JsonNumber(const Json& j, const std::string& where, double* v, std::string* error) {
   if (!j.is_number()) {
     *error = where + ": expected a number, found " + std::string(j.type_name());
     return false;
@@ -247,8 +241,8 @@ bool JsonNumber(const Json& j, const std::string& where, double* v,
   return true;
 }
 
-bool JsonNumbers(const Json& j, int n, const std::string& where,
-                 std::vector<double>* v, std::string* error) {
+bool JsonNumbers(const Json& j, int n, const std::string& where, std::vector<double>* v,
+                 std::string* error) {
   if (!j.is_array() || (n >= 0 && j.size() != static_cast<size_t>(n))) {
     *error = where + ": expected an array of " +
              (n >= 0 ? std::to_string(n) + " " : std::string()) + "numbers";
@@ -256,14 +250,13 @@ bool JsonNumbers(const Json& j, int n, const std::string& where,
   }
   v->resize(j.size());
   for (size_t i = 0; i < j.size(); ++i) {
-    if (!JsonNumber(j[i], where + "[" + std::to_string(i) + "]", &(*v)[i], error))
-      return false;
+    if (!JsonNumber(j[i], where + "[" + std::to_string(i) + "]", &(*v)[i], error)) return false;
   }
   return true;
 }
 
-bool JsonChild(const Json& j, const std::string& key, const std::string& where,
-               const Json** child, std::string* error) {
+bool JsonChild(const Json& j, const std::string& key, const std::string& where, const Json** child,
+               std::string* error) {
   if (!j.is_object() || !j.contains(key)) {
     *error = where + ": missing field '" + key + "'";
     return false;
@@ -282,8 +275,7 @@ bool ReadNpy(const std::string& path, NpyArray* out, std::string* error) {
   const int major = static_cast<unsigned char>(bytes[6]);
   size_t header_len = 0, offset = 0;
   if (major == 1) {
-    header_len = static_cast<unsigned char>(bytes[8]) |
-                 (static_cast<unsigned char>(bytes[9]) << 8);
+    header_len = static_cast<unsigned char>(bytes[8]) | (static_cast<unsigned char>(bytes[9]) << 8);
     offset = 10;
   } else if (major == 2 || major == 3) {
     if (bytes.size() < 12) {
@@ -292,8 +284,7 @@ bool ReadNpy(const std::string& path, NpyArray* out, std::string* error) {
     }
     header_len = 0;
     for (int i = 0; i < 4; ++i)
-      header_len |= static_cast<size_t>(static_cast<unsigned char>(bytes[8 + i]))
-                    << (8 * i);
+      header_len |= static_cast<size_t>(static_cast<unsigned char>(bytes[8 + i])) << (8 * i);
     offset = 12;
   } else {
     *error = path + ": unsupported .npy version " + std::to_string(major);
@@ -366,8 +357,8 @@ bool ReadNpy(const std::string& path, NpyArray* out, std::string* error) {
     }
   }
   if (count > capacity) {  // e.g. shape () is one value
-    *error = path + ": data truncated (" + std::to_string(count) + " values expected, the file holds " +
-             std::to_string(capacity) + ")";
+    *error = path + ": data truncated (" + std::to_string(count) +
+             " values expected, the file holds " + std::to_string(capacity) + ")";
     return false;
   }
   out->data.resize(count);
@@ -386,8 +377,8 @@ bool ReadNpy(const std::string& path, NpyArray* out, std::string* error) {
   return true;
 }
 
-bool QuatFromFile(double w, double x, double y, double z,
-                  const std::string& where, Mat3* R, std::string* error) {
+bool QuatFromFile(double w, double x, double y, double z, const std::string& where, Mat3* R,
+                  std::string* error) {
   const double n = std::sqrt(w * w + x * x + y * y + z * z);
   if (!std::isfinite(n) || std::abs(n - 1.0) > 1e-2) {
     *error = where + ": quaternion norm " + FormatDouble(n) + " is not 1";
@@ -425,8 +416,7 @@ bool IsRegularFile(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
 
-std::vector<std::string> ListFiles(const std::string& dir,
-                                   const std::string& suffix) {
+std::vector<std::string> ListFiles(const std::string& dir, const std::string& suffix) {
   std::vector<std::string> out;
   DIR* d = ::opendir(dir.c_str());
   if (!d) return out;

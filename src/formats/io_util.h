@@ -15,8 +15,7 @@
 
 namespace wc::formats {
 
-bool ReadTextFile(const std::string& path, std::string* text,
-                  std::string* error);
+bool ReadTextFile(const std::string& path, std::string* text, std::string* error);
 
 // Splits one CSV record; double quotes protect separators ("" is a quote).
 std::vector<std::string> SplitCsvLine(const std::string& line, char sep);
@@ -36,10 +35,8 @@ class CsvTable {
   const std::string& Cell(size_t row, int col) const { return rows_[row][col]; }
   int line(size_t row) const { return lines_[row]; }
   // Numeric cell by column name, with the file:line: column: error.
-  bool Number(size_t row, const std::string& name, double* v,
-              std::string* error) const;
-  bool Integer(size_t row, const std::string& name, int64_t* v,
-               std::string* error) const;
+  bool Number(size_t row, const std::string& name, double* v, std::string* error) const;
+  bool Integer(size_t row, const std::string& name, int64_t* v, std::string* error) const;
   std::string Where(size_t row, const std::string& column) const;
   const std::string& path() const { return path_; }
 
@@ -54,25 +51,24 @@ using Json = nlohmann::json;
 // Parses a whole JSON file; errors name the byte offset.
 bool ParseJsonFile(const std::string& path, Json* out, std::string* error);
 // Parses one JSON text (e.g. a .jsonl line) labelled `where` in errors.
-bool ParseJsonText(const std::string& text, const std::string& where,
-                   Json* out, std::string* error);
+bool ParseJsonText(const std::string& text, const std::string& where, Json* out,
+                   std::string* error);
 // Calls fn(record, where) for each non-blank line of a JSON-lines file, with
 // where = "file:line"; stops at the first invalid line or when fn fails.
 bool ForEachJsonLine(const std::string& path,
                      const std::function<bool(const Json&, const std::string& where)>& fn,
                      std::string* error);
 // Integer child `key` of object `j`; fails naming where + ": " + key.
-bool JsonInteger(const Json& j, const std::string& key, const std::string& where,
-                 int64_t* v, std::string* error);
+bool JsonInteger(const Json& j, const std::string& key, const std::string& where, int64_t* v,
+                 std::string* error);
 // `j` must be a number (where = "file: json.path").
-bool JsonNumber(const Json& j, const std::string& where, double* v,
-                std::string* error);
+bool JsonNumber(const Json& j, const std::string& where, double* v, std::string* error);
 // `j` must be an array of exactly n numbers (n < 0: any length).
-bool JsonNumbers(const Json& j, int n, const std::string& where,
-                 std::vector<double>* v, std::string* error);
+bool JsonNumbers(const Json& j, int n, const std::string& where, std::vector<double>* v,
+                 std::string* error);
 // Child `key` of object `j`; fails naming where + "." + key.
-bool JsonChild(const Json& j, const std::string& key, const std::string& where,
-               const Json** child, std::string* error);
+bool JsonChild(const Json& j, const std::string& key, const std::string& where, const Json** child,
+               std::string* error);
 
 // A little-endian float32/float64 C-order .npy array, read as doubles.
 struct NpyArray {
@@ -92,8 +88,8 @@ struct Rigid {
 
 // Rotation of a quaternion read from a file; fails unless |q| is within 1e-2
 // of 1 (files round their unit quaternions), naming `where`.
-bool QuatFromFile(double w, double x, double y, double z,
-                  const std::string& where, Mat3* R, std::string* error);
+bool QuatFromFile(double w, double x, double y, double z, const std::string& where, Mat3* R,
+                  std::string* error);
 
 // Frame numbers and stems of file names: data/file_names.h.
 using wc::TrailingInteger;
@@ -103,8 +99,7 @@ std::string ParentName(const std::string& path, int levels = 1);
 bool IsDirectory(const std::string& path);
 bool IsRegularFile(const std::string& path);
 // Files directly in `dir` whose names end with `suffix`, sorted.
-std::vector<std::string> ListFiles(const std::string& dir,
-                                   const std::string& suffix);
+std::vector<std::string> ListFiles(const std::string& dir, const std::string& suffix);
 std::string JoinPath(const std::string& a, const std::string& b);
 std::string FormatDouble(double v);  // shortest round-trip ("%.17g" trimmed)
 

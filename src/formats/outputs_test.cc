@@ -38,8 +38,8 @@ Dataset MakeData(const std::string& video = "v1") {
   Sequence seq;
   seq.video = video;
   for (int i = 0; i < 5; ++i) {
-    seq.frames.push_back(MakeFrame(3 * i, Hamilton(kQw, kQx, kQy, kQz) *
-                                              ExpSO3(Vec3(DegToRad(7.0 * i), 0, 0))));
+    seq.frames.push_back(
+        MakeFrame(3 * i, Hamilton(kQw, kQx, kQy, kQz) * ExpSO3(Vec3(DegToRad(7.0 * i), 0, 0))));
     if (i == 2) seq.frames.back().world_R_cam.reset();
   }
   data.sequences.push_back(seq);
@@ -132,9 +132,9 @@ TEST(Colmap, WorldToCameraScalarFirstAndRoundTrip) {
   EXPECT_EQ(back.sequences[1].video, "P02_03");
   ASSERT_EQ(back.sequences[0].frames.size(), 4u);
   EXPECT_EQ(back.sequences[0].frames[3].index, 12);
-  EXPECT_LT(AngleDeg(*back.sequences[0].frames[3].world_R_cam,
-                     *data.sequences[0].frames[4].world_R_cam),
-            1e-9);
+  EXPECT_LT(
+      AngleDeg(*back.sequences[0].frames[3].world_R_cam, *data.sequences[0].frames[4].world_R_cam),
+      1e-9);
   const std::string bad = d.Write("bad.txt", "# x\n1 1 0 0 0 0 0 0 1\n\n");
   EXPECT_FALSE(ReadColmapImages(bad, FormatOptions(), &back, &error));
   EXPECT_NE(error.find("bad.txt:2: expected 'IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME'"),
@@ -161,9 +161,9 @@ TEST(EpicFieldsJson, WriterRoundTripsThroughTheReader) {
   ASSERT_TRUE(ReadEpicFields({path}, "", options, &back, nullptr, &error)) << error;
   ASSERT_EQ(back.sequences[0].frames.size(), 4u);
   EXPECT_EQ(back.sequences[0].video, "P03_04");
-  EXPECT_LT(AngleDeg(*back.sequences[0].frames[1].world_R_cam,
-                     *data.sequences[0].frames[1].world_R_cam),
-            1e-9);
+  EXPECT_LT(
+      AngleDeg(*back.sequences[0].frames[1].world_R_cam, *data.sequences[0].frames[1].world_R_cam),
+      1e-9);
 }
 
 TEST(Registry, ConvertsByNameAndRefusesWhatAFormatCannotHold) {
@@ -174,11 +174,12 @@ TEST(Registry, ConvertsByNameAndRefusesWhatAFormatCannotHold) {
   const std::string csv = d.path() + "/data.csv";
   ASSERT_TRUE(WriteFormat("wristcompass", csv, data, FormatOptions(), &error)) << error;
   Dataset back;
-  ASSERT_TRUE(ReadFormat("wristcompass", {csv}, FormatOptions(), &back, nullptr, &error))
-      << error;
+  ASSERT_TRUE(ReadFormat("wristcompass", {csv}, FormatOptions(), &back, nullptr, &error)) << error;
   ASSERT_EQ(back.sequences.size(), 2u);
-  EXPECT_LT((back.sequences[1].frames[4].left.joints[20] -
-             data.sequences[1].frames[4].left.joints[20]).norm(), 1e-9);
+  EXPECT_LT(
+      (back.sequences[1].frames[4].left.joints[20] - data.sequences[1].frames[4].left.joints[20])
+          .norm(),
+      1e-9);
   EXPECT_FALSE(WriteFormat("tum", d.path() + "/t.txt", data, FormatOptions(), &error));
   EXPECT_NE(error.find("pick one with --video"), std::string::npos) << error;
   FormatOptions pick;
@@ -191,8 +192,8 @@ TEST(Registry, ConvertsByNameAndRefusesWhatAFormatCannotHold) {
   EXPECT_FALSE(ReadFormat("nope", {csv}, FormatOptions(), &back, nullptr, &error));
   EXPECT_NE(error.find("unknown format 'nope'"), std::string::npos) << error;
   // A failed write leaves no file behind.
-  EXPECT_FALSE(WriteFormat("colmap", d.path() + "/missing/dir/images.txt", data,
-                           FormatOptions(), &error));
+  EXPECT_FALSE(
+      WriteFormat("colmap", d.path() + "/missing/dir/images.txt", data, FormatOptions(), &error));
   EXPECT_FALSE(formats::IsRegularFile(d.path() + "/missing/dir/images.txt"));
   int readable = 0, writable = 0;
   for (const auto& f : Formats()) {
@@ -217,9 +218,9 @@ TEST(HandDemos, WilorHamerJointsPlusCameraTranslationByHandedness) {
           "{\"all_joints\": [" + Joints(0.01, 1) + ", " + Joints(0.01, -1) +
               "], \"all_cam_t\": [[0.1, 0.2, 0.5], [-0.1, 0.2, 0.6]], \"all_right\": [1, 0]}");
   // Raw network output: pred_keypoints_3d not yet mirrored.
-  d.Write("out/img_000011.json",
-          "{\"pred_keypoints_3d\": [" + Joints(0.01, 1) + "], \"pred_cam_t_full\": "
-          "[[-0.1, 0.2, 0.6]], \"is_right\": [0.0]}");
+  d.Write("out/img_000011.json", "{\"pred_keypoints_3d\": [" + Joints(0.01, 1) +
+                                     "], \"pred_cam_t_full\": "
+                                     "[[-0.1, 0.2, 0.6]], \"is_right\": [0.0]}");
   Dataset data;
   std::string error;
   ASSERT_TRUE(ReadFormat("wilor", {d.path() + "/out"}, FormatOptions(), &data, nullptr, &error))
@@ -235,9 +236,9 @@ TEST(HandDemos, WilorHamerJointsPlusCameraTranslationByHandedness) {
   EXPECT_FALSE(seq.frames[1].right.present);
   EXPECT_LT((seq.frames[1].left.joints[20] - seq.frames[0].left.joints[20]).norm(), 1e-12);
 
-  d.Write("bad/img_000001.json",
-          "{\"all_joints\": [" + Joints(0.01, 1) + "], \"all_cam_t\": [[0.1, 0.2]], "
-          "\"all_right\": [1]}");
+  d.Write("bad/img_000001.json", "{\"all_joints\": [" + Joints(0.01, 1) +
+                                     "], \"all_cam_t\": [[0.1, 0.2]], "
+                                     "\"all_right\": [1]}");
   EXPECT_FALSE(ReadWilorHamer({d.path() + "/bad"}, FormatOptions(), &data, &error));
   EXPECT_NE(error.find("img_000001.json: all_cam_t[0]: expected an array of 3 numbers"),
             std::string::npos)

@@ -14,8 +14,7 @@ bool EndsWith(const std::string& s, const char* suffix) {
 
 // Splits inputs into the keypoints CSV (at most one) and the rest.
 bool SplitKeypoints(const std::string& format, const std::vector<std::string>& inputs,
-                    std::vector<std::string>* rest, std::string* csv,
-                    std::string* error) {
+                    std::vector<std::string>* rest, std::string* csv, std::string* error) {
   for (const auto& in : inputs) {
     if (EndsWith(in, ".csv")) {
       if (!csv->empty()) {
@@ -48,8 +47,8 @@ const Sequence* PickVideo(const std::string& format, const Dataset& data,
     return &data.sequences[i];
   }
   if (data.sequences.size() != 1) {
-    *error = format + " holds one video and the data has " +
-             std::to_string(data.sequences.size()) + "; pick one with --video";
+    *error = format + " holds one video and the data has " + std::to_string(data.sequences.size()) +
+             "; pick one with --video";
     return nullptr;
   }
   return &data.sequences[0];
@@ -60,8 +59,7 @@ const Sequence* PickVideo(const std::string& format, const Dataset& data,
 const std::vector<FormatInfo>& Formats() {
   static const std::vector<FormatInfo> formats = {
       {"wristcompass", "DATA.csv", "WristCompass sequence CSV", true, true},
-      {"hot3d", "SEQUENCE_DIR", "HOT3D Aria / Quest 3 sequence (UmeTrack hands)", true,
-       false},
+      {"hot3d", "SEQUENCE_DIR", "HOT3D Aria / Quest 3 sequence (UmeTrack hands)", true, false},
       {"aria-mps", "closed_loop_trajectory.csv wrist_and_palm_poses.csv online_calibration.jsonl",
        "Aria MPS SLAM trajectory + hand tracking (v1, v2, v3)", true, false},
       {"epic-fields", "VIDEO.json... [KEYPOINTS.csv]",
@@ -101,8 +99,7 @@ bool ReadFormat(const std::string& name, const std::vector<std::string>& inputs,
   if (name == "tum")
     return ExactlyOne(name, inputs, error) && ReadTum(inputs[0], options, out, error);
   if (name == "colmap")
-    return ExactlyOne(name, inputs, error) &&
-           ReadColmapImages(inputs[0], options, out, error);
+    return ExactlyOne(name, inputs, error) && ReadColmapImages(inputs[0], options, out, error);
   *error = "unknown format '" + name + "' (see convert --list)";
   return false;
 }
@@ -120,8 +117,7 @@ bool WriteFormat(const std::string& name, const std::string& path, const Dataset
   if (name == "tum" || name == "epic-fields") {
     const Sequence* seq = PickVideo(name, data, options, error);
     if (!seq) return false;
-    return name == "tum" ? WriteTum(path, *seq, error)
-                         : WriteEpicFieldsJson(path, *seq, error);
+    return name == "tum" ? WriteTum(path, *seq, error) : WriteEpicFieldsJson(path, *seq, error);
   }
   if (name == "colmap") {
     if (options.video.empty()) return WriteColmapImages(path, data, error);

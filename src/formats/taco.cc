@@ -9,9 +9,8 @@
 
 namespace wc {
 
-bool ReadTaco(const std::vector<std::string>& extrinsics,
-              const std::string& keypoints_csv, const FormatOptions& options,
-              Dataset* out, std::string* error) {
+bool ReadTaco(const std::vector<std::string>& extrinsics, const std::string& keypoints_csv,
+              const FormatOptions& options, Dataset* out, std::string* error) {
   if (extrinsics.empty()) {
     *error = "taco: no egocentric_frame_extrinsic.npy given";
     return false;
@@ -34,8 +33,7 @@ bool ReadTaco(const std::vector<std::string>& extrinsics,
       for (int r = 0; r < 4; ++r)
         for (int c = 0; c < 4; ++c) T(r, c) = m[4 * r + c];
       const std::string where = path + ": [" + std::to_string(i) + "]";
-      if (!T.allFinite() ||
-          (T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-6) {
+      if (!T.allFinite() || (T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-6) {
         *error = where + ": last row must be [0, 0, 0, 1] and values finite";
         return false;
       }
@@ -51,9 +49,8 @@ bool ReadTaco(const std::vector<std::string>& extrinsics,
                                   ? options.video
                                   : formats::ParentName(path, 1);
     const Sequence* kp = nullptr;
-    if (!keypoints_csv.empty() &&
-        !formats::FindKeypoints(keypoints, keypoints_csv, video, extrinsics.size() == 1,
-                                &kp, error))
+    if (!keypoints_csv.empty() && !formats::FindKeypoints(keypoints, keypoints_csv, video,
+                                                          extrinsics.size() == 1, &kp, error))
       return false;
     size_t covered = 0;
     Sequence seq = formats::JoinPoses(cam_R_world, kp, options.fps, &covered);

@@ -36,7 +36,6 @@ std::string FrameName(int64_t index) {
   return name;
 }
 
-
 std::string TumHeader(const std::string& video) {
   return "# WristCompass camera orientation, video " + video +
          "\n# timestamp tx ty tz qx qy qz qw  (world_R_cam; rotation only: t = 0)\n";
@@ -105,7 +104,6 @@ void RotationWriter::Write(int64_t frame, double time, const std::optional<Mat3>
 
 bool RotationWriter::Commit(std::string* error) { return state_->file.Commit(error); }
 
-
 bool ReadTum(const std::string& path, const FormatOptions& options, Dataset* out,
              std::string* error) {
   std::string text;
@@ -161,8 +159,8 @@ bool WriteColmapImages(const std::string& path, const Dataset& data, std::string
       const QuatWxyz q = MatrixToQuat(f.world_R_cam->transpose());  // cam_R_world
       body += std::to_string(++id) + " " + formats::FormatDouble(q.w) + " " +
               formats::FormatDouble(q.x) + " " + formats::FormatDouble(q.y) + " " +
-              formats::FormatDouble(q.z) + " 0 0 0 1 " + seq.video + "/" +
-              FrameName(f.index) + "\n\n";
+              formats::FormatDouble(q.z) + " 0 0 0 1 " + seq.video + "/" + FrameName(f.index) +
+              "\n\n";
     }
   }
   const std::string header =
@@ -170,12 +168,13 @@ bool WriteColmapImages(const std::string& path, const Dataset& data, std::string
       "#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
       "#   POINTS2D[] as (X, Y, POINT3D_ID)\n"
       "# WristCompass: world-to-camera rotation only (TX, TY, TZ = 0)\n"
-      "# Number of images: " + std::to_string(id) + ", mean observations per image: 0\n";
+      "# Number of images: " +
+      std::to_string(id) + ", mean observations per image: 0\n";
   return WriteFileAtomic(path, header + body, error);
 }
 
-bool ReadColmapImages(const std::string& path, const FormatOptions& options,
-                      Dataset* out, std::string* error) {
+bool ReadColmapImages(const std::string& path, const FormatOptions& options, Dataset* out,
+                      std::string* error) {
   std::string text;
   if (!formats::ReadTextFile(path, &text, error)) return false;
   std::istringstream in(text);
@@ -184,7 +183,7 @@ bool ReadColmapImages(const std::string& path, const FormatOptions& options,
   bool points_next = false;
   std::map<std::string, std::map<int64_t, Mat3>> videos;
   std::vector<std::string> order;
-  static const char* kFields[9] = {"IMAGE_ID", "QW", "QX", "QY", "QZ",
+  static const char* kFields[9] = {"IMAGE_ID", "QW", "QX", "QY",       "QZ",
                                    "TX",       "TY", "TZ", "CAMERA_ID"};
   const std::string default_video =
       !options.video.empty() ? options.video : formats::ParentName(path, 1);
@@ -211,14 +210,12 @@ bool ReadColmapImages(const std::string& path, const FormatOptions& options,
       }
     }
     Mat3 cam_R_world;
-    if (!formats::QuatFromFile(v[1], v[2], v[3], v[4], where + ": fields QW..QZ",
-                               &cam_R_world, error))
+    if (!formats::QuatFromFile(v[1], v[2], v[3], v[4], where + ": fields QW..QZ", &cam_R_world,
+                               error))
       return false;
     const std::string& name = t[9];
     const size_t slash = name.find_last_of('/');
-    const std::string video = slash == std::string::npos
-                                  ? default_video
-                                  : name.substr(0, slash);
+    const std::string video = slash == std::string::npos ? default_video : name.substr(0, slash);
     int64_t index = 0;
     if (!formats::TrailingInteger(name, &index)) {
       *error = where + ": field NAME: '" + name + "' has no frame number";

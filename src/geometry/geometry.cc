@@ -16,20 +16,16 @@ Eigen::Vector4d ShepperdQuat(const Mat3& R) {
   Eigen::Vector4d q;  // w, x, y, z
   if (tr >= R(0, 0) && tr >= R(1, 1) && tr >= R(2, 2)) {
     const double s = 2.0 * std::sqrt(std::max(1.0 + tr, 0.0));
-    q << 0.25 * s, (R(2, 1) - R(1, 2)) / s, (R(0, 2) - R(2, 0)) / s,
-        (R(1, 0) - R(0, 1)) / s;
+    q << 0.25 * s, (R(2, 1) - R(1, 2)) / s, (R(0, 2) - R(2, 0)) / s, (R(1, 0) - R(0, 1)) / s;
   } else if (R(0, 0) >= R(1, 1) && R(0, 0) >= R(2, 2)) {
     const double s = 2.0 * std::sqrt(std::max(1.0 + R(0, 0) - R(1, 1) - R(2, 2), 0.0));
-    q << (R(2, 1) - R(1, 2)) / s, 0.25 * s, (R(0, 1) + R(1, 0)) / s,
-        (R(0, 2) + R(2, 0)) / s;
+    q << (R(2, 1) - R(1, 2)) / s, 0.25 * s, (R(0, 1) + R(1, 0)) / s, (R(0, 2) + R(2, 0)) / s;
   } else if (R(1, 1) >= R(2, 2)) {
     const double s = 2.0 * std::sqrt(std::max(1.0 + R(1, 1) - R(0, 0) - R(2, 2), 0.0));
-    q << (R(0, 2) - R(2, 0)) / s, (R(0, 1) + R(1, 0)) / s, 0.25 * s,
-        (R(1, 2) + R(2, 1)) / s;
+    q << (R(0, 2) - R(2, 0)) / s, (R(0, 1) + R(1, 0)) / s, 0.25 * s, (R(1, 2) + R(2, 1)) / s;
   } else {
     const double s = 2.0 * std::sqrt(std::max(1.0 + R(2, 2) - R(0, 0) - R(1, 1), 0.0));
-    q << (R(1, 0) - R(0, 1)) / s, (R(0, 2) + R(2, 0)) / s,
-        (R(1, 2) + R(2, 1)) / s, 0.25 * s;
+    q << (R(1, 0) - R(0, 1)) / s, (R(0, 2) + R(2, 0)) / s, (R(1, 2) + R(2, 1)) / s, 0.25 * s;
   }
   const double n = q.norm();
   if (!(n > 0) || !std::isfinite(n)) return Eigen::Vector4d(1, 0, 0, 0);
@@ -53,9 +49,9 @@ Mat3 QuatToMatrix(const QuatWxyz& q) {
   const double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
   const double w = q.w / n, x = q.x / n, y = q.y / n, z = q.z / n;
   Mat3 R;
-  R << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
-      2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-      2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
+  R << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y), 2 * (x * y + w * z),
+      1 - 2 * (x * x + z * z), 2 * (y * z - w * x), 2 * (x * z - w * y), 2 * (y * z + w * x),
+      1 - 2 * (x * x + y * y);
   return R;
 }
 
@@ -82,8 +78,7 @@ QuatWxyz MatrixToQuat(const Mat3& R) {
 }
 
 bool IsUnitQuat(const QuatWxyz& q, double tol) {
-  if (!std::isfinite(q.w) || !std::isfinite(q.x) || !std::isfinite(q.y) ||
-      !std::isfinite(q.z))
+  if (!std::isfinite(q.w) || !std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z))
     return false;
   const double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
   return std::abs(n - 1.0) <= tol;
@@ -138,8 +133,7 @@ Mat3 ExpSO3(const Vec3& omega) {
   const double theta2 = omega.squaredNorm();
   const double theta = std::sqrt(theta2);
   Mat3 K;
-  K << 0, -omega.z(), omega.y(), omega.z(), 0, -omega.x(), -omega.y(),
-      omega.x(), 0;
+  K << 0, -omega.z(), omega.y(), omega.z(), 0, -omega.x(), -omega.y(), omega.x(), 0;
   double a, b;  // R = I + a K + b K^2
   if (theta < 1e-6) {
     a = 1.0 - theta2 / 6.0;
@@ -220,8 +214,7 @@ Mat3 ProcrustesAlign(const std::vector<Mat3>& pred_world_R_cam,
   // T_i P_i^T, and its chordal start is the SVD solution of the L2 problem.
   const size_t n = std::min(pred_world_R_cam.size(), gt_world_R_cam.size());
   std::vector<Mat3> gt_R_pred(n);
-  for (size_t i = 0; i < n; ++i)
-    gt_R_pred[i] = gt_world_R_cam[i] * pred_world_R_cam[i].transpose();
+  for (size_t i = 0; i < n; ++i) gt_R_pred[i] = gt_world_R_cam[i] * pred_world_R_cam[i].transpose();
   return GeodesicMedian(gt_R_pred, 100);
 }
 

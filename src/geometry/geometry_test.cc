@@ -32,11 +32,9 @@ void ExpectRotation(const Mat3& R, double tol = 1e-12) {
   EXPECT_NEAR(R.determinant(), 1.0, tol);
 }
 
-double MeanError(const Mat3& G, const std::vector<Mat3>& pred,
-                 const std::vector<Mat3>& gt) {
+double MeanError(const Mat3& G, const std::vector<Mat3>& pred, const std::vector<Mat3>& gt) {
   double sum = 0;
-  for (size_t i = 0; i < pred.size(); ++i)
-    sum += GeodesicDistance(G * pred[i], gt[i]);
+  for (size_t i = 0; i < pred.size(); ++i) sum += GeodesicDistance(G * pred[i], gt[i]);
   return sum / pred.size();
 }
 
@@ -99,8 +97,8 @@ TEST(Quat, RoundTripCanonicalWNonNegative) {
 
 TEST(Quat, NearHalfTurnsAboutEachAxisAreAccurate) {
   // Exercises every branch of the matrix-to-quaternion conversion.
-  for (const Vec3& axis : {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1),
-                           Vec3(1, 1, 1), Vec3(-1, 2, 0.5)}) {
+  for (const Vec3& axis :
+       {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), Vec3(1, 1, 1), Vec3(-1, 2, 0.5)}) {
     for (double angle : {1e-9, 0.5, 3.0, kPi - 1e-7, kPi}) {
       const Mat3 R = AxisAngle(axis, angle);
       const QuatWxyz q = MatrixToQuat(R);
@@ -181,10 +179,9 @@ TEST(SixD, GramSchmidtOfGeneralInput) {
 TEST(SixD, DegenerateInputsGiveRotations) {
   const double nan = std::nan("");
   const double cases[][6] = {
-      {0, 0, 0, 0, 0, 0},       {0, 0, 0, 0, 1, 0},    {1, 0, 0, 0, 0, 0},
-      {1, 2, 3, 2, 4, 6},       {1, 2, 3, -1, -2, -3}, {nan, 0, 0, 0, 1, 0},
-      {1e-300, 0, 0, 0, 1e-300, 0}, {1, 0, 0, nan, nan, nan},
-      {1e300, 1e300, 0, 1, 1, 0}};
+      {0, 0, 0, 0, 0, 0},           {0, 0, 0, 0, 1, 0},       {1, 0, 0, 0, 0, 0},
+      {1, 2, 3, 2, 4, 6},           {1, 2, 3, -1, -2, -3},    {nan, 0, 0, 0, 1, 0},
+      {1e-300, 0, 0, 0, 1e-300, 0}, {1, 0, 0, nan, nan, nan}, {1e300, 1e300, 0, 1, 1, 0}};
   for (const auto& c : cases) {
     const Mat3 R = RotationFrom6D(c);
     ExpectRotation(R);
@@ -316,8 +313,8 @@ TEST(Geodesic, SymmetricAndBiInvariant) {
     EXPECT_NEAR(d, GeodesicDistance(A * G, B * G), 1e-12);
     EXPECT_NEAR(d, LogSO3(A.transpose() * B).norm(), 1e-12);
   }
-  EXPECT_NEAR(GeodesicDistanceDeg(Mat3::Identity(), AxisAngle(Vec3::UnitY(), DegToRad(30))),
-              30.0, 1e-12);
+  EXPECT_NEAR(GeodesicDistanceDeg(Mat3::Identity(), AxisAngle(Vec3::UnitY(), DegToRad(30))), 30.0,
+              1e-12);
 }
 
 // ---- Averaging ------------------------------------------------------------
@@ -348,8 +345,7 @@ TEST(Average, MedianIsRobustToOutliers) {
   const Mat3 C = AxisAngle(Vec3(-1, 0.5, 0.2), 1.3);
   std::vector<Mat3> Rs;
   for (int i = 0; i < 20; ++i) Rs.push_back(Perturb(C, DegToRad(2), rng));
-  for (int i = 0; i < 6; ++i)
-    Rs.push_back(C * AxisAngle(Vec3(1, 0.1 * i, 0), DegToRad(120)));
+  for (int i = 0; i < 6; ++i) Rs.push_back(C * AxisAngle(Vec3(1, 0.1 * i, 0), DegToRad(120)));
   const double chordal_err = GeodesicDistanceDeg(ChordalMean(Rs), C);
   const Mat3 M = GeodesicMedian(Rs);
   ExpectRotation(M);
@@ -434,8 +430,7 @@ TEST(YawPitchRoll, SignsFollowTheCameraConventions) {
 
 TEST(YawPitchRoll, IntrinsicYXZOrder) {
   const YawPitchRoll ypr{0.5, -0.3, 1.2};
-  const Mat3 expected = AxisAngle(Vec3::UnitY(), ypr.yaw) *
-                        AxisAngle(Vec3::UnitX(), ypr.pitch) *
+  const Mat3 expected = AxisAngle(Vec3::UnitY(), ypr.yaw) * AxisAngle(Vec3::UnitX(), ypr.pitch) *
                         AxisAngle(Vec3::UnitZ(), ypr.roll);
   EXPECT_LT((FromYawPitchRoll(ypr) - expected).norm(), 1e-15);
 }

@@ -27,18 +27,15 @@ struct ForwardPass {
   std::vector<Covariance> predicted;  // P_{k|k-1} (k > 0)
   std::vector<double> dt;             // times[k] - times[k-1], clamped >= 0
   bool any_measurement = false;
-  size_t first = 0;                   // index of the first detection
+  size_t first = 0;  // index of the first detection
 };
 
-bool Measured(const std::vector<Vec3>& positions, const std::vector<bool>& has,
-              size_t k) {
+bool Measured(const std::vector<Vec3>& positions, const std::vector<bool>& has, size_t k) {
   return has[k] && positions[k].allFinite();
 }
 
-ForwardPass RunForward(const std::vector<double>& times,
-                       const std::vector<Vec3>& positions,
-                       const std::vector<bool>& has, const KalmanParams& params,
-                       size_t n) {
+ForwardPass RunForward(const std::vector<double>& times, const std::vector<Vec3>& positions,
+                       const std::vector<bool>& has, const KalmanParams& params, size_t n) {
   ForwardPass f;
   f.p.resize(n);
   f.v.resize(n);
@@ -95,23 +92,20 @@ ForwardPass RunForward(const std::vector<double>& times,
   return f;
 }
 
-size_t CommonSize(const std::vector<double>& times,
-                  const std::vector<Vec3>& positions,
+size_t CommonSize(const std::vector<double>& times, const std::vector<Vec3>& positions,
                   const std::vector<bool>& has) {
   return std::min({times.size(), positions.size(), has.size()});
 }
 
 std::vector<Vec3> AllNaN(size_t n) {
-  return std::vector<Vec3>(
-      n, Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+  return std::vector<Vec3>(n, Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
 }
 
 }  // namespace
 
 std::vector<Vec3> FilterTrackKalman(const std::vector<double>& times,
                                     const std::vector<Vec3>& positions,
-                                    const std::vector<bool>& has,
-                                    const KalmanParams& params) {
+                                    const std::vector<bool>& has, const KalmanParams& params) {
   const size_t n = CommonSize(times, positions, has);
   ForwardPass f = RunForward(times, positions, has, params, n);
   std::vector<Vec3> out = AllNaN(n);
@@ -122,8 +116,7 @@ std::vector<Vec3> FilterTrackKalman(const std::vector<double>& times,
 }
 
 std::vector<Vec3> SmoothTrackRts(const std::vector<double>& times,
-                                 const std::vector<Vec3>& positions,
-                                 const std::vector<bool>& has,
+                                 const std::vector<Vec3>& positions, const std::vector<bool>& has,
                                  const KalmanParams& params) {
   const size_t n = CommonSize(times, positions, has);
   ForwardPass f = RunForward(times, positions, has, params, n);

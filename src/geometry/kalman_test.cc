@@ -27,8 +27,7 @@ Track Line(int n, double noise, double jitter, uint64_t seed) {
   for (int i = 0; i < n; ++i) {
     tr.t.push_back(t);
     tr.truth.push_back(p0 + v * t);
-    tr.measured.push_back(tr.truth.back() +
-                          noise * Vec3(gauss(rng), gauss(rng), gauss(rng)));
+    tr.measured.push_back(tr.truth.back() + noise * Vec3(gauss(rng), gauss(rng), gauss(rng)));
     tr.has.push_back(true);
     t += step(rng) / 30.0;
   }
@@ -46,8 +45,7 @@ TEST(Kalman, ExactOnNoiselessConstantVelocity) {
   KalmanParams params;
   const std::vector<Vec3> s = SmoothTrackRts(tr.t, tr.measured, tr.has, params);
   ASSERT_EQ(s.size(), tr.t.size());
-  for (size_t i = 0; i < s.size(); ++i)
-    EXPECT_LT((s[i] - tr.truth[i]).norm(), 1e-7) << i;
+  for (size_t i = 0; i < s.size(); ++i) EXPECT_LT((s[i] - tr.truth[i]).norm(), 1e-7) << i;
 }
 
 TEST(Kalman, ReducesNoiseAndSmootherBeatsFilter) {

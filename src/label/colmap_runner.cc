@@ -13,7 +13,6 @@
 #include "data/child_process.h"
 #include "wristcompass/formats.h"
 
-
 namespace wc::label {
 namespace fs = std::filesystem;
 
@@ -125,11 +124,24 @@ bool RunSequentialSfm(const ColmapJob& job, const std::function<void(const std::
   fs::remove(db, ec);
   fs::remove_all(dir + "/sparse", ec);
   fs::create_directories(dir + "/sparse", ec);
-  std::vector<std::string> extract = {
-      job.colmap, "feature_extractor", "--random_seed", kSeed, "--database_path", db, "--image_path", dir + "/images",
-      "--ImageReader.single_camera", "1", "--ImageReader.camera_model", job.camera.model,
-      "--SiftExtraction.use_gpu", "0", "--SiftExtraction.num_threads", threads,
-      "--SiftExtraction.max_image_size", std::to_string(job.max_image_size)};
+  std::vector<std::string> extract = {job.colmap,
+                                      "feature_extractor",
+                                      "--random_seed",
+                                      kSeed,
+                                      "--database_path",
+                                      db,
+                                      "--image_path",
+                                      dir + "/images",
+                                      "--ImageReader.single_camera",
+                                      "1",
+                                      "--ImageReader.camera_model",
+                                      job.camera.model,
+                                      "--SiftExtraction.use_gpu",
+                                      "0",
+                                      "--SiftExtraction.num_threads",
+                                      threads,
+                                      "--SiftExtraction.max_image_size",
+                                      std::to_string(job.max_image_size)};
   if (!job.camera.params.empty()) {
     extract.push_back("--ImageReader.camera_params");
     extract.push_back(Join(job.camera.params));
@@ -157,28 +169,53 @@ bool RunSequentialSfm(const ColmapJob& job, const std::function<void(const std::
   // rotations 0.45 deg apart (median).
   // COLMAP's mapper exits 1 when it builds no model at all; that is a video
   // with nothing to register, which the caller reports as such.
-  const bool mapped = RunLogged({job.colmap, "mapper", "--random_seed", kSeed, "--database_path",
-                                 db, "--image_path",
-                    dir + "/images", "--output_path", dir + "/sparse", "--Mapper.num_threads",
-                    threads, "--Mapper.ba_refine_focal_length", refine,
-                    "--Mapper.ba_refine_principal_point", "0", "--Mapper.ba_refine_extra_params",
-                    refine, "--Mapper.init_min_tri_angle", "4", "--Mapper.init_min_num_inliers",
-                    "50", "--Mapper.abs_pose_min_num_inliers", "15",
-                    "--Mapper.filter_min_tri_angle", "0.5", "--Mapper.tri_min_angle", "0.5",
-                    "--Mapper.ba_global_function_tolerance", "1e-6",
-                    "--Mapper.ba_local_function_tolerance", "1e-6", "--Mapper.ba_global_images_ratio",
-                    "1.3", "--Mapper.ba_global_points_ratio", "1.3"},
-                   log, "colmap mapper", error);
+  const bool mapped = RunLogged({job.colmap,
+                                 "mapper",
+                                 "--random_seed",
+                                 kSeed,
+                                 "--database_path",
+                                 db,
+                                 "--image_path",
+                                 dir + "/images",
+                                 "--output_path",
+                                 dir + "/sparse",
+                                 "--Mapper.num_threads",
+                                 threads,
+                                 "--Mapper.ba_refine_focal_length",
+                                 refine,
+                                 "--Mapper.ba_refine_principal_point",
+                                 "0",
+                                 "--Mapper.ba_refine_extra_params",
+                                 refine,
+                                 "--Mapper.init_min_tri_angle",
+                                 "4",
+                                 "--Mapper.init_min_num_inliers",
+                                 "50",
+                                 "--Mapper.abs_pose_min_num_inliers",
+                                 "15",
+                                 "--Mapper.filter_min_tri_angle",
+                                 "0.5",
+                                 "--Mapper.tri_min_angle",
+                                 "0.5",
+                                 "--Mapper.ba_global_function_tolerance",
+                                 "1e-6",
+                                 "--Mapper.ba_local_function_tolerance",
+                                 "1e-6",
+                                 "--Mapper.ba_global_images_ratio",
+                                 "1.3",
+                                 "--Mapper.ba_global_points_ratio",
+                                 "1.3"},
+                                log, "colmap mapper", error);
   return mapped || LastLine(log).find("failed to create sparse model") != std::string::npos;
 }
 
-bool ReadColmapModels(const ColmapJob& job, std::vector<ColmapModel>* models,
-                      std::string* error) {
+bool ReadColmapModels(const ColmapJob& job, std::vector<ColmapModel>* models, std::string* error) {
   models->clear();
   std::error_code ec;
   std::vector<fs::path> dirs;
   for (const auto& entry : fs::directory_iterator(job.workdir + "/sparse", ec))
-    if (entry.is_directory() && fs::exists(entry.path() / "images.bin")) dirs.push_back(entry.path());
+    if (entry.is_directory() && fs::exists(entry.path() / "images.bin"))
+      dirs.push_back(entry.path());
   std::sort(dirs.begin(), dirs.end());
   for (const fs::path& dir : dirs) {
     const std::string txt = (fs::path(job.workdir) / "text" / dir.filename()).string();

@@ -33,11 +33,11 @@ ColmapCamera ToColmapCamera(const Intrinsics& k, bool known);
 
 struct ColmapJob {
   std::string colmap = "colmap";
-  std::string workdir;   // holds images/, masks/ (optional), db.db, sparse/
+  std::string workdir;  // holds images/, masks/ (optional), db.db, sparse/
   bool masks = false;
   ColmapCamera camera;
   int threads = 1, max_image_size = 1280;
-  int overlap = 6;       // sequential matching: each image with the next ones
+  int overlap = 6;  // sequential matching: each image with the next ones
 };
 // feature_extractor, sequential_matcher, mapper; `stage` is called before each.
 bool RunSequentialSfm(const ColmapJob& job, const std::function<void(const std::string&)>& stage,
@@ -47,11 +47,10 @@ bool RunSequentialSfm(const ColmapJob& job, const std::function<void(const std::
 struct ColmapModel {
   std::map<int64_t, Mat3> cam_R_world;  // by the trailing number of the image name
   int64_t points = 0;
-  double mean_reprojection_px = 0;      // over all observations
+  double mean_reprojection_px = 0;  // over all observations
 };
 // Exports every model under workdir/sparse to text and reads them; the models
 // are returned largest (most images) first. An empty list is not an error.
-bool ReadColmapModels(const ColmapJob& job, std::vector<ColmapModel>* models,
-                      std::string* error);
+bool ReadColmapModels(const ColmapJob& job, std::vector<ColmapModel>* models, std::string* error);
 
 }  // namespace wc::label

@@ -26,8 +26,8 @@ bool Fail(const std::string& message, std::string* error) {
 
 // The mask every keyframe shares: overlays, the user's mask, and the circle
 // outside which a fitted lens does not hold.
-bool StaticMask(const LabelOptions& o, int width, int height, const Intrinsics& k,
-                cv::Mat* mask, std::string* error) {
+bool StaticMask(const LabelOptions& o, int width, int height, const Intrinsics& k, cv::Mat* mask,
+                std::string* error) {
   *mask = cv::Mat(height, width, CV_8U, cv::Scalar(255));
   if (o.mask_top > 0) (*mask)(cv::Rect(0, 0, width, std::min(o.mask_top, height))) = 0;
   if (o.mask_bottom > 0) {
@@ -54,7 +54,7 @@ bool StaticMask(const LabelOptions& o, int width, int height, const Intrinsics& 
 }
 
 struct Decoded {
-  std::vector<int64_t> index;   // every decoded frame
+  std::vector<int64_t> index;  // every decoded frame
   std::vector<double> time;
   std::vector<int64_t> keyframes;
   Intrinsics intrinsics;
@@ -110,8 +110,7 @@ bool WriteKeyframes(const std::string& input, const LabelOptions& o, const std::
 
 // The registered keyframes' rotations, and slerp between two of them at most
 // max_gap frames apart.
-void Interpolate(const Decoded& d, const label::ColmapModel& model, int max_gap,
-                 Sequence* out) {
+void Interpolate(const Decoded& d, const label::ColmapModel& model, int max_gap, Sequence* out) {
   const auto& key = model.cam_R_world;
   for (size_t i = 0; i < d.index.size(); ++i) {
     const int64_t f = d.index[i];
@@ -189,7 +188,9 @@ bool LabelVideo(const std::string& input, const LabelOptions& options,
   job.max_image_size = options.max_image_size;
   const auto colmap_start = std::chrono::steady_clock::now();
   std::vector<label::ColmapModel> models;
-  auto stage = [&](const std::string& s) { if (progress) progress(s, stats->frames); };
+  auto stage = [&](const std::string& s) {
+    if (progress) progress(s, stats->frames);
+  };
   // COLMAP 3.8 is not deterministic (its worker threads seed their random
   // generators from the clock, whatever --random_seed says): on a marginal
   // clip one run may split the keyframes into two models. Until every
@@ -207,9 +208,9 @@ bool LabelVideo(const std::string& input, const LabelOptions& options,
     }
     if (run == 1 || registered(run_models) > registered(models)) models = std::move(run_models);
     if (registered(models) == stats->keyframes || run == kSfmRuns) break;
-    stage("only " + std::to_string(registered(models)) + " of " +
-          std::to_string(stats->keyframes) + " keyframes registered; COLMAP again (run " +
-          std::to_string(run + 1) + " of " + std::to_string(kSfmRuns) + ")");
+    stage("only " + std::to_string(registered(models)) + " of " + std::to_string(stats->keyframes) +
+          " keyframes registered; COLMAP again (run " + std::to_string(run + 1) + " of " +
+          std::to_string(kSfmRuns) + ")");
   }
   stats->models = static_cast<int>(models.size());
   stats->registered = registered(models);

@@ -59,10 +59,10 @@ Dataset YawRateData(int videos, double seconds, double fps, uint64_t seed) {
       f.right.present = f.left.present = true;
       for (int j = 0; j < kJointsPerHand; ++j) {
         const Vec3 off(0.01 * j, 0.005 * j, 0);
-        f.right.joints[j] = world_R_cam.transpose() * (right_w + off) +
-                            Vec3(noise(rng), noise(rng), noise(rng));
-        f.left.joints[j] = world_R_cam.transpose() * (left_w - off) +
-                           Vec3(noise(rng), noise(rng), noise(rng));
+        f.right.joints[j] =
+            world_R_cam.transpose() * (right_w + off) + Vec3(noise(rng), noise(rng), noise(rng));
+        f.left.joints[j] =
+            world_R_cam.transpose() * (left_w - off) + Vec3(noise(rng), noise(rng), noise(rng));
       }
       f.world_R_cam = world_R_cam;
       s.frames.push_back(f);
@@ -114,8 +114,10 @@ TEST(FrameRate, GruTrainedAt30PredictsFifteenFpsVideosByResampling) {
   ModelInternals::Of(m)->config.fps = 0;  // unknown: the video as it comes
   for (int v = 8; v < 12; ++v)
     e15_raw += AlignedMedianDeg(at15.sequences[v], m.Predict(at15.sequences[v])) / 4;
-  std::printf("held-out median error: 30 fps %.2f deg, 15 fps resampled %.2f deg, "
-              "15 fps not resampled %.2f deg\n", e30, e15, e15_raw);
+  std::printf(
+      "held-out median error: 30 fps %.2f deg, 15 fps resampled %.2f deg, "
+      "15 fps not resampled %.2f deg\n",
+      e30, e15, e15_raw);
   EXPECT_LT(e15, e30 + 1.0);
   EXPECT_LT(e15, 0.5 * e15_raw);  // the resampling is what makes 15 fps work
 }

@@ -84,8 +84,7 @@ class Pool {
 // rotation y; writes scale * d(angle)/d(six) into dsix. Mirrors torch: the
 // normalisations divide by max(|v|, 1e-8), the clamp bounds are float and
 // pass the gradient on their closed interval, acos' = -1/sqrt(1 - c^2).
-double SampleLossAndGradient(const float* six, const float* y, double scale,
-                             float* dsix) {
+double SampleLossAndGradient(const float* six, const float* y, double scale, float* dsix) {
   using V = Eigen::Vector3d;
   constexpr double kEps = 1e-8;
   const double lo = static_cast<float>(-1.0 + 1e-6), hi = static_cast<float>(1.0 - 1e-6);
@@ -131,19 +130,23 @@ struct GruGradient::Impl {
   // step t of sample b.
   struct alignas(64) Slice {
     int size = 0, cap_rows = 0, cap_batch = 0;
-    RowMat x0;                           // (W*bs) x D
-    std::vector<RowMat> out, gates, hn;  // per layer: h_t, [r z n], W_hn h + b_hn
-    RowMat gh;                           // bs x 3H
-    RowMat six, dsix;                    // bs x 6
-    RowMat dout, dbelow;                 // (W*bs) x H, d loss / d layer output
-    RowMat carry, scratch;               // bs x H
+    RowMat x0;                             // (W*bs) x D
+    std::vector<RowMat> out, gates, hn;    // per layer: h_t, [r z n], W_hn h + b_hn
+    RowMat gh;                             // bs x 3H
+    RowMat six, dsix;                      // bs x 6
+    RowMat dout, dbelow;                   // (W*bs) x H, d loss / d layer output
+    RowMat carry, scratch;                 // bs x H
     std::vector<std::vector<float>> grad;  // per tensor; slice 0 writes the caller's
     double loss_sum = 0;
   };
 
   Impl(int input_dim, int hidden, int layers, int threads)
-      : D(input_dim), H(hidden), L(layers), T(std::max(1, threads)),
-        sizes(Sizes(input_dim, hidden, layers)), slices(T),
+      : D(input_dim),
+        H(hidden),
+        L(layers),
+        T(std::max(1, threads)),
+        sizes(Sizes(input_dim, hidden, layers)),
+        slices(T),
         targets(T, std::vector<float*>(sizes.size(), nullptr)),
         pool(T, [this](int k) { Work(k); }) {}
 
@@ -260,8 +263,8 @@ struct GruGradient::Impl {
     six.rowwise() += HeadB();
     const double scale = 1.0 / batch;
     for (int b = 0; b < bs; ++b)
-      s.loss_sum += SampleLossAndGradient(s.six.row(b).data(), ys + 9 * b, scale,
-                                          s.dsix.row(b).data());
+      s.loss_sum +=
+          SampleLossAndGradient(s.six.row(b).data(), ys + 9 * b, scale, s.dsix.row(b).data());
   }
 
   void Backward(Slice& s, const std::vector<float*>& g) {
@@ -349,9 +352,9 @@ GruGradient::~GruGradient() = default;
 
 std::vector<int64_t> GruGradient::ParameterSizes() const { return impl_->sizes; }
 
-double GruGradient::LossAndGradient(const std::vector<const float*>& params,
-                                    const float* x, const float* y, int batch,
-                                    int window, const std::vector<float*>& grads) {
+double GruGradient::LossAndGradient(const std::vector<const float*>& params, const float* x,
+                                    const float* y, int batch, int window,
+                                    const std::vector<float*>& grads) {
   Impl& m = *impl_;
   m.params = &params;
   m.grads = &grads;

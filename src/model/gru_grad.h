@@ -33,9 +33,8 @@ class GruGradient {
   // params/grads: one pointer per tensor in the order above (grads are overwritten).
   // Returns the batch-mean loss in radians; gradient of that mean.
   // Requires batch >= 0 and window >= 1; a batch of 0 gives 0 and zero grads.
-  double LossAndGradient(const std::vector<const float*>& params, const float* x,
-                         const float* y, int batch, int window,
-                         const std::vector<float*>& grads);
+  double LossAndGradient(const std::vector<const float*>& params, const float* x, const float* y,
+                         int batch, int window, const std::vector<float*>& grads);
 
  private:
   struct Impl;

@@ -62,9 +62,9 @@ void ExpectMatchesAutograd(GruNet& net, GruGradient& mine, const torch::Tensor& 
     grads[i].assign(sizes[i], std::nanf(""));  // every float must be written
     grad_ptrs.push_back(grads[i].data());
   }
-  const double value = mine.LossAndGradient(params, x.data_ptr<float>(), y.data_ptr<float>(),
-                                            static_cast<int>(x.size(0)),
-                                            static_cast<int>(x.size(1)), grad_ptrs);
+  const double value =
+      mine.LossAndGradient(params, x.data_ptr<float>(), y.data_ptr<float>(),
+                           static_cast<int>(x.size(0)), static_cast<int>(x.size(1)), grad_ptrs);
   const double expected = loss.item<double>();
   EXPECT_NEAR(value, expected, 1e-5 * std::max(1.0, std::abs(expected)));
   for (size_t i = 0; i < names.size(); ++i) {
@@ -81,8 +81,8 @@ void ExpectMatchesAutograd(GruNet& net, GruGradient& mine, const torch::Tensor& 
       EXPECT_EQ(max_diff, 0.0) << names[i];
       continue;
     }
-    EXPECT_LT(max_diff / max_ref, 1e-3) << names[i] << " max diff " << max_diff
-                                         << " max value " << max_ref;
+    EXPECT_LT(max_diff / max_ref, 1e-3)
+        << names[i] << " max diff " << max_diff << " max value " << max_ref;
   }
 }
 
@@ -95,13 +95,13 @@ void RunSequence(int D, int threads, uint64_t seed) {
   struct Call {
     int window, batch, clamp_every;
   };
-  for (const Call& c : {Call{12, 64, 0}, Call{3, 37, 4}, Call{12, 37, 3}, Call{1, 8, 0}, Call{12, 65, 0}}) {
+  for (const Call& c :
+       {Call{12, 64, 0}, Call{3, 37, 4}, Call{12, 37, 3}, Call{1, 8, 0}, Call{12, 65, 0}}) {
     auto x = torch::randn({c.batch, c.window, D});
     auto y = Targets(net, x, c.clamp_every);
     ExpectMatchesAutograd(net, mine, x, y, 2,
-                          "D=" + std::to_string(D) + " W=" + std::to_string(c.window) +
-                              " B=" + std::to_string(c.batch) +
-                              " threads=" + std::to_string(threads));
+                          "D=" + std::to_string(D) + " W=" + std::to_string(c.window) + " B=" +
+                              std::to_string(c.batch) + " threads=" + std::to_string(threads));
   }
 }
 
@@ -149,8 +149,8 @@ TEST(GruGradient, AllClampedGivesZeroGradient) {
     grads.emplace_back(p.value().numel(), 1.0f);
   }
   for (auto& g : grads) grad_ptrs.push_back(g.data());
-  const double loss = mine.LossAndGradient(params, x.data_ptr<float>(), y.data_ptr<float>(),
-                                           9, 12, grad_ptrs);
+  const double loss =
+      mine.LossAndGradient(params, x.data_ptr<float>(), y.data_ptr<float>(), 9, 12, grad_ptrs);
   EXPECT_NEAR(loss, std::acos(static_cast<double>(static_cast<float>(1.0 - 1e-6))), 1e-9);
   for (const auto& g : grads)
     for (float v : g) ASSERT_EQ(v, 0.0f);

@@ -11,10 +11,14 @@ namespace wc {
 
 const char* ArchName(Arch a) {
   switch (a) {
-    case Arch::kGru: return "gru";
-    case Arch::kMlp: return "mlp";
-    case Arch::kNearestNeighbour: return "nn";
-    case Arch::kConstant: return "constant";
+    case Arch::kGru:
+      return "gru";
+    case Arch::kMlp:
+      return "mlp";
+    case Arch::kNearestNeighbour:
+      return "nn";
+    case Arch::kConstant:
+      return "constant";
   }
   return "?";
 }
@@ -33,9 +37,12 @@ const char* TargetModeName(TargetMode t) {
 }
 
 bool ParseTargetMode(const std::string& s, TargetMode* t) {
-  if (s == "absolute") *t = TargetMode::kAbsolute;
-  else if (s == "relative") *t = TargetMode::kRelative;
-  else return false;
+  if (s == "absolute")
+    *t = TargetMode::kAbsolute;
+  else if (s == "relative")
+    *t = TargetMode::kRelative;
+  else
+    return false;
   return true;
 }
 
@@ -44,9 +51,10 @@ TrainParams DefaultTrainParams() { return TrainParams(); }
 
 bool TrainParams::IsValid(std::string* error) const {
   const auto fail = [&](const std::string& m) { return (*error = m, false); };
-  const std::pair<const char*, int> counts[] = {
-      {"--epochs", max_epochs}, {"--patience", patience}, {"--batch", batch_size},
-      {"--ensemble", ensemble}};
+  const std::pair<const char*, int> counts[] = {{"--epochs", max_epochs},
+                                                {"--patience", patience},
+                                                {"--batch", batch_size},
+                                                {"--ensemble", ensemble}};
   for (const auto& [flag, value] : counts)
     if (value < 1)
       return fail(std::string(flag) + " must be at least 1, got " + std::to_string(value));
@@ -250,8 +258,7 @@ std::vector<std::optional<Mat3>> Model::PredictAtRate(const Sequence& seq,
                                                       std::vector<double>* spread_deg,
                                                       const PredictOptions& options) const {
   std::vector<std::optional<Mat3>> out(seq.frames.size());
-  if (spread_deg)
-    spread_deg->assign(seq.frames.size(), std::numeric_limits<double>::quiet_NaN());
+  if (spread_deg) spread_deg->assign(seq.frames.size(), std::numeric_limits<double>::quiet_NaN());
   if (empty()) return out;
   FeatureOptions features = impl_->config.features;
   features.causal = options.causal;
@@ -299,8 +306,8 @@ std::vector<std::optional<Mat3>> Model::PredictAtRate(const Sequence& seq,
   return out;
 }
 
-Dataset PredictDataset(const Model& model, const Dataset& data,
-                       std::vector<double>* spread_deg, const PredictOptions& options) {
+Dataset PredictDataset(const Model& model, const Dataset& data, std::vector<double>* spread_deg,
+                       const PredictOptions& options) {
   Dataset out = data;
   if (spread_deg) spread_deg->clear();
   for (auto& seq : out.sequences) {

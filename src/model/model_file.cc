@@ -102,8 +102,7 @@ bool Model::Save(const std::string& path, std::string* error) const {
                          {"shape", t.shape},
                          {"offset", payload.size() / sizeof(float)},
                          {"count", t.data.size()}});
-      payload.append(reinterpret_cast<const char*>(t.data.data()),
-                     t.data.size() * sizeof(float));
+      payload.append(reinterpret_cast<const char*>(t.data.data()), t.data.size() * sizeof(float));
     }
     members.push_back({{"tensors", tensors}});
   }
@@ -140,8 +139,8 @@ bool Model::Load(const std::string& path, Model* model, std::string* error) {
   if (!Get(bytes, &pos, &version)) return fail("truncated model file");
   if (version != kFormatVersion)
     return fail("model file format version " + std::to_string(version) +
-                " is not supported (this build reads version " +
-                std::to_string(kFormatVersion) + ")");
+                " is not supported (this build reads version " + std::to_string(kFormatVersion) +
+                ")");
   if (!Get(bytes, &pos, &hlen) || hlen > bytes.size() - pos)
     return fail("truncated model file (header)");
   const std::string h = bytes.substr(pos, hlen);

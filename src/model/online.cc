@@ -66,8 +66,9 @@ std::unique_ptr<OnlinePredictor> OnlinePredictor::Create(const Model& model,
     return nullptr;
   }
   if (model.config().features.smooth) {
-    *error = "online prediction: this model smooths its features (Kalman-RTS), which needs "
-             "the frames after each one";
+    *error =
+        "online prediction: this model smooths its features (Kalman-RTS), which needs "
+        "the frames after each one";
     return nullptr;
   }
   if (!(options.prior_frames >= 0)) {

@@ -32,16 +32,16 @@ inline Dataset RotatingCameraData(int videos, int frames, uint64_t seed, double 
       f.index = i;
       f.time = i / fps;
       const double step = 30 * f.time;  // the frame number at 30 frames/s
-      const Mat3 world_R_cam = FromYawPitchRoll(
-          {DegToRad(amp * std::sin(0.08 * step + phase)), DegToRad(8 * std::cos(0.05 * step)), 0.0});
+      const Mat3 world_R_cam = FromYawPitchRoll({DegToRad(amp * std::sin(0.08 * step + phase)),
+                                                 DegToRad(8 * std::cos(0.05 * step)), 0.0});
       const Vec3 right_w(-0.2, 0.1, 0.45), left_w(0.2, 0.1, 0.45);
       f.right.present = f.left.present = true;
       for (int j = 0; j < kJointsPerHand; ++j) {
         const Vec3 off(0.01 * j, 0.005 * j, 0);
-        f.right.joints[j] = world_R_cam.transpose() * (right_w + off) +
-                            Vec3(noise(rng), noise(rng), noise(rng));
-        f.left.joints[j] = world_R_cam.transpose() * (left_w - off) +
-                           Vec3(noise(rng), noise(rng), noise(rng));
+        f.right.joints[j] =
+            world_R_cam.transpose() * (right_w + off) + Vec3(noise(rng), noise(rng), noise(rng));
+        f.left.joints[j] =
+            world_R_cam.transpose() * (left_w - off) + Vec3(noise(rng), noise(rng), noise(rng));
       }
       f.world_R_cam = world_R_cam;
       s.frames.push_back(f);

@@ -4,9 +4,8 @@ namespace wc {
 
 GruNetImpl::GruNetImpl(int input_dim, int hidden, int layers) {
   gru = register_module(
-      "gru", torch::nn::GRU(torch::nn::GRUOptions(input_dim, hidden)
-                                .num_layers(layers)
-                                .batch_first(true)));
+      "gru", torch::nn::GRU(
+                 torch::nn::GRUOptions(input_dim, hidden).num_layers(layers).batch_first(true)));
   head = register_module("head", torch::nn::Linear(hidden, 6));
 }
 
@@ -17,10 +16,8 @@ torch::Tensor GruNetImpl::forward(const torch::Tensor& x) {
 
 MlpNetImpl::MlpNetImpl(int input_dim, int hidden) {
   mlp = register_module(
-      "mlp", torch::nn::Sequential(torch::nn::Linear(input_dim, hidden),
-                                   torch::nn::ReLU(),
-                                   torch::nn::Linear(hidden, hidden),
-                                   torch::nn::ReLU(),
+      "mlp", torch::nn::Sequential(torch::nn::Linear(input_dim, hidden), torch::nn::ReLU(),
+                                   torch::nn::Linear(hidden, hidden), torch::nn::ReLU(),
                                    torch::nn::Linear(hidden, 6)));
 }
 
@@ -58,8 +55,7 @@ Member ExportMember(torch::nn::Module& module) {
   return m;
 }
 
-bool ImportMember(const Member& member, torch::nn::Module& module,
-                  std::string* error) {
+bool ImportMember(const Member& member, torch::nn::Module& module, std::string* error) {
   torch::NoGradGuard guard;
   for (auto& p : module.named_parameters()) {
     const NamedTensor* t = member.Find(p.key());
@@ -67,8 +63,8 @@ bool ImportMember(const Member& member, torch::nn::Module& module,
       *error = "tensor '" + p.key() + "' missing or mis-sized";
       return false;
     }
-    p.value().copy_(torch::from_blob(const_cast<float*>(t->data.data()),
-                                     p.value().sizes(), torch::kFloat32));
+    p.value().copy_(
+        torch::from_blob(const_cast<float*>(t->data.data()), p.value().sizes(), torch::kFloat32));
   }
   return true;
 }

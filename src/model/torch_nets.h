@@ -34,7 +34,6 @@ torch::Tensor GeodesicTorch(const torch::Tensor& Ra, const torch::Tensor& Rb);
 
 // Copies a module's parameters into / out of plain tensors (by name).
 Member ExportMember(torch::nn::Module& module);
-bool ImportMember(const Member& member, torch::nn::Module& module,
-                  std::string* error);
+bool ImportMember(const Member& member, torch::nn::Module& module, std::string* error);
 
 }  // namespace wc

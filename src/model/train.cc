@@ -26,8 +26,8 @@ struct Prepared {
   FeatureStats stats;
 };
 
-bool Prepare(const Dataset& data, const ModelConfig& config, const FeatureStats* stats,
-             Prepared* p, std::string* error) {
+bool Prepare(const Dataset& data, const ModelConfig& config, const FeatureStats* stats, Prepared* p,
+             std::string* error) {
   const size_t S = data.sequences.size();
   p->raw.resize(S);
   p->row_of_frame.resize(S);
@@ -55,16 +55,15 @@ bool Prepare(const Dataset& data, const ModelConfig& config, const FeatureStats*
     for (size_t r = 0; r < vf.frames.size(); ++r) {
       const auto& gt = seq.frames[vf.frames[r]].world_R_cam;
       if (!gt) continue;
-      p->target[s][r] = config.target == TargetMode::kRelative
-                            ? Mat3(world_R_mean.transpose() * *gt)
-                            : *gt;
+      p->target[s][r] =
+          config.target == TargetMode::kRelative ? Mat3(world_R_mean.transpose() * *gt) : *gt;
     }
   }
   return true;
 }
 
-WindowSet Gather(const Dataset& data, const Prepared& p,
-                 const std::vector<FrameRef>& refs, int window) {
+WindowSet Gather(const Dataset& data, const Prepared& p, const std::vector<FrameRef>& refs,
+                 int window) {
   WindowSet w;
   const int D = static_cast<int>(p.stats.mean.size());
   for (const FrameRef& ref : refs) {
@@ -113,10 +112,13 @@ Member TrainNet(const ModelConfig& config, const WindowSet& tr, const WindowSet&
       best = trainer.Export();
     }
     if (params.progress) {
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double el =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::fprintf(stderr,
-                   "train: member %d/%d epoch %d/%d  loss %.2f deg  val median %.2f deg  (best %.2f @%d)  %.1fs\n",
-                   member + 1, members, epoch, params.max_epochs, loss, val, best_val, best_epoch, el);
+                   "train: member %d/%d epoch %d/%d  loss %.2f deg  val median %.2f deg  (best "
+                   "%.2f @%d)  %.1fs\n",
+                   member + 1, members, epoch, params.max_epochs, loss, val, best_val, best_epoch,
+                   el);
     }
     if (epoch - best_epoch >= params.patience) break;
   }
@@ -135,8 +137,7 @@ Member BankMember(const WindowSet& tr, int W, int D) {
   NamedTensor f{"bank.features", {(int64_t)tr.n, D}, {}};
   f.data.reserve(tr.n * D);
   for (size_t i = 0; i < tr.n; ++i)  // the last (current) frame of each window
-    f.data.insert(f.data.end(), tr.x.begin() + (i * W + W - 1) * D,
-                  tr.x.begin() + (i * W + W) * D);
+    f.data.insert(f.data.end(), tr.x.begin() + (i * W + W - 1) * D, tr.x.begin() + (i * W + W) * D);
   m.tensors.push_back(std::move(f));
   m.tensors.push_back({"bank.rotations", {(int64_t)tr.n, 9}, tr.y});
   return m;
@@ -182,8 +183,8 @@ bool InitFits(const Model& init, const ModelConfig& c, std::string* error) {
 
 bool TrainOnSplit(const Dataset& data, const std::vector<FrameRef>& train,
                   const std::vector<FrameRef>& val, const ModelConfig& config,
-                  const TrainParams& params, Model* model,
-                  TrainSummary* summary, std::string* error) {
+                  const TrainParams& params, Model* model, TrainSummary* summary,
+                  std::string* error) {
   TrainSummary local;
   if (!summary) summary = &local;
   *summary = TrainSummary();
@@ -249,9 +250,8 @@ bool TrainOnSplit(const Dataset& data, const std::vector<FrameRef>& train,
   return true;
 }
 
-bool Train(const Dataset& original, const ModelConfig& config,
-           const TrainParams& params, Model* model, TrainSummary* summary,
-           std::string* error) {
+bool Train(const Dataset& original, const ModelConfig& config, const TrainParams& params,
+           Model* model, TrainSummary* summary, std::string* error) {
   // Videos of another rate than the data's are resampled to it.
   Dataset resampled;
   const bool mixed = !HasOneRate(original);

@@ -18,16 +18,29 @@ std::string TrainSummaryJson(const TrainSummary& s, const ModelConfig& c, const 
                       {"val_deg", e < s.val_deg.size() ? s.val_deg[e] : NAN}});
   const std::string label = std::string(ArchName(c.arch)) + " " + FeatureName(c.features.kind) +
                             (c.arch == Arch::kGru ? " W=" + std::to_string(c.window) : "");
-  const json j = {{"wristcompass", Version()}, {"kind", "train summary"}, {"label", label},
-                  {"arch", ArchName(c.arch)}, {"features", FeatureName(c.features.kind)},
-                  {"window", c.window}, {"fps", c.fps}, {"target", TargetModeName(c.target)},
-                  {"ensemble", p.ensemble}, {"seed", p.seed}, {"learning_rate", p.learning_rate},
-                  {"batch_size", p.batch_size}, {"max_epochs", p.max_epochs},
-                  {"patience", p.patience}, {"parameters", s.parameters},
-                  {"train_windows", s.train_windows}, {"val_windows", s.val_windows},
-                  {"epochs_run", s.epochs_run}, {"best_epoch", s.best_epoch},
-                  {"best_val_deg", s.best_val_deg}, {"seconds", s.seconds},
-                  {"seconds_per_epoch", s.seconds_per_epoch}, {"epochs", epochs}};
+  const json j = {{"wristcompass", Version()},
+                  {"kind", "train summary"},
+                  {"label", label},
+                  {"arch", ArchName(c.arch)},
+                  {"features", FeatureName(c.features.kind)},
+                  {"window", c.window},
+                  {"fps", c.fps},
+                  {"target", TargetModeName(c.target)},
+                  {"ensemble", p.ensemble},
+                  {"seed", p.seed},
+                  {"learning_rate", p.learning_rate},
+                  {"batch_size", p.batch_size},
+                  {"max_epochs", p.max_epochs},
+                  {"patience", p.patience},
+                  {"parameters", s.parameters},
+                  {"train_windows", s.train_windows},
+                  {"val_windows", s.val_windows},
+                  {"epochs_run", s.epochs_run},
+                  {"best_epoch", s.best_epoch},
+                  {"best_val_deg", s.best_val_deg},
+                  {"seconds", s.seconds},
+                  {"seconds_per_epoch", s.seconds_per_epoch},
+                  {"epochs", epochs}};
   return j.dump(2) + "\n";
 }
 

@@ -25,9 +25,11 @@ class TrainedModel : public ::testing::Test {
     data_ = new Dataset(RotatingCameraData(12, 120, 1));
     model_ = new Model();
     const char* path = std::getenv("WC_TRAINED_MODEL");
-    ASSERT_NE(path, nullptr) << "WC_TRAINED_MODEL is not set: run through ctest (the TrainedModelFixture test writes it)";
+    ASSERT_NE(path, nullptr) << "WC_TRAINED_MODEL is not set: run through ctest (the "
+                                "TrainedModelFixture test writes it)";
     std::string err;
-    ASSERT_TRUE(Model::Load(path, model_, &err)) << err << " (ctest -R TrainedModel runs the fixture first)";
+    ASSERT_TRUE(Model::Load(path, model_, &err))
+        << err << " (ctest -R TrainedModel runs the fixture first)";
   }
   static void TearDownTestSuite() {
     delete model_;
@@ -207,13 +209,14 @@ TEST_F(TrainedModel, PyTorchLoadsTheModelFile) {
   const VideoFeatures vf = ExtractVideoFeatures(seq, model_->config().features);
   const Eigen::MatrixXf x = NormaliseVideo(vf, model_->stats());
   std::vector<float> buf(vf.frames.size() * 12 * 4);
-  for (size_t r = 0; r < vf.frames.size(); ++r) GatherWindow(x, static_cast<int>(r), 12, &buf[r * 48]);
+  for (size_t r = 0; r < vf.frames.size(); ++r)
+    GatherWindow(x, static_cast<int>(r), 12, &buf[r * 48]);
   {
     std::ofstream out(windows, std::ios::binary);
     out.write(reinterpret_cast<const char*>(buf.data()), buf.size() * sizeof(float));
   }
-  const std::string cmd = "/usr/bin/python3 " WC_SOURCE_DIR "/bench/torch_reference.py predict " + model +
-                          " " + windows + " --window 12 > " + result;
+  const std::string cmd = "/usr/bin/python3 " WC_SOURCE_DIR "/bench/torch_reference.py predict " +
+                          model + " " + windows + " --window 12 > " + result;
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::ifstream in(result);
   const auto j = nlohmann::json::parse(in);

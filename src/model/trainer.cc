@@ -69,8 +69,8 @@ void InitParameters(torch::nn::Module& net, int hidden, std::mt19937_64& rng) {
 
 }  // namespace
 
-WindowTrainer::WindowTrainer(const ModelConfig& config, const TrainParams& params,
-                             uint64_t seed, bool fused_gradient)
+WindowTrainer::WindowTrainer(const ModelConfig& config, const TrainParams& params, uint64_t seed,
+                             bool fused_gradient)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.config = config;
@@ -86,8 +86,8 @@ WindowTrainer::WindowTrainer(const ModelConfig& config, const TrainParams& param
     m.net = m.mlp.get();
   }
   InitParameters(*m.net, config.hidden, m.rng);
-  m.opt = std::make_unique<torch::optim::Adam>(
-      m.net->parameters(), torch::optim::AdamOptions(params.learning_rate));
+  m.opt = std::make_unique<torch::optim::Adam>(m.net->parameters(),
+                                               torch::optim::AdamOptions(params.learning_rate));
   if (config.arch == Arch::kGru && fused_gradient) {
     // The fused gradient expects PyTorch's parameter order; check it.
     std::vector<std::string> expected;
@@ -100,8 +100,9 @@ WindowTrainer::WindowTrainer(const ModelConfig& config, const TrainParams& param
     bool same = named.size() == expected.size();
     for (size_t i = 0; same && i < expected.size(); ++i) same = named[i].key() == expected[i];
     if (same) {
-      const int threads = params.threads > 0 ? params.threads
-                                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+      const int threads = params.threads > 0
+                              ? params.threads
+                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
       m.fast = std::make_unique<GruGradient>(m.D, config.hidden, config.layers, threads);
       for (auto& p : m.net->parameters()) {
         p.mutable_grad() = torch::zeros_like(p);
@@ -166,9 +167,11 @@ std::vector<double> WindowTrainer::Errors(const float* x, const float* y, size_t
   e.reserve(n);
   for (size_t s = 0; s < n; s += 2048) {
     const int64_t b = std::min<size_t>(2048, n - s);
-    auto xb = torch::from_blob(const_cast<float*>(x + s * m.W * m.D), {b, m.W, m.D}, torch::kFloat32);
+    auto xb =
+        torch::from_blob(const_cast<float*>(x + s * m.W * m.D), {b, m.W, m.D}, torch::kFloat32);
     auto yb = torch::from_blob(const_cast<float*>(y + s * 9), {b, 3, 3}, torch::kFloat32);
-    auto ang = GeodesicTorch(RotationFrom6DTorch(m.Forward(xb)), yb).to(torch::kFloat64).contiguous();
+    auto ang =
+        GeodesicTorch(RotationFrom6DTorch(m.Forward(xb)), yb).to(torch::kFloat64).contiguous();
     e.insert(e.end(), ang.data_ptr<double>(), ang.data_ptr<double>() + b);
   }
   return e;

@@ -20,8 +20,8 @@ class WindowTrainer {
   // `seed` (PyTorch's default init distributions, our own RNG) and Adam.
   // `fused_gradient` false forces libtorch autograd (the benchmark's and the
   // tests' reference).
-  WindowTrainer(const ModelConfig& config, const TrainParams& params,
-                uint64_t seed, bool fused_gradient = true);
+  WindowTrainer(const ModelConfig& config, const TrainParams& params, uint64_t seed,
+                bool fused_gradient = true);
   ~WindowTrainer();
   // One epoch over n windows (x: n*W*D, y: n*9 row-major), shuffled with the
   // trainer's RNG. Returns the mean geodesic loss (radians).

@@ -19,9 +19,8 @@ const NamedTensor* Member::Find(const std::string& name) const {
 
 namespace {
 
-bool Fetch(const Member& m, const std::string& name,
-           std::vector<int64_t> shape, const NamedTensor** out,
-           std::string* error) {
+bool Fetch(const Member& m, const std::string& name, std::vector<int64_t> shape,
+           const NamedTensor** out, std::string* error) {
   const NamedTensor* t = m.Find(name);
   if (!t) {
     *error = "missing tensor '" + name + "'";
@@ -49,8 +48,7 @@ Eigen::RowVectorXf AsRow(const NamedTensor& t) {
 
 }  // namespace
 
-bool FusedGru::Init(const Member& m, int input_dim, int hidden, int layers,
-                    std::string* error) {
+bool FusedGru::Init(const Member& m, int input_dim, int hidden, int layers, std::string* error) {
   layers_.clear();
   input_dim_ = input_dim;
   hidden_ = hidden;
@@ -67,16 +65,14 @@ bool FusedGru::Init(const Member& m, int input_dim, int hidden, int layers,
     in = hidden;
   }
   const NamedTensor *hw, *hb;
-  if (!Fetch(m, "head.weight", {6, hidden}, &hw, error) ||
-      !Fetch(m, "head.bias", {6}, &hb, error))
+  if (!Fetch(m, "head.weight", {6, hidden}, &hw, error) || !Fetch(m, "head.bias", {6}, &hb, error))
     return false;
   head_t = Transposed(*hw);
   head_b = AsRow(*hb);
   return true;
 }
 
-void FusedGru::Forward(const RowMatrixXf& windows, int window,
-                       RowMatrixXf* out) const {
+void FusedGru::Forward(const RowMatrixXf& windows, int window, RowMatrixXf* out) const {
   const int B = static_cast<int>(windows.rows());
   const int H = hidden_;
   // seq: (B*W) x in, time-major blocks: row t*B + b is window b at step t.
@@ -104,8 +100,7 @@ void FusedGru::Forward(const RowMatrixXf& windows, int window,
         gh.rowwise() += L.bhh;
       }
       ra.array() = 1.0f / (1.0f + (-(git.leftCols(H) + gh.leftCols(H)).array()).exp());
-      za.array() =
-          1.0f / (1.0f + (-(git.middleCols(H, H) + gh.middleCols(H, H)).array()).exp());
+      za.array() = 1.0f / (1.0f + (-(git.middleCols(H, H) + gh.middleCols(H, H)).array()).exp());
       n.array() = (git.rightCols(H).array() + ra.array() * gh.rightCols(H).array()).tanh();
       h.array() = (1.0f - za.array()) * n.array() + za.array() * h.array();
       next.middleRows(static_cast<Eigen::Index>(t) * B, B) = h;

@@ -26,8 +26,7 @@ struct Member {
   const NamedTensor* Find(const std::string& name) const;
 };
 
-using RowMatrixXf =
-    Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // Fused 2-layer (any L) GRU + linear head, PyTorch GRU semantics (gates r,z,n;
 // n = tanh(W_in x + b_in + r * (W_hn h + b_hn))), zero initial state.
@@ -35,8 +34,7 @@ using RowMatrixXf =
 class FusedGru {
  public:
   // False with a message when tensors are missing or mis-shaped.
-  bool Init(const Member& member, int input_dim, int hidden, int layers,
-            std::string* error);
+  bool Init(const Member& member, int input_dim, int hidden, int layers, std::string* error);
   // windows: B x (W*D) rows, each a window oldest-first. out: B x 6.
   void Forward(const RowMatrixXf& windows, int window, RowMatrixXf* out) const;
   int input_dim() const { return input_dim_; }

@@ -94,18 +94,18 @@ bool InitialOrientation(const VisualTrack& visual, const Measurements& m, Mat3* 
 // over the hand frames so far, so that an early, noisy guess of the hand
 // model's world never moves the output.
 struct ForwardState {
-  Slice last;                      // the previous frame's slice
-  bool started = false;            // a frame was filtered
-  Mat3 start = Mat3::Identity();   // the first frame's predicted orientation
-  bool offline_start = false;      // `start` came from InitialOrientation
-  Mat3 offsets = Mat3::Zero();     // causal: sum of G_t x_t^T
-  int measured = 0;                // hand measurements seen
+  Slice last;                     // the previous frame's slice
+  bool started = false;           // a frame was filtered
+  Mat3 start = Mat3::Identity();  // the first frame's predicted orientation
+  bool offline_start = false;     // `start` came from InitialOrientation
+  Mat3 offsets = Mat3::Zero();    // causal: sum of G_t x_t^T
+  int measured = 0;               // hand measurements seen
 };
 
 // One frame of the forward filter: the visual step and the hand measurement
 // `hand` (null: none) with its sigma in radians.
-Slice ForwardStep(const VisualStep& s, const Mat3* hand, double sigma_rad,
-                  const FusionOptions& o, ForwardState* st, FusionStats* stats) {
+Slice ForwardStep(const VisualStep& s, const Mat3* hand, double sigma_rad, const FusionOptions& o,
+                  ForwardState* st, FusionStats* stats) {
   Slice x;
   if (!st->started) {
     const double prior = DegToRad(o.causal ? 1e-3 : o.prior_sigma_deg);
@@ -140,8 +140,8 @@ Slice ForwardStep(const VisualStep& s, const Mat3* hand, double sigma_rad,
   return x;
 }
 
-std::vector<Slice> Forward(const VisualTrack& visual, const Measurements& m,
-                           const FusionOptions& o, FusionStats* stats) {
+std::vector<Slice> Forward(const VisualTrack& visual, const Measurements& m, const FusionOptions& o,
+                           FusionStats* stats) {
   std::vector<Slice> x(visual.steps.size());
   ForwardState st;
   st.offline_start = !o.causal && InitialOrientation(visual, m, &st.start);
@@ -187,7 +187,8 @@ bool FuseRotations(const Sequence& hands, const std::vector<double>& hand_spread
     if (visual.steps[t].index <= visual.steps[t - 1].index)
       return Fail("video '" + visual.video + "': visual track frame " +
                       std::to_string(visual.steps[t].index) + " does not follow frame " +
-                      std::to_string(visual.steps[t - 1].index), error);
+                      std::to_string(visual.steps[t - 1].index),
+                  error);
   const Measurements m = MatchHands(hands, hand_spread_deg, visual, options);
   std::vector<Slice> x = Forward(visual, m, options, stats);
   if (!options.causal) Backward(&x);
@@ -208,8 +209,8 @@ bool FuseRotations(const Sequence& hands, const std::vector<double>& hand_spread
 }
 
 bool FuseDataset(const Dataset& hands, const std::vector<double>* spread_deg,
-                 const std::vector<VisualTrack>& visual, const FusionOptions& options,
-                 Dataset* out, FusionStats* total, std::string* error) {
+                 const std::vector<VisualTrack>& visual, const FusionOptions& options, Dataset* out,
+                 FusionStats* total, std::string* error) {
   *total = FusionStats();
   std::unordered_map<std::string, size_t> track_of;
   for (size_t v = 0; v < visual.size(); ++v) track_of[visual[v].video] = v;
@@ -269,12 +270,13 @@ bool CausalFusion::Push(const VisualStep& step, const std::optional<Mat3>& hand,
   State& s = *state_;
   if (s.filter.started && step.index <= s.last_index)
     return Fail("visual track frame " + std::to_string(step.index) + " does not follow frame " +
-                    std::to_string(s.last_index), error);
+                    std::to_string(s.last_index),
+                error);
   s.last_index = step.index;
   double sigma = s.options.HandSigmaDeg();
   if (std::isfinite(hand_spread_deg)) sigma = std::hypot(sigma, hand_spread_deg);
-  const Slice x = ForwardStep(step, hand ? &*hand : nullptr, DegToRad(sigma), s.options,
-                              &s.filter, &s.stats);
+  const Slice x =
+      ForwardStep(step, hand ? &*hand : nullptr, DegToRad(sigma), s.options, &s.filter, &s.stats);
   *world_R_cam = x.R;
   ++s.stats.frames;
   return true;

@@ -96,9 +96,9 @@ TEST(RotationSolver, EssentialSeparatesTranslationFromRotation) {
   ASSERT_TRUE(motion::FitRotationEssential(p.a, p.b, DegToRad(0.1), &essential));
   EXPECT_LT(GeodesicDistanceDeg(essential.a_R_b, p.a_R_b), 0.05);
   EXPECT_GE(essential.inliers, 150);
-  const Mat3 kabsch = motion::KabschRotation(
-      std::vector<Vec3>(p.a.begin() + 40, p.a.end()), std::vector<Vec3>(p.b.begin() + 40, p.b.end()),
-      nullptr);
+  const Mat3 kabsch =
+      motion::KabschRotation(std::vector<Vec3>(p.a.begin() + 40, p.a.end()),
+                             std::vector<Vec3>(p.b.begin() + 40, p.b.end()), nullptr);
   EXPECT_GT(GeodesicDistanceDeg(kabsch, p.a_R_b), 0.5);  // what the parallax costs it
 }
 
@@ -145,9 +145,7 @@ class Panorama {
   cv::Mat texture_;
 };
 
-ImageView View(const cv::Mat& bgr) {
-  return ImageView{bgr.data, bgr.cols, bgr.rows, bgr.step[0]};
-}
+ImageView View(const cv::Mat& bgr) { return ImageView{bgr.data, bgr.cols, bgr.rows, bgr.step[0]}; }
 
 TEST(VisualRotation, FollowsARenderedRotationAndSaysWhenItIsBlind) {
   const int w = 320, h = 240;
@@ -326,8 +324,9 @@ TEST(VisualRotation, RealAriaClipAgreesWithColmapLabels) {
   for (const VisualStep& s : track.steps) valid += s.valid;
   EXPECT_GE(valid, 145);
   Dataset labels;
-  ASSERT_TRUE(ReadSequenceCsv(std::string(WC_SOURCE_DIR) + "/src/motion/testdata/clip-001907_colmap.csv",
-                              &labels, &error)) << error;
+  ASSERT_TRUE(ReadSequenceCsv(
+      std::string(WC_SOURCE_DIR) + "/src/motion/testdata/clip-001907_colmap.csv", &labels, &error))
+      << error;
   const Sequence& truth = labels.sequences.at(0);
   const double visual = AlignedMedianDeg(ChainVisualTrack(track), truth);
   Sequence constant = truth;
@@ -408,7 +407,11 @@ TEST(VisualCsv, BadRowsAreRefusedWithTheLine) {
     ASSERT_NE(at, std::string::npos) << c.from;
     l.replace(at, c.from.size(), c.to);
     const std::string p = test::ScratchPath("visual_bad2.csv");
-    std::ofstream(p) << [&] { std::string s; for (auto& x : bad) s += x + "\n"; return s; }();
+    std::ofstream(p) << [&] {
+      std::string s;
+      for (auto& x : bad) s += x + "\n";
+      return s;
+    }();
     std::vector<VisualTrack> out;
     EXPECT_FALSE(ReadVisualCsv(p, &out, &error)) << c.expect;
     EXPECT_NE(error.find(c.expect), std::string::npos) << error;
@@ -417,7 +420,8 @@ TEST(VisualCsv, BadRowsAreRefusedWithTheLine) {
   // Found by fuzz/visual_csv_fuzz.cc: numbers too large for their integers
   // (undefined behaviour when converted).
   const std::string head =
-      "video,frame,time,valid,qw,qx,qy,qz,keyframe,tracked,inliers,residual_deg,spread,confidence\n";
+      "video,frame,time,valid,qw,qx,qy,qz,keyframe,tracked,inliers,residual_deg,spread,"
+      "confidence\n";
   for (const auto& [row, expect] : std::vector<std::pair<std::string, std::string>>{
            {"v,0,0,1,1,0,0,0,1,1e105,0,0,0,0", ":2: column 'tracked': not a count"},
            {"v,0,0,1,1,0,0,0,1,5,-3,0,0,0", ":2: column 'inliers': not a count"},
@@ -451,8 +455,8 @@ Scenario MakeScenario(uint64_t seed) {
   Mat3 R = Mat3::Identity();
   Vec3 bias = Vec3::Zero();
   for (int t = 0; t < 300; ++t) {
-    const Mat3 D = FromYawPitchRoll({DegToRad(1.0 * std::sin(t / 40.0)),
-                                     DegToRad(0.5 * std::cos(t / 25.0)), 0});
+    const Mat3 D = FromYawPitchRoll(
+        {DegToRad(1.0 * std::sin(t / 40.0)), DegToRad(0.5 * std::cos(t / 25.0)), 0});
     if (t > 0) R = R * D;
     Frame f;
     f.index = t;
@@ -508,7 +512,8 @@ TEST(Fusion, BeatsBothSourcesAndCarriesTheBlindStretch) {
   std::vector<double> hand_errors;
   for (const Frame& f : s.hands.frames)
     if (f.index >= 100 && f.index < 160)
-      hand_errors.push_back(GeodesicDistanceDeg(*f.world_R_cam, *s.truth.frames[f.index].world_R_cam));
+      hand_errors.push_back(
+          GeodesicDistanceDeg(*f.world_R_cam, *s.truth.frames[f.index].world_R_cam));
   EXPECT_LT(MedianErrorDeg(fused, s.truth, 100, 160), Median(hand_errors));
 }
 
@@ -536,7 +541,8 @@ TEST(Fusion, CausalUsesNoLaterFrameAndWithoutHandsIsTheChain) {
   EXPECT_EQ(stats.hand_used, 0);
   for (size_t t = 0; t < none.frames.size(); ++t)
     EXPECT_LT(GeodesicDistanceDeg(*none.frames[t].world_R_cam, *chained.frames[t].world_R_cam),
-              1e-6) << t;
+              1e-6)
+        << t;
 }
 
 TEST(Fusion, TheHandModelsWorldMayBeFarFromTheFirstCamera) {
@@ -561,7 +567,8 @@ TEST(Fusion, TheHandModelsWorldMayBeFarFromTheFirstCamera) {
     const Mat3 world_R_first = causal ? far : Mat3::Identity();
     if (causal) {
       EXPECT_LT(GeodesicDistanceDeg(world_R_first * *fused.frames[0].world_R_cam,
-                                    *s.truth.frames[0].world_R_cam), 1e-6);
+                                    *s.truth.frames[0].world_R_cam),
+                1e-6);
     } else {
       EXPECT_LT(MedianErrorDeg(fused, s.truth, 20, 300), 3);
     }
@@ -623,8 +630,10 @@ TEST(Fusion, TheDefaultHandSigmaDependsOnTheMode) {
         causal ? FusionOptions::kHandSigmaDeg : FusionOptions::kCausalHandSigmaDeg;
     ASSERT_TRUE(FuseRotations(s.hands, {}, s.visual, options, &other, &stats, &error));
     EXPECT_EQ(*by_default.frames[150].world_R_cam, *explicit_sigma.frames[150].world_R_cam);
-    EXPECT_GT(GeodesicDistanceDeg(*by_default.frames[150].world_R_cam,
-                                  *other.frames[150].world_R_cam), 1e-6) << "causal " << causal;
+    EXPECT_GT(
+        GeodesicDistanceDeg(*by_default.frames[150].world_R_cam, *other.frames[150].world_R_cam),
+        1e-6)
+        << "causal " << causal;
   }
 }
 

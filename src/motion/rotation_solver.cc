@@ -40,9 +40,8 @@ Mat3 KabschRotation(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
   return svd.matrixU() * D * svd.matrixV().transpose();
 }
 
-bool FitRotationRansac(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
-                       double threshold_rad, int iterations, std::mt19937_64* rng,
-                       RotationFit* fit) {
+bool FitRotationRansac(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double threshold_rad,
+                       int iterations, std::mt19937_64* rng, RotationFit* fit) {
   const int n = static_cast<int>(a.size());
   *fit = RotationFit();
   if (n < 3) return false;
@@ -69,8 +68,8 @@ bool FitRotationRansac(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
       const double w = static_cast<double>(m) / n;
       if (w >= 1) break;
       if (w > 0.05)
-        needed = std::min(iterations, static_cast<int>(std::ceil(std::log(1e-3) /
-                                                                 std::log(1 - w * w))));
+        needed =
+            std::min(iterations, static_cast<int>(std::ceil(std::log(1e-3) / std::log(1 - w * w))));
     }
   }
   if (best_n < 3) return false;

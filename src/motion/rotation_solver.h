@@ -14,7 +14,7 @@ struct RotationFit {
   Mat3 a_R_b = Mat3::Identity();
   std::vector<uint8_t> inlier;  // per correspondence
   int inliers = 0;
-  double residual_deg = 0;      // RMS over the inliers
+  double residual_deg = 0;  // RMS over the inliers
 };
 
 // Least-squares rotation with a[i] ~ a_R_b * b[i] over the selected pairs
@@ -25,9 +25,8 @@ Mat3 KabschRotation(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
 // Rotation-only model: 2-point RANSAC on unit bearings, inliers within
 // `threshold_rad` of a[i] after rotation, then least squares on the inliers
 // (twice). False with fewer than 3 pairs.
-bool FitRotationRansac(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
-                       double threshold_rad, int iterations, std::mt19937_64* rng,
-                       RotationFit* fit);
+bool FitRotationRansac(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double threshold_rad,
+                       int iterations, std::mt19937_64* rng, RotationFit* fit);
 
 // General motion: OpenCV's five-point essential matrix (RANSAC, threshold on
 // the normalised plane) and its decomposition; a_R_b is its rotation. Pairs

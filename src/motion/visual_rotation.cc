@@ -50,8 +50,8 @@ class KltVisualRotation : public VisualRotation {
   std::vector<cv::Mat> pyramid_, prev_pyramid_;  // KLT pyramids, built once per frame
   bool have_key_ = false;
   Mat3 world_R_key_ = Mat3::Identity(), world_R_prev_ = Mat3::Identity();
-  std::vector<Vec3> key_bearings_;      // of the keyframe's surviving corners
-  std::vector<cv::Point2f> points_;     // where they are in the previous frame
+  std::vector<Vec3> key_bearings_;   // of the keyframe's surviving corners
+  std::vector<cv::Point2f> points_;  // where they are in the previous frame
   int key_corners_ = 0, key_age_ = 0;
   double last_ms_ = 0;
 };
@@ -63,7 +63,8 @@ bool KltVisualRotation::Prepare(const ImageView& image, const std::vector<HandOb
                     image.stride);
   scale_ = image.width > o_.process_width ? static_cast<double>(o_.process_width) / image.width : 1;
   const cv::Size size(cvRound(image.width * scale_), cvRound(image.height * scale_));
-  if (!static_mask_.empty() && (static_mask_.cols != size.width || static_mask_.rows != size.height))
+  if (!static_mask_.empty() &&
+      (static_mask_.cols != size.width || static_mask_.rows != size.height))
     return Fail("the frame size changed", error);
   cv::Mat grey;
   cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
@@ -197,8 +198,8 @@ bool KltVisualRotation::Process(const ImageView& image, const Intrinsics& k,
         kept_points.push_back(moved[which[j]]);
       }
     out->spread = Spread(kept_points);
-    out->confidence = std::min(1.0, fit.inliers / (4.0 * o_.min_inliers)) *
-                      std::min(1.0, out->spread / 0.3);
+    out->confidence =
+        std::min(1.0, fit.inliers / (4.0 * o_.min_inliers)) * std::min(1.0, out->spread / 0.3);
     key_bearings_.swap(kept_bearings);
     points_.swap(kept_points);
     world_R_prev_ = world_R_cam;
@@ -211,8 +212,8 @@ bool KltVisualRotation::Process(const ImageView& image, const Intrinsics& k,
     }
   }
   std::swap(prev_pyramid_, pyramid_);
-  last_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                 .count();
+  last_ms_ =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return true;
 }
 

@@ -19,9 +19,9 @@ bool Fail(const std::string& message, std::string* error) {
   return false;
 }
 
-const char* const kColumns[] = {"video",    "frame",   "time",    "valid",        "qw",
-                                "qx",       "qy",      "qz",      "keyframe",     "tracked",
-                                "inliers",  "residual_deg", "spread", "confidence"};
+const char* const kColumns[] = {"video",   "frame",        "time",   "valid",     "qw",
+                                "qx",      "qy",           "qz",     "keyframe",  "tracked",
+                                "inliers", "residual_deg", "spread", "confidence"};
 constexpr int kNumColumns = sizeof(kColumns) / sizeof(kColumns[0]);
 
 // Fields of one line split at commas; a field in double quotes may hold commas
@@ -193,7 +193,8 @@ bool ReadVisualCsv(const std::string& path, std::vector<VisualTrack>* out, std::
     const std::vector<std::string> f = SplitCsvLine(line);
     if (f.size() != header.size())
       return Fail(where + std::to_string(f.size()) + " fields, the header has " +
-                      std::to_string(header.size()), error);
+                      std::to_string(header.size()),
+                  error);
     VisualStep step;
     std::string what;
     if (f[col[0]].empty()) return Fail(where + "column 'video': empty", error);
@@ -208,7 +209,8 @@ bool ReadVisualCsv(const std::string& path, std::vector<VisualTrack>* out, std::
     if (!t.steps.empty() && step.index <= t.steps.back().index)
       return Fail(where + "column 'frame': " + std::to_string(step.index) +
                       " does not follow frame " + std::to_string(t.steps.back().index) +
-                      " of video '" + t.video + "'", error);
+                      " of video '" + t.video + "'",
+                  error);
     t.steps.push_back(step);
   }
   if (tracks.empty()) return Fail(path + ": no rows", error);

@@ -12,7 +12,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Component-wise median of the points of rows [a, b] that are present.
-bool MedianPoint(const std::vector<Vec3>& p, const std::vector<bool>& has, int a, int b, Vec3* out) {
+bool MedianPoint(const std::vector<Vec3>& p, const std::vector<bool>& has, int a, int b,
+                 Vec3* out) {
   std::vector<double> c[3];
   for (int i = a; i <= b; ++i)
     if (has[i])
@@ -124,8 +125,7 @@ DecouplingThresholds ThresholdsFromData(const std::vector<MotionSeries>& all,
   return t;
 }
 
-std::vector<Stretch> FindDecouplingStretches(const MotionSeries& m,
-                                             const DecouplingThresholds& th,
+std::vector<Stretch> FindDecouplingStretches(const MotionSeries& m, const DecouplingThresholds& th,
                                              const DecouplingParams& params) {
   const int n = static_cast<int>(m.time.size());
   const std::vector<double>& wrist = WristSeries(m, params);

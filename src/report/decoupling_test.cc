@@ -51,8 +51,9 @@ Sequence TurnOverStillWrists(bool outlier = false, double lever_arm_m = 0) {
     const Vec3 centre = *f.world_R_cam * Vec3(0, 0, lever_arm_m);
     f.right.joints[0] = f.world_R_cam->transpose() * (right - centre);  // camera frame
     f.left.joints[0] = f.world_R_cam->transpose() * (left - centre);
-    if (outlier && i == 45) f.right.joints[0] += Vec3(0.4, -0.3, 0.2);  // a one-frame detector glitch
-    if (i == 50) f.left.present = false;  // a missed detection
+    if (outlier && i == 45)
+      f.right.joints[0] += Vec3(0.4, -0.3, 0.2);  // a one-frame detector glitch
+    if (i == 50) f.left.present = false;          // a missed detection
     s.frames.push_back(f);
   }
   return s;
@@ -116,21 +117,21 @@ TEST(Decoupling, DataThresholdsFindTheTurnOnly) {
   for (bool outlier : {false, true}) {
     const MotionSeries m = ComputeMotionSeries(TurnOverStillWrists(outlier), 0.15);
     for (WristMeasure measure : {WristMeasure::kInterWrist, WristMeasure::kCameraCentre}) {
-    DecouplingParams p;
-    p.measure = measure;
-    p.head_quantile = 0.75;  // the turn is a third of the video
-    const DecouplingThresholds th = ThresholdsFromData({m}, p);
-    EXPECT_GT(th.head_deg_s, 1.0);
-    EXPECT_GT(th.wrist_m_s, 0.0);
-    EXPECT_LT(th.wrist_m_s, 0.2);  // below the speed of the moving wrists
-    const std::vector<Stretch> found = FindDecouplingStretches(m, th, p);
-    ASSERT_EQ(found.size(), 1u) << "outlier " << outlier;
-    EXPECT_LE(found[0].t0, 1.4);
-    EXPECT_GE(found[0].t1, 1.6);
-    EXPECT_GE(found[0].t0, 0.95);
-    EXPECT_LE(found[0].t1, 2.05);
-    EXPECT_DOUBLE_EQ(found[0].t0, m.time[found[0].begin]);
-    EXPECT_DOUBLE_EQ(found[0].t1, m.time[found[0].end]);
+      DecouplingParams p;
+      p.measure = measure;
+      p.head_quantile = 0.75;  // the turn is a third of the video
+      const DecouplingThresholds th = ThresholdsFromData({m}, p);
+      EXPECT_GT(th.head_deg_s, 1.0);
+      EXPECT_GT(th.wrist_m_s, 0.0);
+      EXPECT_LT(th.wrist_m_s, 0.2);  // below the speed of the moving wrists
+      const std::vector<Stretch> found = FindDecouplingStretches(m, th, p);
+      ASSERT_EQ(found.size(), 1u) << "outlier " << outlier;
+      EXPECT_LE(found[0].t0, 1.4);
+      EXPECT_GE(found[0].t1, 1.6);
+      EXPECT_GE(found[0].t0, 0.95);
+      EXPECT_LE(found[0].t1, 2.05);
+      EXPECT_DOUBLE_EQ(found[0].t0, m.time[found[0].begin]);
+      EXPECT_DOUBLE_EQ(found[0].t1, m.time[found[0].end]);
     }
   }
 }

@@ -102,8 +102,8 @@ Figure TeaserFigure(const VideoSeries& v) {
 Figure VideoFigure(const std::string& id, const VideoSeries& v) {
   const double ph = 100, gap = 26;
   Figure f(id, kWidth, 24 + 3 * (ph + gap) + 40 + 70 + 28 + 90 + 40,
-           "Video " + v.video + " (subject " + v.subject + ", " + v.activity + "): " +
-               Deg(v.median_deg) + " median aligned error, constant-R " +
+           "Video " + v.video + " (subject " + v.subject + ", " + v.activity +
+               "): " + Deg(v.median_deg) + " median aligned error, constant-R " +
                Deg(v.constant_median_deg));
   double t0, t1;
   TimeRange(v, &t0, &t1);
@@ -247,12 +247,17 @@ Figure ParticipantFigure(const std::map<std::string, GroupEval>& per_subject,
     const struct {
       const char* anchor;
       double dx, dy, x0;
-    } places[] = {{"start", 7, -5, 7}, {"end", -7, -5, -7 - w}, {"middle", 0, 15, -w / 2}, {"middle", 0, -9, -w / 2}};
+    } places[] = {{"start", 7, -5, 7},
+                  {"end", -7, -5, -7 - w},
+                  {"middle", 0, 15, -w / 2},
+                  {"middle", 0, -9, -w / 2}};
     int chosen = 0;
     for (int k = 0; k < 4; ++k) {
-      const Box b{px + places[k].x0, py + places[k].dy - 10, px + places[k].x0 + w, py + places[k].dy + 2};
+      const Box b{px + places[k].x0, py + places[k].dy - 10, px + places[k].x0 + w,
+                  py + places[k].dy + 2};
       bool free = true;
-      for (const Box& o : placed) free = free && (b.x1 < o.x0 || b.x0 > o.x1 || b.y1 < o.y0 || b.y0 > o.y1);
+      for (const Box& o : placed)
+        free = free && (b.x1 < o.x0 || b.x0 > o.x1 || b.y1 < o.y0 || b.y0 > o.y1);
       if (free) {
         chosen = k;
         break;
@@ -272,8 +277,9 @@ Figure ParticipantFigure(const std::map<std::string, GroupEval>& per_subject,
 
 Figure ActivityFigure(const std::vector<ActivityBar>& in) {
   std::vector<ActivityBar> bars = in;
-  std::stable_sort(bars.begin(), bars.end(),
-                   [](const ActivityBar& a, const ActivityBar& b) { return a.median_deg < b.median_deg; });
+  std::stable_sort(bars.begin(), bars.end(), [](const ActivityBar& a, const ActivityBar& b) {
+    return a.median_deg < b.median_deg;
+  });
   std::vector<std::string> names;
   size_t longest = 4, seeds = 0;
   for (const ActivityBar& b : bars) {
@@ -307,7 +313,8 @@ Figure ActivityFigure(const std::vector<ActivityBar>& in) {
     p->Markers({double(i)}, {b.constant_deg}, constant);
   }
   const std::string n = std::to_string(bars.size());
-  f.AddLegend("beats constant (" + std::to_string(beats) + " of " + n + ")", FillStyle(kBlue, 1, kBlue));
+  f.AddLegend("beats constant (" + std::to_string(beats) + " of " + n + ")",
+              FillStyle(kBlue, 1, kBlue));
   f.AddLegend("worse (" + std::to_string(bars.size() - beats) + " of " + n + ")",
               FillStyle(hatch, 1, kVermillion));
   if (seeds > 1) f.AddLegend("IQR across " + std::to_string(seeds) + " seeds", whisker);
@@ -336,7 +343,8 @@ Figure FailureFigure(const VideoSeries& v, const std::vector<Stretch>& stretches
   for (const Stretch& s : stretches) {
     y->VSpan(s.t0, s.t1, span);
     const double dyaw = v.gt_ypr[0][s.end] - v.gt_ypr[0][s.begin];
-    y->Text(s.t0, yt.hi, "gt yaw " + std::string(dyaw >= 0 ? "+" : "") + Fmt(dyaw, 1) + " deg", "start", 2, 12);
+    y->Text(s.t0, yt.hi, "gt yaw " + std::string(dyaw >= 0 ? "+" : "") + Fmt(dyaw, 1) + " deg",
+            "start", 2, 12);
   }
   AnglePanel(y, v, 0, t0, t1);
   Panel* h = f.AddPanel(kLeft, 24 + ph + gap, kPlotW, sh);
@@ -395,8 +403,9 @@ Figure LearningCurveFigure(const std::vector<TrainSummary>& runs) {
 
 Figure UncertaintyFigure(const std::vector<double>& spread, const std::vector<double>& err,
                          const SpreadErrorStats& st) {
-  Figure f("fig-uncertainty", kWidth, 20 + 260 + 50,
-           "Ensemble spread against aligned error per frame (Spearman " + Fmt(st.spearman, 2) + ")");
+  Figure f(
+      "fig-uncertainty", kWidth, 20 + 260 + 50,
+      "Ensemble spread against aligned error per frame (Spearman " + Fmt(st.spearman, 2) + ")");
   Panel* s = f.AddPanel(kLeft, 16, 370, 260);
   s->SetTitle("per frame");
   s->LabelX("ensemble spread (deg)");

@@ -39,7 +39,7 @@ svg::Figure ParticipantFigure(const std::map<std::string, GroupEval>& per_subjec
 
 struct ActivityBar {
   std::string activity;
-  std::vector<double> seed_median_deg;  // one per seed
+  std::vector<double> seed_median_deg;            // one per seed
   double median_deg = 0, q1_deg = 0, q3_deg = 0;  // across seeds
   double constant_deg = 0;
   int frames = 0;
@@ -60,7 +60,6 @@ svg::Figure LearningCurveFigure(const std::vector<TrainSummary>& runs);
 // Spread against aligned error per frame, and the median error per spread
 // quartile with inter-quartile bars.
 svg::Figure UncertaintyFigure(const std::vector<double>& spread_deg,
-                              const std::vector<double>& error_deg,
-                              const SpreadErrorStats& stats);
+                              const std::vector<double>& error_deg, const SpreadErrorStats& stats);
 
 }  // namespace wc

@@ -20,8 +20,8 @@ bool RunHeldOutSpread(const Dataset& data, const HeldOutSpreadParams& params,
   for (const Sequence& s : data.sequences) subjects.insert(subject_of(s));
   const int n = static_cast<int>(subjects.size());
   if (params.test_subjects < 1 || params.test_subjects >= n) {
-    *error = "cannot hold out " + std::to_string(params.test_subjects) + " of " + std::to_string(n) +
-             " subjects (need at least one on each side)";
+    *error = "cannot hold out " + std::to_string(params.test_subjects) + " of " +
+             std::to_string(n) + " subjects (need at least one on each side)";
     return false;
   }
   std::vector<std::string> sorted(subjects.begin(), subjects.end());

@@ -175,7 +175,8 @@ bool ReadEvalReportJson(const std::string& path, EvalReport* r, std::string* err
       rd.Nums(o, w, "yaw_error_deg", &v.yaw_deg);
       rd.Nums(o, w, "pitch_error_deg", &v.pitch_deg);
       rd.Nums(o, w, "roll_error_deg", &v.roll_deg);
-      for (const auto* arr : {&v.error_deg, &v.constant_error_deg, &v.yaw_deg, &v.pitch_deg, &v.roll_deg})
+      for (const auto* arr :
+           {&v.error_deg, &v.constant_error_deg, &v.yaw_deg, &v.pitch_deg, &v.roll_deg})
         if (!arr->empty() && arr->size() != frame.size())
           rd.Fail(w, "per-frame arrays differ in length from 'frame' (" +
                          std::to_string(frame.size()) + ")");
@@ -199,9 +200,11 @@ bool ReadAblationJson(const std::string& path, AblationReport* r, std::string* e
     AblationRow row;
     row.method = rd.Str(o, w, "method");
     row.protocol = rd.Str(o, w, "protocol");
-    const std::string arch = rd.Str(o, w, "arch", false), features = rd.Str(o, w, "features", false),
+    const std::string arch = rd.Str(o, w, "arch", false),
+                      features = rd.Str(o, w, "features", false),
                       target = rd.Str(o, w, "target", false);
-    if (!arch.empty() && !ParseArch(arch, &row.config.arch)) rd.Fail(w + ".arch", "unknown '" + arch + "'");
+    if (!arch.empty() && !ParseArch(arch, &row.config.arch))
+      rd.Fail(w + ".arch", "unknown '" + arch + "'");
     if (!features.empty() && !ParseFeatureKind(features, &row.config.features.kind))
       rd.Fail(w + ".features", "unknown '" + features + "'");
     if (!target.empty() && !ParseTargetMode(target, &row.config.target))

@@ -35,7 +35,8 @@ std::string Slurp(const std::string& path) {
 
 Result Shell(const std::string& cmd, const std::string& base) {
   Result r;
-  const int status = std::system((cmd + " >" + base + ".out 2>" + base + ".err </dev/null").c_str());
+  const int status =
+      std::system((cmd + " >" + base + ".out 2>" + base + ".err </dev/null").c_str());
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = Slurp(base + ".out");
   r.err = Slurp(base + ".err");
@@ -77,10 +78,14 @@ TEST(ReportCli, SmallRunToHtmlInHeadlessChromium) {
   const wc::test::ScratchDir scratch("wc_report_e2e");
   const std::string d = scratch.path();
   const std::string data = d + "/data.csv";
-  Result r = Cli("simulate --preset taco --seed 11 --subjects 4 --min-seconds 2 --max-seconds 2 -o " + data, d);
+  Result r = Cli(
+      "simulate --preset taco --seed 11 --subjects 4 --min-seconds 2 --max-seconds 2 -o " + data,
+      d);
   ASSERT_EQ(r.code, 0) << r.err;
-  r = Cli("train " + data + " -o " + d + "/ens.wcm --epochs 2 --ensemble 2 --seed 0 --threads 1 --json " +
-              d + "/ens_train.json", d);
+  r = Cli("train " + data + " -o " + d +
+              "/ens.wcm --epochs 2 --ensemble 2 --seed 0 --threads 1 --json " + d +
+              "/ens_train.json",
+          d);
   ASSERT_EQ(r.code, 0) << r.err;
   r = Cli("train " + data + " -o " + d + "/s2.wcm --epochs 2 --seed 2 --threads 1", d);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -92,17 +97,19 @@ TEST(ReportCli, SmallRunToHtmlInHeadlessChromium) {
   ASSERT_EQ(r.code, 0) << r.err;
   r = Cli("eval " + data + " " + d + "/pred2.csv --json " + d + "/eval2.json", d);
   ASSERT_EQ(r.code, 0) << r.err;
-  r = Cli("ablate " + data + " --folds 2 --seeds 1 --epochs 1 --windows 12 --no-paper-protocol --jobs 1 --json " + d +
-              "/ablation.json",
+  r = Cli("ablate " + data +
+              " --folds 2 --seeds 1 --epochs 1 --windows 12 --no-paper-protocol --jobs 1 --json " +
+              d + "/ablation.json",
           d);
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string html = d + "/report.html";
-  r = Cli("report " + d + "/eval.json " + d + "/pred.csv " + data + " -o " + html + " --ablation " + d +
-              "/ablation.json --seeds-eval " + d + "/eval2.json --model " + d + "/ens.wcm --svg-dir " + d +
-              "/svg --train-json " + d + "/ens_train.json",
+  r = Cli("report " + d + "/eval.json " + d + "/pred.csv " + data + " -o " + html + " --ablation " +
+              d + "/ablation.json --seeds-eval " + d + "/eval2.json --model " + d +
+              "/ens.wcm --svg-dir " + d + "/svg --train-json " + d + "/ens_train.json",
           d);
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find("Spearman"), std::string::npos) << "the ensemble's spread is measured: " << r.err;
+  EXPECT_NE(r.err.find("Spearman"), std::string::npos)
+      << "the ensemble's spread is measured: " << r.err;
 
   // Every figure: teaser, ablation, participants, activities, failure,
   // learning curve, uncertainty, and one per video.
@@ -114,13 +121,14 @@ TEST(ReportCli, SmallRunToHtmlInHeadlessChromium) {
   const int figures = 7 + videos;
   const std::string page = Slurp(html);
   EXPECT_EQ(Count(page, "<svg"), figures);
-  for (const char* id : {"fig-teaser", "fig-ablation", "fig-participants", "fig-activities", "fig-failure",
-                         "fig-uncertainty", "fig-learning-curve", "fig-video-000"})
+  for (const char* id : {"fig-teaser", "fig-ablation", "fig-participants", "fig-activities",
+                         "fig-failure", "fig-uncertainty", "fig-learning-curve", "fig-video-000"})
     EXPECT_NE(page.find(std::string("id=\"") + id + "\""), std::string::npos) << id;
   // Self-contained: no scripts, nothing fetched; the only URL is SVG's namespace.
   EXPECT_EQ(page.find("<script"), std::string::npos);
   EXPECT_EQ(page.find(" src="), std::string::npos);
-  EXPECT_EQ(Count(page, "http"), Count(page, "http://www.w3.org/2000/svg") + Count(page, "http-equiv"));
+  EXPECT_EQ(Count(page, "http"),
+            Count(page, "http://www.w3.org/2000/svg") + Count(page, "http-equiv"));
   EXPECT_NE(page.find("Content-Security-Policy"), std::string::npos);
   // The inputs' SHA-256 (checked with coreutils' sha256sum) and the version.
   const Result sum = Shell("sha256sum " + data, d + "/sha");
@@ -137,27 +145,30 @@ TEST(ReportCli, SmallRunToHtmlInHeadlessChromium) {
   EXPECT_EQ(svg_files, figures);
 
   const std::string chromium = FindChromium();
-  if (chromium.empty()) GTEST_SKIP() << "chromium not installed: the browser half of this test is skipped";
+  if (chromium.empty())
+    GTEST_SKIP() << "chromium not installed: the browser half of this test is skipped";
   // The DOM as Chromium parsed it, with the console on stderr.
-  const Result dom = Shell(Chromium(chromium, d + "/profile1") + " --enable-logging=stderr --v=0 --dump-dom file://" +
-                            html,
-                        d + "/dom");
+  const Result dom = Shell(Chromium(chromium, d + "/profile1") +
+                               " --enable-logging=stderr --v=0 --dump-dom file://" + html,
+                           d + "/dom");
   ASSERT_EQ(dom.code, 0) << dom.err;
   EXPECT_EQ(Count(dom.out, "<svg"), figures) << "figures in the loaded page";
   EXPECT_NE(dom.out.find("id=\"fig-failure\""), std::string::npos);
   EXPECT_EQ(dom.err.find("CONSOLE"), std::string::npos) << "console messages:\n" << dom.err;
   // A standalone SVG is well-formed XML (Chromium's XML parser would report errors).
-  const Result svg = Shell(Chromium(chromium, d + "/profile2") + " --dump-dom file://" + d + "/svg/failure.svg",
-                        d + "/svgdom");
+  const Result svg =
+      Shell(Chromium(chromium, d + "/profile2") + " --dump-dom file://" + d + "/svg/failure.svg",
+            d + "/svgdom");
   ASSERT_EQ(svg.code, 0) << svg.err;
   EXPECT_EQ(svg.out.find("parsererror"), std::string::npos) << svg.out.substr(0, 2000);
   EXPECT_NE(svg.out.find("fig-failure"), std::string::npos);
   // The screenshot.
   const std::string png = fs::absolute("report_e2e_screenshot.png").string();
   fs::remove(png);
-  const Result shot = Shell(Chromium(chromium, d + "/profile3") + " --hide-scrollbars --window-size=1100,3000 --screenshot=" +
-                             png + " file://" + html,
-                         d + "/shot");
+  const Result shot = Shell(Chromium(chromium, d + "/profile3") +
+                                " --hide-scrollbars --window-size=1100,3000 --screenshot=" + png +
+                                " file://" + html,
+                            d + "/shot");
   ASSERT_EQ(shot.code, 0) << shot.err;
   const std::string bytes = Slurp(png);
   ASSERT_GT(bytes.size(), 20000u) << png;

@@ -37,8 +37,7 @@ std::vector<size_t> FrameOffsets(const Dataset& d) {
 }
 
 // Hashes `path` and lists it under `role`.
-bool Record(const std::string& role, const std::string& path, ReportData* d,
-            std::string* error) {
+bool Record(const std::string& role, const std::string& path, ReportData* d, std::string* error) {
   FileRecord r{role, path, "", 0};
   if (!Sha256File(path, &r.sha256, &r.bytes, error)) return false;
   d->files.push_back(r);
@@ -91,8 +90,8 @@ bool ReadPairs(const ReportInputs& in, std::vector<PairFiles>* pairs, VideoPlace
 }
 
 // The series of evaluated video `ev`, sequence `truth_index` of pair `p`.
-bool SeriesOfVideo(const VideoEval& ev, const PairFiles& p, int truth_index,
-                   double half_window_s, VideoSeries* vs, std::string* error) {
+bool SeriesOfVideo(const VideoEval& ev, const PairFiles& p, int truth_index, double half_window_s,
+                   VideoSeries* vs, std::string* error) {
   const Sequence& truth = p.truth.sequences[truth_index];
   const int k = p.pred.Find(ev.video);
   if (k < 0) {
@@ -182,9 +181,8 @@ void FindDecoupling(const DecouplingParams& params, ReportData* d) {
 // are some but too few).
 void MeasureUncertainty(ReportData* d) {
   std::string unc_error;
-  d->has_uncertainty =
-      !d->pair_spread.empty() &&
-      MeasureSpreadError(d->pair_spread, d->pair_error, &d->uncertainty, &unc_error);
+  d->has_uncertainty = !d->pair_spread.empty() && MeasureSpreadError(d->pair_spread, d->pair_error,
+                                                                     &d->uncertainty, &unc_error);
   if (!d->pair_spread.empty() && !d->has_uncertainty)
     d->notes.push_back("uncertainty not measured: " + unc_error);
 }

@@ -49,8 +49,8 @@ struct ReportData {
   std::map<std::string, DecoupledTime> decoupled;  // per activity, every video
   bool has_uncertainty = false;
   SpreadErrorStats uncertainty;
-  size_t seed_evaluations = 0;     // EVAL.json and the distinct --seeds-eval files
-  std::vector<ActivityBar> bars;   // per activity of EVAL.json, across the seeds
+  size_t seed_evaluations = 0;    // EVAL.json and the distinct --seeds-eval files
+  std::vector<ActivityBar> bars;  // per activity of EVAL.json, across the seeds
   bool has_ablation = false;
   AblationReport ablation;
   bool has_model = false;

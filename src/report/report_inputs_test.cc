@@ -21,9 +21,7 @@ std::string Write(const std::string& name, const std::string& text) {
   return path;
 }
 
-Mat3 Ry(double deg) {
-  return Eigen::AngleAxisd(DegToRad(deg), Vec3::UnitY()).toRotationMatrix();
-}
+Mat3 Ry(double deg) { return Eigen::AngleAxisd(DegToRad(deg), Vec3::UnitY()).toRotationMatrix(); }
 
 // Ground truth: the camera pans (yaw about its own y) by 10 sin(t) degrees
 // around a fixed orientation; both wrists seen. Predictions: the truth in
@@ -32,7 +30,8 @@ void MakeVideo(const std::string& id, Dataset* truth, Dataset* pred) {
   std::mt19937_64 rng(5);
   std::normal_distribution<double> n(0, 0.01);
   const Mat3 world_R_mean = Eigen::AngleAxisd(0.4, Vec3(1, 2, 3).normalized()).toRotationMatrix();
-  const Mat3 predworld_R_gtworld = Eigen::AngleAxisd(1.1, Vec3(0, 1, 1).normalized()).toRotationMatrix();
+  const Mat3 predworld_R_gtworld =
+      Eigen::AngleAxisd(1.1, Vec3(0, 1, 1).normalized()).toRotationMatrix();
   Sequence t, p;
   t.video = p.video = id;
   t.subject = p.subject = "S01";
@@ -75,12 +74,15 @@ TEST(ReportInputs, EvalJsonRoundTrip) {
   EXPECT_EQ(back.per_video[0].frame_index, r.per_video[0].frame_index);
   ASSERT_EQ(back.per_video[0].error_deg.size(), r.per_video[0].error_deg.size());
   EXPECT_NEAR(back.per_video[0].error_deg[7], r.per_video[0].error_deg[7], 1e-4);
-  EXPECT_LT(GeodesicDistanceDeg(back.per_video[0].gtworld_R_predworld, r.per_video[0].gtworld_R_predworld), 1e-6);
+  EXPECT_LT(GeodesicDistanceDeg(back.per_video[0].gtworld_R_predworld,
+                                r.per_video[0].gtworld_R_predworld),
+            1e-6);
   ASSERT_EQ(back.per_activity.count("stir"), 1u);
   EXPECT_EQ(back.per_activity["stir"].videos, 2);
   EXPECT_EQ(back.per_subject["S01"].frames, r.per_subject["S01"].frames);
   // Without per-frame arrays.
-  ASSERT_TRUE(ReadEvalReportJson(Write("eval_nf.json", EvalReportJson(r, false)), &back, &err)) << err;
+  ASSERT_TRUE(ReadEvalReportJson(Write("eval_nf.json", EvalReportJson(r, false)), &back, &err))
+      << err;
   EXPECT_TRUE(back.per_video[0].frame_index.empty());
 }
 
@@ -90,14 +92,21 @@ TEST(ReportInputs, EvalJsonErrorsNameFileAndPath) {
   const std::string bad = Write("bad.json", "{\"median_deg\": 1,");
   EXPECT_FALSE(ReadEvalReportJson(bad, &r, &err));
   EXPECT_NE(err.find(bad), std::string::npos) << err;
-  EXPECT_FALSE(ReadEvalReportJson(Write("nv.json", R"({"median_deg":1,"video_median_deg":1,"constant_median_deg":2,"frames":3})"), &r, &err));
+  EXPECT_FALSE(ReadEvalReportJson(
+      Write("nv.json",
+            R"({"median_deg":1,"video_median_deg":1,"constant_median_deg":2,"frames":3})"),
+      &r, &err));
   EXPECT_NE(err.find("per_video"), std::string::npos) << err;
-  EXPECT_FALSE(ReadEvalReportJson(Write("len.json", R"({"median_deg":1,"video_median_deg":1,"constant_median_deg":2,"frames":3,
+  EXPECT_FALSE(ReadEvalReportJson(
+      Write("len.json", R"({"median_deg":1,"video_median_deg":1,"constant_median_deg":2,"frames":3,
     "per_video":[{"video":"a","frames":2,"median_deg":1,"constant_median_deg":2,"gtworld_R_predworld_wxyz":[1,0,0,0],
-    "frame":[1,2],"error_deg":[1]}]})"), &r, &err));
+    "frame":[1,2],"error_deg":[1]}]})"),
+      &r, &err));
   EXPECT_NE(err.find("per_video[0]"), std::string::npos) << err;
-  EXPECT_FALSE(ReadEvalReportJson(Write("q.json", R"({"median_deg":1,"video_median_deg":1,"constant_median_deg":2,"frames":3,
-    "per_video":[{"video":"a","frames":2,"median_deg":"x","constant_median_deg":2,"gtworld_R_predworld_wxyz":[1,0,0,0]}]})"), &r, &err));
+  EXPECT_FALSE(ReadEvalReportJson(
+      Write("q.json", R"({"median_deg":1,"video_median_deg":1,"constant_median_deg":2,"frames":3,
+    "per_video":[{"video":"a","frames":2,"median_deg":"x","constant_median_deg":2,"gtworld_R_predworld_wxyz":[1,0,0,0]}]})"),
+      &r, &err));
   EXPECT_NE(err.find("per_video[0].median_deg"), std::string::npos) << err;
   EXPECT_FALSE(ReadEvalReportJson(test::ScratchPath("does_not_exist.json"), &r, &err));
 }
@@ -135,7 +144,8 @@ TEST(ReportInputs, AblationJsonRoundTrip) {
   EXPECT_DOUBLE_EQ(back.folds[0].gru126d_deg, 6.5);
   EXPECT_EQ(back.notes, a.notes);
   EXPECT_EQ(back.trainings, 7);
-  EXPECT_FALSE(ReadAblationJson(Write("abl_bad.json", R"({"rows":[{"method":"m"}]})"), &back, &err));
+  EXPECT_FALSE(
+      ReadAblationJson(Write("abl_bad.json", R"({"rows":[{"method":"m"}]})"), &back, &err));
   EXPECT_NE(err.find("rows[0]"), std::string::npos) << err;
 }
 
@@ -147,7 +157,9 @@ TEST(ReportSeries, RebuildsEvaluatedErrorsAndYawAboutTheMean) {
   ASSERT_TRUE(Evaluate(truth, pred, &r, &err)) << err;
   ASSERT_TRUE(ReadEvalReportJson(Write("e1.json", EvalReportJson(r)), &r, &err)) << err;
   VideoSeries v;
-  ASSERT_TRUE(BuildVideoSeries(truth.sequences[0], pred.sequences[0], {}, r.per_video[0], 0.15, &v, &err)) << err;
+  ASSERT_TRUE(
+      BuildVideoSeries(truth.sequences[0], pred.sequences[0], {}, r.per_video[0], 0.15, &v, &err))
+      << err;
   ASSERT_EQ(v.t.size(), 63u);
   for (size_t i = 0; i < v.t.size(); ++i) {
     // The pan is the only motion: yaw follows 10 sin, pitch and roll stay 0.
@@ -166,7 +178,8 @@ TEST(ReportSeries, RebuildsEvaluatedErrorsAndYawAboutTheMean) {
   // Predictions that are not the evaluated ones are refused.
   Dataset other = pred;
   other.sequences[0].frames[5].world_R_cam = *other.sequences[0].frames[5].world_R_cam * Ry(5);
-  EXPECT_FALSE(BuildVideoSeries(truth.sequences[0], other.sequences[0], {}, r.per_video[0], 0.15, &v, &err));
+  EXPECT_FALSE(
+      BuildVideoSeries(truth.sequences[0], other.sequences[0], {}, r.per_video[0], 0.15, &v, &err));
   EXPECT_NE(err.find("frame 10"), std::string::npos) << err;
   EXPECT_NE(err.find("EVAL.json"), std::string::npos) << err;
 }

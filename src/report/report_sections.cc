@@ -57,7 +57,8 @@ class Table {
 };
 
 // The page's style sheet.
-const char* kCss = R"(body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;max-width:1000px;margin:20px auto;padding:0 16px;color:#111;line-height:1.45;background:#fff}
+const char* kCss =
+    R"(body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;max-width:1000px;margin:20px auto;padding:0 16px;color:#111;line-height:1.45;background:#fff}
 h1{font-size:24px;margin-bottom:4px}h2{font-size:19px;border-bottom:1px solid #bbb;padding-bottom:3px;margin-top:34px}h3{font-size:15px}
 table{border-collapse:collapse;font-size:13px;margin:8px 0 18px}caption{text-align:left;font-weight:bold;padding:2px 0 4px}
 th,td{border:1px solid #bbb;padding:2px 8px;text-align:right;vertical-align:top}th{background:#eee}.l{text-align:left}
@@ -90,8 +91,8 @@ std::string FailureCaption(const ReportData& d, const DecouplingParams& params) 
     << F(th.head_deg_s, 1) << " deg/s, the " << F(100 * params.head_quantile, 0)
     << "th percentile over all " << d.series.size() << " videos, while the wrists' speed ("
     << WristMeasureName(params.measure) << " measure) is below " << F(th.wrist_m_s, 3)
-    << " m/s, its " << F(100 * params.wrist_quantile, 0)
-    << "th percentile; gaps up to " << F(params.max_gap_seconds, 2) << " s are bridged and "
+    << " m/s, its " << F(100 * params.wrist_quantile, 0) << "th percentile; gaps up to "
+    << F(params.max_gap_seconds, 2) << " s are bridged and "
     << "stretches shorter than " << F(params.min_seconds, 2) << " s dropped. Speeds are "
     << "differences across &#177;" << F(params.half_window_s, 2) << " s (positions "
     << "moving-medianed first). Only the camera's rotation is known, not its translation. The "
@@ -127,8 +128,8 @@ std::string StretchTable(const VideoSeries& worst, const std::vector<Stretch>& s
            F(worst.pred_ypr[0][s.end] - worst.pred_ypr[0][s.begin], 1), F(hs / n, 1),
            F(ws / n, 3)});
   }
-  return t.Html("Decoupling stretches of " + worst.video + " (" +
-                std::to_string(stretches.size()) + ")");
+  return t.Html("Decoupling stretches of " + worst.video + " (" + std::to_string(stretches.size()) +
+                ")");
 }
 
 // Decoupled time per activity, the most decoupled first, with its errors.
@@ -186,8 +187,7 @@ std::string PageHead(const std::string& title) {
        "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
        "<meta name=\"generator\" content=\"wristcompass "
     << Escape(std::string(Version()) + " (build: " + BuildArch() + ")") << "\"><title>"
-    << Escape(title) << "</title><style>" << kCss
-    << "</style></head><body>\n";
+    << Escape(title) << "</title><style>" << kCss << "</style></head><body>\n";
   return h.str();
 }
 
@@ -216,8 +216,8 @@ std::string SummarySection(const ReportData& d) {
   h << "<h2 id=\"summary\">Summary</h2>\n";
   Table t({"geodesic error (deg)", "WristCompass", "constant-R"});
   t.Row({"median over frames", F(eval.median_deg), F(eval.constant_median_deg)});
-  t.Row({"median of per-video medians", F(eval.video_median_deg),
-         F(eval.constant_video_median_deg)});
+  t.Row(
+      {"median of per-video medians", F(eval.video_median_deg), F(eval.constant_video_median_deg)});
   t.Row({"blended, all gt frames (supp. C), pooled", F(eval.blended_median_deg), ""});
   t.Row({"blended, median of per-video medians", F(eval.blended_video_median_deg), ""});
   h << t.Html("Headline (Procrustes-aligned per video)");
@@ -302,8 +302,8 @@ std::string ParticipantSection(const ReportData& d, FigureSink* figures) {
        "WristCompass wins; on or above it (vermillion triangles) it does not. Labelled: Tukey "
        "outliers of (model &#8722; constant), i.e. beyond 1.5 IQR of the quartiles, the largest "
        "gain, and every failure when there are at most six.</figcaption></figure>\n";
-  Table t({"subject", "videos", "frames", "WristCompass (deg)", "constant-R (deg)",
-           "beats constant"});
+  Table t(
+      {"subject", "videos", "frames", "WristCompass (deg)", "constant-R (deg)", "beats constant"});
   for (const auto& [name, g] : d.eval.per_subject)
     t.Row({name, std::to_string(g.videos), std::to_string(g.frames), F(g.median_deg),
            F(g.constant_median_deg),
@@ -439,11 +439,10 @@ std::string ProvenanceSection(const ReportData& d, const std::string& command_li
   t.Row({"decoupling: wrist measure", WristMeasureName(params.measure)});
   t.Row({"decoupling: head quantile, wrist quantile",
          F(params.head_quantile) + ", " + F(params.wrist_quantile)});
-  t.Row({"decoupling: thresholds",
-         F(th.head_deg_s, 2) + " deg/s, " + F(th.wrist_m_s, 4) + " m/s"});
-  t.Row({"decoupling: half window, min length, max gap (s)",
-         F(params.half_window_s) + ", " + F(params.min_seconds) + ", " +
-             F(params.max_gap_seconds)});
+  t.Row({"decoupling: thresholds", F(th.head_deg_s, 2) + " deg/s, " + F(th.wrist_m_s, 4) + " m/s"});
+  t.Row(
+      {"decoupling: half window, min length, max gap (s)",
+       F(params.half_window_s) + ", " + F(params.min_seconds) + ", " + F(params.max_gap_seconds)});
   t.Row({"seed evaluations pooled for Fig. 5", std::to_string(d.seed_evaluations)});
   h << t.Html("Configuration");
   Table f({"role", "file", "bytes", "SHA-256"});

@@ -21,9 +21,7 @@ class FigureSink {
   std::string Emit(const svg::Figure& f, const std::string& file);
   const std::vector<std::string>& ids() const { return ids_; }
   // (file name, SVG text) of every figure.
-  const std::vector<std::pair<std::string, std::string>>& standalone() const {
-    return standalone_;
-  }
+  const std::vector<std::pair<std::string, std::string>>& standalone() const { return standalone_; }
 
  private:
   std::vector<std::string> ids_;

@@ -17,10 +17,10 @@ struct VideoSeries {
   int frames = 0;  // evaluated frames (EVAL.json)
   double median_deg = 0, constant_median_deg = 0;
   // Rows: the frames with ground truth, in order.
-  std::vector<double> t;                     // s
+  std::vector<double> t;                       // s
   std::vector<double> gt_ypr[3], pred_ypr[3];  // deg; pred NaN where none
-  std::vector<double> spread_deg;            // NaN where none
-  std::vector<double> error_deg;             // aligned; NaN where no prediction
+  std::vector<double> spread_deg;              // NaN where none
+  std::vector<double> error_deg;               // aligned; NaN where no prediction
   bool has_prediction = false, has_spread = false;
   // 4D features (paper eq. 1) at every frame valid for them.
   std::vector<double> feature_t, feature[4];

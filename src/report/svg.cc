@@ -17,11 +17,21 @@ std::string Escape(const std::string& text) {
   for (char ch : text) {
     const unsigned char c = static_cast<unsigned char>(ch);
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
       default:
         if (c < 0x20 && c != '\t' && c != '\n' && c != '\r') break;  // not XML
         out += ch;
@@ -137,8 +147,8 @@ void MarkerShape(std::ostringstream& o, Marker m, double cx, double cy, double r
       return;
     case Marker::kDiamond:
       o << "<path d=\"M" << P(cx) << "," << P(cy - 1.3 * r) << "L" << P(cx + 1.3 * r) << ","
-        << P(cy) << "L" << P(cx) << "," << P(cy + 1.3 * r) << "L" << P(cx - 1.3 * r) << ","
-        << P(cy) << "Z\"/>";
+        << P(cy) << "L" << P(cx) << "," << P(cy + 1.3 * r) << "L" << P(cx - 1.3 * r) << "," << P(cy)
+        << "Z\"/>";
       return;
     case Marker::kCross:
       o << "<path d=\"M" << P(cx - r) << "," << P(cy - r) << "L" << P(cx + r) << "," << P(cy + r)
@@ -168,16 +178,15 @@ void Panel::SetY(double lo, double hi, const std::string& label) {
   y_.label = label;
 }
 
-void Panel::SetXCategories(const std::vector<std::string>& names,
-                           const std::string& label, bool rotate) {
+void Panel::SetXCategories(const std::vector<std::string>& names, const std::string& label,
+                           bool rotate) {
   x_.set = x_.categorical = true;
   x_.categories = names;
   x_.rotate = rotate;
   x_.label = label;
 }
 
-void Panel::SetYCategories(const std::vector<std::string>& names,
-                           const std::string& label) {
+void Panel::SetYCategories(const std::vector<std::string>& names, const std::string& label) {
   y_.set = y_.categorical = true;
   y_.categories = names;
   y_.label = label;
@@ -218,8 +227,8 @@ void Panel::VLine(double x, const Style& style) {
   prims_.push_back({Kind::kVLine, {x}, {}, {}, style, "", "", 0, 0});
 }
 
-void Panel::Text(double x, double y, const std::string& text, const std::string& anchor,
-                 double dx, double dy) {
+void Panel::Text(double x, double y, const std::string& text, const std::string& anchor, double dx,
+                 double dy) {
   prims_.push_back({Kind::kText, {x}, {y}, {}, Style(), text, anchor, dx, dy});
 }
 
@@ -241,7 +250,8 @@ Ticks Panel::Resolve(const Axis& axis, bool is_x) const {
     Ticks inside;
     const double tol = 1e-9 * std::max(1.0, std::abs(axis.hi - axis.lo));
     for (size_t i = 0; i < t.at.size(); ++i) {
-      if (t.at[i] >= std::min(axis.lo, axis.hi) - tol && t.at[i] <= std::max(axis.lo, axis.hi) + tol) {
+      if (t.at[i] >= std::min(axis.lo, axis.hi) - tol &&
+          t.at[i] <= std::max(axis.lo, axis.hi) + tol) {
         inside.at.push_back(t.at[i]);
         inside.labels.push_back(t.labels[i]);
       }
@@ -374,15 +384,16 @@ void Panel::DrawPrim(std::ostringstream& o, const Scale& sc, const Prim& p) cons
     case Kind::kRect: {
       if (!Finite(p.xs[0]) || !Finite(p.xs[1]) || !Finite(p.ys[0]) || !Finite(p.ys[1])) break;
       const double x0 = sc.X(p.xs[0]), x1 = sc.X(p.xs[1]), y0 = sc.Y(p.ys[0]), y1 = sc.Y(p.ys[1]);
-      o << "<rect x=\"" << P(std::min(x0, x1)) << "\" y=\"" << P(std::min(y0, y1))
-        << "\" width=\"" << P(std::abs(x1 - x0)) << "\" height=\"" << P(std::abs(y1 - y0)) << "\""
-        << StyleAttrs(s) << "/>";
+      o << "<rect x=\"" << P(std::min(x0, x1)) << "\" y=\"" << P(std::min(y0, y1)) << "\" width=\""
+        << P(std::abs(x1 - x0)) << "\" height=\"" << P(std::abs(y1 - y0)) << "\"" << StyleAttrs(s)
+        << "/>";
       break;
     }
     case Kind::kSegment:
       if (!Finite(p.xs[0]) || !Finite(p.xs[1]) || !Finite(p.ys[0]) || !Finite(p.ys[1])) break;
       o << "<line x1=\"" << P(sc.X(p.xs[0])) << "\" y1=\"" << P(sc.Y(p.ys[0])) << "\" x2=\""
-        << P(sc.X(p.xs[1])) << "\" y2=\"" << P(sc.Y(p.ys[1])) << "\"" << StyleAttrs(s, false) << "/>";
+        << P(sc.X(p.xs[1])) << "\" y2=\"" << P(sc.Y(p.ys[1])) << "\"" << StyleAttrs(s, false)
+        << "/>";
       break;
     case Kind::kVSpan: {
       if (!Finite(p.xs[0]) || !Finite(p.xs[1])) break;
@@ -421,8 +432,8 @@ void Panel::DrawTicks(std::ostringstream& o, const Scale& sc, size_t* x_label_ch
   o << "<g font-size=\"11\" fill=\"#222\">";
   for (size_t i = 0; i < sc.xt.at.size(); ++i) {
     const double px = sc.X(sc.xt.at[i]);
-    o << "<line x1=\"" << P(px) << "\" y1=\"" << P(sc.bottom) << "\" x2=\"" << P(px)
-      << "\" y2=\"" << P(sc.bottom + 4) << "\" stroke=\"#444\"/>";
+    o << "<line x1=\"" << P(px) << "\" y1=\"" << P(sc.bottom) << "\" x2=\"" << P(px) << "\" y2=\""
+      << P(sc.bottom + 4) << "\" stroke=\"#444\"/>";
     if (x_.rotate)
       o << "<text transform=\"translate(" << P(px + 3) << "," << P(sc.bottom + 10)
         << ") rotate(-40)\" text-anchor=\"end\">" << Escape(sc.xt.labels[i]) << "</text>";
@@ -463,8 +474,8 @@ void Panel::DrawLabels(std::ostringstream& o, size_t x_label_chars, size_t y_lab
 }
 
 std::string Panel::Render(const std::string& clip_id) const {
-  const Scale sc{Resolve(x_, true), Resolve(y_, false), left_, top_, width_, height_,
-                 left_ + width_, top_ + height_};
+  const Scale sc{Resolve(x_, true), Resolve(y_, false), left_,         top_, width_,
+                 height_,           left_ + width_,     top_ + height_};
   std::ostringstream o;
   o << "<g class=\"panel\">";
   o << "<clipPath id=\"" << clip_id << "\"><rect x=\"" << P(left_ - 5) << "\" y=\"" << P(top_ - 5)
@@ -543,8 +554,9 @@ std::string Figure::Svg(bool standalone) const {
       o << "<pattern id=\"" << id_ << "-hatch-" << i
         << "\" patternUnits=\"userSpaceOnUse\" width=\"6\" height=\"6\" "
            "patternTransform=\"rotate(45)\"><rect width=\"6\" height=\"6\" fill=\""
-        << Escape(hatches_[i]) << "\"/><line x1=\"1.5\" y1=\"0\" x2=\"1.5\" y2=\"6\" "
-                                  "stroke=\"#ffffff\" stroke-width=\"1.6\"/></pattern>";
+        << Escape(hatches_[i])
+        << "\"/><line x1=\"1.5\" y1=\"0\" x2=\"1.5\" y2=\"6\" "
+           "stroke=\"#ffffff\" stroke-width=\"1.6\"/></pattern>";
     o << "</defs>";
   }
   o << "<rect width=\"" << P(width_) << "\" height=\"" << P(total_h) << "\" fill=\"#ffffff\"/>";
@@ -552,7 +564,8 @@ std::string Figure::Svg(bool standalone) const {
     o << "<text x=\"" << P(x0) << "\" y=\"17\" font-size=\"13\" font-weight=\"bold\">"
       << Escape(title_) << "</text>";
   if (!legend_.empty()) {
-    o << "<g class=\"legend\" font-size=\"11\" transform=\"translate(0," << P(title_h + 4) << ")\">";
+    o << "<g class=\"legend\" font-size=\"11\" transform=\"translate(0," << P(title_h + 4)
+      << ")\">";
     for (size_t i = 0; i < legend_.size(); ++i) {
       const Style& s = legend_[i].second;
       const double lx = at[i].x, cy = at[i].y + 9;
@@ -560,7 +573,8 @@ std::string Figure::Svg(bool standalone) const {
       if (swatch)
         o << "<rect x=\"" << P(lx) << "\" y=\"" << P(cy - 5) << "\" width=\"24\" height=\"10\""
           << StyleAttrs(s) << "/>";
-      else if (s.stroke != "none" && (s.marker == Marker::kNone || !s.dash.empty() || s.fill == "none"))
+      else if (s.stroke != "none" &&
+               (s.marker == Marker::kNone || !s.dash.empty() || s.fill == "none"))
         o << "<line x1=\"" << P(lx) << "\" y1=\"" << P(cy) << "\" x2=\"" << P(lx + 24) << "\" y2=\""
           << P(cy) << "\"" << StyleAttrs(s, false) << "/>";
       if (s.marker != Marker::kNone) {

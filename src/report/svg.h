@@ -50,17 +50,16 @@ struct Style {
   std::string stroke = "none";
   std::string fill = "none";  // a colour or "url(#id)" from Figure::Hatch()
   double stroke_width = 1.5;
-  std::string dash;           // stroke-dasharray, e.g. "6 3"
+  std::string dash;  // stroke-dasharray, e.g. "6 3"
   double fill_opacity = 1.0;
   Marker marker = Marker::kNone;
-  double marker_size = 3.5;   // radius in pixels
+  double marker_size = 3.5;  // radius in pixels
 };
 
 // Convenience styles.
 Style LineStyle(const char* colour, const std::string& dash = "", double width = 1.5);
 Style MarkerStyle(const char* colour, Marker marker, bool filled = true);
-Style FillStyle(const std::string& fill, double opacity = 1.0,
-                const char* stroke = "none");
+Style FillStyle(const std::string& fill, double opacity = 1.0, const char* stroke = "none");
 
 class Panel {
  public:
@@ -74,20 +73,17 @@ class Panel {
   void IncludeY(double v) { y_.include.push_back(v); }
   // Categorical axes: category i sits at coordinate i, the axis spans
   // [-0.5, n - 0.5]. `rotate` slants long x labels by 40 degrees.
-  void SetXCategories(const std::vector<std::string>& names,
-                      const std::string& label, bool rotate = false);
+  void SetXCategories(const std::vector<std::string>& names, const std::string& label,
+                      bool rotate = false);
   // Category 0 at the top.
-  void SetYCategories(const std::vector<std::string>& names,
-                      const std::string& label);
+  void SetYCategories(const std::vector<std::string>& names, const std::string& label);
   void SetTitle(const std::string& title) { title_ = title; }
 
   // Primitives in data coordinates. A NaN breaks a polyline or a band.
-  void Polyline(const std::vector<double>& xs, const std::vector<double>& ys,
-                const Style& style);
+  void Polyline(const std::vector<double>& xs, const std::vector<double>& ys, const Style& style);
   void Band(const std::vector<double>& xs, const std::vector<double>& lo,
             const std::vector<double>& hi, const Style& style);
-  void Markers(const std::vector<double>& xs, const std::vector<double>& ys,
-               const Style& style);
+  void Markers(const std::vector<double>& xs, const std::vector<double>& ys, const Style& style);
   void Rect(double x0, double y0, double x1, double y1, const Style& style);
   void Segment(double x0, double y0, double x1, double y1, const Style& style);
   // Vertical span over the full height (x0..x1), e.g. a marked stretch.
@@ -96,8 +92,8 @@ class Panel {
   void HLine(double y, const Style& style);
   void VLine(double x, const Style& style);
   // Text at a data point, offset by (dx, dy) pixels; anchor start|middle|end.
-  void Text(double x, double y, const std::string& text,
-            const std::string& anchor = "start", double dx = 0, double dy = 0);
+  void Text(double x, double y, const std::string& text, const std::string& anchor = "start",
+            double dx = 0, double dy = 0);
 
  private:
   friend class Figure;
@@ -139,8 +135,7 @@ class Panel {
 class Figure {
  public:
   // `id`: letters, digits, '-' and '_' (others are replaced by '_').
-  Figure(const std::string& id, double width, double height,
-         const std::string& title);
+  Figure(const std::string& id, double width, double height, const std::string& title);
   // A plot area in figure pixels (margins for ticks and labels are outside
   // it: leave about 55 px left and 40 px below).
   Panel* AddPanel(double left, double top, double width, double height);

@@ -127,8 +127,11 @@ TEST(Svg, CategoriesRunDownwardsOnY) {
   p->Rect(0, 0.75, 6, 1.25, FillStyle(kOrange));
   const std::string s = f.Svg(false);
   // Category 0 spans pixels 10..60, centred at 35; category 1 centred at 85.
-  EXPECT_NE(s.find("<rect x=\"80.0\" y=\"22.5\" width=\"80.0\" height=\"25.0\""), std::string::npos) << s;
-  EXPECT_NE(s.find("<rect x=\"80.0\" y=\"72.5\" width=\"120.0\" height=\"25.0\""), std::string::npos) << s;
+  EXPECT_NE(s.find("<rect x=\"80.0\" y=\"22.5\" width=\"80.0\" height=\"25.0\""), std::string::npos)
+      << s;
+  EXPECT_NE(s.find("<rect x=\"80.0\" y=\"72.5\" width=\"120.0\" height=\"25.0\""),
+            std::string::npos)
+      << s;
   EXPECT_NE(s.find(">first</text>"), std::string::npos);
 }
 

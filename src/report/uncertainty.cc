@@ -81,7 +81,8 @@ bool MeasureSpreadError(const std::vector<double>& spread_deg, const std::vector
       e.push_back(error_deg[i]);
     }
   if (s.size() < 4) {
-    *error = "only " + std::to_string(s.size()) + " frames have both a spread and an error (need 4)";
+    *error =
+        "only " + std::to_string(s.size()) + " frames have both a spread and an error (need 4)";
     return false;
   }
   stats->frames = static_cast<int>(s.size());
@@ -120,8 +121,8 @@ bool SpreadColumn(const Dataset& pred, std::vector<double>* spread, std::string*
       char* end = nullptr;
       const double v = std::strtod(text.c_str(), &end);
       if (end == text.c_str() || *end != '\0' || !std::isfinite(v) || v < 0) {
-        *error = "video " + s.video + " frame " + std::to_string(f.index) + ": spread_deg '" + text +
-                 "' is not a non-negative number";
+        *error = "video " + s.video + " frame " + std::to_string(f.index) + ": spread_deg '" +
+                 text + "' is not a non-negative number";
         return false;
       }
       spread->push_back(v);

@@ -50,8 +50,8 @@ TEST(Uncertainty, QuartileMediansOfAPerfectlyInformativeSpread) {
   EXPECT_NEAR(s.spearman, 1.0, 1e-12);
   EXPECT_DOUBLE_EQ(s.spread_q1_deg, 25.75);
   EXPECT_DOUBLE_EQ(s.spread_q3_deg, 75.25);
-  EXPECT_EQ(s.low_frames, 25);   // spreads 1..25
-  EXPECT_EQ(s.high_frames, 25);  // spreads 76..100
+  EXPECT_EQ(s.low_frames, 25);                     // spreads 1..25
+  EXPECT_EQ(s.high_frames, 25);                    // spreads 76..100
   EXPECT_DOUBLE_EQ(s.low_median_error_deg, 26);    // median of 2..50
   EXPECT_DOUBLE_EQ(s.high_median_error_deg, 176);  // median of 152..200
   EXPECT_DOUBLE_EQ(s.median_error_deg, 101);

@@ -33,19 +33,19 @@ enum class Work {
 struct Spec {
   ActivityInfo info{"", ActivityKind::kCyclic};
   Work work = Work::kCycle;
-  bool lifted = false;      // the support hand holds the object up in the air
-  bool sink = false;        // both hands low in a sink
-  double dom_dx = 0.05;     // dominant wrist beside the object (towards dominant)
-  double work_h = 0.08;     // dominant wrist above the object
+  bool lifted = false;   // the support hand holds the object up in the air
+  bool sink = false;     // both hands low in a sink
+  double dom_dx = 0.05;  // dominant wrist beside the object (towards dominant)
+  double work_h = 0.08;  // dominant wrist above the object
   double grip_dom = 0.3, grip_sup = 0.45;
   int visits_min = 3, visits_max = 5;
-  bool stay = false;        // work where the things were fetched
+  bool stay = false;                       // work where the things were fetched
   double work_min = 0.35, work_max = 0.8;  // seconds at a site
   // kCycle
   Vec3 u = kX, v = kY;
   double au = 0.04, av = 0.04, freq = 1.5, harmonic = 1;
   Wave wave = Wave::kSine;
-  Vec3 travel = k0;         // drift of the tool over the cycles
+  Vec3 travel = k0;  // drift of the tool over the cycles
   double pron_dom = 0, pron_sup = 0;
   bool both_cycle = false;  // the support hand cycles in anti-phase
   // kStroke
@@ -229,11 +229,11 @@ const Spec* FindSpec(const std::string& name) {
 Vec3 NextSite(Author& a, const Spec& s, const Vec3* prev) {
   Rng* r = a.rng();
   if (s.sink) {
-    return a.Table(r->Uniform(-0.15, 0.15), r->Uniform(0.25, 0.35),
-                   0.05 - a.scene().sink_depth);
+    return a.Table(r->Uniform(-0.15, 0.15), r->Uniform(0.25, 0.35), 0.05 - a.scene().sink_depth);
   }
   // Left, centre or right of the table, rarely the same as before.
-  const int prev_zone = !prev ? 1 : (a.Dir(*prev).x() > 0.15 ? 2 : (a.Dir(*prev).x() < -0.15 ? 0 : 1));
+  const int prev_zone =
+      !prev ? 1 : (a.Dir(*prev).x() > 0.15 ? 2 : (a.Dir(*prev).x() < -0.15 ? 0 : 1));
   int zone = r->Index(3);
   if (zone == prev_zone && r->Bernoulli(0.8)) zone = (zone + 1 + r->Index(2)) % 3;
   const double w = a.scene().reach_scale;
@@ -262,12 +262,10 @@ Vec3 OnTable(Author& a, const Vec3& site) {
 
 // Fixation targets while the pair works at `site`: the hands, and places on
 // the table around them (what will be needed next, what lies near the work).
-std::vector<Author::Target> WorkTargets(Author& a, const Vec3& site, double hand_d,
-                                        double hand_s, int around, double around_w,
-                                        double reach = 0.35) {
+std::vector<Author::Target> WorkTargets(Author& a, const Vec3& site, double hand_d, double hand_s,
+                                        int around, double around_w, double reach = 0.35) {
   Rng* r = a.rng();
-  std::vector<Author::Target> t = {a.HandTarget(a.dom(), hand_d),
-                                   a.HandTarget(a.sup(), hand_s)};
+  std::vector<Author::Target> t = {a.HandTarget(a.dom(), hand_d), a.HandTarget(a.sup(), hand_s)};
   for (int i = 0; i < around; ++i) {
     Vec3 p = OnTable(a, site) + Vec3(r->Uniform(-reach, reach), r->Uniform(-0.15, 0.25), 0);
     p.y() = std::max(p.y(), a.Table(0, 0.10, 0).y());
@@ -305,8 +303,10 @@ double MovePair(Author& a, const Spec& s, const Vec3& site, double t) {
   // The hand on the side the pair moves towards leads, so they never cross.
   const bool towards_dominant = a.Dir(site - a.End(a.dom())).x() > 0;
   const double lag = r->Uniform(0, 0.08);
-  const double tS = a.Move(a.sup(), t + (towards_dominant ? lag : 0), dur, SupportAt(a, s, site), 0.04);
-  const double tD = a.Move(a.dom(), t + (towards_dominant ? 0 : lag), dur, DominantAt(a, s, site), 0.05);
+  const double tS =
+      a.Move(a.sup(), t + (towards_dominant ? lag : 0), dur, SupportAt(a, s, site), 0.04);
+  const double tD =
+      a.Move(a.dom(), t + (towards_dominant ? 0 : lag), dur, DominantAt(a, s, site), 0.05);
   return std::max(tS, tD);
 }
 
@@ -342,7 +342,8 @@ double WorkCycle(Author& a, const Spec& s, const Vec3& site, double t, double du
   }
   if (s.travel.norm() > 0) a.Move(D, t, dur, a.End(D) + a.Dir(s.travel) * r->Uniform(0.7, 1.3));
   if (s.lifted) {  // the support hand turns the object to the tool
-    a.Move(S, t, dur, a.End(S) + Vec3(r->Normal(0, 0.02), r->Normal(0, 0.015), r->Normal(0, 0.015)));
+    a.Move(S, t, dur,
+           a.End(S) + Vec3(r->Normal(0, 0.02), r->Normal(0, 0.015), r->Normal(0, 0.015)));
   }
   a.Scan(t, t + dur, WorkTargets(a, site, 0.55, 0.25, 2, 0.1), 0.4);
   return t + dur;
@@ -356,9 +357,10 @@ double WorkStroke(Author& a, const Spec& s, const Vec3& site, double t, double d
   a.Look(t, LookAt::kHand, D);
   int i = 0;
   do {
-    const Vec3 hit = base + a.Dir(s.advance * i + r->Normal(0, s.jitter), r->Normal(0, s.jitter), 0);
-    const double t1 = a.Move(D, t, s.up_time * r->Uniform(0.85, 1.15),
-                             hit + a.Dir(0.2 * s.rise, 0, s.rise));
+    const Vec3 hit =
+        base + a.Dir(s.advance * i + r->Normal(0, s.jitter), r->Normal(0, s.jitter), 0);
+    const double t1 =
+        a.Move(D, t, s.up_time * r->Uniform(0.85, 1.15), hit + a.Dir(0.2 * s.rise, 0, s.rise));
     t = a.Move(D, t1, s.down_time * r->Uniform(0.85, 1.15), hit) + 0.05;
     ++i;
   } while (t < end);
@@ -408,7 +410,8 @@ double WorkScoop(Author& a, const Spec& s, const Vec3& site, double t) {
   const double t2 = a.Move(D, t1, 0.15, bowl + Vec3(0, 0, 0.015));
   const double t3 = a.Move(D, t2, 0.15, bowl + Vec3(0, 0, 0.09));
   // Tip the load out beside the bowl.
-  const Vec3 plate = OnTable(a, site) + a.Dir(r->Uniform(0.10, 0.22), r->Uniform(-0.05, 0.12), 0.10);
+  const Vec3 plate =
+      OnTable(a, site) + a.Dir(r->Uniform(0.10, 0.22), r->Uniform(-0.05, 0.12), 0.10);
   const double t4 = a.Reach(D, t3, r->Uniform(0.25, 0.35), plate, 0.04);
   a.Rotate(D, t4, 0.15, 1.2);
   a.Rotate(D, t4 + 0.2, 0.15, 0.0);
@@ -467,8 +470,8 @@ double WorkPlace(Author& a, const Spec& s, const Vec3& site, double t) {
 double WorkShelf(Author& a, const Spec& s, const Vec3& site, double t) {
   Rng* r = a.rng();
   const int D = a.dom();
-  const Vec3 shelf = OnTable(a, site) + a.Dir(r->Uniform(-0.1, 0.2), r->Uniform(0.0, 0.15),
-                                              r->Uniform(0.50, 0.75));
+  const Vec3 shelf = OnTable(a, site) +
+                     a.Dir(r->Uniform(-0.1, 0.2), r->Uniform(0.0, 0.15), r->Uniform(0.50, 0.75));
   const double t1 = a.Reach(D, t, r->Uniform(0.5, 0.7), shelf, 0.05);
   a.Grip(D, t1 - 0.15, 0.2, 0.35);
   const double t2 = a.Reach(D, t1 + 0.1, r->Uniform(0.5, 0.7), DominantAt(a, s, site), 0.03);
@@ -499,8 +502,8 @@ double WorkHold(Author& a, const Spec& s, const Vec3& site, double t, double dur
 
 double WorkRead(Author& a, const Spec& s, const Vec3& site, double t, double dur) {
   Rng* r = a.rng();
-  const Vec3 recipe = a.Away(r->Sign() * r->Uniform(0.3, 0.7), r->Uniform(-0.35, -0.1),
-                             r->Uniform(0.6, 0.9));
+  const Vec3 recipe =
+      a.Away(r->Sign() * r->Uniform(0.3, 0.7), r->Uniform(-0.35, -0.1), r->Uniform(0.6, 0.9));
   const double end = t + dur;
   while (t < end) {
     a.LookAtPoint(t, recipe);
@@ -514,17 +517,28 @@ double WorkRead(Author& a, const Spec& s, const Vec3& site, double t, double dur
 double DoWork(Author& a, const Spec& s, const Vec3& site, double t) {
   const double dur = a.rng()->Uniform(s.work_min, s.work_max);
   switch (s.work) {
-    case Work::kCycle: return WorkCycle(a, s, site, t, dur);
-    case Work::kStroke: return WorkStroke(a, s, site, t, dur);
-    case Work::kTilt: return WorkTilt(a, s, site, t, dur);
-    case Work::kDrop: return WorkDrop(a, s, site, t);
-    case Work::kScoop: return WorkScoop(a, s, site, t);
-    case Work::kTwist: return WorkTwist(a, s, site, t, dur);
-    case Work::kHandOver: return WorkHandOver(a, s, site, t);
-    case Work::kPlace: return WorkPlace(a, s, site, t);
-    case Work::kShelf: return WorkShelf(a, s, site, t);
-    case Work::kHold: return WorkHold(a, s, site, t, dur);
-    case Work::kRead: return WorkRead(a, s, site, t, dur);
+    case Work::kCycle:
+      return WorkCycle(a, s, site, t, dur);
+    case Work::kStroke:
+      return WorkStroke(a, s, site, t, dur);
+    case Work::kTilt:
+      return WorkTilt(a, s, site, t, dur);
+    case Work::kDrop:
+      return WorkDrop(a, s, site, t);
+    case Work::kScoop:
+      return WorkScoop(a, s, site, t);
+    case Work::kTwist:
+      return WorkTwist(a, s, site, t, dur);
+    case Work::kHandOver:
+      return WorkHandOver(a, s, site, t);
+    case Work::kPlace:
+      return WorkPlace(a, s, site, t);
+    case Work::kShelf:
+      return WorkShelf(a, s, site, t);
+    case Work::kHold:
+      return WorkHold(a, s, site, t, dur);
+    case Work::kRead:
+      return WorkRead(a, s, site, t, dur);
   }
   return t + dur;
 }
@@ -543,7 +557,8 @@ double Episode(Author& a, const Spec& s, double t, Vec3* site) {
   // Put things down where the pair is.
   const double tD = a.Move(a.dom(), t, r->Uniform(0.3, 0.4), OnTable(a, *site) + a.Dir(0.18, 0, 0));
   a.Grip(a.dom(), tD - 0.05, 0.15, 0.8);
-  const double tS = a.Move(a.sup(), t + 0.05, r->Uniform(0.3, 0.4), OnTable(a, *site) + a.Dir(-0.05, 0, 0));
+  const double tS =
+      a.Move(a.sup(), t + 0.05, r->Uniform(0.3, 0.4), OnTable(a, *site) + a.Dir(-0.05, 0, 0));
   a.Grip(a.sup(), tS - 0.05, 0.15, 0.8);
   return std::max(tD, tS);
 }
@@ -594,9 +609,12 @@ void AddGlances(Author& a, double duration, double rate) {
 
 const char* ActivityKindName(ActivityKind kind) {
   switch (kind) {
-    case ActivityKind::kCyclic: return "cyclic";
-    case ActivityKind::kDiscrete: return "discrete";
-    case ActivityKind::kDecoupled: return "decoupled";
+    case ActivityKind::kCyclic:
+      return "cyclic";
+    case ActivityKind::kDiscrete:
+      return "discrete";
+    case ActivityKind::kDecoupled:
+      return "decoupled";
   }
   return "";
 }
@@ -615,8 +633,8 @@ const ActivityInfo* FindActivity(const std::string& name) {
   return s ? &s->info : nullptr;
 }
 
-Script ComposeScript(const ActivityInfo& activity, const Subject& subject,
-                     const Scene& scene, const ComposeOptions& options, Rng* rng) {
+Script ComposeScript(const ActivityInfo& activity, const Subject& subject, const Scene& scene,
+                     const ComposeOptions& options, Rng* rng) {
   Script s;
   Author a(subject, scene, &s, rng);
   const Spec& spec = *FindSpec(activity.name);

@@ -23,14 +23,14 @@ const std::vector<ActivityInfo>& ActivityTable();
 const ActivityInfo* FindActivity(const std::string& name);
 
 struct ComposeOptions {
-  double duration = 3.0;            // seconds
-  double body_turns_per_minute = 0; // whole-body turns to another work place
-  double body_turn_deg = 0;         // typical turn angle
-  double glance_scale = 1.0;        // multiplies the subject's glance rate
+  double duration = 3.0;             // seconds
+  double body_turns_per_minute = 0;  // whole-body turns to another work place
+  double body_turn_deg = 0;          // typical turn angle
+  double glance_scale = 1.0;         // multiplies the subject's glance rate
 };
 
 // The plan of one video of `activity` (must be a known name).
-Script ComposeScript(const ActivityInfo& activity, const Subject& subject,
-                     const Scene& scene, const ComposeOptions& options, Rng* rng);
+Script ComposeScript(const ActivityInfo& activity, const Subject& subject, const Scene& scene,
+                     const ComposeOptions& options, Rng* rng);
 
 }  // namespace wc::sim

@@ -17,9 +17,7 @@ double Spread(Rng* rng, double x, double cv) {
 // x_cam = right, y_cam = down (-z), z_cam = forward (+y).
 Mat3 BodyRCamNeutral() {
   Mat3 R;
-  R << 1, 0, 0,
-       0, 0, 1,
-       0, -1, 0;
+  R << 1, 0, 0, 0, 0, 1, 0, -1, 0;
   return R;
 }
 
@@ -38,15 +36,15 @@ Vec3 NeckPivotInTrunk(const Subject& s) {
 constexpr double kTemplateLength = 0.195;
 struct FingerTemplate {
   double base_radial, base_distal, base_palmar;
-  double splay;            // rad, towards radial
-  double len[3];           // proximal, middle, distal (thumb: metacarpal, proximal, distal)
+  double splay;   // rad, towards radial
+  double len[3];  // proximal, middle, distal (thumb: metacarpal, proximal, distal)
 };
 constexpr FingerTemplate kFingers[5] = {
-    {0.020, 0.028, 0.012, 0.0, {0.040, 0.032, 0.027}},    // thumb (CMC base)
-    {0.024, 0.092, 0.0, 0.12, {0.043, 0.025, 0.021}},     // index
-    {0.003, 0.095, 0.0, 0.0, {0.048, 0.029, 0.023}},      // middle
-    {-0.016, 0.088, 0.0, -0.10, {0.045, 0.028, 0.022}},   // ring
-    {-0.033, 0.078, 0.0, -0.22, {0.034, 0.020, 0.019}},   // pinky
+    {0.020, 0.028, 0.012, 0.0, {0.040, 0.032, 0.027}},   // thumb (CMC base)
+    {0.024, 0.092, 0.0, 0.12, {0.043, 0.025, 0.021}},    // index
+    {0.003, 0.095, 0.0, 0.0, {0.048, 0.029, 0.023}},     // middle
+    {-0.016, 0.088, 0.0, -0.10, {0.045, 0.028, 0.022}},  // ring
+    {-0.033, 0.078, 0.0, -0.22, {0.034, 0.020, 0.019}},  // pinky
 };
 
 }  // namespace
@@ -113,43 +111,36 @@ Frames ComputeFrames(const Subject& s, const Posture& p) {
   Frames f;
   const Mat3 world_R_base = WorldRBase(p.base_yaw);
   f.hip = BaseOrigin(s) + world_R_base * (p.sway + Vec3(0, 0, s.hip_height));
-  f.world_R_trunk = RotZ(p.base_yaw + p.trunk_yaw) * RotX(-p.trunk_lean) *
-                    RotY(p.trunk_roll);
+  f.world_R_trunk = RotZ(p.base_yaw + p.trunk_yaw) * RotX(-p.trunk_lean) * RotY(p.trunk_roll);
   const double shoulder_z = s.shoulder_height - s.hip_height;
-  f.shoulders[kRight] =
-      f.hip + f.world_R_trunk * Vec3(0.5 * s.shoulder_width, -0.02, shoulder_z);
-  f.shoulders[kLeft] =
-      f.hip + f.world_R_trunk * Vec3(-0.5 * s.shoulder_width, -0.02, shoulder_z);
+  f.shoulders[kRight] = f.hip + f.world_R_trunk * Vec3(0.5 * s.shoulder_width, -0.02, shoulder_z);
+  f.shoulders[kLeft] = f.hip + f.world_R_trunk * Vec3(-0.5 * s.shoulder_width, -0.02, shoulder_z);
   f.neck_pivot = f.hip + f.world_R_trunk * NeckPivotInTrunk(s);
-  f.world_R_head = f.world_R_trunk * RotZ(p.neck_yaw) * RotX(p.neck_pitch) *
-                   RotY(p.neck_roll);
+  f.world_R_head = f.world_R_trunk * RotZ(p.neck_yaw) * RotX(p.neck_pitch) * RotY(p.neck_roll);
   return f;
 }
 
 CameraPose HelmetCamera(const Subject& s, const Frames& f) {
-  const Mat3 head_R_cam = RotZ(s.helmet_yaw) * RotX(-s.helmet_tilt) *
-                          RotY(s.helmet_roll) * BodyRCamNeutral();
-  return {f.world_R_head * head_R_cam,
-          f.neck_pivot + f.world_R_head * Vec3(0, 0.10, 0.19)};
+  const Mat3 head_R_cam =
+      RotZ(s.helmet_yaw) * RotX(-s.helmet_tilt) * RotY(s.helmet_roll) * BodyRCamNeutral();
+  return {f.world_R_head * head_R_cam, f.neck_pivot + f.world_R_head * Vec3(0, 0.10, 0.19)};
 }
 
 CameraPose ChestCamera(const Subject& s, const Frames& f) {
-  const Mat3 trunk_R_cam = RotZ(s.chest_yaw) * RotX(-s.chest_tilt) *
-                           RotY(s.chest_roll) * BodyRCamNeutral();
+  const Mat3 trunk_R_cam =
+      RotZ(s.chest_yaw) * RotX(-s.chest_tilt) * RotY(s.chest_roll) * BodyRCamNeutral();
   const double sternum_z = s.shoulder_height - s.hip_height - 0.15;
-  return {f.world_R_trunk * trunk_R_cam,
-          f.hip + f.world_R_trunk * Vec3(0, 0.12, sternum_z)};
+  return {f.world_R_trunk * trunk_R_cam, f.hip + f.world_R_trunk * Vec3(0, 0.12, sternum_z)};
 }
 
-ArmPose SolveArm(const Subject& s, const Frames& f, HandSide side,
-                 const Vec3& world_wrist_target, double swivel) {
+ArmPose SolveArm(const Subject& s, const Frames& f, HandSide side, const Vec3& world_wrist_target,
+                 double swivel) {
   ArmPose arm;
   arm.shoulder = f.shoulders[side];
   const double a = s.upper_arm, b = s.forearm;
   const double reach_max = 0.985 * (a + b);
   const double reach_min = std::max(std::abs(a - b) + 0.02, 0.15);
-  const Vec3 outward_down =
-      f.world_R_trunk * Vec3(side == kRight ? 0.45 : -0.45, -0.25, -1.0);
+  const Vec3 outward_down = f.world_R_trunk * Vec3(side == kRight ? 0.45 : -0.45, -0.25, -1.0);
   const Vec3 v = world_wrist_target - arm.shoulder;
   const Vec3 u = Normalized(v, outward_down.normalized());
   double d = v.norm();
@@ -165,14 +156,13 @@ ArmPose SolveArm(const Subject& s, const Frames& f, HandSide side,
   }
   p.normalize();
   const double sign = side == kRight ? 1.0 : -1.0;
-  const Vec3 p_rot =
-      std::cos(swivel) * p - sign * std::sin(swivel) * u.cross(p);
+  const Vec3 p_rot = std::cos(swivel) * p - sign * std::sin(swivel) * u.cross(p);
   arm.elbow = arm.shoulder + x * u + r * p_rot;
   return arm;
 }
 
-std::array<Vec3, 21> HandJoints(const Subject& s, HandSide side,
-                                const ArmPose& arm, const HandShape& shape) {
+std::array<Vec3, 21> HandJoints(const Subject& s, HandSide side, const ArmPose& arm,
+                                const HandShape& shape) {
   const double sign = side == kRight ? 1.0 : -1.0;
   const Vec3 f = Normalized(arm.wrist - arm.elbow, Vec3(0, 1, 0));
   // Palm-down reference normal, then forearm rotation about f.

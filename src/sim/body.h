@@ -23,31 +23,31 @@ struct Subject {
   // Anthropometry (metres), standing.
   double height = 1.71;
   double eye_height = 1.60;
-  double shoulder_height = 1.40;   // acromion
-  double hip_height = 0.89;        // trunk pivot (hip joint centre)
-  double shoulder_width = 0.39;    // biacromial breadth
-  double upper_arm = 0.32;         // shoulder to elbow
-  double forearm = 0.25;           // elbow to wrist
-  double hand_length = 0.185;      // wrist crease to middle fingertip
-  double hand_width_scale = 1.0;   // hand breadth relative to length
+  double shoulder_height = 1.40;  // acromion
+  double hip_height = 0.89;       // trunk pivot (hip joint centre)
+  double shoulder_width = 0.39;   // biacromial breadth
+  double upper_arm = 0.32;        // shoulder to elbow
+  double forearm = 0.25;          // elbow to wrist
+  double hand_length = 0.185;     // wrist crease to middle fingertip
+  double hand_width_scale = 1.0;  // hand breadth relative to length
   bool right_handed = true;
   // Workplace.
-  double table_height = 0.85;      // above the floor
-  double stand_distance = 0.22;    // feet behind the table's front edge
+  double table_height = 0.85;    // above the floor
+  double stand_distance = 0.22;  // feet behind the table's front edge
   // Head control.
-  double gain_yaw = 0.8;           // head share of a gaze shift (< 1)
+  double gain_yaw = 0.8;  // head share of a gaze shift (< 1)
   double gain_pitch = 0.6;
-  double head_lag = 0.18;          // s, ~63% of a step
-  double head_damping = 0.9;       // second-order damping ratio
-  double head_pitch_bias = 0;      // rad, habitual carriage
+  double head_lag = 0.18;      // s, ~63% of a step
+  double head_damping = 0.9;   // second-order damping ratio
+  double head_pitch_bias = 0;  // rad, habitual carriage
   double head_roll_per_yaw = -0.12;
-  double glance_rate = 0.2;        // decoupling glances per second
+  double glance_rate = 0.2;  // decoupling glances per second
   // Trunk control.
-  double trunk_follow = 0.25;      // trunk share of the hands' azimuth
-  double trunk_lean = 0.12;        // rad, habitual forward lean
-  double lean_per_reach = 0.6;     // rad of lean per metre of reach beyond comfort
+  double trunk_follow = 0.25;   // trunk share of the hands' azimuth
+  double trunk_lean = 0.12;     // rad, habitual forward lean
+  double lean_per_reach = 0.6;  // rad of lean per metre of reach beyond comfort
   // Cameras: helmet (in the head frame) and chest (in the trunk frame).
-  double helmet_tilt = 0.5;        // rad down
+  double helmet_tilt = 0.5;  // rad down
   double helmet_yaw = 0, helmet_roll = 0;
   double chest_tilt = 0.7;
   double chest_yaw = 0, chest_roll = 0;
@@ -64,26 +64,26 @@ Mat3 RotY(double a);
 
 // Physiological neck limits (rad) for the neck angles below.
 struct NeckLimits {
-  double yaw = 1.30;          // +-75 deg
-  double pitch_down = 1.05;   // 60 deg flexion
-  double pitch_up = 0.87;     // 50 deg extension
-  double roll = 0.61;         // +-35 deg
+  double yaw = 1.30;         // +-75 deg
+  double pitch_down = 1.05;  // 60 deg flexion
+  double pitch_up = 0.87;    // 50 deg extension
+  double roll = 0.61;        // +-35 deg
 };
 
 // The posture that fixes every rigid frame at one instant.
 struct Posture {
-  double base_yaw = 0;                // whole-body facing (feet)
-  double trunk_yaw = 0;               // trunk relative to the feet
-  double trunk_lean = 0;              // forward flexion at the hips
+  double base_yaw = 0;    // whole-body facing (feet)
+  double trunk_yaw = 0;   // trunk relative to the feet
+  double trunk_lean = 0;  // forward flexion at the hips
   double trunk_roll = 0;
-  Vec3 sway = Vec3::Zero();           // hip offset in the base frame
+  Vec3 sway = Vec3::Zero();  // hip offset in the base frame
   double neck_yaw = 0, neck_pitch = 0, neck_roll = 0;
 };
 
 struct Frames {
   Mat3 world_R_trunk, world_R_head;
-  Vec3 hip, neck_pivot;                   // world positions
-  std::array<Vec3, 2> shoulders;          // [kRight], [kLeft]
+  Vec3 hip, neck_pivot;           // world positions
+  std::array<Vec3, 2> shoulders;  // [kRight], [kLeft]
 };
 
 // World position of the feet (base origin) and rotation of the base frame.
@@ -110,8 +110,8 @@ CameraPose ChestCamera(const Subject& s, const Frames& f);
 struct ArmPose {
   Vec3 shoulder, elbow, wrist;
 };
-ArmPose SolveArm(const Subject& s, const Frames& f, HandSide side,
-                 const Vec3& world_wrist_target, double swivel);
+ArmPose SolveArm(const Subject& s, const Frames& f, HandSide side, const Vec3& world_wrist_target,
+                 double swivel);
 
 // Hand articulation inputs: grasp aperture in [0, 1] (0 = fist, 1 = open flat),
 // forearm rotation (rad, 0 = palm down, positive supinates towards thumb up)
@@ -124,8 +124,8 @@ struct HandShape {
 
 // The 21 joints (MediaPipe order) of one hand, world frame ("palm down" means
 // the palm faces world -z).
-std::array<Vec3, 21> HandJoints(const Subject& s, HandSide side,
-                                const ArmPose& arm, const HandShape& shape);
+std::array<Vec3, 21> HandJoints(const Subject& s, HandSide side, const ArmPose& arm,
+                                const HandShape& shape);
 
 // A point in the grasp (between palm and fingers): what the eyes look at when
 // they look at the hand or the tool it holds.

@@ -7,9 +7,9 @@
 namespace wc::sim {
 namespace {
 
-constexpr double kJitterTau = 0.10;        // s, correlation time of the jitter
-constexpr double kJointSigma = 0.003;      // m, per-joint articulation error
-constexpr double kDepthBiasSigma = 0.04;   // log-sigma of the per-hand scale bias
+constexpr double kJitterTau = 0.10;       // s, correlation time of the jitter
+constexpr double kJointSigma = 0.003;     // m, per-joint articulation error
+constexpr double kDepthBiasSigma = 0.04;  // log-sigma of the per-hand scale bias
 constexpr double kOutlierPixels = 40.0;
 constexpr double kOutlierDepthLog = 0.3;
 constexpr double kSwapBurstFrames = 5.0;
@@ -34,9 +34,8 @@ bool HandInView(const std::array<Vec3, 21>& cam, const SimParams& p) {
   return 2 * inside >= static_cast<int>(cam.size());
 }
 
-std::vector<Frame> ObserveVideo(const std::vector<TruthFrame>& truth,
-                                const SimParams& p, double hand_size_ratio,
-                                uint64_t seed) {
+std::vector<Frame> ObserveVideo(const std::vector<TruthFrame>& truth, const SimParams& p,
+                                double hand_size_ratio, uint64_t seed) {
   Rng rng(seed);
   const double rho = std::exp(-1.0 / (p.fps * kJitterTau));
   const double innov = std::sqrt(1.0 - rho * rho);

@@ -20,8 +20,7 @@ bool HandInView(const std::array<Vec3, 21>& cam_joints, const SimParams& params)
 // the ground truth. `hand_size_ratio` is the estimator's assumed hand length
 // over the subject's: monocular depth scales with it (a small hand looks far).
 // Deterministic for the seed.
-std::vector<Frame> ObserveVideo(const std::vector<TruthFrame>& truth,
-                                const SimParams& params, double hand_size_ratio,
-                                uint64_t seed);
+std::vector<Frame> ObserveVideo(const std::vector<TruthFrame>& truth, const SimParams& params,
+                                double hand_size_ratio, uint64_t seed);
 
 }  // namespace wc::sim

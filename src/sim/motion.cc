@@ -43,8 +43,8 @@ struct Axis {
 
 class Body {
  public:
-  Body(const Subject& s, const Script& script, const MotionOptions& o,
-       uint64_t trunk_seed, uint64_t head_seed)
+  Body(const Subject& s, const Script& script, const MotionOptions& o, uint64_t trunk_seed,
+       uint64_t head_seed)
       : s_(s), script_(script), o_(o), trunk_rng_(trunk_seed), head_rng_(head_seed) {
     const double ws = o.head_motion_scale;
     yaw_sway_ = OuProcess(DegToRad(1.5), 1.5, &trunk_rng_);
@@ -134,8 +134,8 @@ class Body {
     double az_hands, az_gaze, unused;
     YawPitch(mid, &az_hands, &unused);
     YawPitch(gaze_base, &az_gaze, &unused);
-    const double yaw_target = std::clamp(
-        s_.trunk_follow * (0.6 * az_hands + 0.4 * az_gaze), -kTrunkYawMax, kTrunkYawMax);
+    const double yaw_target =
+        std::clamp(s_.trunk_follow * (0.6 * az_hands + 0.4 * az_gaze), -kTrunkYawMax, kTrunkYawMax);
     double excess = 0;
     const double arm = s_.upper_arm + s_.forearm;
     for (int h = 0; h < 2; ++h) {
@@ -196,7 +196,7 @@ class Body {
       neck_yaw_.x = std::clamp(yt, -limits_.yaw, limits_.yaw);
       neck_pitch_.x = std::clamp(pt, -limits_.pitch_down, limits_.pitch_up);
       neck_roll_.x = std::clamp(s_.head_roll_per_yaw * neck_yaw_.x - posture_.trunk_roll,
-                                 -limits_.roll, limits_.roll);
+                                -limits_.roll, limits_.roll);
     } else {
       const double z = s_.head_damping;
       neck_yaw_.Step(yt, omega_, z, -limits_.yaw, limits_.yaw, dt);
@@ -225,8 +225,8 @@ class Body {
     TruthFrame f;
     f.time = t;
     f.posture = posture_;
-    const CameraPose cam = o_.mount == CameraMount::kHelmet ? HelmetCamera(s_, frames_)
-                                                      : ChestCamera(s_, frames_);
+    const CameraPose cam =
+        o_.mount == CameraMount::kHelmet ? HelmetCamera(s_, frames_) : ChestCamera(s_, frames_);
     f.world_R_cam = cam.world_R_cam;
     f.cam_position = cam.position;
     f.neck_pivot = frames_.neck_pivot;
@@ -258,8 +258,8 @@ class Body {
 }  // namespace
 
 std::vector<TruthFrame> SimulateMotion(const Subject& subject, const Script& script,
-                                       const MotionOptions& options,
-                                       uint64_t trunk_seed, uint64_t head_seed) {
+                                       const MotionOptions& options, uint64_t trunk_seed,
+                                       uint64_t head_seed) {
   Body body(subject, script, options, trunk_seed, head_seed);
   return body.Run();
 }

@@ -34,7 +34,7 @@ struct TruthFrame {
 // Deterministic for (inputs, trunk_seed, head_seed). The trunk and hands use
 // only trunk_seed; the neck only head_seed.
 std::vector<TruthFrame> SimulateMotion(const Subject& subject, const Script& script,
-                                       const MotionOptions& options,
-                                       uint64_t trunk_seed, uint64_t head_seed);
+                                       const MotionOptions& options, uint64_t trunk_seed,
+                                       uint64_t head_seed);
 
 }  // namespace wc::sim

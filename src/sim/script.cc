@@ -24,8 +24,8 @@ double EvalScalar(const std::vector<ScalarKey>& keys, double start, double t) {
 }
 
 // Inserts a key after the existing ones (keys of one scalar are sequential).
-void AppendScalar(std::vector<ScalarKey>* keys, double start, double t0,
-                  double duration, double to) {
+void AppendScalar(std::vector<ScalarKey>* keys, double start, double t0, double duration,
+                  double to) {
   if (!keys->empty()) t0 = std::max(t0, keys->back().t1);
   const double from = keys->empty() ? start : keys->back().to;
   keys->push_back({t0, t0 + std::max(duration, 1e-3), from, to});
@@ -71,15 +71,13 @@ Vec3 HandScript::Position(double t) const {
     const double env = Envelope(o, t);
     if (env == 0) continue;
     const double ph = kTwoPi * o.freq * (t - o.t0) + o.phase0;
-    p += env * (o.au * WaveValue(o.wave, ph) * o.u +
-                o.av * std::sin(o.harmonic * ph + o.v_phase) * o.v);
+    p += env *
+         (o.au * WaveValue(o.wave, ph) * o.u + o.av * std::sin(o.harmonic * ph + o.v_phase) * o.v);
   }
   return p;
 }
 
-double HandScript::Aperture(double t) const {
-  return EvalScalar(aperture, start_aperture, t);
-}
+double HandScript::Aperture(double t) const { return EvalScalar(aperture, start_aperture, t); }
 
 double HandScript::Pronation(double t) const {
   double v = EvalScalar(pronation, start_pronation, t);
@@ -87,8 +85,7 @@ double HandScript::Pronation(double t) const {
     if (o.pronation_amp == 0) continue;
     const double env = Envelope(o, t);
     if (env == 0) continue;
-    v += env * o.pronation_amp *
-         std::sin(kTwoPi * o.freq * (t - o.t0) + o.phase0);
+    v += env * o.pronation_amp * std::sin(kTwoPi * o.freq * (t - o.t0) + o.phase0);
   }
   return v;
 }
@@ -101,9 +98,8 @@ const Glance* Script::GlanceAt(double t) const {
 }
 
 bool Script::FixationAt(double t, Fixation* out) const {
-  auto it = std::upper_bound(
-      fixations.begin(), fixations.end(), t,
-      [](double tt, const Fixation& f) { return tt < f.t0; });
+  auto it = std::upper_bound(fixations.begin(), fixations.end(), t,
+                             [](double tt, const Fixation& f) { return tt < f.t0; });
   if (it == fixations.begin()) {
     if (fixations.empty()) return false;
     *out = fixations.front();  // before the first fixation: already there
@@ -131,8 +127,7 @@ Vec3 Author::Away(double azimuth, double elevation, double distance) const {
   // Azimuth towards the dominant side: negative yaw about +z for +x.
   const double a = side_ * azimuth;
   return eyes + distance * Vec3(std::sin(a) * std::cos(elevation),
-                                std::cos(a) * std::cos(elevation),
-                                std::sin(elevation));
+                                std::cos(a) * std::cos(elevation), std::sin(elevation));
 }
 
 Vec3 Author::End(int hand) const {
@@ -145,8 +140,7 @@ double Author::Free(int hand) const {
   return h.moves.empty() ? 0.0 : h.moves.back().t1;
 }
 
-double Author::Move(int hand, double t0, double duration, const Vec3& to,
-                    double lift) {
+double Author::Move(int hand, double t0, double duration, const Vec3& to, double lift) {
   HandScript& h = script_->hands[hand];
   t0 = std::max(t0, Free(hand));
   const double t1 = t0 + std::max(duration, 0.05);
@@ -154,8 +148,7 @@ double Author::Move(int hand, double t0, double duration, const Vec3& to,
   return t1;
 }
 
-double Author::Reach(int hand, double t0, double duration, const Vec3& to,
-                     double lift) {
+double Author::Reach(int hand, double t0, double duration, const Vec3& to, double lift) {
   t0 = std::max(t0, Free(hand));
   // Gaze leads the hand: the eyes land on the target before it moves.
   LookAtPoint(t0 - rng_->Uniform(0.05, 0.25), to);
@@ -194,8 +187,7 @@ void Author::LookAtWorldPoint(double t0, const Vec3& world_p) {
   script_->fixations.back().world = true;
 }
 
-void Author::Scan(double t0, double t1, const std::vector<Target>& targets,
-                  double mean_fixation) {
+void Author::Scan(double t0, double t1, const std::vector<Target>& targets, double mean_fixation) {
   double total = 0;
   for (const Target& t : targets) total += t.weight;
   if (targets.empty() || total <= 0) return;

@@ -44,14 +44,14 @@ struct ScalarKey {
 };
 
 struct HandScript {
-  std::vector<Move> moves;           // sorted, non-overlapping
+  std::vector<Move> moves;  // sorted, non-overlapping
   std::vector<Oscillation> oscillations;
   std::vector<ScalarKey> aperture, pronation;
   Vec3 start = Vec3::Zero();
   double start_aperture = 0.7, start_pronation = 0;
-  double swivel = 0;                  // elbow swivel (rad)
+  double swivel = 0;  // elbow swivel (rad)
 
-  Vec3 Position(double t) const;      // base frame
+  Vec3 Position(double t) const;  // base frame
   double Aperture(double t) const;
   double Pronation(double t) const;
 };
@@ -114,8 +114,7 @@ class Author {
   // free, whichever is later); returns the end time.
   double Move(int hand, double t0, double duration, const Vec3& to, double lift = 0);
   // A move whose target the eyes fixate `lead` seconds before the hand starts.
-  double Reach(int hand, double t0, double duration, const Vec3& to,
-               double lift = 0.04);
+  double Reach(int hand, double t0, double duration, const Vec3& to, double lift = 0.04);
   void Grip(int hand, double t0, double duration, double aperture);
   void Rotate(int hand, double t0, double duration, double pronation);
   void Oscillate(int hand, const Oscillation& osc);
@@ -130,8 +129,7 @@ class Author {
     Fixation fixation;
     double weight;
   };
-  void Scan(double t0, double t1, const std::vector<Target>& targets,
-            double mean_fixation);
+  void Scan(double t0, double t1, const std::vector<Target>& targets, double mean_fixation);
   void AddGlance(double t0, double t1, double yaw, double pitch);
   Target HandTarget(int hand, double weight) const;
   Target PointTarget(const Vec3& p, double weight) const;

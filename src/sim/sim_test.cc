@@ -324,8 +324,8 @@ TEST(Simulate, HandsLeavingTheViewAreMissing) {
 TEST(Simulate, ConstantBaselineMatchesTheRealDatasets) {
   const double taco = ConstantBaselineDeg(Taco());
   const double epic = ConstantBaselineDeg(Epic());
-  std::printf("constant baseline: taco %.2f deg (paper 21.2), epic %.2f deg (paper 18.5)\n",
-              taco, epic);
+  std::printf("constant baseline: taco %.2f deg (paper 21.2), epic %.2f deg (paper 18.5)\n", taco,
+              epic);
   EXPECT_NEAR(taco, 21.2, 2.0);
   EXPECT_NEAR(epic, 18.5, 2.0);
 }
@@ -375,8 +375,8 @@ TEST(Simulate, DecoupledActivitiesBreakHeadHandCoupling) {
   const double cyclic = HeadHandHeadingCorrelation(p, 3, "cyclic");
   const double discrete = HeadHandHeadingCorrelation(p, 3, "discrete");
   const double decoupled = HeadHandHeadingCorrelation(p, 3, "decoupled");
-  std::printf("head-hand heading correlation: cyclic %.2f discrete %.2f decoupled %.2f\n",
-              cyclic, discrete, decoupled);
+  std::printf("head-hand heading correlation: cyclic %.2f discrete %.2f decoupled %.2f\n", cyclic,
+              discrete, decoupled);
   EXPECT_GT(cyclic, 0.6);
   EXPECT_GT(discrete, 0.6);
   EXPECT_LT(decoupled, cyclic - 0.3);
@@ -404,7 +404,8 @@ TEST(Simulate, NeckStaysWithinPhysiologicalLimits) {
         min_pitch = std::min(min_pitch, q.neck_pitch);
         // The head frame is the trunk frame turned by the neck angles.
         const Mat3 trunk_R_head = f.world_R_trunk.transpose() * f.world_R_head;
-        const Mat3 expected = sim::RotZ(q.neck_yaw) * sim::RotX(q.neck_pitch) * sim::RotY(q.neck_roll);
+        const Mat3 expected =
+            sim::RotZ(q.neck_yaw) * sim::RotX(q.neck_pitch) * sim::RotY(q.neck_roll);
         ASSERT_LT(GeodesicDistance(trunk_R_head, expected), 1e-9);
       }
     }

@@ -14,16 +14,16 @@ namespace wc {
 namespace {
 
 const std::vector<std::string>& TacoActivities() {
-  static const std::vector<std::string> a = {
-      "stir", "brush", "dust", "skim", "screw", "scrape", "scoop", "pour",
-      "empty", "cut", "stab", "hit", "put_in", "measure", "smear"};
+  static const std::vector<std::string> a = {"stir",   "brush", "dust",   "skim",    "screw",
+                                             "scrape", "scoop", "pour",   "empty",   "cut",
+                                             "stab",   "hit",   "put_in", "measure", "smear"};
   return a;
 }
 
 const std::vector<std::string>& EpicActivities() {
-  static const std::vector<std::string> a = {
-      "cut", "stir", "pour", "pick_place", "wipe", "open_lid",
-      "wash", "peel", "reach_shelf", "whisk", "inspect", "read"};
+  static const std::vector<std::string> a = {"cut",         "stir",     "pour",    "pick_place",
+                                             "wipe",        "open_lid", "wash",    "peel",
+                                             "reach_shelf", "whisk",    "inspect", "read"};
   return a;
 }
 
@@ -38,7 +38,7 @@ bool InUnit(double x) { return x >= 0.0 && x <= 1.0; }
 // SimRanges: each [lo, hi] ordered and inside what SimParams accepts.
 bool RangesValid(const SimRanges& r, std::string* error) {
   const auto fail = [&](const std::string& m) { return (error && (*error = m, true), false); };
-  const auto ordered = [](const double (&v)[2], double lo, double hi) {
+  const auto ordered = [](const double(&v)[2], double lo, double hi) {
     return v[0] <= v[1] && v[0] >= lo && v[1] <= hi;
   };
   const double inf = std::numeric_limits<double>::infinity();
@@ -91,8 +91,8 @@ bool SimParams::IsValid(std::string* error) const {
   if (!(p.focal_px > 0) || !(p.image_width >= 1) || !(p.image_height >= 1)) {
     return fail("focal_px and image size must be positive");
   }
-  if (!(p.head_motion_scale >= 0) || !(p.glance_scale >= 0) ||
-      !(p.body_turns_per_minute >= 0) || !(p.body_turn_deg >= 0)) {
+  if (!(p.head_motion_scale >= 0) || !(p.glance_scale >= 0) || !(p.body_turns_per_minute >= 0) ||
+      !(p.body_turn_deg >= 0)) {
     return fail("head_motion_scale, glance_scale and body turns must be >= 0");
   }
   return !p.randomise || RangesValid(p.ranges, error);
@@ -106,14 +106,13 @@ struct PresetWorld {
   CameraMount mount;
   bool kitchen;
   double body_turns_per_minute, body_turn_deg, fps;
-  double detect_prob, dropout_burst_frames, pixel_sigma, depth_sigma_rel, outlier_rate,
-      swap_rate;
+  double detect_prob, dropout_burst_frames, pixel_sigma, depth_sigma_rel, outlier_rate, swap_rate;
 };
 
-constexpr PresetWorld kTacoWorld = {CameraMount::kHelmet, false, 0, 0, 30,
-                                    0.997, 3, 3.0, 0.04, 0.003, 0.0005};
-constexpr PresetWorld kEpicWorld = {CameraMount::kChest, true, 2, 36, 30,
-                                    0.88, 25, 4.0, 0.06, 0.01, 0.003};
+constexpr PresetWorld kTacoWorld = {
+    CameraMount::kHelmet, false, 0, 0, 30, 0.997, 3, 3.0, 0.04, 0.003, 0.0005};
+constexpr PresetWorld kEpicWorld = {
+    CameraMount::kChest, true, 2, 36, 30, 0.88, 25, 4.0, 0.06, 0.01, 0.003};
 
 struct Preset {
   const char* name;
@@ -263,7 +262,7 @@ namespace {
 // One subject's world drawn from the ranges (SimParams::randomise).
 SimParams DrawWorld(const SimParams& base, sim::Rng* rng) {
   const SimRanges& r = base.ranges;
-  const auto draw = [&](const double (&range)[2]) { return rng->Uniform(range[0], range[1]); };
+  const auto draw = [&](const double(&range)[2]) { return rng->Uniform(range[0], range[1]); };
   SimParams p = base;
   p.randomise = false;
   p.subjects = 1;
@@ -288,16 +287,16 @@ SimParams DrawWorld(const SimParams& base, sim::Rng* rng) {
 }
 
 // Each subject simulated in its own drawn world; ids renumbered as one set.
-bool SimulateRandomised(const SimParams& params, uint64_t seed, Dataset* out,
-                        std::string* error) {
+bool SimulateRandomised(const SimParams& params, uint64_t seed, Dataset* out, std::string* error) {
   const int per_subject = params.videos == 0 ? 6 : 0;
   Dataset data;
   data.wrists_only = params.wrists_only;
   for (int i = 0; i < params.subjects; ++i) {
     sim::Rng rng(sim::MixSeed(seed, 0x300000 + i));
     SimParams p = DrawWorld(params, &rng);
-    p.videos = per_subject ? per_subject
-                           : params.videos / params.subjects + (i < params.videos % params.subjects);
+    p.videos = per_subject
+                   ? per_subject
+                   : params.videos / params.subjects + (i < params.videos % params.subjects);
     if (p.videos == 0) continue;
     Dataset one;
     if (!Simulate(p, sim::MixSeed(seed, 0x400000 + i), &one, error)) return false;

@@ -26,8 +26,7 @@ struct SimPlan {
 };
 
 // Validates the parameters and draws the plan. Deterministic for the seed.
-bool PlanSimulation(const SimParams& params, uint64_t seed, SimPlan* plan,
-                    std::string* error);
+bool PlanSimulation(const SimParams& params, uint64_t seed, SimPlan* plan, std::string* error);
 
 // The ground-truth motion of one planned video.
 std::vector<TruthFrame> SimulateTruth(const SimParams& params, const SimPlan& plan,

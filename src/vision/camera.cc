@@ -74,7 +74,6 @@ bool FromColmap(const std::string& model, const std::vector<double>& params,
   return true;
 }
 
-
 // ---- Aria FISHEYE624 (projectaria's FisheyeRadTanThinPrism) ----------------
 // params f, cx, cy, k0..k5, p0, p1, s0..s3. Radial: theta_d = theta + k0
 // theta^3 + ... + k5 theta^13 (Kannala-Brandt), then tangential and thin-prism
@@ -107,7 +106,7 @@ void FitOpenCvFisheye(const std::vector<double>& p, int width, int height, Intri
   const double radius = std::min({p[1], width - 1 - p[1], p[2], height - 1 - p[2]});
   auto radial = [&](double theta) { return ProjectFisheye624(p, theta, 0).x() - p[1]; };
   double lo = 0, hi = 0.5 * M_PI * 0.97;  // rays in front of the camera
-  for (int i = 0; i < 60; ++i) {  // bisection: theta_d grows with theta up to there
+  for (int i = 0; i < 60; ++i) {          // bisection: theta_d grows with theta up to there
     const double mid = 0.5 * (lo + hi);
     (radial(mid) < radius ? lo : hi) = mid;
   }
@@ -205,8 +204,8 @@ bool ReadAriaCamera(const std::string& path, const nlohmann::json& doc, CameraCa
   return false;
 }
 
-bool ReadJsonCamera(const std::string& path, const std::string& text,
-                          CameraCalibration* out, std::string* error) {
+bool ReadJsonCamera(const std::string& path, const std::string& text, CameraCalibration* out,
+                    std::string* error) {
   nlohmann::json doc;
   // One JSON document, or JSON lines (an Aria online_calibration.jsonl, whose
   // first line describes the device).
@@ -301,8 +300,8 @@ bool ReadCameraFile(const std::string& path, CameraCalibration* out, std::string
   const size_t first = text.find_first_not_of(" \t\r\n");
   const bool json = first != std::string::npos && text[first] == '{';
   *out = CameraCalibration();
-  const bool ok = json ? ReadJsonCamera(path, text, out, error)
-                       : ReadColmapCameras(path, text, out, error);
+  const bool ok =
+      json ? ReadJsonCamera(path, text, out, error) : ReadColmapCameras(path, text, out, error);
   if (ok && (out->width < 1 || out->height < 1)) {
     *error = path + ": camera width and height must be positive";
     return false;
@@ -370,8 +369,8 @@ bool ParseDistortion(const std::string& text, Intrinsics* out, std::string* erro
   const std::string model = text.substr(0, colon);
   const bool fisheye = model == "fisheye";
   if (colon == std::string::npos || (!fisheye && model != "opencv")) {
-    *error = "--distortion: expected opencv:k1,k2,p1,p2[,k3] or fisheye:k1,k2,k3,k4, got '" +
-             text + "'";
+    *error =
+        "--distortion: expected opencv:k1,k2,p1,p2[,k3] or fisheye:k1,k2,k3,k4, got '" + text + "'";
     return false;
   }
   std::vector<double> v;

@@ -13,8 +13,8 @@
 namespace wc {
 namespace {
 
-constexpr std::array<const char*, 7> kColumns = {"video", "fx", "fy", "cx", "cy", "width",
-                                                 "height"};
+constexpr std::array<const char*, 7> kColumns = {"video", "fx",    "fy",    "cx",
+                                                 "cy",    "width", "height"};
 constexpr const char* kHeader = "video,fx,fy,cx,cy,width,height";
 
 std::string Trim(const std::string& s) {
@@ -46,8 +46,7 @@ bool SplitCsvLine(const std::string& line, std::vector<std::string>* fields, std
         field += line[i++];
       }
       while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-      if (i < line.size() && line[i] != ',')
-        return (*why = "text after a quoted field", false);
+      if (i < line.size() && line[i] != ',') return (*why = "text after a quoted field", false);
     } else {
       const size_t end = line.find(',', i);
       field = Trim(line.substr(i, end == std::string::npos ? std::string::npos : end - i));
@@ -169,8 +168,8 @@ bool ReadCameraTable(const std::string& path, CameraTable* out, std::string* err
           column[c] = static_cast<int>(f);
         }
         if (column[c] < 0) {
-          *error = where + "the header has no column '" + kColumns[c] + "' (expected " +
-                   kHeader + ")";
+          *error =
+              where + "the header has no column '" + kColumns[c] + "' (expected " + kHeader + ")";
           return false;
         }
       }
@@ -196,8 +195,8 @@ bool ReadCameraTable(const std::string& path, CameraTable* out, std::string* err
     int* sizes[2] = {&row.width, &row.height};
     for (int c = 5; c <= 6; ++c)
       if (!ParsePixels(fields[column[c]], sizes[c - 5])) {
-        *error = where + kColumns[c] + ": '" + fields[column[c]] +
-                 "' is not a whole number of pixels";
+        *error =
+            where + kColumns[c] + ": '" + fields[column[c]] + "' is not a whole number of pixels";
         return false;
       }
     table.rows.push_back(std::move(row));

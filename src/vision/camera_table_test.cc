@@ -23,10 +23,10 @@ TEST(CameraTable, ReadsAGoodFile) {
   ScratchDir dir("wc_camera_table");
   const std::string path =
       dir.Write("cameras.csv", std::string("\xEF\xBB\xBF") + kHeader +
-                               "P01-20240202-110250-177,281.6,281.6,240,240,480,480\r\n"
-                               "\n"
-                               "P04-20240414-072251-185,282.5,283,239.5,241,480,480\n"
-                               "\"odd, name\", 500 ,510,319.5,179.5,640,360\n");
+                                   "P01-20240202-110250-177,281.6,281.6,240,240,480,480\r\n"
+                                   "\n"
+                                   "P04-20240414-072251-185,282.5,283,239.5,241,480,480\n"
+                                   "\"odd, name\", 500 ,510,319.5,179.5,640,360\n");
   CameraTable table;
   std::string error;
   ASSERT_TRUE(ReadCameraTable(path, &table, &error)) << error;
@@ -51,8 +51,8 @@ TEST(CameraTable, ReadsAGoodFile) {
 TEST(CameraTable, ColumnsInAnyOrderAndOthersIgnored) {
   ScratchDir dir("wc_camera_table");
   const std::string path = dir.Write("c.csv",
-                                 "height,width,participant,cy,cx,fy,fx,video\n"
-                                 "480,640,P01,239.5,319.5,600,590,clip\n");
+                                     "height,width,participant,cy,cx,fy,fx,video\n"
+                                     "480,640,P01,239.5,319.5,600,590,clip\n");
   CameraTable table;
   std::string error;
   ASSERT_TRUE(ReadCameraTable(path, &table, &error)) << error;
@@ -88,8 +88,7 @@ TEST(CameraTable, RefusesBadFilesNamingFileLineAndWhat) {
       {"empty_number", kHeader + good + "b,281.6,281.6,,240,480,480\n",
        ":3: cx: '' is not a number"},
       {"nan", kHeader + "b,nan,281.6,240,240,480,480\n", ":2: fx: 'nan' is not a number"},
-      {"fx_zero", kHeader + good + "b,0,281.6,240,240,480,480\n",
-       ":3: fx must be positive, got 0"},
+      {"fx_zero", kHeader + good + "b,0,281.6,240,240,480,480\n", ":3: fx must be positive, got 0"},
       {"fy_negative", kHeader + "b,281.6,-3,240,240,480,480\n", ":2: fy must be positive, got -3"},
       {"fractional_size", kHeader + "b,281.6,281.6,240,240,480.5,480\n",
        ":2: width: '480.5' is not a whole number of pixels"},
@@ -160,10 +159,11 @@ TEST(CameraTable, ReadsHdEpicsTable) {
 
 TEST(CameraTable, LooksUpByVideoIdFromAPathWithFoldersAndExtension) {
   ScratchDir dir("wc_camera_table");
-  const std::string path = dir.Write("cameras.csv", std::string(kHeader) +
-                                                    "P01-20240202-110250-177,281.6,281.6,240,240,480,480\n"
-                                                    "P05-20240427-143353-387,274.7,274.7,240,240,480,480\n"
-                                                    "frames,500,500,319.5,239.5,640,480\n");
+  const std::string path =
+      dir.Write("cameras.csv", std::string(kHeader) +
+                                   "P01-20240202-110250-177,281.6,281.6,240,240,480,480\n"
+                                   "P05-20240427-143353-387,274.7,274.7,240,240,480,480\n"
+                                   "frames,500,500,319.5,239.5,640,480\n");
   CameraTable table;
   std::string error;
   ASSERT_TRUE(ReadCameraTable(path, &table, &error)) << error;
@@ -186,8 +186,9 @@ TEST(CameraTable, LooksUpByVideoIdFromAPathWithFoldersAndExtension) {
   ASSERT_TRUE(table.Lookup("clips/P01-20240202-110250-177.mp4", &row, &error));
   EXPECT_TRUE(table.CheckFrameSize(*row, 480, 480, &error));
   EXPECT_FALSE(table.CheckFrameSize(*row, 640, 480, &error));
-  EXPECT_EQ(error, path + ":2: video 'P01-20240202-110250-177' has 640x480 frames, the row "
-                          "says 480x480");
+  EXPECT_EQ(error, path +
+                       ":2: video 'P01-20240202-110250-177' has 640x480 frames, the row "
+                       "says 480x480");
 }
 
 TEST(CameraTable, GivesEachInputItsOwnCameraAndChecksTheFrameSize) {
@@ -197,8 +198,8 @@ TEST(CameraTable, GivesEachInputItsOwnCameraAndChecksTheFrameSize) {
   ASSERT_TRUE(cv::imwrite(d + "/small/0001.png", cv::Mat(60, 80, CV_8UC3, cv::Scalar(1, 2, 3))));
   ASSERT_TRUE(cv::imwrite(d + "/wide/0001.png", cv::Mat(60, 120, CV_8UC3, cv::Scalar(1, 2, 3))));
   const std::string path = dir.Write("cameras.csv", std::string(kHeader) +
-                                                    "small,70,71,39.5,29.5,80,60\n"
-                                                    "wide,90,90,59.5,29.5,80,60\n");
+                                                        "small,70,71,39.5,29.5,80,60\n"
+                                                        "wide,90,90,59.5,29.5,80,60\n");
   CameraTable table;
   std::string error;
   ASSERT_TRUE(ReadCameraTable(path, &table, &error)) << error;
@@ -206,8 +207,7 @@ TEST(CameraTable, GivesEachInputItsOwnCameraAndChecksTheFrameSize) {
   base.intrinsics.distortion = Distortion::kRadialTangential;
   base.intrinsics.coeffs[0] = 0.1;
   std::vector<ExtractOptions> options;
-  ASSERT_TRUE(CameraTableOptions(table, {d + "/small", d + "/wide"}, base, false, &options,
-                                 &error))
+  ASSERT_TRUE(CameraTableOptions(table, {d + "/small", d + "/wide"}, base, false, &options, &error))
       << error;
   ASSERT_EQ(options.size(), 2u);
   EXPECT_TRUE(options[0].has_intrinsics);
@@ -222,16 +222,16 @@ TEST(CameraTable, GivesEachInputItsOwnCameraAndChecksTheFrameSize) {
 
   // The wide folder's frames are not its row's size: refused when checked.
   std::vector<ExtractOptions> untouched(1);
-  EXPECT_FALSE(CameraTableOptions(table, {d + "/small", d + "/wide"}, base, true, &untouched,
-                                  &error));
+  EXPECT_FALSE(
+      CameraTableOptions(table, {d + "/small", d + "/wide"}, base, true, &untouched, &error));
   EXPECT_EQ(error, path + ":3: video 'wide' has 120x60 frames, the row says 80x60");
   EXPECT_EQ(untouched.size(), 1u);
   ASSERT_TRUE(CameraTableOptions(table, {d + "/small"}, base, true, &options, &error)) << error;
 
   // Inputs without a row: the first is named, the others counted, before any
   // frame is decoded (the missing inputs do not even exist).
-  EXPECT_FALSE(CameraTableOptions(table, {d + "/small", d + "/x.mp4", d + "/y.mp4"}, base,
-                                  true, &untouched, &error));
+  EXPECT_FALSE(CameraTableOptions(table, {d + "/small", d + "/x.mp4", d + "/y.mp4"}, base, true,
+                                  &untouched, &error));
   EXPECT_EQ(error, path + ": no row for video 'x' (nor for 1 more of the 3 inputs)");
   EXPECT_FALSE(CameraTableOptions(table, {"clips/z.mp4"}, base, true, &untouched, &error));
   EXPECT_EQ(error, path + ": no row for video 'z'");

@@ -73,8 +73,8 @@ bool ExtractSequence(const std::string& input, const ExtractOptions& options,
 }
 
 bool ExtractSequence(const std::string& input, const ExtractOptions& options,
-                     const ExtractProgress& progress, const FrameObserver& observer,
-                     Sequence* out, ExtractStats* stats, std::string* error) {
+                     const ExtractProgress& progress, const FrameObserver& observer, Sequence* out,
+                     ExtractStats* stats, std::string* error) {
   const auto start = std::chrono::steady_clock::now();
   *stats = ExtractStats();
   if (!options.IsValid(error)) return false;

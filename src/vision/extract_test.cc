@@ -79,8 +79,9 @@ TEST(ExtractSequence, TracksBothHandsThroughAVideoAndDrawsThem) {
   Sequence seq;
   ExtractStats stats;
   std::string error;
-  ASSERT_TRUE(ExtractSequence(dir / "clip.avi", options,
-                              [&](const ExtractStats&, int64_t) { ++calls; }, &seq, &stats, &error))
+  ASSERT_TRUE(ExtractSequence(
+      dir / "clip.avi", options, [&](const ExtractStats&, int64_t) { ++calls; }, &seq, &stats,
+      &error))
       << error;
   EXPECT_EQ(seq.video, "clip");
   ASSERT_EQ(seq.frames.size(), 6u);

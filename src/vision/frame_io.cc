@@ -222,7 +222,7 @@ class ReaderImpl : public FrameReader {
   cv::VideoCapture capture_;
   std::vector<std::string> files_;
   std::vector<int64_t> numbers_;  // frame index of each file; empty: by position
-  int64_t next_ = 0;  // decoder thread only (and Open)
+  int64_t next_ = 0;              // decoder thread only (and Open)
   std::atomic<int64_t> skipped_{0};
   std::atomic<int64_t> decode_ns_{0};
   mutable std::mutex mutex_;
@@ -235,10 +235,9 @@ class ReaderImpl : public FrameReader {
 };
 
 // The 21-joint hand skeleton (MediaPipe's HAND_CONNECTIONS).
-constexpr int kBones[][2] = {{0, 1},   {1, 2},   {2, 3},   {3, 4},   {0, 5},   {5, 6},
-                             {6, 7},   {7, 8},   {5, 9},   {9, 10},  {10, 11}, {11, 12},
-                             {9, 13},  {13, 14}, {14, 15}, {15, 16}, {13, 17}, {0, 17},
-                             {17, 18}, {18, 19}, {19, 20}};
+constexpr int kBones[][2] = {{0, 1},   {1, 2},   {2, 3},   {3, 4},   {0, 5},   {5, 6},   {6, 7},
+                             {7, 8},   {5, 9},   {9, 10},  {10, 11}, {11, 12}, {9, 13},  {13, 14},
+                             {14, 15}, {15, 16}, {13, 17}, {0, 17},  {17, 18}, {18, 19}, {19, 20}};
 
 class OverlayImpl : public OverlayWriter {
  public:
@@ -276,7 +275,8 @@ class OverlayImpl : public OverlayWriter {
     for (const HandObservation& h : hands) {
       const cv::Scalar colour = h.right ? cv::Scalar(40, 40, 230) : cv::Scalar(230, 140, 30);
       auto pt = [&](int j) { return cv::Point2d(h.image[j].x(), h.image[j].y()); };
-      for (const auto& b : kBones) cv::line(canvas_, pt(b[0]), pt(b[1]), colour, thick, cv::LINE_AA);
+      for (const auto& b : kBones)
+        cv::line(canvas_, pt(b[0]), pt(b[1]), colour, thick, cv::LINE_AA);
       for (int j = 0; j < kJointsPerHand; ++j)
         cv::circle(canvas_, pt(j), j == 0 ? 3 * thick + 2 : thick + 1, colour, -1, cv::LINE_AA);
       char label[96];
@@ -344,8 +344,8 @@ std::unique_ptr<FrameReader> FrameReader::Open(const std::string& path, double i
   return reader;
 }
 
-std::unique_ptr<OverlayWriter> OverlayWriter::Open(const std::string& path, int width,
-                                                   int height, double fps, std::string* error) {
+std::unique_ptr<OverlayWriter> OverlayWriter::Open(const std::string& path, int width, int height,
+                                                   double fps, std::string* error) {
   auto writer = std::make_unique<OverlayImpl>();
   if (!writer->Open(path, width, height, fps, error)) return nullptr;
   return writer;

@@ -50,7 +50,8 @@ bool HandLandmarker::Create(std::shared_ptr<const Model> model, const ThreadPool
   for (size_t i = 0; ok && i < 4; ++i)
     ok = model->tensors[model->outputs[i]].NumElements() == sizes[i];
   if (!ok) {
-    *error = model->source + ": not a hand landmark model (expected one square RGB input "
+    *error = model->source +
+             ": not a hand landmark model (expected one square RGB input "
              "and outputs of 63, 1, 1, 63 values)";
     return false;
   }
@@ -76,7 +77,8 @@ bool HandLandmarker::Run(const cv::Mat& bgr, const RotatedRect& roi, HandLandmar
   };
   if (!finite(screen, 63) || !finite(world, 63) || !std::isfinite(out->presence) ||
       !std::isfinite(out->right_unmirrored)) {
-    *error = source_ + ": hand landmarks gave a non-finite value (NaN or infinity); is the "
+    *error = source_ +
+             ": hand landmarks gave a non-finite value (NaN or infinity); is the "
              "model file corrupt?";
     return false;
   }

@@ -15,7 +15,7 @@
 namespace wc::vision {
 
 struct HandLandmarks {
-  double presence = 0;     // probability that the crop holds a hand
+  double presence = 0;  // probability that the crop holds a hand
   // The model's handedness output, the score of MediaPipe's label "Left"
   // (line 0 of handedness.txt), a label that assumes a MIRRORED selfie image.
   // For a non-mirrored image it is thus the probability that this is the

@@ -64,8 +64,7 @@ class HandTrackerImpl : public HandTracker {
   // Runs the landmark model on `roi`; false on an executor error.
   bool Landmarks(const cv::Mat& bgr, const RotatedRect& roi, HandLandmarks* out,
                  std::string* error);
-  void AddObservation(const Track& track, bool right, const Intrinsics& intrinsics,
-                      Hand* hand);
+  void AddObservation(const Track& track, bool right, const Intrinsics& intrinsics, Hand* hand);
   // Whether this frame runs palm detection (HandTrackerOptions::palm_every).
   bool PalmDue();
 
@@ -103,8 +102,8 @@ bool HandTrackerImpl::Init(const HandTrackerOptions& options, std::string* error
     if ((*model)->sha256 != pinned)
       notes_.push_back(path + ": not the model of the pinned " +
                        std::string(vision::kPinnedHandsPackage) + " (sha256 " +
-                       (*model)->sha256.substr(0, 12) + "..., expected " +
-                       pinned.substr(0, 12) + "...); using it as given");
+                       (*model)->sha256.substr(0, 12) + "..., expected " + pinned.substr(0, 12) +
+                       "...); using it as given");
     return true;
   };
   std::shared_ptr<vision::Model> palm, landmark;
@@ -143,8 +142,8 @@ bool HandTrackerImpl::Landmarks(const cv::Mat& bgr, const RotatedRect& roi, Hand
   return ok;
 }
 
-void HandTrackerImpl::AddObservation(const Track& track, bool right,
-                                     const Intrinsics& intrinsics, Hand* hand) {
+void HandTrackerImpl::AddObservation(const Track& track, bool right, const Intrinsics& intrinsics,
+                                     Hand* hand) {
   HandObservation o;
   o.right = right;
   o.right_score = track.right_score();
@@ -172,8 +171,8 @@ bool HandTrackerImpl::PalmDue() {
   return false;
 }
 
-bool HandTrackerImpl::Process(const ImageView& image, const Intrinsics& intrinsics,
-                              Frame* frame, std::string* error) {
+bool HandTrackerImpl::Process(const ImageView& image, const Intrinsics& intrinsics, Frame* frame,
+                              std::string* error) {
   times_ = StageTimes();
   observations_.clear();
   frame->right = Hand();
@@ -224,8 +223,9 @@ bool HandTrackerImpl::Process(const ImageView& image, const Intrinsics& intrinsi
       const RotatedRect roi = vision::PalmToRoi(palm);
       bool known = false;
       for (const Track& t : tracks_)
-        known = known || vision::BoxIou(Bounds(roi), Bounds(vision::LandmarksToRoi(
-                                                         t.landmarks.image))) > kSameHandIou;
+        known = known ||
+                vision::BoxIou(Bounds(roi), Bounds(vision::LandmarksToRoi(t.landmarks.image))) >
+                    kSameHandIou;
       if (known) continue;
       // A palm's ROI is coarse: once a hand is confirmed in it, run the
       // landmarks again in the ROI of those landmarks (what the next frame
@@ -234,8 +234,7 @@ bool HandTrackerImpl::Process(const ImageView& image, const Intrinsics& intrinsi
       if (!Landmarks(bgr, roi, &t.landmarks, error)) return false;
       if (t.landmarks.presence < options_.min_tracking_confidence) continue;
       HandLandmarks refined;
-      if (!Landmarks(bgr, vision::LandmarksToRoi(t.landmarks.image), &refined, error))
-        return false;
+      if (!Landmarks(bgr, vision::LandmarksToRoi(t.landmarks.image), &refined, error)) return false;
       if (refined.presence >= options_.min_tracking_confidence) t.landmarks = refined;
       tracks_.push_back(t);
     }

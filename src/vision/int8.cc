@@ -63,8 +63,8 @@ std::string Int8Calibration::ToJson() const {
   return j.dump(1) + "\n";
 }
 
-bool RangeRecorder::Create(std::shared_ptr<const Model> model,
-                           std::unique_ptr<RangeRecorder>* out, std::string* error) {
+bool RangeRecorder::Create(std::shared_ptr<const Model> model, std::unique_ptr<RangeRecorder>* out,
+                           std::string* error) {
   auto recorder = std::unique_ptr<RangeRecorder>(new RangeRecorder());
   recorder->calibration_.model_sha256 = model->sha256;
   XnnOptions options;
@@ -92,9 +92,8 @@ bool RangeRecorder::Record(std::string* error) {
 }
 
 bool CalibrateLandmarkInt8(const std::vector<std::string>& videos,
-                           const HandTrackerOptions& options,
-                           std::shared_ptr<const Model> model, Int8Calibration* out,
-                           std::string* error) {
+                           const HandTrackerOptions& options, std::shared_ptr<const Model> model,
+                           Int8Calibration* out, std::string* error) {
   std::unique_ptr<RangeRecorder> recorder;
   if (!RangeRecorder::Create(model, &recorder, error)) return false;
   const int size = model->tensors[model->inputs.at(0)].shape[1];

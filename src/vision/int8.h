@@ -34,8 +34,8 @@ struct QuantParams {
 QuantParams ParamsOf(const ActivationRange& range);
 
 struct Int8Calibration {
-  std::string model_sha256;  // of the .tflite whose tensors `ranges` names
-  int64_t samples = 0;       // inputs observed
+  std::string model_sha256;                       // of the .tflite whose tensors `ranges` names
+  int64_t samples = 0;                            // inputs observed
   std::map<std::string, ActivationRange> ranges;  // by tensor name
   // Reads what ToJson writes; `source` names the text in messages.
   bool FromJson(const std::string& text, const std::string& source, std::string* error);
@@ -70,8 +70,7 @@ namespace wc::vision {
 // Activation ranges of the landmark model `model` over the tracked crops of
 // `videos` (ForEachTrackedCrop, landmark_agreement.h).
 bool CalibrateLandmarkInt8(const std::vector<std::string>& videos,
-                           const HandTrackerOptions& options,
-                           std::shared_ptr<const Model> model, Int8Calibration* out,
-                           std::string* error);
+                           const HandTrackerOptions& options, std::shared_ptr<const Model> model,
+                           Int8Calibration* out, std::string* error);
 
 }  // namespace wc::vision

@@ -15,9 +15,9 @@ const std::string kClips = std::string(WC_SHARED_DIR) + "/data/hot3d_clips/";
 
 // Calibrated on one real clip, the int8 full landmark model follows float32
 // on the tracked crops of another (measured on 20 held-out clips: median
-// 2.29 px per crop, docs/benchmarks.md "int8 and lite, per crop"); a wrong weight or bias scale would put the
-// landmarks tens of pixels off. The comparison itself gives 0 for a model
-// against itself.
+// 2.29 px per crop, docs/benchmarks.md "int8 and lite, per crop"); a wrong weight or bias scale
+// would put the landmarks tens of pixels off. The comparison itself gives 0 for a model against
+// itself.
 TEST(Int8, TheInt8LandmarkModelFollowsFloatOnARealClip) {
   const std::string calib = kClips + "clip-001852.mp4", check = kClips + "clip-001856.mp4";
   if (!std::ifstream(ModelFilePath("hand_landmark_full")) || !std::filesystem::exists(calib) ||

@@ -12,14 +12,13 @@
 namespace wc::vision {
 namespace {
 
-
 TEST(Int8, ParamsCoverTheRangeAndHoldZeroExactly) {
   const QuantParams relu6 = ParamsOf({0.0f, 6.0f});
   EXPECT_FLOAT_EQ(relu6.scale, 6.0f / 255);
   EXPECT_EQ(relu6.zero_point, -128);
   const QuantParams mixed = ParamsOf({-1.0f, 3.0f});
   EXPECT_FLOAT_EQ(mixed.scale, 4.0f / 255);
-  EXPECT_EQ(mixed.zero_point, -64);  // -1 -> -128, 3 -> 127, 0 -> -64.25 rounded
+  EXPECT_EQ(mixed.zero_point, -64);                     // -1 -> -128, 3 -> 127, 0 -> -64.25 rounded
   const QuantParams positive = ParamsOf({2.0f, 5.0f});  // widened to hold 0
   EXPECT_FLOAT_EQ(positive.scale, 5.0f / 255);
   EXPECT_EQ(positive.zero_point, -128);
@@ -42,8 +41,8 @@ TEST(Int8, CalibrationRoundTripsAndBadFilesAreNamed) {
   EXPECT_EQ(back.ranges["d"].max, 6.0f);
   EXPECT_FALSE(back.FromJson("[1]", "r.json", &error));
   EXPECT_EQ(error, "r.json: not an int8 calibration (expected model_sha256, samples and ranges)");
-  EXPECT_FALSE(back.FromJson(R"({"model_sha256":"x","samples":1,"ranges":{"t":[3,1]}})",
-                             "r.json", &error));
+  EXPECT_FALSE(
+      back.FromJson(R"({"model_sha256":"x","samples":1,"ranges":{"t":[3,1]}})", "r.json", &error));
   EXPECT_EQ(error, "r.json: ranges.t: min and max must be finite, min <= max");
 }
 

@@ -51,9 +51,9 @@ bool ForEachTrackedCrop(const std::string& video, const HandTrackerOptions& opti
   return true;
 }
 
-bool CompareLandmarkers(const std::vector<std::string>& videos,
-                        const HandTrackerOptions& tracking, HandLandmarker* reference,
-                        HandLandmarker* candidate, LandmarkAgreement* out, std::string* error) {
+bool CompareLandmarkers(const std::vector<std::string>& videos, const HandTrackerOptions& tracking,
+                        HandLandmarker* reference, HandLandmarker* candidate,
+                        LandmarkAgreement* out, std::string* error) {
   std::vector<double> px, mm, reference_ms, candidate_ms;
   *out = LandmarkAgreement();
   const auto compare = [&](const cv::Mat& bgr, const RotatedRect& roi) {

@@ -29,16 +29,16 @@ struct LandmarkAgreement {
   double median_px = 0, p95_px = 0, max_px = 0;
   double world_median_mm = 0, world_p95_mm = 0;  // metric landmarks, the same way
   double presence_max_diff = 0;                  // |candidate - reference| presence
-  int64_t presence_flips = 0;     // crops on opposite sides of the 0.5 threshold
-  int64_t handedness_flips = 0;   // crops whose side (P(right) > 0.5) differs
+  int64_t presence_flips = 0;                    // crops on opposite sides of the 0.5 threshold
+  int64_t handedness_flips = 0;                  // crops whose side (P(right) > 0.5) differs
   // Median wall time per crop of each model, run one after the other on
   // every crop (so load on the machine hits both alike).
   double reference_ms = 0, candidate_ms = 0;
 };
 
 // `reference` and `candidate` on the tracked crops of `videos`.
-bool CompareLandmarkers(const std::vector<std::string>& videos,
-                        const HandTrackerOptions& tracking, HandLandmarker* reference,
-                        HandLandmarker* candidate, LandmarkAgreement* out, std::string* error);
+bool CompareLandmarkers(const std::vector<std::string>& videos, const HandTrackerOptions& tracking,
+                        HandLandmarker* reference, HandLandmarker* candidate,
+                        LandmarkAgreement* out, std::string* error);
 
 }  // namespace wc::vision

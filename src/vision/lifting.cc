@@ -27,8 +27,8 @@ double RmsReprojection(const std::array<Vec3, kJointsPerHand>& camera,
 }  // namespace
 
 double LiftHand(const std::array<Vec3, kJointsPerHand>& world,
-                const std::array<Eigen::Vector2d, kJointsPerHand>& distorted,
-                const Intrinsics& k, std::array<Vec3, kJointsPerHand>* camera) {
+                const std::array<Eigen::Vector2d, kJointsPerHand>& distorted, const Intrinsics& k,
+                std::array<Vec3, kJointsPerHand>* camera) {
   // Everything below is pinhole geometry on the undistorted landmarks.
   std::array<Eigen::Vector2d, kJointsPerHand> image;
   for (int i = 0; i < kJointsPerHand; ++i) image[i] = UndistortPixel(k, distorted[i]);
@@ -59,8 +59,8 @@ double LiftHand(const std::array<Vec3, kJointsPerHand>& world,
   }
   const cv::Matx33d kmat(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
   cv::Vec3d rvec(0, 0, 0), tvec(t0.x(), t0.y(), t0.z());
-  const bool ok = t0.z() > 0 && cv::solvePnP(object, points, kmat, cv::noArray(), rvec, tvec,
-                                             true, cv::SOLVEPNP_ITERATIVE);
+  const bool ok = t0.z() > 0 && cv::solvePnP(object, points, kmat, cv::noArray(), rvec, tvec, true,
+                                             cv::SOLVEPNP_ITERATIVE);
   if (ok) {
     cv::Matx33d r;
     cv::Rodrigues(rvec, r);

@@ -43,8 +43,9 @@ std::vector<Eigen::Vector2d> PalmAnchors(int input_size) {
 
 std::vector<PalmDetection> WeightedNms(std::vector<PalmDetection> detections,
                                        double iou_threshold) {
-  std::stable_sort(detections.begin(), detections.end(),
-                   [](const PalmDetection& a, const PalmDetection& b) { return a.score > b.score; });
+  std::stable_sort(
+      detections.begin(), detections.end(),
+      [](const PalmDetection& a, const PalmDetection& b) { return a.score > b.score; });
   std::vector<PalmDetection> kept;
   while (!detections.empty()) {
     // The leader is always in its own group (even when its IoU with itself
@@ -90,9 +91,10 @@ RotatedRect PalmToRoi(const PalmDetection& palm) {
 bool PalmDetector::Create(std::shared_ptr<const Model> model, const ThreadPool* pool,
                           std::unique_ptr<PalmDetector>* out, std::string* error) {
   const auto& in = model->tensors[model->inputs.at(0)].shape;
-  if (model->inputs.size() != 1 || model->outputs.size() != 2 || in.size() != 4 ||
-      in[1] != in[2] || in[3] != 3) {
-    *error = model->source + ": not a palm detection model (expected one square RGB input "
+  if (model->inputs.size() != 1 || model->outputs.size() != 2 || in.size() != 4 || in[1] != in[2] ||
+      in[3] != 3) {
+    *error = model->source +
+             ": not a palm detection model (expected one square RGB input "
              "and two outputs)";
     return false;
   }
@@ -112,8 +114,8 @@ bool PalmDetector::Create(std::shared_ptr<const Model> model, const ThreadPool* 
   return true;
 }
 
-bool PalmDetector::Detect(const cv::Mat& bgr, double min_score,
-                          std::vector<PalmDetection>* palms, std::string* error) {
+bool PalmDetector::Detect(const cv::Mat& bgr, double min_score, std::vector<PalmDetection>* palms,
+                          std::string* error) {
   palms->clear();
   // Letterbox = the square of the image's long side around its centre.
   RotatedRect whole;
@@ -132,8 +134,10 @@ bool PalmDetector::Detect(const cv::Mat& bgr, double min_score,
     // them into boxes (NaN boxes once made NMS loop for ever).
     if (!std::isfinite(raw_scores[i]) ||
         !std::all_of(r, r + kNumCoords, [](float v) { return std::isfinite(v); })) {
-      *error = source_ + ": palm detection gave a non-finite value (NaN or infinity) at "
-               "anchor " + std::to_string(i) + "; is the model file corrupt?";
+      *error = source_ +
+               ": palm detection gave a non-finite value (NaN or infinity) at "
+               "anchor " +
+               std::to_string(i) + "; is the model file corrupt?";
       return false;
     }
     const double logit = std::clamp<double>(raw_scores[i], -kScoreClip, kScoreClip);

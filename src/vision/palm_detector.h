@@ -16,8 +16,8 @@
 namespace wc::vision {
 
 struct PalmDetection {
-  double score = 0;                  // sigmoid of the logit
-  Box box;                           // xmin, ymin, xmax, ymax, image pixels
+  double score = 0;                          // sigmoid of the logit
+  Box box;                                   // xmin, ymin, xmax, ymax, image pixels
   std::array<Eigen::Vector2d, 7> keypoints;  // 0 wrist centre, 2 middle-finger MCP, ...
 };
 
@@ -28,8 +28,7 @@ std::vector<Eigen::Vector2d> PalmAnchors(int input_size);
 // MediaPipe's WEIGHTED suppression: highest score first; every detection with
 // IoU > `iou_threshold` against it is merged into a score-weighted average of
 // box and keypoints (keeping the leader's score) and removed.
-std::vector<PalmDetection> WeightedNms(std::vector<PalmDetection> detections,
-                                       double iou_threshold);
+std::vector<PalmDetection> WeightedNms(std::vector<PalmDetection> detections, double iou_threshold);
 
 // The hand ROI of a palm (palm_detection_detection_to_roi.pbtxt): the box
 // centre, rotated so that wrist -> middle MCP points up, enlarged 2.6 times,

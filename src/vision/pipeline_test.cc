@@ -49,8 +49,8 @@ TEST(PalmNms, MergesOverlapsByScoreAndKeepsSeparateBoxes) {
     for (auto& k : d.keypoints) k = {x0, y0};
     return d;
   };
-  const auto kept = vision::WeightedNms(
-      {make(0.6, 2, 0, 10), make(0.9, 0, 0, 10), make(0.7, 100, 100, 10)}, 0.3);
+  const auto kept =
+      vision::WeightedNms({make(0.6, 2, 0, 10), make(0.9, 0, 0, 10), make(0.7, 100, 100, 10)}, 0.3);
   ASSERT_EQ(kept.size(), 2u);
   EXPECT_DOUBLE_EQ(kept[0].score, 0.9);
   EXPECT_NEAR(kept[0].box[0], (0.9 * 0 + 0.6 * 2) / 1.5, 1e-12);
@@ -109,7 +109,7 @@ TEST(Roi, LandmarksOfAnUprightHandGiveAnUprightSquare) {
 TEST(AssignSides, TwoHandsOnOneSideAreSplitByConfidence) {
   using V = std::vector<bool>;
   EXPECT_EQ(vision::AssignSides({0.9, 0.2}), (V{true, false}));
-  EXPECT_EQ(vision::AssignSides({0.9, 0.6}), (V{true, false}));   // both right: 0.6 is weaker
+  EXPECT_EQ(vision::AssignSides({0.9, 0.6}), (V{true, false}));  // both right: 0.6 is weaker
   EXPECT_EQ(vision::AssignSides({0.55, 0.95}), (V{false, true}));
   EXPECT_EQ(vision::AssignSides({0.1, 0.45}), (V{false, true}));  // both left
   EXPECT_EQ(vision::AssignSides({0.3}), (V{false}));
@@ -133,7 +133,8 @@ TEST(LiftHand, RecoversAKnownPose) {
   std::array<Vec3, kJointsPerHand> truth;
   for (int i = 0; i < kJointsPerHand; ++i) {
     truth[i] = cam_R_hand * world[i] + t;
-    image[i] = {k.fx * truth[i].x() / truth[i].z() + k.cx, k.fy * truth[i].y() / truth[i].z() + k.cy};
+    image[i] = {k.fx * truth[i].x() / truth[i].z() + k.cx,
+                k.fy * truth[i].y() / truth[i].z() + k.cy};
   }
   std::array<Vec3, kJointsPerHand> camera;
   const double rms = LiftHand(world, image, k, &camera);
@@ -165,10 +166,10 @@ TEST(Distortion, MatchesOpenCvProjectionAndRoundTrips) {
         const std::vector<cv::Point3d> ray{{(u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0}};
         std::vector<cv::Point2d> cv_pixel;
         if (model == Distortion::kRadialTangential)
-          cv::projectPoints(ray, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K,
-                            cv::Vec<double, 5>(k.coeffs[0], k.coeffs[1], k.coeffs[2],
-                                               k.coeffs[3], k.coeffs[4]),
-                            cv_pixel);
+          cv::projectPoints(
+              ray, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K,
+              cv::Vec<double, 5>(k.coeffs[0], k.coeffs[1], k.coeffs[2], k.coeffs[3], k.coeffs[4]),
+              cv_pixel);
         else
           cv::fisheye::projectPoints(ray, cv_pixel, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K,
                                      cv::Vec4d(k.coeffs[0], k.coeffs[1], k.coeffs[2], k.coeffs[3]));
@@ -239,9 +240,9 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
 TEST(CameraFile, ReadsAnEpicFieldsCameraAndRescalesItToTheVideo) {
   // EPIC Fields' layout (epic-kitchens/epic-fields-code README): COLMAP
   // OPENCV params [fx, fy, cx, cy, k1, k2, p1, p2] for 456x256 frames.
-  const std::string path = WriteTemp(
-      "epic.json",
-      R"({"camera": {"id": 1, "model": "OPENCV", "width": 456, "height": 256,
+  const std::string path =
+      WriteTemp("epic.json",
+                R"({"camera": {"id": 1, "model": "OPENCV", "width": 456, "height": 256,
           "params": [230.0, 231.0, 228.0, 128.0, -0.05, 0.01, 0.001, -0.002]},
           "images": {"frame_0000000001.jpg": [1, 0, 0, 0, 0, 0, 0]}})");
   CameraCalibration camera;
@@ -261,7 +262,8 @@ TEST(CameraFile, ReadsAnEpicFieldsCameraAndRescalesItToTheVideo) {
   ASSERT_TRUE(ScaleIntrinsics(camera, 1920, 1080, &full, &error)) << error;
   const double sx = 1920.0 / 456, sy = 1080.0 / 256;
   for (const Vec3 ray : {Vec3(0, 0, 1), Vec3(0.4, -0.3, 1), Vec3(-0.7, 0.5, 1)}) {
-    const Eigen::Vector2d a = DistortPixel(low, {low.fx * ray.x() + low.cx, low.fy * ray.y() + low.cy});
+    const Eigen::Vector2d a =
+        DistortPixel(low, {low.fx * ray.x() + low.cx, low.fy * ray.y() + low.cy});
     const Eigen::Vector2d b =
         DistortPixel(full, {full.fx * ray.x() + full.cx, full.fy * ray.y() + full.cy});
     // Pixel p of the small image covers [p - 0.5, p + 0.5]: scale the edges.
@@ -284,24 +286,26 @@ TEST(CameraFile, ReadsColmapCamerasTxtAndNamesBadLines) {
   EXPECT_DOUBLE_EQ(camera.intrinsics.fy, 1000.0);
   EXPECT_DOUBLE_EQ(camera.intrinsics.cx, 960.0);
   EXPECT_DOUBLE_EQ(camera.intrinsics.coeffs[0], -0.1);
-  ASSERT_TRUE(ReadCameraFile(WriteTemp("fisheye.txt", "7 OPENCV_FISHEYE 1408 1408 600 601 704 704 "
-                                                      "0.03 -0.01 0.002 -0.0005\n"),
+  ASSERT_TRUE(ReadCameraFile(WriteTemp("fisheye.txt",
+                                       "7 OPENCV_FISHEYE 1408 1408 600 601 704 704 "
+                                       "0.03 -0.01 0.002 -0.0005\n"),
                              &camera, &error))
       << error;
   EXPECT_EQ(camera.intrinsics.distortion, Distortion::kFisheye);
   EXPECT_DOUBLE_EQ(camera.intrinsics.coeffs[3], -0.0005);
-  const std::string bad = WriteTemp("bad.txt", "# header\n1 FULL_OPENCV 640 480 1 2 3 4 5 6 7 8 9 10 11 12\n");
+  const std::string bad =
+      WriteTemp("bad.txt", "# header\n1 FULL_OPENCV 640 480 1 2 3 4 5 6 7 8 9 10 11 12\n");
   EXPECT_FALSE(ReadCameraFile(bad, &camera, &error));
   EXPECT_EQ(error.rfind(bad + ":2: camera model 'FULL_OPENCV' is not supported", 0), 0u) << error;
-  EXPECT_FALSE(ReadCameraFile(WriteTemp("short.txt", "1 PINHOLE 640 480 500 500 320\n"), &camera,
-                              &error));
+  EXPECT_FALSE(
+      ReadCameraFile(WriteTemp("short.txt", "1 PINHOLE 640 480 500 500 320\n"), &camera, &error));
   EXPECT_NE(error.find("PINHOLE takes 4 parameters, got 3"), std::string::npos) << error;
   EXPECT_FALSE(ReadCameraFile(WriteTemp("nocam.json", R"({"images": {}})"), &camera, &error));
   EXPECT_NE(error.find("missing field 'camera'"), std::string::npos) << error;
   // Found by fuzz/camera_file_fuzz.cc: a number JSON cannot hold threw
   // out of the reader (std::terminate) instead of being an error.
-  EXPECT_FALSE(ReadCameraFile(WriteTemp("huge.jsonl", "{\"camera\": 1e999}\n{}\n"), &camera,
-                              &error));
+  EXPECT_FALSE(
+      ReadCameraFile(WriteTemp("huge.jsonl", "{\"camera\": 1e999}\n{}\n"), &camera, &error));
   EXPECT_NE(error.find("huge.jsonl: invalid JSON"), std::string::npos) << error;
   EXPECT_FALSE(ReadCameraFile("/nonexistent/cameras.txt", &camera, &error));
   EXPECT_NE(error.find("cannot open"), std::string::npos);
@@ -322,8 +326,9 @@ Eigen::Vector2d AriaProject(const std::vector<double>& p, const Vec3& ray) {
 }
 
 TEST(CameraFile, FitsAriasFisheye624AndTurnsItUpright) {
-  const std::string path = std::string(WC_SHARED_DIR) +
-                           "/data/hot3d_sample/Aria/P0003_c701bd11/mps/slam/online_calibration.jsonl";
+  const std::string path =
+      std::string(WC_SHARED_DIR) +
+      "/data/hot3d_sample/Aria/P0003_c701bd11/mps/slam/online_calibration.jsonl";
   std::ifstream in(path);
   if (!in) GTEST_SKIP() << path << " missing";
   std::string line;
@@ -359,8 +364,8 @@ TEST(CameraFile, FitsAriasFisheye624AndTurnsItUpright) {
       worst = std::max(worst, (got - expected).norm());
     }
   EXPECT_LT(worst, 3.0) << "pixels, at 1408x1408";
-  EXPECT_FALSE(ReadCameraFile(WriteTemp("noaria.json", R"({"CameraCalibrations": []})"), &camera,
-                              &error));
+  EXPECT_FALSE(
+      ReadCameraFile(WriteTemp("noaria.json", R"({"CameraCalibrations": []})"), &camera, &error));
   EXPECT_NE(error.find("no camera labelled 'camera-rgb'"), std::string::npos) << error;
 }
 
@@ -412,11 +417,11 @@ std::vector<HandObservation> DetectHands(const cv::Mat& img, bool mirrored = fal
   return tracker->observations();
 }
 
-#define REQUIRE_PHOTO(img, file)                                                      \
-  if (!ModelsPresent()) GTEST_SKIP() << "models missing: run scripts/fetch_models";   \
-  const cv::Mat img = LoadPhoto(file);                                                \
-  if (img.empty()) GTEST_SKIP() << vision::TestImagePath(file)                        \
-                                << " missing: run scripts/fetch_test_images"
+#define REQUIRE_PHOTO(img, file)                                                    \
+  if (!ModelsPresent()) GTEST_SKIP() << "models missing: run scripts/fetch_models"; \
+  const cv::Mat img = LoadPhoto(file);                                              \
+  if (img.empty())                                                                  \
+  GTEST_SKIP() << vision::TestImagePath(file) << " missing: run scripts/fetch_test_images"
 
 // 2009_004587.jpg (400x500): a tall man and a woman. Wrist positions read by
 // eye from 4x and 5x enlargements of the photo with a 20-pixel grid: the
@@ -487,8 +492,10 @@ TEST(HandTracker, HandednessHoldsForTheBackOfTheHandTurnedAsAWearerSeesIt) {
     std::function<Eigen::Vector2d(const Eigen::Vector2d&)> map;
   };
   const Turn turns[] = {
-      {cv::ROTATE_180, [&](const Eigen::Vector2d& p) { return Eigen::Vector2d(w - p.x(), h - p.y()); }},
-      {cv::ROTATE_90_CLOCKWISE, [&](const Eigen::Vector2d& p) { return Eigen::Vector2d(h - p.y(), p.x()); }},
+      {cv::ROTATE_180,
+       [&](const Eigen::Vector2d& p) { return Eigen::Vector2d(w - p.x(), h - p.y()); }},
+      {cv::ROTATE_90_CLOCKWISE,
+       [&](const Eigen::Vector2d& p) { return Eigen::Vector2d(h - p.y(), p.x()); }},
       {cv::ROTATE_90_COUNTERCLOCKWISE,
        [&](const Eigen::Vector2d& p) { return Eigen::Vector2d(p.y(), w - p.x()); }},
   };
@@ -646,8 +653,8 @@ std::string ModelFolderWith(const std::string& tag, const std::string& name,
                             const std::string& bytes) {
   const std::string dir = test::ScratchPath("models_" + tag);
   std::filesystem::create_directories(dir);
-  for (const char* m : {"palm_detection_full", "palm_detection_lite", "hand_landmark_full",
-                        "hand_landmark_lite"})
+  for (const char* m :
+       {"palm_detection_full", "palm_detection_lite", "hand_landmark_full", "hand_landmark_lite"})
     std::filesystem::copy_file(vision::ModelFilePath(m), dir + "/" + m + ".tflite",
                                std::filesystem::copy_options::overwrite_existing);
   std::ofstream(dir + "/" + name + ".tflite", std::ios::binary | std::ios::trunc) << bytes;
@@ -715,7 +722,8 @@ TEST(HandTracker, Int8RangesOfAnotherModelOrFileAreNamed) {
   EXPECT_FALSE(HandTracker::Create(o, &error));
   EXPECT_EQ(error.rfind(o.int8_ranges + ": ", 0), 0u) << error;
   EXPECT_NE(error.find("the int8 calibration is for another model (sha256 00ff..."),
-            std::string::npos) << error;
+            std::string::npos)
+      << error;
   o.int8_ranges = "/nonexistent/r.json";
   EXPECT_FALSE(HandTracker::Create(o, &error));
   EXPECT_EQ(error, "/nonexistent/r.json: cannot open");
@@ -746,8 +754,9 @@ TEST(HandTracker, Int8LandmarksFollowFloatOnARealClip) {
   while (video.read(img)) {
     Frame f[2];
     for (int q = 0; q < 2; ++q)
-      ASSERT_TRUE(trackers[q]->Process(View(img), IntrinsicsFromFov(90, img.cols, img.rows),
-                                       &f[q], &error)) << error;
+      ASSERT_TRUE(
+          trackers[q]->Process(View(img), IntrinsicsFromFov(90, img.cols, img.rows), &f[q], &error))
+          << error;
     if (!(f[0].right.present && f[0].left.present)) continue;
     ++both;
     if (!(f[1].right.present && f[1].left.present)) continue;
@@ -767,7 +776,8 @@ TEST(HandTracker, Int8LandmarksFollowFloatOnARealClip) {
 }
 
 TEST(HandTracker, ACorruptPalmModelEndsAtOnceAndIsNamed) {
-  const std::string hang = std::string(WC_SHARED_DIR) + "/data/fuzz/palm_detection_full.hang.tflite";
+  const std::string hang =
+      std::string(WC_SHARED_DIR) + "/data/fuzz/palm_detection_full.hang.tflite";
   const std::string clip = std::string(WC_SHARED_DIR) + "/data/hot3d_clips/clip-001907.mp4";
   if (!ModelsPresent() || !std::filesystem::exists(hang) || !std::filesystem::exists(clip))
     GTEST_SKIP() << "models, " << hang << " or " << clip << " missing";
@@ -783,8 +793,9 @@ TEST(HandTracker, ACorruptPalmModelEndsAtOnceAndIsNamed) {
   cv::Mat img;
   ASSERT_TRUE(video.read(img));
   Frame frame;  // a hang here is failed by CTest's timeout
-  ASSERT_TRUE(tracker->Process(View(img), IntrinsicsFromFov(90, img.cols, img.rows), &frame,
-                               &error)) << error;
+  ASSERT_TRUE(
+      tracker->Process(View(img), IntrinsicsFromFov(90, img.cols, img.rows), &frame, &error))
+      << error;
   EXPECT_FALSE(frame.right.present || frame.left.present);
 }
 

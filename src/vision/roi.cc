@@ -16,8 +16,8 @@ double UprightRotation(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
   return NormalizeRadians(M_PI / 2 - std::atan2(-(to.y() - from.y()), to.x() - from.x()));
 }
 
-RotatedRect TransformRect(const RotatedRect& rect, double scale_x, double scale_y,
-                          double shift_x, double shift_y, bool square_long) {
+RotatedRect TransformRect(const RotatedRect& rect, double scale_x, double scale_y, double shift_x,
+                          double shift_y, bool square_long) {
   RotatedRect out = rect;
   const double c = std::cos(rect.rotation), s = std::sin(rect.rotation);
   const double dx = rect.width * shift_x, dy = rect.height * shift_y;

@@ -20,8 +20,8 @@ struct RotatedRect {
 // MediaPipe's RectTransformationCalculator in pixels: shift by
 // (shift_x*width, shift_y*height) along the rect's own rotated axes, make it
 // square on its long side if asked, then scale.
-RotatedRect TransformRect(const RotatedRect& rect, double scale_x, double scale_y,
-                          double shift_x, double shift_y, bool square_long);
+RotatedRect TransformRect(const RotatedRect& rect, double scale_x, double scale_y, double shift_x,
+                          double shift_y, bool square_long);
 
 // Angle in [-pi, pi).
 double NormalizeRadians(double angle);

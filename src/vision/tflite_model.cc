@@ -46,13 +46,13 @@ constexpr int kBufferData = 0, kBufferOffset = 1;
 // TensorType
 constexpr int kFloat32 = 0, kFloat16 = 1, kInt32 = 2;
 // BuiltinOperator
-constexpr int kAdd = 0, kConcatenation = 2, kConv2D = 3, kDepthwiseConv2D = 4,
-              kDequantize = 6, kFullyConnected = 9, kLogistic = 14, kMaxPool2D = 17,
-              kReshape = 22, kResizeBilinear = 23, kPad = 34, kMean = 40, kPRelu = 54;
+constexpr int kAdd = 0, kConcatenation = 2, kConv2D = 3, kDepthwiseConv2D = 4, kDequantize = 6,
+              kFullyConnected = 9, kLogistic = 14, kMaxPool2D = 17, kReshape = 22,
+              kResizeBilinear = 23, kPad = 34, kMean = 40, kPRelu = 54;
 // BuiltinOptions (union type ids)
-constexpr int kOptConv2D = 1, kOptDepthwiseConv2D = 2, kOptPool2D = 5,
-              kOptFullyConnected = 8, kOptConcatenation = 10, kOptAdd = 11,
-              kOptResizeBilinear = 15, kOptReshape = 17, kOptPad = 22, kOptReducer = 27;
+constexpr int kOptConv2D = 1, kOptDepthwiseConv2D = 2, kOptPool2D = 5, kOptFullyConnected = 8,
+              kOptConcatenation = 10, kOptAdd = 11, kOptResizeBilinear = 15, kOptReshape = 17,
+              kOptPad = 22, kOptReducer = 27;
 // Padding
 constexpr int kSame = 0, kValid = 1;
 }  // namespace schema
@@ -73,8 +73,8 @@ float HalfToFloat(uint16_t h) {
   if (exponent == 0) {
     magnitude = std::ldexp(static_cast<float>(mantissa), -24);  // zero, subnormal
   } else if (exponent == 31) {
-    magnitude = mantissa ? std::numeric_limits<float>::quiet_NaN()
-                         : std::numeric_limits<float>::infinity();
+    magnitude =
+        mantissa ? std::numeric_limits<float>::quiet_NaN() : std::numeric_limits<float>::infinity();
   } else {
     magnitude = std::ldexp(static_cast<float>(mantissa + 1024), exponent - 25);
   }
@@ -211,8 +211,8 @@ class Reader {
   bool Ints(int t, const std::string& where, std::vector<int>* values);
   bool CheckShape(int t, const std::vector<int>& expected, const std::string& where);
   bool Activation(int code, Clamp* clamp, const std::string& where);
-  bool Padding(int padding, int in, int kernel, int stride, int dilation, int* out,
-               int* before, int* after, const std::string& where);
+  bool Padding(int padding, int in, int kernel, int stride, int dilation, int* out, int* before,
+               int* after, const std::string& where);
 
   flatbuffers::Verifier verifier_;
   const uint8_t* data_;
@@ -251,19 +251,28 @@ bool Reader::Ints(int t, const std::string& where, std::vector<int>* values) {
 bool Reader::CheckShape(int t, const std::vector<int>& expected, const std::string& where) {
   const auto& got = model_->tensors[t].shape;
   if (got != expected)
-    return Fail(where + ": output '" + model_->tensors[t].name + "' has shape " +
-                ShapeString(got) + ", the op computes " + ShapeString(expected));
+    return Fail(where + ": output '" + model_->tensors[t].name + "' has shape " + ShapeString(got) +
+                ", the op computes " + ShapeString(expected));
   return true;
 }
 
 bool Reader::Activation(int code, Clamp* clamp, const std::string& where) {
   const float inf = std::numeric_limits<float>::infinity();
   switch (code) {
-    case 0: *clamp = {-inf, inf}; return true;     // NONE
-    case 1: *clamp = {0.0f, inf}; return true;     // RELU
-    case 2: *clamp = {-1.0f, 1.0f}; return true;   // RELU_N1_TO_1
-    case 3: *clamp = {0.0f, 6.0f}; return true;    // RELU6
-    default: return Fail(where + ": unsupported fused activation " + std::to_string(code));
+    case 0:
+      *clamp = {-inf, inf};
+      return true;  // NONE
+    case 1:
+      *clamp = {0.0f, inf};
+      return true;  // RELU
+    case 2:
+      *clamp = {-1.0f, 1.0f};
+      return true;  // RELU_N1_TO_1
+    case 3:
+      *clamp = {0.0f, 6.0f};
+      return true;  // RELU6
+    default:
+      return Fail(where + ": unsupported fused activation " + std::to_string(code));
   }
 }
 
@@ -301,8 +310,9 @@ bool Reader::ReadTensors(const Table* subgraph, const Vector<Offset<Table>>* buf
     out.name = Str(t, schema::kTensorName);
     raw.type = Scalar<int8_t>(t, schema::kTensorType, 0);
     for (int d : out.shape)
-      if (d < 1) return Fail("tensor '" + out.name + "' has dynamic or empty shape " +
-                             ShapeString(out.shape));
+      if (d < 1)
+        return Fail("tensor '" + out.name + "' has dynamic or empty shape " +
+                    ShapeString(out.shape));
     if (const Table* q = Child(t, schema::kTensorQuantization)) {
       auto* scale = Vec<float>(q, schema::kQuantScale);
       if (scale && scale->size() > 0)
@@ -324,8 +334,7 @@ bool Reader::ReadTensors(const Table* subgraph, const Vector<Offset<Table>>* buf
     if (!error_.empty()) return false;
     if (!bytes || bytes->size() == 0) continue;
     size_t element = raw.type == schema::kFloat16 ? 2 : 4;
-    if (raw.type != schema::kFloat32 && raw.type != schema::kFloat16 &&
-        raw.type != schema::kInt32)
+    if (raw.type != schema::kFloat32 && raw.type != schema::kFloat16 && raw.type != schema::kInt32)
       return Fail("constant tensor '" + out.name + "' has unsupported type " +
                   std::to_string(raw.type));
     if (bytes->size() != out.NumElements() * element)
@@ -405,14 +414,12 @@ bool Reader::ConvFilter(const std::vector<int>& xs, const std::vector<int>& ws, 
                         const std::string& where, Op* o, int* channels_out) {
   if (depthwise) {
     if (ws[0] != 1 || ws[3] % xs[3] != 0)
-      return Fail(where + ": filter " + ShapeString(ws) + " does not fit input " +
-                  ShapeString(xs));
+      return Fail(where + ": filter " + ShapeString(ws) + " does not fit input " + ShapeString(xs));
     *channels_out = ws[3];
     o->depth_multiplier = ws[3] / xs[3];
   } else {
     if (ws[3] != xs[3])
-      return Fail(where + ": filter " + ShapeString(ws) + " does not fit input " +
-                  ShapeString(xs));
+      return Fail(where + ": filter " + ShapeString(ws) + " does not fit input " + ShapeString(xs));
     *channels_out = ws[0];
   }
   return true;
@@ -529,8 +536,7 @@ bool Reader::ConvertPRelu(OpArgs* a, Op* o) {
   bool per_channel = xs.size() == 4 && !as.empty() && as.back() == xs[3] &&
                      T[alpha].NumElements() == static_cast<size_t>(xs[3]);
   if (!per_channel)
-    return Fail(where + ": slope " + ShapeString(as) + " is not per channel of " +
-                ShapeString(xs));
+    return Fail(where + ": slope " + ShapeString(as) + " is not per channel of " + ShapeString(xs));
   if (!CheckShape(a->y, xs, where)) return false;
   o->inputs = {x, alpha};
   return true;
@@ -676,8 +682,8 @@ bool Reader::ConvertMean(OpArgs* a, Op* o) {
   if (xs.size() != 4 || axes != std::vector<int>{1, 2})
     return Fail(where + ": only the spatial mean of a 4D tensor is supported");
   const bool keep_dims = Scalar<uint8_t>(a->options, 0, 0) != 0;
-  if (!CheckShape(a->y, keep_dims ? std::vector<int>{xs[0], 1, 1, xs[3]}
-                                  : std::vector<int>{xs[0], xs[3]},
+  if (!CheckShape(a->y,
+                  keep_dims ? std::vector<int>{xs[0], 1, 1, xs[3]} : std::vector<int>{xs[0], xs[3]},
                   where))
     return false;
   o->inputs = {x};
@@ -686,19 +692,32 @@ bool Reader::ConvertMean(OpArgs* a, Op* o) {
 
 bool Reader::ConvertBuiltin(int code, OpArgs* a, Op* o) {
   switch (code) {
-    case schema::kConv2D: return ConvertConv(a, false, o);
-    case schema::kDepthwiseConv2D: return ConvertConv(a, true, o);
-    case schema::kFullyConnected: return ConvertFullyConnected(a, o);
-    case schema::kAdd: return ConvertAdd(a, o);
-    case schema::kPRelu: return ConvertPRelu(a, o);
-    case schema::kMaxPool2D: return ConvertMaxPool2D(a, o);
-    case schema::kReshape: return ConvertReshape(a, o);
-    case schema::kPad: return ConvertPad(a, o);
-    case schema::kResizeBilinear: return ConvertResizeBilinear(a, o);
-    case schema::kConcatenation: return ConvertConcatenation(a, o);
-    case schema::kLogistic: return ConvertLogistic(a, o);
-    case schema::kMean: return ConvertMean(a, o);
-    default: return Fail(a->where + ": unsupported builtin operator " + std::to_string(code));
+    case schema::kConv2D:
+      return ConvertConv(a, false, o);
+    case schema::kDepthwiseConv2D:
+      return ConvertConv(a, true, o);
+    case schema::kFullyConnected:
+      return ConvertFullyConnected(a, o);
+    case schema::kAdd:
+      return ConvertAdd(a, o);
+    case schema::kPRelu:
+      return ConvertPRelu(a, o);
+    case schema::kMaxPool2D:
+      return ConvertMaxPool2D(a, o);
+    case schema::kReshape:
+      return ConvertReshape(a, o);
+    case schema::kPad:
+      return ConvertPad(a, o);
+    case schema::kResizeBilinear:
+      return ConvertResizeBilinear(a, o);
+    case schema::kConcatenation:
+      return ConvertConcatenation(a, o);
+    case schema::kLogistic:
+      return ConvertLogistic(a, o);
+    case schema::kMean:
+      return ConvertMean(a, o);
+    default:
+      return Fail(a->where + ": unsupported builtin operator " + std::to_string(code));
   }
 }
 
@@ -790,18 +809,30 @@ bool Reader::Parse(Model* model, std::string* error) {
 
 const char* OpTypeName(OpType type) {
   switch (type) {
-    case OpType::kConv2D: return "CONV_2D";
-    case OpType::kDepthwiseConv2D: return "DEPTHWISE_CONV_2D";
-    case OpType::kFullyConnected: return "FULLY_CONNECTED";
-    case OpType::kAdd: return "ADD";
-    case OpType::kPRelu: return "PRELU";
-    case OpType::kMaxPool2D: return "MAX_POOL_2D";
-    case OpType::kReshape: return "RESHAPE";
-    case OpType::kPad: return "PAD";
-    case OpType::kResizeBilinear: return "RESIZE_BILINEAR";
-    case OpType::kConcatenation: return "CONCATENATION";
-    case OpType::kLogistic: return "LOGISTIC";
-    case OpType::kMean: return "MEAN";
+    case OpType::kConv2D:
+      return "CONV_2D";
+    case OpType::kDepthwiseConv2D:
+      return "DEPTHWISE_CONV_2D";
+    case OpType::kFullyConnected:
+      return "FULLY_CONNECTED";
+    case OpType::kAdd:
+      return "ADD";
+    case OpType::kPRelu:
+      return "PRELU";
+    case OpType::kMaxPool2D:
+      return "MAX_POOL_2D";
+    case OpType::kReshape:
+      return "RESHAPE";
+    case OpType::kPad:
+      return "PAD";
+    case OpType::kResizeBilinear:
+      return "RESIZE_BILINEAR";
+    case OpType::kConcatenation:
+      return "CONCATENATION";
+    case OpType::kLogistic:
+      return "LOGISTIC";
+    case OpType::kMean:
+      return "MEAN";
   }
   return "?";
 }
@@ -812,8 +843,8 @@ size_t Tensor::NumElements() const {
   return n;
 }
 
-bool ParseTfliteModel(const uint8_t* data, size_t size, const std::string& source,
-                      Model* model, std::string* error) {
+bool ParseTfliteModel(const uint8_t* data, size_t size, const std::string& source, Model* model,
+                      std::string* error) {
   Reader reader(data, size, source);
   return reader.Parse(model, error);
 }

@@ -44,7 +44,7 @@ struct Tensor {
 // One op. Fields that do not apply to its type keep their defaults.
 struct Op {
   OpType type = OpType::kAdd;
-  std::vector<int> inputs;   // tensor indices; -1 = absent optional input
+  std::vector<int> inputs;  // tensor indices; -1 = absent optional input
   std::vector<int> outputs;
   Clamp clamp;
   // Conv, depthwise conv, max pool: NHWC, explicit padding (TFLite SAME is
@@ -73,7 +73,7 @@ struct Model {
 // the op (index, type) or tensor on an unsupported op, type or shape, or a
 // malformed flatbuffer; never returns a model it cannot run exactly.
 bool LoadTfliteModel(const std::string& path, Model* model, std::string* error);
-bool ParseTfliteModel(const uint8_t* data, size_t size, const std::string& source,
-                      Model* model, std::string* error);
+bool ParseTfliteModel(const uint8_t* data, size_t size, const std::string& source, Model* model,
+                      std::string* error);
 
 }  // namespace wc::vision

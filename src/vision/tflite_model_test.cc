@@ -31,8 +31,8 @@ uint16_t FloatToHalf(float f) {  // exact for the small integers used here
 // A one-subgraph model: tensor 0 is the input; `ops` in order.
 struct TinyTensor {
   std::vector<int> shape;
-  int type = 0;                 // 0 float32, 1 float16, 2 int32
-  std::vector<uint8_t> bytes;   // constant data, empty for activations
+  int type = 0;                // 0 float32, 1 float16, 2 int32
+  std::vector<uint8_t> bytes;  // constant data, empty for activations
 };
 struct TinyOp {
   int code;
@@ -138,10 +138,8 @@ std::vector<uint8_t> ConvModel(std::vector<int> output_shape = {1, 3, 3, 1}, int
   std::vector<uint16_t> w16;
   for (int i = 0; i < 9; ++i) w16.push_back(FloatToHalf(static_cast<float>(i % 3 + 1)));
   std::vector<TinyTensor> t = {
-      {{1, 6, 6, 1}, 0, {}},
-      {{1, 3, 3, 1}, 1, Bytes(w16)},
-      {{1, 3, 3, 1}, 0, {}},
-      {{1}, 0, Bytes(std::vector<float>{0.5f})},
+      {{1, 6, 6, 1}, 0, {}}, {{1, 3, 3, 1}, 1, Bytes(w16)},
+      {{1, 3, 3, 1}, 0, {}}, {{1}, 0, Bytes(std::vector<float>{0.5f})},
       {output_shape, 0, {}},
   };
   std::vector<TinyOp> ops = {

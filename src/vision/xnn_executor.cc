@@ -57,11 +57,11 @@ bool LimitXnnKernelsToAvx2(std::string* error) {
     return (*error = "this CPU has no AVX2 and FMA", false);
   // XNNPACK reads these fields once, in xnn_initialize, to pick its kernels.
   bool* const avx512[] = {
-      &cpuinfo_isa.avx512f,      &cpuinfo_isa.avx512pf,         &cpuinfo_isa.avx512er,
-      &cpuinfo_isa.avx512cd,     &cpuinfo_isa.avx512dq,         &cpuinfo_isa.avx512bw,
-      &cpuinfo_isa.avx512vl,     &cpuinfo_isa.avx512ifma,       &cpuinfo_isa.avx512vbmi,
-      &cpuinfo_isa.avx512vbmi2,  &cpuinfo_isa.avx512bitalg,     &cpuinfo_isa.avx512vpopcntdq,
-      &cpuinfo_isa.avx512vnni,   &cpuinfo_isa.avx512bf16,       &cpuinfo_isa.avx512vp2intersect,
+      &cpuinfo_isa.avx512f,       &cpuinfo_isa.avx512pf,     &cpuinfo_isa.avx512er,
+      &cpuinfo_isa.avx512cd,      &cpuinfo_isa.avx512dq,     &cpuinfo_isa.avx512bw,
+      &cpuinfo_isa.avx512vl,      &cpuinfo_isa.avx512ifma,   &cpuinfo_isa.avx512vbmi,
+      &cpuinfo_isa.avx512vbmi2,   &cpuinfo_isa.avx512bitalg, &cpuinfo_isa.avx512vpopcntdq,
+      &cpuinfo_isa.avx512vnni,    &cpuinfo_isa.avx512bf16,   &cpuinfo_isa.avx512vp2intersect,
       &cpuinfo_isa.avx512_4vnniw, &cpuinfo_isa.avx512_4fmaps};
   for (bool* flag : avx512) *flag = false;
   return true;
@@ -88,13 +88,9 @@ class XnnExecutor : public Executor {
 
   bool Build(const ThreadPool* pool, std::string* error);
   float* input(int i) override { return buffers_.at(model_->inputs.at(i)).data(); }
-  const float* output(int i) const override {
-    return buffers_.at(model_->outputs.at(i)).data();
-  }
+  const float* output(int i) const override { return buffers_.at(model_->outputs.at(i)).data(); }
   bool Invoke(std::string* error) override;
-  const std::vector<double>* op_ms() const override {
-    return options_.profile ? &op_ms_ : nullptr;
-  }
+  const std::vector<double>* op_ms() const override { return options_.profile ? &op_ms_ : nullptr; }
   const float* tensor(int t) const override {
     const auto it = buffers_.find(t);
     return it == buffers_.end() ? nullptr : it->second.data();
@@ -116,8 +112,7 @@ class XnnExecutor : public Executor {
   const ActivationRange* Range(int tensor) const;
   // Per-channel int8 weights and int32 biases of a quantised convolution:
   // the filter and bias value ids, or false.
-  bool DefineInt8Weights(xnn_subgraph_t subgraph, const Op& op, uint32_t* filter,
-                         uint32_t* bias);
+  bool DefineInt8Weights(xnn_subgraph_t subgraph, const Op& op, uint32_t* filter, uint32_t* bias);
 
   XnnOptions options_;
 
@@ -142,8 +137,7 @@ const ActivationRange* XnnExecutor::Range(int tensor) const {
 
 bool XnnExecutor::Quantized(const Op& op) const {
   if (!options_.int8) return false;
-  if (op.type != OpType::kConv2D && op.type != OpType::kDepthwiseConv2D &&
-      op.type != OpType::kAdd)
+  if (op.type != OpType::kConv2D && op.type != OpType::kDepthwiseConv2D && op.type != OpType::kAdd)
     return false;
   if (!Range(op.outputs[0])) return false;
   const bool conv = op.type != OpType::kAdd;
@@ -169,22 +163,21 @@ bool XnnExecutor::DefineInt8Weights(xnn_subgraph_t subgraph, const Op& op, uint3
   for (float& s : scales) s = s > 0 ? s / 127.0f : 1.0f;
   std::vector<int8_t>& q = int8_weights_.emplace_back(w.data.size());
   for (size_t i = 0; i < w.data.size(); ++i)
-    q[i] = static_cast<int8_t>(
-        std::clamp(std::lrint(w.data[i] / scales[channel(i)]), -127L, 127L));
+    q[i] = static_cast<int8_t>(std::clamp(std::lrint(w.data[i] / scales[channel(i)]), -127L, 127L));
   const float input_scale = ParamsOf(*Range(op.inputs[0])).scale;
   std::vector<float>& bias_scales = channel_scales_.emplace_back(channels);
   std::vector<int32_t>& b = int32_biases_.emplace_back(channels, 0);
   for (size_t c = 0; c < channels; ++c) {
     bias_scales[c] = input_scale * scales[c];
     if (op.inputs[2] >= 0)
-      b[c] = static_cast<int32_t>(
-          std::lrint(model_->tensors[op.inputs[2]].data[c] / bias_scales[c]));
+      b[c] =
+          static_cast<int32_t>(std::lrint(model_->tensors[op.inputs[2]].data[c] / bias_scales[c]));
   }
   const std::vector<size_t> dims(w.shape.begin(), w.shape.end());
   const size_t bias_dims[1] = {channels};
   return xnn_define_channelwise_quantized_tensor_value(
-             subgraph, xnn_datatype_qcint8, scales.data(), dims.size(), dw ? 3 : 0,
-             dims.data(), q.data(), XNN_INVALID_VALUE_ID, 0, filter) == xnn_status_success &&
+             subgraph, xnn_datatype_qcint8, scales.data(), dims.size(), dw ? 3 : 0, dims.data(),
+             q.data(), XNN_INVALID_VALUE_ID, 0, filter) == xnn_status_success &&
          xnn_define_channelwise_quantized_tensor_value(
              subgraph, xnn_datatype_qcint32, bias_scales.data(), 1, 0, bias_dims, b.data(),
              XNN_INVALID_VALUE_ID, 0, bias) == xnn_status_success;
@@ -299,8 +292,8 @@ bool XnnExecutor::BuildSegment(const std::vector<const Op*>& ops, int segment,
                                                  q.scale, dims.size(), dims.data(), nullptr,
                                                  XNN_INVALID_VALUE_ID, 0, &id);
     } else {
-      status = xnn_define_tensor_value(subgraph, xnn_datatype_fp32, dims.size(), dims.data(),
-                                       data, external_id, flags, &id);
+      status = xnn_define_tensor_value(subgraph, xnn_datatype_fp32, dims.size(), dims.data(), data,
+                                       external_id, flags, &id);
     }
     if (status != xnn_status_success && failure.empty())
       failure = "cannot define tensor '" + tensor.name + "'";
@@ -354,10 +347,10 @@ bool XnnExecutor::BuildSegment(const std::vector<const Op*>& ops, int segment,
         const uint32_t x = value(op->inputs[0], int8);
         const int channels_in = model_->tensors[op->inputs[0]].shape[3];
         if (op->type == OpType::kConv2D) {
-          status = xnn_define_convolution_2d(
-              subgraph, op->pad_top, op->pad_right, op->pad_bottom, op->pad_left, op->kernel_h,
-              op->kernel_w, op->stride_h, op->stride_w, op->dilation_h, op->dilation_w, 1,
-              channels_in, channels_out, lo, hi, x, f, bias, y, 0);
+          status = xnn_define_convolution_2d(subgraph, op->pad_top, op->pad_right, op->pad_bottom,
+                                             op->pad_left, op->kernel_h, op->kernel_w, op->stride_h,
+                                             op->stride_w, op->dilation_h, op->dilation_w, 1,
+                                             channels_in, channels_out, lo, hi, x, f, bias, y, 0);
         } else {
           status = xnn_define_depthwise_convolution_2d(
               subgraph, op->pad_top, op->pad_right, op->pad_bottom, op->pad_left, op->kernel_h,
@@ -390,8 +383,8 @@ bool XnnExecutor::BuildSegment(const std::vector<const Op*>& ops, int segment,
         break;
       case OpType::kReshape: {
         const std::vector<size_t> dims = XnnDims(op->outputs[0]);
-        status = xnn_define_static_reshape(subgraph, dims.size(), dims.data(),
-                                           value(op->inputs[0]), y, 0);
+        status = xnn_define_static_reshape(subgraph, dims.size(), dims.data(), value(op->inputs[0]),
+                                           y, 0);
         break;
       }
       case OpType::kPad: {
@@ -404,8 +397,10 @@ bool XnnExecutor::BuildSegment(const std::vector<const Op*>& ops, int segment,
       case OpType::kResizeBilinear: {
         const Tensor& out = model_->tensors[op->outputs[0]];
         uint32_t flags = 0;
-        if (op->align_corners) flags = XNN_FLAG_ALIGN_CORNERS;
-        else if (!op->half_pixel_centers) flags = XNN_FLAG_TENSORFLOW_LEGACY_MODE;
+        if (op->align_corners)
+          flags = XNN_FLAG_ALIGN_CORNERS;
+        else if (!op->half_pixel_centers)
+          flags = XNN_FLAG_TENSORFLOW_LEGACY_MODE;
         status = xnn_define_static_resize_bilinear_2d(subgraph, out.shape[1], out.shape[2],
                                                       value(op->inputs[0]), y, flags);
         break;
@@ -426,20 +421,18 @@ bool XnnExecutor::BuildSegment(const std::vector<const Op*>& ops, int segment,
     if (int8 && buffers_.count(op->outputs[0])) convert(y, define(op->outputs[0], false));
     if (!failure.empty() || status != xnn_status_success) {
       *error = model_->source + ": XNNPACK rejected " + OpTypeName(op->type) + " writing '" +
-               model_->tensors[op->outputs[0]].name + "'" +
-               (failure.empty() ? "" : ": " + failure);
+               model_->tensors[op->outputs[0]].name + "'" + (failure.empty() ? "" : ": " + failure);
       xnn_delete_subgraph(subgraph);
       return false;
     }
   }
   Step step;
-  const xnn_status created =
-      xnn_create_runtime_v2(subgraph, pool ? pool->get() : nullptr, XNN_FLAG_YIELD_WORKERS,
-                            &step.runtime);
+  const xnn_status created = xnn_create_runtime_v2(subgraph, pool ? pool->get() : nullptr,
+                                                   XNN_FLAG_YIELD_WORKERS, &step.runtime);
   xnn_delete_subgraph(subgraph);
   if (created != xnn_status_success) {
-    *error = model_->source + ": xnn_create_runtime failed (status " + std::to_string(created) +
-             ")";
+    *error =
+        model_->source + ": xnn_create_runtime failed (status " + std::to_string(created) + ")";
     return false;
   }
   steps_.push_back(step);
@@ -456,8 +449,9 @@ bool XnnExecutor::Invoke(std::string* error) {
     const auto start = std::chrono::steady_clock::now();
     if (!RunStep(step, error)) return false;
     if (options_.profile)
-      op_ms_[i] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
-                                                             start).count();
+      op_ms_[i] +=
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+              .count();
   }
   return true;
 }
@@ -478,8 +472,8 @@ bool XnnExecutor::RunStep(const Step& step, std::string* error) {
   size_t offset = 0;
   for (int t : op.inputs) {
     const size_t row = model_->tensors[t].NumElements() / outer;
-    const float* src = model_->tensors[t].is_constant ? model_->tensors[t].data.data()
-                                                      : buffers_.at(t).data();
+    const float* src =
+        model_->tensors[t].is_constant ? model_->tensors[t].data.data() : buffers_.at(t).data();
     for (size_t o = 0; o < outer; ++o)
       std::memcpy(dst + o * out_row + offset, src + o * row, row * sizeof(float));
     offset += row;

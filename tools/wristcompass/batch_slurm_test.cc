@@ -85,9 +85,8 @@ class LocalSlurm {
 
   bool Start(std::string* error) {
     for (const char* sub : {"state", "spool", "log"}) fs::create_directories(dir_ + "/" + sub);
-    fs::permissions(dir_, fs::perms::owner_all | fs::perms::group_read |
-                              fs::perms::group_exec | fs::perms::others_read |
-                              fs::perms::others_exec);
+    fs::permissions(dir_, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                              fs::perms::others_read | fs::perms::others_exec);
     {
       std::ofstream key(dir_ + "/munge.key", std::ios::binary);
       std::ifstream random("/dev/urandom", std::ios::binary);
@@ -105,11 +104,10 @@ class LocalSlurm {
                log + "munged.out") ||
         !WaitFor([&] { return fs::exists(dir_ + "/munge.sock"); }, 10) ||
         !Spawn({"slurmctld", "-D", "-f", dir_ + "/slurm.conf"}, log + "slurmctld.out") ||
-        !Spawn({"slurmd", "-D", "-f", dir_ + "/slurm.conf", "-N", "wcnode"},
-               log + "slurmd.out") ||
+        !Spawn({"slurmd", "-D", "-f", dir_ + "/slurm.conf", "-N", "wcnode"}, log + "slurmd.out") ||
         !WaitFor([] { return Exec0("sinfo -h -o %T").find("idle") != std::string::npos; }, 30)) {
-      *error = "the cluster did not come up; see " + dir_ + "/log: " +
-               Slurp(log + "slurmctld.out") + Slurp(log + "slurmd.out");
+      *error = "the cluster did not come up; see " + dir_ +
+               "/log: " + Slurp(log + "slurmctld.out") + Slurp(log + "slurmd.out");
       return false;
     }
     return true;
@@ -205,8 +203,9 @@ TEST(BatchSlurm, ACancelledTaskResumesAndTheMergeEqualsOneExtract) {
   const std::string job = LocalSlurm::Exec0("sbatch --parsable " + plan + "/sbatch.sh");
   ASSERT_FALSE(job.empty()) << "sbatch failed";
   const std::string job_id = job.substr(0, job.find_first_of(";\n"));
-  ASSERT_TRUE(LocalSlurm::WaitFor([&] { return Record(plan, 1).value("state", "") == "done"; },
-                                  300)) << Slurp(plan + "/logs/task-1.err");
+  ASSERT_TRUE(
+      LocalSlurm::WaitFor([&] { return Record(plan, 1).value("state", "") == "done"; }, 300))
+      << Slurp(plan + "/logs/task-1.err");
   ASSERT_EQ(std::system(("scancel " + job_id + "_1").c_str()), 0);
   auto idle = [&] { return LocalSlurm::Exec0("squeue -h -j " + job_id).empty(); };
   ASSERT_TRUE(LocalSlurm::WaitFor(idle, 300)) << "the job array did not end";
@@ -226,8 +225,8 @@ TEST(BatchSlurm, ACancelledTaskResumesAndTheMergeEqualsOneExtract) {
   for (int i = 0; i < 5; ++i)
     if (Record(plan, i).value("job", "") != first[i]) recomputed.insert(i);
   EXPECT_EQ(recomputed, std::set<int>{4}) << "only the clip lost with the cancelled task";
-  EXPECT_NE(Slurp(plan + "/logs/task-1.err").find("1 done before, 1 computed"),
-            std::string::npos) << Slurp(plan + "/logs/task-1.err");
+  EXPECT_NE(Slurp(plan + "/logs/task-1.err").find("1 done before, 1 computed"), std::string::npos)
+      << Slurp(plan + "/logs/task-1.err");
   EXPECT_EQ(StateCounts(Status(plan))["done"], 5);
 
   ASSERT_EQ(Exec("batch merge " + plan + " -o " + d + "/merged.csv").code, 0);

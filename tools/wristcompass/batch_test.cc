@@ -60,8 +60,7 @@ json Record(const std::string& plan, int index) {
 
 std::string PhotoOrSkip() {
   const std::string photo = wc::vision::TestImagePath("2009_004587.jpg");
-  if (!fs::exists(photo) || !fs::exists(wc::vision::ModelFilePath("hand_landmark_full")))
-    return "";
+  if (!fs::exists(photo) || !fs::exists(wc::vision::ModelFilePath("hand_landmark_full"))) return "";
   return photo;
 }
 
@@ -82,7 +81,8 @@ TEST(BatchCli, MergeEqualsOneExtractAndRerunsOnlyWhatChanged) {
   const CliRun plan = Exec("batch plan" + inputs + " -o " + d + "/plan --shards 2 -- --fov 60");
   ASSERT_EQ(plan.code, 0) << plan.err;
   EXPECT_NE(plan.err.find("4 videos (14 frames) in 2 shards of 7 to 7 frames"),
-            std::string::npos) << plan.err;  // {5, 2} and {4, 3}
+            std::string::npos)
+      << plan.err;  // {5, 2} and {4, 3}
   const std::string sbatch = Slurp(d + "/plan/sbatch.sh");
   EXPECT_NE(sbatch.find("#SBATCH --array=0-1\n"), std::string::npos) << sbatch;
   EXPECT_NE(sbatch.find("#SBATCH --cpus-per-task=1\n"), std::string::npos) << sbatch;
@@ -99,16 +99,14 @@ TEST(BatchCli, MergeEqualsOneExtractAndRerunsOnlyWhatChanged) {
 
   const CliRun again = Exec("batch run " + d + "/plan --jobs 2");
   ASSERT_EQ(again.code, 0) << again.err;
-  EXPECT_NE(again.err.find("4 videos: 4 done before, 0 computed"), std::string::npos)
-      << again.err;
+  EXPECT_NE(again.err.find("4 videos: 4 done before, 0 computed"), std::string::npos) << again.err;
 
   PhotoFolder(photo, d + "/v2", 4);  // one more frame in v2
-  EXPECT_EQ(StateCounts(Status(d + "/plan")), (std::map<std::string, int>{{"done", 3},
-                                                                            {"stale", 1}}));
+  EXPECT_EQ(StateCounts(Status(d + "/plan")),
+            (std::map<std::string, int>{{"done", 3}, {"stale", 1}}));
   const CliRun third = Exec("batch run " + d + "/plan --jobs 1");
   ASSERT_EQ(third.code, 0) << third.err;
-  EXPECT_NE(third.err.find("4 videos: 3 done before, 1 computed"), std::string::npos)
-      << third.err;
+  EXPECT_NE(third.err.find("4 videos: 3 done before, 1 computed"), std::string::npos) << third.err;
   EXPECT_NE(Record(d + "/plan", 2).value("job", ""), job) << "v2 was computed again";
   ASSERT_EQ(Exec("batch merge " + d + "/plan -o " + d + "/merged.csv").code, 0);
   ASSERT_EQ(Exec("extract" + inputs + " -o " + d + "/one.csv --fov 60 --threads 1").code, 0);
@@ -136,7 +134,9 @@ TEST(BatchCli, AFailedVideoIsRecordedAndTheShardGoesOn) {
   const CliRun task = Exec("batch task " + d + "/plan --index 0");
   EXPECT_EQ(task.code, 1) << task.err;
   EXPECT_NE(task.err.find("broken: FAILED: exit code 1: wristcompass extract: error: " + d +
-                          "/broken.mp4: "), std::string::npos) << task.err;
+                          "/broken.mp4: "),
+            std::string::npos)
+      << task.err;
   EXPECT_NE(task.err.find("good: done in"), std::string::npos) << task.err;
   EXPECT_NE(task.err.find("2 videos: 0 done before, 1 computed, 1 failed"), std::string::npos);
   const CliRun status = Exec("batch status " + d + "/plan");
@@ -144,7 +144,8 @@ TEST(BatchCli, AFailedVideoIsRecordedAndTheShardGoesOn) {
   const CliRun merge = Exec("batch merge " + d + "/plan -o " + d + "/merged.csv");
   EXPECT_EQ(merge.code, 1);
   EXPECT_NE(merge.err.find("1 of 2 videos are not done; the first: 0 broken (shard 0): failed"),
-            std::string::npos) << merge.err;
+            std::string::npos)
+      << merge.err;
   EXPECT_FALSE(fs::exists(d + "/merged.csv"));
 }
 
@@ -164,9 +165,10 @@ TEST(BatchCli, BadPlansAreRefusedInOneLine) {
       {"batch plan " + d + "/nothing" + p, d + "/nothing: no such file or folder"},
       {"batch plan " + d + "/w" + p + " -- --overlay o.mp4", "--overlay cannot apply in a batch"},
       {"batch plan " + d + "/w" + p + " -- --threads 4", "--threads cannot apply"},
-      {"batch plan " + d + "/w" + p + " -- --nosuch", "extract refuses the options: The "
-                                                      "following argument was not expected: "
-                                                      "--nosuch"},
+      {"batch plan " + d + "/w" + p + " -- --nosuch",
+       "extract refuses the options: The "
+       "following argument was not expected: "
+       "--nosuch"},
       {"batch plan " + d + "/w" + p + " -- --fov 500",
        "extract refuses the options: --fov must be in (1, 179) degrees"},
       {"batch plan " + d + "/w" + p + " --command run -- --format tum", "--format tum"},
@@ -195,6 +197,5 @@ TEST(BatchCli, BadPlansAreRefusedInOneLine) {
   const CliRun task = Exec("batch task " + d + "/plan");
   EXPECT_NE(task.code, 0);
 }
-
 
 }  // namespace

@@ -23,7 +23,8 @@ struct CliRun {
 inline CliRun Exec(const std::string& args) {
   static int n = 0;
   const std::string base = ScratchPath("cli_" + std::to_string(n++));
-  const std::string cmd = std::string(WC_CLI) + " " + args + " >" + base + ".out 2>" + base + ".err </dev/null";
+  const std::string cmd =
+      std::string(WC_CLI) + " " + args + " >" + base + ".out 2>" + base + ".err </dev/null";
   CliRun r;
   const int status = std::system(cmd.c_str());
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

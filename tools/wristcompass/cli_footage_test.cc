@@ -61,8 +61,8 @@ TEST(Cli, ExtractAndRunOnARealPhotoWithABadFrame) {
   for (int i = 0; i < 3; ++i)
     fs::copy_file(photo, d + "/second/s" + std::to_string(i) + ".jpg",
                   fs::copy_options::overwrite_existing);
-  CliRun many = Exec("extract " + d + "/frames " + d + "/second -o " + d +
-                     "/many.csv --fov 60 --jobs 2");
+  CliRun many =
+      Exec("extract " + d + "/frames " + d + "/second -o " + d + "/many.csv --fov 60 --jobs 2");
   ASSERT_EQ(many.code, 0) << many.err;
   EXPECT_NE(many.err.find("] " + d + "/second: 3 frames"), std::string::npos) << many.err;
   EXPECT_NE(many.err.find("[2/2]"), std::string::npos) << many.err;
@@ -91,8 +91,8 @@ TEST(Cli, ExtractAndRunOnARealPhotoWithABadFrame) {
   EXPECT_NE(w.err.find("frame 0: the camera is calibrated for 400x250 images"), std::string::npos)
       << w.err;
 
-  ASSERT_EQ(Exec("simulate --preset taco --seed 5 --subjects 2 --videos 2 -o " + d + "/sim.csv").code,
-            0);
+  ASSERT_EQ(
+      Exec("simulate --preset taco --seed 5 --subjects 2 --videos 2 -o " + d + "/sim.csv").code, 0);
   CliRun t = Exec("train " + d + "/sim.csv -o " + d + "/m.wcm --epochs 1");
   ASSERT_EQ(t.code, 0) << t.err;
   CliRun r = Exec("run " + d + "/frames --model " + d + "/m.wcm -o " + d +
@@ -165,8 +165,8 @@ TEST(Cli, EpicFrameFolderKeepsTheFileNumbersAndJoinsEpicPoses) {
   poses.close();
   CliRun e = Exec("extract " + d + "/P01_01 -o " + d + "/tracks.csv --fov 60 -q");
   ASSERT_EQ(e.code, 0) << e.err;
-  CliRun c = Exec("convert --from epic-fields " + d + "/P01_01.json " + d + "/tracks.csv -o " +
-                  d + "/data.csv");
+  CliRun c = Exec("convert --from epic-fields " + d + "/P01_01.json " + d + "/tracks.csv -o " + d +
+                  "/data.csv");
   ASSERT_EQ(c.code, 0) << c.err;
   std::ifstream data(d + "/data.csv");
   std::string header, row;
@@ -192,7 +192,8 @@ TEST(Cli, VisualTrackAndFusionOnARealAriaClip) {
   const std::string clip = shared + "/data/hot3d_clips/clip-001907.mp4";
   const std::string calib =
       shared + "/data/hot3d_sample/Aria/P0003_c701bd11/mps/slam/online_calibration.jsonl";
-  const std::string labels = std::string(WC_SOURCE_DIR) + "/src/motion/testdata/clip-001907_colmap.csv";
+  const std::string labels =
+      std::string(WC_SOURCE_DIR) + "/src/motion/testdata/clip-001907_colmap.csv";
   if (!fs::exists(clip) || !fs::exists(calib)) GTEST_SKIP() << clip << " missing";
   if (!fs::exists(wc::vision::ModelFilePath("hand_landmark_full")))
     GTEST_SKIP() << "models missing: run scripts/fetch_models";
@@ -207,7 +208,8 @@ TEST(Cli, VisualTrackAndFusionOnARealAriaClip) {
   ASSERT_EQ(j.code, 0) << j.err;
   CliRun p = Exec("predict " + d + "/data.csv -o " + d + "/hands.csv");
   ASSERT_EQ(p.code, 0) << p.err;
-  CliRun pv = Exec("predict " + d + "/data.csv --visual " + d + "/visual.csv -o " + d + "/fused.csv");
+  CliRun pv =
+      Exec("predict " + d + "/data.csv --visual " + d + "/visual.csv -o " + d + "/fused.csv");
   ASSERT_EQ(pv.code, 0) << pv.err;
   EXPECT_NE(pv.err.find("150 of 150 frames predicted"), std::string::npos) << pv.err;
   CliRun f = Exec("fuse " + d + "/visual.csv -o " + d + "/vision.csv");
@@ -231,8 +233,8 @@ TEST(Cli, VisualTrackAndFusionOnARealAriaClip) {
   EXPECT_LT(fused, 2.0) << "hands " << hands << ", vision " << vision;
   EXPECT_LT(fused, 0.5 * hands) << "hands " << hands << ", vision " << vision;
 
-  CliRun r = Exec("run " + clip + camera + " -o " + d + "/run.csv --visual-out " + d +
-                  "/run_visual.csv");
+  CliRun r =
+      Exec("run " + clip + camera + " -o " + d + "/run.csv --visual-out " + d + "/run_visual.csv");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("150 of 150 frames predicted"), std::string::npos) << r.err;
   double run_coverage;
@@ -242,7 +244,8 @@ TEST(Cli, VisualTrackAndFusionOnARealAriaClip) {
   ASSERT_EQ(causal.code, 0) << causal.err;
   double causal_coverage;
   EXPECT_LT(median(d + "/causal.csv", &causal_coverage), 2.5);
-  CliRun alone = Exec("run " + clip + " --camera " + calib + " --hands-only -o " + d + "/alone.csv");
+  CliRun alone =
+      Exec("run " + clip + " --camera " + calib + " --hands-only -o " + d + "/alone.csv");
   ASSERT_EQ(alone.code, 0) << alone.err;
   double alone_coverage;
   median(d + "/alone.csv", &alone_coverage);
@@ -272,7 +275,8 @@ TEST(Cli, VisualTrackAndFusionOnARealAriaClip) {
   EXPECT_NE(no.code, 0);
   EXPECT_NE(no.err.find("--inlier-deg needs --visual-out"), std::string::npos) << no.err;
   no = Exec("run " + clip + " --hands-only --blind-sigma 3 -o " + d + "/never.csv");
-  EXPECT_NE(no.err.find("--blind-sigma does not apply with --hands-only"), std::string::npos) << no.err;
+  EXPECT_NE(no.err.find("--blind-sigma does not apply with --hands-only"), std::string::npos)
+      << no.err;
   no = Exec("predict " + d + "/data.csv --hand-sigma 3 -o " + d + "/never.csv");
   EXPECT_NE(no.err.find("--hand-sigma needs --visual"), std::string::npos) << no.err;
   no = Exec("visual " + clip + " --solver magic -o " + d + "/never.csv");
@@ -280,8 +284,8 @@ TEST(Cli, VisualTrackAndFusionOnARealAriaClip) {
   no = Exec("visual " + clip + " --hide-background fog:1-2 -o " + d + "/never.csv");
   EXPECT_NE(no.err.find("--hide-background: hidden background 'fog:1-2'"), std::string::npos)
       << no.err;
-  no = Exec("visual " + clip + " --no-hand-mask --hide-background blank:1-2 -o " + d +
-            "/never.csv");
+  no =
+      Exec("visual " + clip + " --no-hand-mask --hide-background blank:1-2 -o " + d + "/never.csv");
   EXPECT_NE(no.err.find("hiding the background needs the tracked hands"), std::string::npos)
       << no.err;
   {
@@ -325,16 +329,15 @@ std::string SmallTable(const std::string& path, const std::vector<std::string>& 
 }
 
 bool OneErrorLine(const CliRun& r) {
-  return r.err.find("error:") != std::string::npos &&
-         r.err.find("error:") == r.err.rfind("error:");
+  return r.err.find("error:") != std::string::npos && r.err.find("error:") == r.err.rfind("error:");
 }
 
-#define SKIP_WITHOUT_DATA()                                                          \
-  if (!fs::exists(HdEpic() + "/cameras.csv") || !fs::exists(Clip(kA)) ||             \
-      !fs::exists(Clip(kB)) || !fs::exists(Clip(kC)))                                \
-    GTEST_SKIP() << HdEpic() << " missing";                                          \
-  if (!fs::exists(wc::vision::ModelFilePath("hand_landmark_lite")))                  \
-    GTEST_SKIP() << "models missing: run scripts/fetch_models"
+#define SKIP_WITHOUT_DATA()                                                                       \
+  if (!fs::exists(HdEpic() + "/cameras.csv") || !fs::exists(Clip(kA)) || !fs::exists(Clip(kB)) || \
+      !fs::exists(Clip(kC)))                                                                      \
+    GTEST_SKIP() << HdEpic() << " missing";                                                       \
+  if (!fs::exists(wc::vision::ModelFilePath("hand_landmark_lite")))                               \
+  GTEST_SKIP() << "models missing: run scripts/fetch_models"
 
 TEST(CamerasCli, EachVideoGetsItsRowThroughJobsAndBatch) {
   SKIP_WITHOUT_DATA();
@@ -343,14 +346,16 @@ TEST(CamerasCli, EachVideoGetsItsRowThroughJobsAndBatch) {
   fs::create_directories(d);
   const std::string table = HdEpic() + "/cameras.csv";
   const std::string two = Clip(kA) + " " + Clip(kB);
-  CliRun x = Exec("extract " + two + " --cameras " + table +
-                  " --jobs 2 --hand-model lite -o " + d + "/tracks.csv");
+  CliRun x = Exec("extract " + two + " --cameras " + table + " --jobs 2 --hand-model lite -o " + d +
+                  "/tracks.csv");
   ASSERT_EQ(x.code, 0) << x.err;
   EXPECT_NE(x.err.find(std::string(kA) + ".mp4: 86 frames"), std::string::npos) << x.err;
   EXPECT_NE(x.err.find("intrinsics fx 274.7 fy 274.7 cx 240.0 cy 240.0 (" + table + ":396)"),
-            std::string::npos) << x.err;
+            std::string::npos)
+      << x.err;
   EXPECT_NE(x.err.find("intrinsics fx 282.5 fy 282.5 cx 240.0 cy 240.0 (" + table + ":278)"),
-            std::string::npos) << x.err;
+            std::string::npos)
+      << x.err;
   wc::Dataset data;
   std::string error;
   ASSERT_TRUE(wc::ReadSequenceCsv(d + "/tracks.csv", &data, &error)) << error;
@@ -404,8 +409,7 @@ TEST(CamerasCli, RefusedBeforeAnythingIsWritten) {
        "wristcompass extract: error: " + small + ": no row for video '" + kC + "'\n"},
       {"visual " + three + " --cameras " + small + never,
        small + ": no row for video '" + kC + "'"},
-      {"label " + three + " --cameras " + small + never,
-       small + ": no row for video '" + kC + "'"},
+      {"label " + three + " --cameras " + small + never, small + ": no row for video '" + kC + "'"},
       {"run " + Clip(kC) + " --cameras " + small + never,
        small + ": no row for video '" + kC + "'"},
       {"extract " + Clip(kA) + " --cameras " + small + " --fov 80" + never,
@@ -435,8 +439,10 @@ TEST(CamerasCli, RefusedBeforeAnythingIsWritten) {
     EXPECT_FALSE(fs::exists(d + "/plan/plan.json")) << args;
   }
   // --check looks every input up without decoding any.
-  EXPECT_EQ(Exec("extract " + Clip(kA) + " " + Clip(kB) + " --cameras " + small + " --check" +
-                 never).code, 0);
+  EXPECT_EQ(
+      Exec("extract " + Clip(kA) + " " + Clip(kB) + " --cameras " + small + " --check" + never)
+          .code,
+      0);
   EXPECT_NE(Exec("extract " + three + " --cameras " + small + " --check" + never).code, 0);
 }
 

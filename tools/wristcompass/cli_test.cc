@@ -42,16 +42,21 @@ TEST(Cli, HelpAndVersion) {
     CliRun u = Exec(args);
     EXPECT_EQ(u.code, 2) << args;
     EXPECT_NE(u.err.find("wristcompass: error: unknown subcommand 'nosuch' (known: extract, run, "),
-              std::string::npos) << u.err;
+              std::string::npos)
+        << u.err;
     EXPECT_TRUE(u.out.empty()) << u.out;
   }
 }
 
 TEST(Cli, SimulateTrainPredictEval) {
   const std::string d = Dir();
-  CliRun s = Exec("simulate --preset taco --seed 3 --subjects 6 --min-seconds 2 --max-seconds 2 -o " + d + "/train.csv");
+  CliRun s =
+      Exec("simulate --preset taco --seed 3 --subjects 6 --min-seconds 2 --max-seconds 2 -o " + d +
+           "/train.csv");
   ASSERT_EQ(s.code, 0) << s.err;
-  CliRun s2 = Exec("simulate --preset taco --seed 4 --subjects 2 --min-seconds 2 --max-seconds 2 -o " + d + "/test.csv");
+  CliRun s2 =
+      Exec("simulate --preset taco --seed 4 --subjects 2 --min-seconds 2 --max-seconds 2 -o " + d +
+           "/test.csv");
   ASSERT_EQ(s2.code, 0) << s2.err;
   CliRun t = Exec("train " + d + "/train.csv -o " + d + "/m.wcm --epochs 3 --seed 1 --json " + d +
                   "/train.json");
@@ -80,7 +85,8 @@ TEST(Cli, SimulateTrainPredictEval) {
     CliRun ps = Exec("predict " + d + "/m.wcm " + d + "/slow.csv -o " + d + "/slow_pred.csv");
     ASSERT_EQ(ps.code, 0) << ps.err;
     EXPECT_NE(ps.err.find("runs at 15 frames/s, the model at 30: predicted at the model's rate"),
-              std::string::npos) << ps.err;
+              std::string::npos)
+        << ps.err;
     wc::Dataset pred;
     ASSERT_TRUE(wc::ReadSequenceCsv(d + "/slow_pred.csv", &pred, &err)) << err;
     EXPECT_EQ(pred.NumFrames(), slow.NumFrames());
@@ -149,7 +155,6 @@ bool KillMidway(const std::string& args, int ms) {
   return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
 }
 
-
 // A SIGKILL midway through train, extract or convert leaves the previous
 // output as it was (outputs are written beside and renamed into place).
 TEST(Cli, KilledMidwayLeavesThePreviousOutputIntact) {
@@ -181,8 +186,8 @@ TEST(Cli, KilledMidwayLeavesThePreviousOutputIntact) {
     for (int copy = 0; copy < 12; ++copy)
       for (const std::string& r : rows) big << "c" << copy << "_" << r << "\n";
   }
-  EXPECT_TRUE(KillMidway("convert --from wristcompass --to colmap " + d + "/big.csv -o " + d +
-                             "/images.txt", 400));
+  EXPECT_TRUE(KillMidway(
+      "convert --from wristcompass --to colmap " + d + "/big.csv -o " + d + "/images.txt", 400));
   EXPECT_EQ(Slurp(d + "/images.txt"), before);
 }
 
@@ -203,12 +208,14 @@ TEST(Cli, FullDiskIsAClearErrorAndLeavesNothing) {
   EXPECT_EQ(std::system(("umount " + d + "/tiny").c_str()), 0);
   EXPECT_NE(s.code, 0);
   EXPECT_NE(s.err.find(d + "/tiny/sim.csv: write failed (No space left on device)"),
-            std::string::npos) << s.err;
+            std::string::npos)
+      << s.err;
   EXPECT_EQ(std::count(s.err.begin(), s.err.end(), '\n'), 1) << s.err;
   ASSERT_EQ(t.code, 0) << t.err;
   EXPECT_NE(m.code, 0);
   EXPECT_NE(m.err.find(d + "/tiny/m.wcm: write failed (No space left on device)"),
-            std::string::npos) << m.err;
+            std::string::npos)
+      << m.err;
   EXPECT_TRUE(left.empty()) << left.front();
 }
 
@@ -216,17 +223,20 @@ TEST(Cli, FullDiskIsAClearErrorAndLeavesNothing) {
 TEST(Cli, OptionsThatCannotApplyAreRefused) {
   const std::string d = Dir() + "/refused";
   fs::create_directories(d);
-  ASSERT_EQ(Exec("simulate --preset taco --seed 3 --subjects 2 --videos 2 -o " + d + "/s.csv").code, 0);
+  ASSERT_EQ(Exec("simulate --preset taco --seed 3 --subjects 2 --videos 2 -o " + d + "/s.csv").code,
+            0);
   const struct {
     std::string args, expect;
   } cases[] = {
-      {"train " + d + "/s.csv --arch mlp --window 8 -o " + d + "/x.wcm", "--window applies to --arch gru only"},
+      {"train " + d + "/s.csv --arch mlp --window 8 -o " + d + "/x.wcm",
+       "--window applies to --arch gru only"},
       {"train " + d + "/s.csv --epochs 0 -o " + d + "/x.wcm", "--epochs must be at least 1"},
       {"train " + d + "/s.csv --patience 0 -o " + d + "/x.wcm", "--patience must be at least 1"},
       {"train " + d + "/s.csv --lr 0 -o " + d + "/x.wcm", "--lr must be positive"},
       {"simulate --preset taco --max-seconds 2 -o " + d + "/x.csv",
        "--max-seconds 2 is below --min-seconds 2.5 (one is the preset's)"},
-      {"simulate --preset taco --min-seconds 0 -o " + d + "/x.csv", "--min-seconds must be positive"},
+      {"simulate --preset taco --min-seconds 0 -o " + d + "/x.csv",
+       "--min-seconds must be positive"},
       {"predict " + d + "/s.csv --prior-frames 10 -o " + d + "/x.csv",
        "--prior-frames applies with --causal only"},
       {"extract " + d + " --no-tracking --palm-every 3 -o " + d + "/x.csv",

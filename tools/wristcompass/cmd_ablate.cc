@@ -22,8 +22,9 @@ int Transfer(const Opts& o, const CLI::App* app) {
   for (const char* flag : {"data", "--test", "--extra-train", "--init", "--outputs", "--seeds",
                            "--folds", "--windows", "--no-paper-protocol"})
     if (app->count(flag) > 0)
-      return Fail("ablate", std::string(flag) + " cannot apply with --transfer, which simulates "
-                                                "its own regimes");
+      return Fail("ablate", std::string(flag) +
+                                " cannot apply with --transfer, which simulates "
+                                "its own regimes");
   TransferParams p;
   p.seed = o.seed;
   p.jobs = o.jobs;
@@ -33,7 +34,8 @@ int Transfer(const Opts& o, const CLI::App* app) {
   TransferReport r;
   if (!RunTransfer(p, &r, &err)) return Fail("ablate", err);
   std::fputs(TransferText(r).c_str(), stdout);
-  if (!o.json.empty() && !WriteFileAtomic(o.json, TransferJson(r), &err)) return Fail("ablate", err);
+  if (!o.json.empty() && !WriteFileAtomic(o.json, TransferJson(r), &err))
+    return Fail("ablate", err);
   return 0;
 }
 
@@ -99,9 +101,11 @@ std::function<int()> Setup(CLI::App* app) {
       p.init = &init;
     }
     AblationReport r;
-    if (!RunAblation(data, o->test.empty() ? nullptr : &test, p, &r, &err)) return Fail("ablate", err);
+    if (!RunAblation(data, o->test.empty() ? nullptr : &test, p, &r, &err))
+      return Fail("ablate", err);
     std::fputs(AblationText(r).c_str(), stdout);
-    if (!o->json.empty() && !WriteFileAtomic(o->json, AblationJson(r), &err)) return Fail("ablate", err);
+    if (!o->json.empty() && !WriteFileAtomic(o->json, AblationJson(r), &err))
+      return Fail("ablate", err);
     return 0;
   };
 }

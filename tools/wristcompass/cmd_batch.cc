@@ -103,8 +103,9 @@ bool CheckCommandArgs(const Opts& o, const std::vector<std::string>& args, std::
     }
   for (size_t i = 0; i + 1 < args.size(); ++i)
     if ((args[i] == "--format" && args[i + 1] != "csv") || args[i] == "--format=tum") {
-      *error = "after --: batch merges CSV outputs; --format tum applies to one video (convert "
-               "the merged CSV instead)";
+      *error =
+          "after --: batch merges CSV outputs; --format tum applies to one video (convert "
+          "the merged CSV instead)";
       return false;
     }
   const auto& commands = Commands();
@@ -112,8 +113,8 @@ bool CheckCommandArgs(const Opts& o, const std::vector<std::string>& args, std::
                               [&](const Command& c) { return c.name == o.command; });
   CLI::App app;
   const std::function<int()> run = c->setup(&app);
-  std::vector<std::string> words = {o.videos.at(0), "-o", "unused.csv", "--threads",
-                                    std::to_string(o.threads), "--check"};
+  std::vector<std::string> words = {
+      o.videos.at(0), "-o", "unused.csv", "--threads", std::to_string(o.threads), "--check"};
   words.insert(words.end(), args.begin(), args.end());
   std::reverse(words.begin(), words.end());  // CLI11 takes a vector last word first
   try {
@@ -128,8 +129,8 @@ bool CheckCommandArgs(const Opts& o, const std::vector<std::string>& args, std::
     return true;
   }
   const size_t at = said.rfind("error: ");
-  *error = "after --: " + o.command + " refuses the options: " +
-           (at == std::string::npos ? said : said.substr(at + 7));
+  *error = "after --: " + o.command +
+           " refuses the options: " + (at == std::string::npos ? said : said.substr(at + 7));
   while (!error->empty() && error->back() == '\n') error->pop_back();
   return false;
 }
@@ -149,8 +150,9 @@ int Plan(Opts& o) {
   if (!o.camera.empty()) options.args.insert(options.args.end(), {"--camera", o.camera});
   if (!options.IsValid(&error)) return Fail("batch plan", error);
   if (!o.model.empty() && o.command != "run")
-    return Fail("batch plan", "--model is run's rotation model; extract's hand models go after "
-                              "--: -- --hand-model lite");
+    return Fail("batch plan",
+                "--model is run's rotation model; extract's hand models go after "
+                "--: -- --hand-model lite");
   if (o.command == "run" && !HasOption(options.args, "--model"))
     options.args.insert(options.args.end(),
                         {"--model", o.model.empty() ? DefaultModelPath() : o.model});
@@ -170,8 +172,8 @@ int Plan(Opts& o) {
                plan.videos.size(), static_cast<long long>(total), plan.options.shards,
                static_cast<long long>(*std::min_element(frames.begin(), frames.end())),
                static_cast<long long>(*std::max_element(frames.begin(), frames.end())),
-               plan.options.threads_per_task, static_cast<long long>(plan.mem_mb),
-               plan.dir.c_str(), plan.dir.c_str(), plan.dir.c_str());
+               plan.options.threads_per_task, static_cast<long long>(plan.mem_mb), plan.dir.c_str(),
+               plan.dir.c_str(), plan.dir.c_str());
   return 0;
 }
 
@@ -180,9 +182,8 @@ BatchProgress Printer(const std::string& cmd, size_t total) {
   auto done = std::make_shared<size_t>(0);
   return [cmd, done, total](const BatchVideo& v, const BatchRecord* r, bool done_before) {
     if (!r) return;
-    const std::string where = cmd + ": [" + std::to_string(++*done) + "/" +
-                              std::to_string(total) + "] shard " +
-                              std::to_string(v.shard) + ": " + v.id;
+    const std::string where = cmd + ": [" + std::to_string(++*done) + "/" + std::to_string(total) +
+                              "] shard " + std::to_string(v.shard) + ": " + v.id;
     if (done_before)
       std::fprintf(stderr, "%s: done before (%s)\n", where.c_str(), r->job.c_str());
     else if (r->state == BatchState::kDone)
@@ -213,8 +214,7 @@ int Task(const Opts& o) {
   BatchTaskSummary summary;
   const size_t in_shard = std::count_if(plan.videos.begin(), plan.videos.end(),
                                         [&](const BatchVideo& v) { return v.shard == index; });
-  if (!RunBatchTask(plan, index, Printer(cmd, in_shard), &summary, &error))
-    return Fail(cmd, error);
+  if (!RunBatchTask(plan, index, Printer(cmd, in_shard), &summary, &error)) return Fail(cmd, error);
   return Summarise(cmd, summary);
 }
 
@@ -254,9 +254,14 @@ int Status(const Opts& o) {
       frames_done += std::max<int64_t>(v.frames, 0);
       peak_kb = std::max(peak_kb, r.peak_rss_kb);
     }
-    videos.push_back({{"index", v.index}, {"id", v.id}, {"shard", v.shard},
-                      {"state", BatchStateName(r.state)}, {"error", r.error},
-                      {"seconds", r.seconds}, {"peak_rss_kb", r.peak_rss_kb}, {"job", r.job}});
+    videos.push_back({{"index", v.index},
+                      {"id", v.id},
+                      {"shard", v.shard},
+                      {"state", BatchStateName(r.state)},
+                      {"error", r.error},
+                      {"seconds", r.seconds},
+                      {"peak_rss_kb", r.peak_rss_kb},
+                      {"job", r.job}});
   }
   if (o.json) {
     std::printf("%s\n", nlohmann::json{{"plan", plan.dir}, {"videos", videos}}.dump(2).c_str());
@@ -281,10 +286,11 @@ int Status(const Opts& o) {
     std::sort(seconds.begin(), seconds.end());
     double total = 0;
     for (double s : seconds) total += s;
-    std::printf("done: median %.1f s a video, %.1f frames/s over all, peak memory %lld MB "
-                "(a task asks %lld MB)\n",
-                seconds[seconds.size() / 2], frames_done / std::max(total, 1e-9),
-                static_cast<long long>(peak_kb / 1024), static_cast<long long>(plan.mem_mb));
+    std::printf(
+        "done: median %.1f s a video, %.1f frames/s over all, peak memory %lld MB "
+        "(a task asks %lld MB)\n",
+        seconds[seconds.size() / 2], frames_done / std::max(total, 1e-9),
+        static_cast<long long>(peak_kb / 1024), static_cast<long long>(plan.mem_mb));
   }
   return 0;
 }
@@ -300,12 +306,14 @@ int Merge(const Opts& o) {
 
 std::function<int()> Setup(CLI::App* app) {
   auto o = std::make_shared<Opts>();
-  app->description("Archives on a Slurm cluster or one machine: plan (manifest, shards, an "
-                   "sbatch job array), task (one array element, resumable), status, merge, run");
+  app->description(
+      "Archives on a Slurm cluster or one machine: plan (manifest, shards, an "
+      "sbatch job array), task (one array element, resumable), status, merge, run");
   app->require_subcommand(1);
   CLI::App* plan = app->add_subcommand(
-      "plan", "Plan videos into shards: PLAN_DIR/manifest.jsonl, plan.json, sbatch.sh. Options "
-              "after -- go to each video's command (e.g. -- --fov 100)");
+      "plan",
+      "Plan videos into shards: PLAN_DIR/manifest.jsonl, plan.json, sbatch.sh. Options "
+      "after -- go to each video's command (e.g. -- --fov 100)");
   plan->add_option("videos", o->videos, "videos or image folders");
   plan->add_option("--list", o->list, "a file of videos, one a line ('#' comments)");
   plan->add_option("-o,--output", o->dir, "the plan folder (must not hold a plan)")->required();

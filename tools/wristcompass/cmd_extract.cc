@@ -33,21 +33,20 @@ struct Result {
 
 void AddOptions(CLI::App* app, Opts* o) {
   AddVideoOptions(app, true, &o->video_options);
-  app->add_option("--model", o->model, "(refused: the hand models are --hand-model)")
-      ->group("");
+  app->add_option("--model", o->model, "(refused: the hand models are --hand-model)")->group("");
   app->add_option("-o,--output", o->output, "output WristCompass CSV")->required();
   app->add_option("--overlay", o->overlay,
                   "draw the hands (one input): OUT.mp4 (.avi .mkv .mov) or a folder for JPEG "
                   "frames");
   app->add_option("--video", o->video, "video id in the CSV (one input; default: its name)");
-  app->add_option("--jobs", o->jobs,
-                  "inputs processed at once, one thread each (several inputs)")
+  app->add_option("--jobs", o->jobs, "inputs processed at once, one thread each (several inputs)")
       ->capture_default_str();
   app->add_option("--visual-out", o->visual_out,
                   "also write the visual rotation track (as `visual` does, in the same pass)");
   o->visual_flags = AddVisualOptions(app, false, &o->visual);
-  app->add_flag("--check", o->check, "check the options and the camera file or table, then stop "
-                                     "(exit 0 when they are good; nothing is decoded)");
+  app->add_flag("--check", o->check,
+                "check the options and the camera file or table, then stop "
+                "(exit 0 when they are good; nothing is decoded)");
 }
 
 // The options as the library takes them, or false with the first problem.
@@ -55,8 +54,9 @@ bool CheckOptions(const Opts& o, ExtractOptions* options, VisualOptions* visual,
                   std::string* error) {
   const std::vector<std::string>& inputs = o.video_options.inputs;
   if (!o.model.empty())
-    return (*error = "--model is a rotation model (run, predict) and extract has none; the hand "
-                     "models are --hand-model full|lite|int8",
+    return (*error =
+                "--model is a rotation model (run, predict) and extract has none; the hand "
+                "models are --hand-model full|lite|int8",
             false);
   if (!ToExtractOptions(o.video_options, options, error)) return false;
   if (inputs.size() > 1 && (!o.overlay.empty() || !o.video.empty()))
@@ -92,8 +92,8 @@ bool ExtractOne(const Opts& o, const ExtractOptions& options, const VisualOption
 std::string CameraNote(const Intrinsics& k, const std::string& row) {
   if (row.empty()) return "";
   char buf[160];
-  std::snprintf(buf, sizeof buf, ", intrinsics fx %.1f fy %.1f cx %.1f cy %.1f (", k.fx, k.fy,
-                k.cx, k.cy);
+  std::snprintf(buf, sizeof buf, ", intrinsics fx %.1f fy %.1f cx %.1f cy %.1f (", k.fx, k.fy, k.cx,
+                k.cy);
   return buf + row + ")";
 }
 
@@ -101,8 +101,8 @@ std::string CameraNote(const Intrinsics& k, const std::string& row) {
 // table row camera_rows[i]): a live frame count with one job, a line per
 // input done with several.
 bool ExtractAll(const Opts& o, const std::vector<ExtractOptions>& options,
-                const std::vector<std::string>& camera_rows, const VisualOptions& visual,
-                int jobs, std::vector<Result>* results, std::string* error) {
+                const std::vector<std::string>& camera_rows, const VisualOptions& visual, int jobs,
+                std::vector<Result>* results, std::string* error) {
   const std::vector<std::string>& inputs = o.video_options.inputs;
   const size_t n = inputs.size();
   results->assign(n, Result());
@@ -115,8 +115,9 @@ bool ExtractAll(const Opts& o, const std::vector<ExtractOptions>& options,
     PrintNotes("extract", s);
     progress.Done();
     if (n > 1 && outcome.ok && !o.video_options.quiet)
-      std::fprintf(stderr, "extract: [%zu/%zu] %s: %lld frames in %.1f s (%.1f fps), both "
-                           "hands in %lld%s\n",
+      std::fprintf(stderr,
+                   "extract: [%zu/%zu] %s: %lld frames in %.1f s (%.1f fps), both "
+                   "hands in %lld%s\n",
                    finished, n, inputs[i].c_str(), static_cast<long long>(s.frames), s.seconds,
                    s.frames / std::max(s.seconds, 1e-9), static_cast<long long>(s.with_both),
                    CameraNote(s.intrinsics, camera_rows[i]).c_str());
@@ -217,7 +218,7 @@ int Run(const Opts& o) {
   if (!WriteOutputs(o, &results, &error)) return Fail("extract", error);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  const std::string from = !camera_rows[0].empty() ? " (" + camera_rows[0] + ")"
+  const std::string from = !camera_rows[0].empty()  ? " (" + camera_rows[0] + ")"
                            : options.has_intrinsics ? ""
                                                     : " (from --fov)";
   PrintSpeed(total, n, from, wall, jobs);

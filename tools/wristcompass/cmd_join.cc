@@ -26,7 +26,8 @@ int Run(const Opts& o) {
   if (o.id_blocks < 0) return Fail("join", "--id-blocks must be positive");
   if (o.id_blocks > 0) SubjectsFromIdBlocks(&tracks, o.id_blocks);
   if (!WriteSequenceCsv(o.output, tracks, &error)) return Fail("join", error);
-  std::fprintf(stderr, "join: %lld of %zu frames labelled; %d labelled video(s) not in %s; wrote %s\n",
+  std::fprintf(stderr,
+               "join: %lld of %zu frames labelled; %d labelled video(s) not in %s; wrote %s\n",
                static_cast<long long>(labelled), tracks.NumFrames(), unmatched, o.tracks.c_str(),
                o.output.c_str());
   return 0;

@@ -66,8 +66,8 @@ void PrintDone(const std::string& id, const LabelStats& s, const JobOutcome& out
 
 // Labels one video in its own work folder (with --keep-workdir), its stage
 // lines printed under `print`.
-bool LabelOne(const Opts& o, const LabelOptions& base, const std::string& input,
-              std::mutex* print, Result* r, std::string* error) {
+bool LabelOne(const Opts& o, const LabelOptions& base, const std::string& input, std::mutex* print,
+              Result* r, std::string* error) {
   LabelOptions options = base;
   const std::string id = VideoIdOf(input);
   if (!o.keep.empty()) options.workdir = o.keep + "/" + id;
@@ -90,7 +90,8 @@ void AddOptions(CLI::App* app, Opts* o) {
       ->capture_default_str();
   app->add_option("--mask-top", l.mask_top, "pixel rows at the top kept out of the features");
   app->add_option("--mask-bottom", l.mask_bottom, "pixel rows at the bottom kept out");
-  app->add_option("--mask", l.mask_image, "mask image of the frames' size: black is never a feature");
+  app->add_option("--mask", l.mask_image,
+                  "mask image of the frames' size: black is never a feature");
   app->add_flag("--no-hand-mask", o->no_hand_mask, "do not mask the tracked hands and forearms");
   app->add_option("--max-gap", l.max_gap,
                   "interpolate between registered keyframes at most this many frames apart "

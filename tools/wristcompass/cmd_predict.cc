@@ -37,13 +37,17 @@ bool FuseOnto(const std::vector<VisualTrack>& tracks, const FusionOptions& optio
     for (const Frame& f : fused.sequences[i].frames) by_index[f.index] = *f.world_R_cam;
     for (Frame& f : pred->sequences[i].frames) {
       const auto it = by_index.find(f.index);
-      if (it == by_index.end()) f.world_R_cam.reset();
-      else f.world_R_cam = it->second;
+      if (it == by_index.end())
+        f.world_R_cam.reset();
+      else
+        f.world_R_cam = it->second;
     }
   }
-  std::fprintf(stderr, "predict: fused with %lld visual increments; %lld hand measurements "
-               "used, %lld gated\n", static_cast<long long>(stats.visual_valid),
-               static_cast<long long>(stats.hand_used), static_cast<long long>(stats.hand_gated));
+  std::fprintf(stderr,
+               "predict: fused with %lld visual increments; %lld hand measurements "
+               "used, %lld gated\n",
+               static_cast<long long>(stats.visual_valid), static_cast<long long>(stats.hand_used),
+               static_cast<long long>(stats.hand_gated));
   return true;
 }
 
@@ -52,7 +56,8 @@ std::function<int()> Setup(CLI::App* app) {
   app->description("Predict world_R_cam for every frame with both wrists");
   app->add_option("inputs", o->positional,
                   "[MODEL] DATA: a model file from `wristcompass train` (default: --model, else "
-                  "the shipped default " + DefaultModelPath() +
+                  "the shipped default " +
+                      DefaultModelPath() +
                       ", trained on 98 real HOT3D Aria clips; see models/README.md) and the "
                       "sequence CSV (wrist tracks)")
       ->required()
@@ -65,10 +70,11 @@ std::function<int()> Setup(CLI::App* app) {
       ->capture_default_str();
   app->add_flag("--causal", o->causal,
                 "online: centre frame t with the mean of frames 0..t only (no look-ahead)");
-  CLI::Option* prior_frames_option = app->add_option("--prior-frames", o->prior_frames,
-                  "with --causal: start the running mean from this many frames of the "
-                  "training mean")
-      ->capture_default_str();
+  CLI::Option* prior_frames_option =
+      app->add_option("--prior-frames", o->prior_frames,
+                      "with --causal: start the running mean from this many frames of the "
+                      "training mean")
+          ->capture_default_str();
   app->add_option("--output-smoothing", o->output_smoothing,
                   "override the model's output smoothing (sigma, seconds)");
   app->add_option("--output-gain", o->output_gain, "override the model's output gain");
@@ -90,7 +96,8 @@ std::function<int()> Setup(CLI::App* app) {
     Dataset data;
     if (!ReadSequenceCsv(o->data, &data, &err)) return Fail("predict", err);
     if (model.config().features.kind == FeatureKind::k126D && data.wrists_only)
-      return Fail("predict", o->data + ": the model reads 126d features but the file holds wrists only");
+      return Fail("predict",
+                  o->data + ": the model reads 126d features but the file holds wrists only");
     std::vector<double> spread;
     const bool ens = model.ensemble_size() > 1;
     if (ens) {  // a spread_deg column of the input is replaced, not duplicated
@@ -123,7 +130,8 @@ std::function<int()> Setup(CLI::App* app) {
     Dataset pred = PredictDataset(model, data, ens ? &spread : nullptr, options);
     for (const Sequence& seq : data.sequences)
       if (FpsDiffers(model.config().fps, MeasureFps(seq)))
-        std::fprintf(stderr, "predict: video '%s' runs at %.3g frames/s, the model at %.3g: "
+        std::fprintf(stderr,
+                     "predict: video '%s' runs at %.3g frames/s, the model at %.3g: "
                      "predicted at the model's rate and mapped back to its frames\n",
                      seq.video.c_str(), MeasureFps(seq), model.config().fps);
     if (!o->visual.empty()) {
@@ -141,7 +149,8 @@ std::function<int()> Setup(CLI::App* app) {
           const size_t dot = path.find_last_of('.');
           const size_t slash = path.find_last_of('/');
           const bool ext = dot != std::string::npos && (slash == std::string::npos || dot > slash);
-          path = ext ? path.substr(0, dot) + "_" + seq.video + path.substr(dot) : path + "_" + seq.video;
+          path = ext ? path.substr(0, dot) + "_" + seq.video + path.substr(dot)
+                     : path + "_" + seq.video;
         }
         if (!WriteTum(path, seq, &err)) return Fail("predict", err);
       }

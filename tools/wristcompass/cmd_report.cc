@@ -28,7 +28,8 @@ std::function<int()> Setup(CLI::App* app) {
   app->description("Write the HTML report (inline SVG figures, tables, hashes) of an evaluation");
   app->add_option("eval", o->eval, "EVAL.json from `wristcompass eval --json`")->required();
   app->add_option("files", o->pairs,
-                  "PRED.csv DATA.csv pairs: predictions (with spread_deg for an ensemble) and their ground truth");
+                  "PRED.csv DATA.csv pairs: predictions (with spread_deg for an ensemble) and "
+                  "their ground truth");
   app->add_option("-o,--output", o->out, "output HTML file")->required();
   app->add_option("--ablation", o->ablation, "ABLATION.json from `wristcompass ablate --json`");
   app->add_option("--seeds-eval", o->seeds,
@@ -37,7 +38,8 @@ std::function<int()> Setup(CLI::App* app) {
   app->add_option("--model", o->model, "the model file, for the configuration table");
   app->add_option("--train-json", o->train_json,
                   "`train --json` summaries: their learning curves (repeatable)");
-  app->add_option("--max-videos", o->max_videos, "draw at most this many per-video figures (0 = all)")
+  app->add_option("--max-videos", o->max_videos,
+                  "draw at most this many per-video figures (0 = all)")
       ->capture_default_str();
   app->add_option("--title", o->title, "page title")->capture_default_str();
   app->add_option("--head-quantile", o->decoupling.head_quantile,
@@ -53,8 +55,8 @@ std::function<int()> Setup(CLI::App* app) {
       ->capture_default_str();
   return [o]() {
     if (o->pairs.size() % 2)
-      return Fail("report", "PRED.csv and DATA.csv come in pairs; got " + std::to_string(o->pairs.size()) +
-                                " files");
+      return Fail("report", "PRED.csv and DATA.csv come in pairs; got " +
+                                std::to_string(o->pairs.size()) + " files");
     if (!(o->decoupling.head_quantile > 0 && o->decoupling.head_quantile < 1 &&
           o->decoupling.wrist_quantile > 0 && o->decoupling.wrist_quantile < 1))
       return Fail("report", "--head-quantile and --wrist-quantile must lie in (0, 1)");
@@ -62,7 +64,8 @@ std::function<int()> Setup(CLI::App* app) {
       return Fail("report", "unknown --wrist-measure '" + o->wrist_measure + "'");
     ReportInputs in;
     in.eval_json = o->eval;
-    for (size_t i = 0; i < o->pairs.size(); i += 2) in.pred_data.push_back({o->pairs[i], o->pairs[i + 1]});
+    for (size_t i = 0; i < o->pairs.size(); i += 2)
+      in.pred_data.push_back({o->pairs[i], o->pairs[i + 1]});
     in.ablation_json = o->ablation;
     in.seed_eval_json = o->seeds;
     in.model = o->model;
@@ -80,7 +83,8 @@ std::function<int()> Setup(CLI::App* app) {
     if (o->max_videos > 0) in.command_line += " --max-videos " + std::to_string(o->max_videos);
     char params[160];
     std::snprintf(params, sizeof params, " --head-quantile %g --wrist-quantile %g --min-stretch %g",
-                  o->decoupling.head_quantile, o->decoupling.wrist_quantile, o->decoupling.min_seconds);
+                  o->decoupling.head_quantile, o->decoupling.wrist_quantile,
+                  o->decoupling.min_seconds);
     in.command_line += params + std::string(" --wrist-measure ") + o->wrist_measure;
     ReportOptions opt;
     opt.html_path = o->out;
@@ -91,9 +95,11 @@ std::function<int()> Setup(CLI::App* app) {
     ReportSummary s;
     std::string err;
     if (!WriteReport(in, opt, &s, &err)) return Fail("report", err);
-    std::fprintf(stderr, "report: %d figures (%d videos), worst video %s with %d decoupling stretch%s -> %s\n",
-                 s.figures, s.videos_plotted, s.worst_video.empty() ? "-" : s.worst_video.c_str(),
-                 s.decoupling_stretches, s.decoupling_stretches == 1 ? "" : "es", o->out.c_str());
+    std::fprintf(
+        stderr,
+        "report: %d figures (%d videos), worst video %s with %d decoupling stretch%s -> %s\n",
+        s.figures, s.videos_plotted, s.worst_video.empty() ? "-" : s.worst_video.c_str(),
+        s.decoupling_stretches, s.decoupling_stretches == 1 ? "" : "es", o->out.c_str());
     if (s.has_uncertainty) std::fputs(SpreadErrorText(s.uncertainty).c_str(), stderr);
     if (!s.svg_files.empty())
       std::fprintf(stderr, "report: %zu SVG files in %s\n", s.svg_files.size(), o->svg_dir.c_str());

@@ -39,19 +39,19 @@ struct Prepared {
 };
 
 void PrintExtractStats(const ExtractStats& stats) {
-  std::fprintf(stderr, "run: %" PRId64 " frames in %.1f s (%.1f fps), both hands in %" PRId64
-               "\n", stats.frames, stats.seconds, stats.frames / std::max(stats.seconds, 1e-9),
+  std::fprintf(stderr, "run: %" PRId64 " frames in %.1f s (%.1f fps), both hands in %" PRId64 "\n",
+               stats.frames, stats.seconds, stats.frames / std::max(stats.seconds, 1e-9),
                stats.with_both);
   if (stats.skipped > 0)
     std::fprintf(stderr, "run: skipped %" PRId64 " undecodable frame(s)\n", stats.skipped);
 }
 
 void PrintFusionStats(const FusionStats& fused) {
-  std::fprintf(stderr, "run: fused %lld frames: %lld with a visual increment, %lld hand "
-               "measurements used, %lld gated\n", static_cast<long long>(fused.frames),
-               static_cast<long long>(fused.visual_valid),
-               static_cast<long long>(fused.hand_used),
-               static_cast<long long>(fused.hand_gated));
+  std::fprintf(stderr,
+               "run: fused %lld frames: %lld with a visual increment, %lld hand "
+               "measurements used, %lld gated\n",
+               static_cast<long long>(fused.frames), static_cast<long long>(fused.visual_valid),
+               static_cast<long long>(fused.hand_used), static_cast<long long>(fused.hand_gated));
 }
 
 // The whole video's keypoints and visual track first, then the prediction
@@ -152,8 +152,8 @@ int RunCausal(Opts& o, Prepared& p) {
   VideoProgress progress("run", o.video_options.quiet);
   const bool ok = ExtractSequence(
       o.video_options.inputs.at(0), p.extract,
-      [&](const ExtractStats& s, int64_t total) { progress.Update(s, total); }, observer,
-      nullptr, &stats, &error);
+      [&](const ExtractStats& s, int64_t total) { progress.Update(s, total); }, observer, nullptr,
+      &stats, &error);
   progress.Done();
   PrintNotes("run", stats);
   if (!ok) return Fail("run", error);
@@ -172,11 +172,15 @@ int RunCausal(Opts& o, Prepared& p) {
 
 std::function<int()> Setup(CLI::App* app) {
   auto o = std::make_shared<Opts>();
-  app->description("Video -> camera rotations: hand keypoints (as extract) and the camera rotation seen in the background (as visual), then a model fused with it (as fuse); --hands-only for the model alone");
+  app->description(
+      "Video -> camera rotations: hand keypoints (as extract) and the camera rotation seen in the "
+      "background (as visual), then a model fused with it (as fuse); --hands-only for the model "
+      "alone");
   AddVideoOptions(app, false, &o->video_options);
   app->add_option("--model", o->model,
                   "model file from `wristcompass train` (default: the shipped " +
-                      DefaultModelPath() + ", trained on 98 real HOT3D Aria clips; see models/README.md)");
+                      DefaultModelPath() +
+                      ", trained on 98 real HOT3D Aria clips; see models/README.md)");
   app->add_option("-o,--output", o->output, "output rotations")->required();
   app->add_option("--format", o->format,
                   "csv (video,frame,time,qw,qx,qy,qz) or tum (timestamp tx ty tz qx qy qz qw)")
@@ -192,8 +196,9 @@ std::function<int()> Setup(CLI::App* app) {
   o->visual_flags.push_back(
       app->add_option("--visual-out", o->visual_out, "also write the visual track"));
   o->fusion_flags = AddFusionOptions(app, &o->fusion);
-  app->add_flag("--check", o->check, "check the options and the model file, then stop (exit 0 "
-                                     "when they are good; nothing is decoded)");
+  app->add_flag("--check", o->check,
+                "check the options and the model file, then stop (exit 0 "
+                "when they are good; nothing is decoded)");
   return [o]() {
     std::string error;
     Prepared p;
@@ -214,8 +219,7 @@ std::function<int()> Setup(CLI::App* app) {
       return Fail("run", "--format: expected csv or tum, got '" + o->format + "'");
     std::vector<ExtractOptions> per_input;
     std::vector<std::string> camera_rows;
-    if (!OptionsPerInput(o->video_options, p.extract, !o->check, &per_input, &camera_rows,
-                         &error))
+    if (!OptionsPerInput(o->video_options, p.extract, !o->check, &per_input, &camera_rows, &error))
       return Fail("run", error);
     p.extract = per_input[0];
     if (o->check) return 0;

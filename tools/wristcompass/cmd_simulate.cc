@@ -45,8 +45,8 @@ std::function<int()> Setup(CLI::App* app) {
     if (!Simulate(p, o->seed, &d, &err)) return Fail("simulate", err);
     if (!WriteSequenceCsv(o->out, d, &err)) return Fail("simulate", err);
     std::fprintf(stderr, "simulate: %s preset, seed %llu: %zu videos, %zu frames -> %s\n",
-                 o->preset.c_str(), (unsigned long long)o->seed, d.sequences.size(),
-                 d.NumFrames(), o->out.c_str());
+                 o->preset.c_str(), (unsigned long long)o->seed, d.sequences.size(), d.NumFrames(),
+                 o->out.c_str());
     return 0;
   };
 }

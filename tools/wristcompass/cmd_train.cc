@@ -33,12 +33,15 @@ std::function<int()> Setup(CLI::App* app) {
   app->add_option("--target", o->target, "relative (to each video's mean) | absolute (the paper's)")
       ->capture_default_str();
   app->add_option("--window", o->window, "GRU window W (valid frames)")->capture_default_str();
-  app->add_option("--epochs", o->epochs, "maximum epochs (default " + std::to_string(d.max_epochs) + ")");
-  app->add_option("--patience", o->patience, "early-stopping patience (default " + std::to_string(d.patience) + ")");
+  app->add_option("--epochs", o->epochs,
+                  "maximum epochs (default " + std::to_string(d.max_epochs) + ")");
+  app->add_option("--patience", o->patience,
+                  "early-stopping patience (default " + std::to_string(d.patience) + ")");
   app->add_option("--batch", o->batch, "batch size (default " + std::to_string(d.batch_size) + ")");
   app->add_option("--lr", o->lr, "Adam learning rate (default 5e-4)");
   app->add_option("--seed", o->seed, "random seed")->capture_default_str();
-  app->add_option("--ensemble", o->ensemble, "train K members (seeds seed..seed+K-1)")->capture_default_str();
+  app->add_option("--ensemble", o->ensemble, "train K members (seeds seed..seed+K-1)")
+      ->capture_default_str();
   app->add_option("--threads", o->threads, "threads (0 = all cores)")->capture_default_str();
   app->add_option("--output-smoothing", o->output_smoothing,
                   "Gaussian smoothing of the predicted rotations over time, sigma in seconds "
@@ -70,8 +73,9 @@ std::function<int()> Setup(CLI::App* app) {
     if (!o->init.empty()) {
       for (const char* flag : {"--arch", "--features", "--target", "--window", "--smooth"})
         if (app->count(flag) > 0)
-          return Fail("train", std::string(flag) + " cannot apply with --init: fine-tuning keeps "
-                                                   "the initial model's configuration");
+          return Fail("train", std::string(flag) +
+                                   " cannot apply with --init: fine-tuning keeps "
+                                   "the initial model's configuration");
       if (!Model::Load(o->init, &init, &err)) return Fail("train", err);
       c = init.config();  // the output filter is this training's (below)
       p.init = &init;
@@ -96,15 +100,16 @@ std::function<int()> Setup(CLI::App* app) {
     TrainSummary s;
     if (!Train(data, c, p, &model, &s, &err)) return Fail("train", o->data[0] + ": " + err);
     if (!model.Save(o->out, &err) ||
-        (!o->json.empty() && !WriteFileAtomic(o->json, TrainSummaryJson(s, model.config(), p), &err)))
+        (!o->json.empty() &&
+         !WriteFileAtomic(o->json, TrainSummaryJson(s, model.config(), p), &err)))
       return Fail("train", err);
     std::fprintf(stderr,
-                 "train: %s %s W=%d at %.3g frames/s, %zu parameters, %zu train / %zu val windows, best val median %.2f deg "
+                 "train: %s %s W=%d at %.3g frames/s, %zu parameters, %zu train / %zu val windows, "
+                 "best val median %.2f deg "
                  "at epoch %d of %d, %.1f s (%.2f s/epoch) -> %s\n",
                  ArchName(c.arch), FeatureName(c.features.kind), c.window, model.config().fps,
-                 s.parameters,
-                 s.train_windows, s.val_windows, s.best_val_deg, s.best_epoch, s.epochs_run,
-                 s.seconds, s.seconds_per_epoch, o->out.c_str());
+                 s.parameters, s.train_windows, s.val_windows, s.best_val_deg, s.best_epoch,
+                 s.epochs_run, s.seconds, s.seconds_per_epoch, o->out.c_str());
     return 0;
   };
 }

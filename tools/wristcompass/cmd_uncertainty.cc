@@ -23,8 +23,10 @@ nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlo
 std::function<int()> Setup(CLI::App* app) {
   auto o = std::make_shared<Opts>();
   app->description("Measure whether an ensemble's spread predicts its error on held-out subjects");
-  app->add_option("data", o->data, "sequence CSV with ground truth (e.g. `simulate --preset taco`)")->required();
-  app->add_option("--test-subjects", o->test_subjects, "hold out the last N subjects (sorted by name)")
+  app->add_option("data", o->data, "sequence CSV with ground truth (e.g. `simulate --preset taco`)")
+      ->required();
+  app->add_option("--test-subjects", o->test_subjects,
+                  "hold out the last N subjects (sorted by name)")
       ->capture_default_str();
   app->add_option("--ensemble", o->ensemble, "ensemble members K (>= 2)")->capture_default_str();
   app->add_option("--epochs", o->epochs, "maximum epochs per member (default: train's)");
@@ -55,18 +57,20 @@ std::function<int()> Setup(CLI::App* app) {
     };
     std::printf("held-out subjects: %s (trained on %zu: %s)\n", join(r.test_subjects).c_str(),
                 r.train_subjects.size(), join(r.train_subjects).c_str());
-    std::printf("ensemble K=%d, W=%d, seeds %llu..%llu, %d epochs max; held-out median error %.2f deg "
-                "(constant-R %.2f deg)\n",
-                o->ensemble, o->window, (unsigned long long)o->seed,
-                (unsigned long long)(o->seed + o->ensemble - 1), p.train.max_epochs, r.eval.median_deg,
-                r.eval.constant_median_deg);
+    std::printf(
+        "ensemble K=%d, W=%d, seeds %llu..%llu, %d epochs max; held-out median error %.2f deg "
+        "(constant-R %.2f deg)\n",
+        o->ensemble, o->window, (unsigned long long)o->seed,
+        (unsigned long long)(o->seed + o->ensemble - 1), p.train.max_epochs, r.eval.median_deg,
+        r.eval.constant_median_deg);
     std::fputs(SpreadErrorText(r.stats).c_str(), stdout);
     if (!o->pred_out.empty()) {
       CsvWriteOptions w;
       w.appended.push_back({"spread_deg", r.spread_deg});
       if (!WriteSequenceCsv(o->pred_out, r.pred, w, &err)) return Fail("uncertainty", err);
     }
-    if (!o->truth_out.empty() && !WriteSequenceCsv(o->truth_out, r.test, &err)) return Fail("uncertainty", err);
+    if (!o->truth_out.empty() && !WriteSequenceCsv(o->truth_out, r.test, &err))
+      return Fail("uncertainty", err);
     if (!o->eval_json.empty() && !WriteFileAtomic(o->eval_json, EvalReportJson(r.eval), &err))
       return Fail("uncertainty", err);
     if (!o->json.empty()) {

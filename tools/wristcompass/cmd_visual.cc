@@ -29,9 +29,11 @@ void Summarise(const std::string& input, const VisualTrack& t, size_t done, size
     if (s.valid) inliers.push_back(s.inliers);
   }
   std::sort(inliers.begin(), inliers.end());
-  std::fprintf(stderr, "visual: [%zu/%zu] %s: %zu frames, %lld with a rotation, %lld keyframes, "
-               "median %d inliers\n", done, n, input.c_str(), t.steps.size(),
-               static_cast<long long>(valid), static_cast<long long>(keyframes),
+  std::fprintf(stderr,
+               "visual: [%zu/%zu] %s: %zu frames, %lld with a rotation, %lld keyframes, "
+               "median %d inliers\n",
+               done, n, input.c_str(), t.steps.size(), static_cast<long long>(valid),
+               static_cast<long long>(keyframes),
                inliers.empty() ? 0 : inliers[inliers.size() / 2]);
 }
 

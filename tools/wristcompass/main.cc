@@ -23,8 +23,7 @@ std::vector<std::string>& PassThroughArgs() {
 Registrar::Registrar(Command c) { Commands().push_back(std::move(c)); }
 
 int Fail(const std::string& cmd, const std::string& message) {
-  std::fprintf(stderr, "wristcompass %s: error: %s\n", cmd.c_str(),
-               message.c_str());
+  std::fprintf(stderr, "wristcompass %s: error: %s\n", cmd.c_str(), message.c_str());
   return 1;
 }
 
@@ -39,7 +38,8 @@ int main(int argc, char** argv) {
   }
   CLI::App app{"WristCompass: egocentric camera orientation from wrist motion"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string(wc::Version()) + " (build: " + wc::BuildArch() + ")");
+  app.set_version_flag("--version",
+                       std::string(wc::Version()) + " (build: " + wc::BuildArch() + ")");
   auto commands = Commands();
   std::stable_sort(commands.begin(), commands.end(),
                    [](const Command& a, const Command& b) { return a.order < b.order; });
@@ -76,8 +76,8 @@ int main(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);
     std::string sub = "";
     for (auto* s : app.get_subcommands()) sub = s->get_name();
-    std::fprintf(stderr, "wristcompass%s%s: error: %s (see --help)\n",
-                 sub.empty() ? "" : " ", sub.c_str(), e.what());
+    std::fprintf(stderr, "wristcompass%s%s: error: %s (see --help)\n", sub.empty() ? "" : " ",
+                 sub.c_str(), e.what());
     return 2;
   }
   for (auto* s : app.get_subcommands()) {

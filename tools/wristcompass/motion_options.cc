@@ -15,8 +15,7 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
           ->capture_default_str(),
       app->add_option("--visual-features", v.max_features, "corners per visual keyframe")
           ->capture_default_str(),
-      app->add_option("--inlier-deg", v.inlier_threshold_deg,
-                      "visual RANSAC inlier angle, degrees")
+      app->add_option("--inlier-deg", v.inlier_threshold_deg, "visual RANSAC inlier angle, degrees")
           ->capture_default_str(),
       app->add_option("--min-inliers", v.min_inliers, "fewer visual inliers: the frame is blind")
           ->capture_default_str(),
@@ -47,8 +46,7 @@ bool ToVisualOptions(const VisualCliOptions& o, const ExtractOptions& video, Vis
     *error = "--solver: expected rotation or essential, got '" + o.solver + "'";
     return false;
   }
-  if (!o.hide_background.empty() &&
-      !ParseHideBackground(o.hide_background, out, error)) {
+  if (!o.hide_background.empty() && !ParseHideBackground(o.hide_background, out, error)) {
     *error = "--hide-background: " + *error;
     return false;
   }

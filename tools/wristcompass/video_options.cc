@@ -25,10 +25,10 @@ void AddVideoOptions(CLI::App* app, bool many, VideoOptions* o) {
       ->expected(1, many ? 1 << 30 : 1);
   o->one_camera.push_back(
       app->add_option("--intrinsics", o->intrinsics, "camera intrinsics fx,fy,cx,cy in pixels"));
-  o->one_camera.push_back(app->add_option(
-      "--camera", o->camera,
-      "calibrated camera: an EPIC Fields JSON or a COLMAP cameras.txt (rescaled to "
-      "the frames' size; replaces --intrinsics and --distortion)"));
+  o->one_camera.push_back(
+      app->add_option("--camera", o->camera,
+                      "calibrated camera: an EPIC Fields JSON or a COLMAP cameras.txt (rescaled to "
+                      "the frames' size; replaces --intrinsics and --distortion)"));
   app->add_option("--cameras", o->cameras,
                   "a pinhole camera per video, instead of --intrinsics, --camera and --fov: a "
                   "CSV video,fx,fy,cx,cy,width,height (pixels) with a row per input, named by "
@@ -69,8 +69,7 @@ bool ToExtractOptions(const VideoOptions& o, ExtractOptions* out, std::string* e
   if (!SetHandModel(o.hand_model, &out->tracker, error)) return false;
   if (!o.cameras.empty() &&
       !OnlyWith(false, o.one_camera,
-                "cannot apply with --cameras (each video's camera is its row of the table)",
-                error))
+                "cannot apply with --cameras (each video's camera is its row of the table)", error))
     return false;
   if (!o.camera.empty() && (!o.intrinsics.empty() || !o.distortion.empty())) {
     *error = "--camera replaces --intrinsics and --distortion: give one or the other";
@@ -124,7 +123,8 @@ bool CheckUniqueVideoIds(const std::vector<std::string>& inputs, std::string* er
   for (const std::string& in : inputs) {
     const auto [it, fresh] = ids.emplace(VideoIdOf(in), in);
     if (!fresh) {
-      *error = in + " and " + it->second + " both give the video id '" + it->first + "'; rename one";
+      *error =
+          in + " and " + it->second + " both give the video id '" + it->first + "'; rename one";
       return false;
     }
   }
@@ -136,7 +136,8 @@ void PrintNotes(const std::string& cmd, const ExtractStats& stats) {
   static std::set<std::string> printed;
   std::lock_guard<std::mutex> lock(mutex);
   for (const std::string& note : stats.notes)
-    if (printed.insert(note).second) std::fprintf(stderr, "%s: note: %s\n", cmd.c_str(), note.c_str());
+    if (printed.insert(note).second)
+      std::fprintf(stderr, "%s: note: %s\n", cmd.c_str(), note.c_str());
 }
 
 VideoProgress::VideoProgress(std::string cmd, bool quiet)

@@ -81,15 +81,17 @@ function(wc_component name)
   set_property(GLOBAL APPEND PROPERTY WC_COMPONENTS wc_${name})
 endfunction()
 
-# wc_test(NAME SOURCES x_test.cc DEPS wc_component... [LABELS ...] [PROPERTIES ...])
+# wc_test(NAME SOURCES x_test.cc DEPS wc_component... [LABELS ...] [SLOW_CASES regex]
+#         [PROPERTIES ...])
 # CTest labels, one meaning each:
 #   real-data  reads ../shared/data (skips without it; .ci/run makes a skip fail)
 #   external   runs an outside program: COLMAP, Slurm, Chromium, Python, a compiler
-#   slow       a case over 15 s in a Release build on 2 cores
+#   slow       a case over 15 s in a Release build on 2 cores, or over 30 s under
+#              the sanitizers (SLOW_CASES labels such cases of a test program)
 # scripts/test runs every test; scripts/test_sanitized leaves out external and
 # slow (ASan cannot see into outside programs) unless given --all.
 function(wc_test name)
-  cmake_parse_arguments(A "" "" "SOURCES;DEPS;PROPERTIES;LABELS" ${ARGN})
+  cmake_parse_arguments(A "" "SLOW_CASES" "SOURCES;DEPS;PROPERTIES;LABELS" ${ARGN})
   add_executable(${name} ${A_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main)
@@ -97,13 +99,20 @@ function(wc_test name)
     WC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     WC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${A_PROPERTIES})
-  if(A_LABELS)
+  if(A_LABELS OR A_SLOW_CASES)
     # Run by CTest after the discovered tests are defined (their names are in
     # ${name}_TESTS): gtest_discover_tests' PROPERTIES cannot carry a list.
+    # The cases matching SLOW_CASES (a regex) get the label slow as well.
     set(_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
-    file(WRITE ${_file} "if(${name}_TESTS)\n"
-         "  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${A_LABELS}\")\n"
-         "endif()\n")
+    set(_slow "${A_LABELS};slow")
+    list(REMOVE_ITEM _slow "")
+    file(WRITE ${_file} "foreach(_t IN LISTS ${name}_TESTS)\n"
+         "  if(NOT \"${A_SLOW_CASES}\" STREQUAL \"\" AND _t MATCHES \"${A_SLOW_CASES}\")\n"
+         "    set_tests_properties(\"\${_t}\" PROPERTIES LABELS \"${_slow}\")\n"
+         "  elseif(NOT \"${A_LABELS}\" STREQUAL \"\")\n"
+         "    set_tests_properties(\"\${_t}\" PROPERTIES LABELS \"${A_LABELS}\")\n"
+         "  endif()\n"
+         "endforeach()\n")
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_file})
   endif()
 endfunction()

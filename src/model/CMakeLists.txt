@@ -19,4 +19,4 @@ wc_test(trained_model_test SOURCES trained_model_test.cc DEPS wc_model
 wc_test(gru_grad_test SOURCES gru_grad_test.cc DEPS wc_model)
 set_source_files_properties(default_model.cc PROPERTIES
   COMPILE_DEFINITIONS WC_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/default.wcm")
-wc_test(fps_test SOURCES fps_test.cc DEPS wc_model)
+wc_test(fps_test SOURCES fps_test.cc DEPS wc_model SLOW_CASES "^FrameRate[.]GruTrainedAt30")

@@ -19,6 +19,7 @@
 #include <set>
 #include <thread>
 
+#include "batch_exec.h"
 #include "cli_exec.h"
 #include "vision/model_files.h"
 
@@ -29,26 +30,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace wc::test;
 using nlohmann::json;
-
-json Status(const std::string& plan) {
-  const CliRun s = Exec("batch status " + plan + " --json");
-  EXPECT_EQ(s.code, 0) << s.err;
-  return json::parse(s.out, nullptr, false);
-}
-
-std::map<std::string, int> StateCounts(const json& status) {
-  std::map<std::string, int> n;
-  for (const json& v : status.at("videos")) ++n[v.at("state").get<std::string>()];
-  return n;
-}
-
-json Record(const std::string& plan, int index) {
-  char name[32];
-  std::snprintf(name, sizeof name, "/records/%06d.json", index);
-  std::ifstream in(plan + name);
-  const json j = in ? json::parse(in, nullptr, false) : json();
-  return j.is_object() ? j : json::object();
-}
 
 // ---- a real Slurm cluster of one node, on 127.0.0.1 -------------------------
 

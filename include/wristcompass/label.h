@@ -65,8 +65,9 @@ bool LabelVideo(const std::string& input, const LabelOptions& options,
 
 // Ground truth into tracks: each frame of `tracks` gets the world_R_cam of the
 // frame with the same video and index in `truth`, or none (rotations `tracks`
-// had are dropped). Returns the number
-// of frames labelled; videos of `truth` absent from `tracks` are counted in
+// had are dropped); a track video without a subject or activity takes its
+// labels' (a dataset's labels name the participant). Returns the number of
+// frames labelled; videos of `truth` absent from `tracks` are counted in
 // *unmatched_videos.
 int64_t JoinGroundTruth(const Dataset& truth, Dataset* tracks, int* unmatched_videos);
 

@@ -250,10 +250,13 @@ int64_t JoinGroundTruth(const Dataset& truth, Dataset* tracks, int* unmatched_vi
       ++*unmatched_videos;
       continue;
     }
+    Sequence& track = tracks->sequences[s];
+    if (track.subject.empty()) track.subject = t.subject;
+    if (track.activity.empty()) track.activity = t.activity;
     std::map<int64_t, const Mat3*> by_index;
     for (const Frame& f : t.frames)
       if (f.world_R_cam) by_index[f.index] = &*f.world_R_cam;
-    for (Frame& f : tracks->sequences[s].frames) {
+    for (Frame& f : track.frames) {
       const auto it = by_index.find(f.index);
       if (it == by_index.end()) continue;
       f.world_R_cam = *it->second;

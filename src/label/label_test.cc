@@ -39,6 +39,9 @@ TEST(JoinGroundTruth, MatchesVideoAndFrameAndClearsOthers) {
   truth.sequences.resize(2);
   truth.sequences[0].video = "a";
   truth.sequences[1].video = "c";
+  truth.sequences[0].subject = "P01";  // a dataset's labels name the participant
+  truth.sequences[0].activity = "stir";
+  tracks.sequences[1].subject = "mine";
   const Mat3 R = ExpSO3(Vec3(0.1, 0.2, 0.3));
   for (int64_t index : {2, 3, 6}) {
     Frame f;
@@ -56,6 +59,10 @@ TEST(JoinGroundTruth, MatchesVideoAndFrameAndClearsOthers) {
   EXPECT_LT(GeodesicDistanceDeg(*a[1].world_R_cam, R), 1e-12);
   EXPECT_FALSE(a[2].world_R_cam);
   ASSERT_TRUE(a[3].world_R_cam);
+  // The tracks take the labels' subject and activity where they have none.
+  EXPECT_EQ(tracks.sequences[0].subject, "P01");
+  EXPECT_EQ(tracks.sequences[0].activity, "stir");
+  EXPECT_EQ(tracks.sequences[1].subject, "mine");
   // Video b has no labels: its stale rotations are gone too.
   for (const Frame& f : tracks.sequences[1].frames) EXPECT_FALSE(f.world_R_cam);
 }

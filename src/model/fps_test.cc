@@ -49,23 +49,11 @@ Dataset YawRateData(int videos, double seconds, double fps, uint64_t seed) {
     s.subject = "s" + std::to_string(v % 4);
     const double phase = v * 0.7, amp = 15 + 2 * (v % 5), w = 2.0 + 0.1 * (v % 3);
     for (int i = 0; i <= static_cast<int>(seconds * fps); ++i) {
-      Frame f;
-      f.index = i;
-      f.time = i / fps;
-      const double yaw = amp * std::sin(w * f.time + phase);
-      const double yaw_rate = amp * w * std::cos(w * f.time + phase);  // deg/s
+      const double time = i / fps;
+      const double yaw = amp * std::sin(w * time + phase);
+      const double yaw_rate = amp * w * std::cos(w * time + phase);  // deg/s
       const Mat3 world_R_cam = FromYawPitchRoll({DegToRad(yaw), DegToRad(0.3 * yaw_rate), 0.0});
-      const Vec3 right_w(-0.2, 0.1, 0.45), left_w(0.2, 0.1, 0.45);
-      f.right.present = f.left.present = true;
-      for (int j = 0; j < kJointsPerHand; ++j) {
-        const Vec3 off(0.01 * j, 0.005 * j, 0);
-        f.right.joints[j] =
-            world_R_cam.transpose() * (right_w + off) + Vec3(noise(rng), noise(rng), noise(rng));
-        f.left.joints[j] =
-            world_R_cam.transpose() * (left_w - off) + Vec3(noise(rng), noise(rng), noise(rng));
-      }
-      f.world_R_cam = world_R_cam;
-      s.frames.push_back(f);
+      s.frames.push_back(RigidHandsFrame(i, time, world_R_cam, noise, rng));
     }
     d.sequences.push_back(s);
   }

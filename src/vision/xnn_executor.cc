@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <deque>
+#include <limits>
 #include <map>
 #include <mutex>
 
@@ -102,6 +103,7 @@ class XnnExecutor : public Executor {
     xnn_runtime_t runtime = nullptr;
     const Op* concat = nullptr;
   };
+  class SegmentBuilder;
   bool BuildSegment(const std::vector<const Op*>& ops, int segment, const ThreadPool* pool,
                     std::string* error);
   bool RunStep(const Step& step, std::string* error);
@@ -254,6 +256,192 @@ bool XnnExecutor::Build(const ThreadPool* pool, std::string* error) {
   return true;
 }
 
+// Defines one segment's ops in an XNNPACK subgraph. Values are kept by
+// (tensor, int8?): a tensor's own value has the type of the op that writes it
+// here (float for constants and this segment's inputs); an op that needs the
+// other type gets a Convert of it. External buffers are always float.
+class XnnExecutor::SegmentBuilder {
+ public:
+  SegmentBuilder(XnnExecutor* executor, int segment, xnn_subgraph_t subgraph)
+      : x_(*executor), model_(*executor->model_), segment_(segment), subgraph_(subgraph) {}
+
+  // Defines `op`; false with a one-line *error when XNNPACK rejects it.
+  bool AddOp(const Op& op, std::string* error);
+  const std::vector<xnn_external_value>& externals() const { return externals_; }
+
+ private:
+  uint32_t Define(int t, bool int8);
+  uint32_t Value(int t, bool int8 = false);
+  void Convert(uint32_t from, uint32_t to);
+  uint32_t Static1d(const std::vector<float>& values);
+  xnn_status DefineConvolution(const Op& op, bool int8, uint32_t y);
+  xnn_status DefineNode(const Op& op, bool int8, uint32_t y);
+
+  XnnExecutor& x_;
+  const Model& model_;
+  const int segment_;
+  xnn_subgraph_t subgraph_;
+  std::map<std::pair<int, bool>, uint32_t> ids_;
+  std::map<int, bool> own_int8_;
+  std::vector<xnn_external_value> externals_;
+  std::string failure_;  // the first definition that failed
+};
+
+uint32_t XnnExecutor::SegmentBuilder::Define(int t, bool int8) {
+  const Tensor& tensor = model_.tensors[t];
+  const std::vector<size_t> dims = x_.XnnDims(t);
+  uint32_t id = XNN_INVALID_VALUE_ID;
+  uint32_t flags = 0;
+  uint32_t external_id = XNN_INVALID_VALUE_ID;
+  const void* data = nullptr;
+  if (tensor.is_constant) {
+    data = tensor.data.data();
+  } else if (!int8 && x_.buffers_.count(t)) {
+    external_id = static_cast<uint32_t>(t);
+    flags = x_.producer_segment_[t] == segment_ ? XNN_VALUE_FLAG_EXTERNAL_OUTPUT
+                                                : XNN_VALUE_FLAG_EXTERNAL_INPUT;
+    externals_.push_back({external_id, x_.buffers_[t].data()});
+  }
+  xnn_status status;
+  if (int8) {
+    const QuantParams q = ParamsOf(*x_.Range(t));
+    status = xnn_define_quantized_tensor_value(subgraph_, xnn_datatype_qint8, q.zero_point, q.scale,
+                                               dims.size(), dims.data(), nullptr,
+                                               XNN_INVALID_VALUE_ID, 0, &id);
+  } else {
+    status = xnn_define_tensor_value(subgraph_, xnn_datatype_fp32, dims.size(), dims.data(), data,
+                                     external_id, flags, &id);
+  }
+  if (status != xnn_status_success && failure_.empty())
+    failure_ = "cannot define tensor '" + tensor.name + "'";
+  ids_[{t, int8}] = id;
+  return id;
+}
+
+void XnnExecutor::SegmentBuilder::Convert(uint32_t from, uint32_t to) {
+  if (xnn_define_convert(subgraph_, from, to, 0) != xnn_status_success && failure_.empty())
+    failure_ = "cannot convert between float and int8";
+}
+
+// Tensor t as a value of the wanted type, defining it (and a Convert) once.
+uint32_t XnnExecutor::SegmentBuilder::Value(int t, bool int8) {
+  const auto it = ids_.find({t, int8});
+  if (it != ids_.end()) return it->second;
+  const bool own = own_int8_.count(t) && own_int8_[t];
+  if (!ids_.count({t, own})) Define(t, own);
+  if (own == int8) return ids_[{t, own}];
+  const uint32_t from = ids_[{t, own}];
+  const uint32_t to = Define(t, int8);
+  Convert(from, to);
+  return to;
+}
+
+uint32_t XnnExecutor::SegmentBuilder::Static1d(const std::vector<float>& values) {
+  uint32_t id = XNN_INVALID_VALUE_ID;
+  const size_t dims[1] = {values.size()};
+  xnn_define_tensor_value(subgraph_, xnn_datatype_fp32, 1, dims, values.data(),
+                          XNN_INVALID_VALUE_ID, 0, &id);
+  return id;
+}
+
+bool XnnExecutor::SegmentBuilder::AddOp(const Op& op, std::string* error) {
+  const bool int8 = x_.Quantized(op);
+  own_int8_[op.outputs[0]] = int8;
+  const uint32_t y = Define(op.outputs[0], int8);
+  const bool conv = op.type == OpType::kConv2D || op.type == OpType::kDepthwiseConv2D;
+  const xnn_status status = conv ? DefineConvolution(op, int8, y) : DefineNode(op, int8, y);
+  // An int8 result leaving the segment goes out as float.
+  if (int8 && x_.buffers_.count(op.outputs[0])) Convert(y, Define(op.outputs[0], false));
+  if (failure_.empty() && status == xnn_status_success) return true;
+  *error = model_.source + ": XNNPACK rejected " + OpTypeName(op.type) + " writing '" +
+           model_.tensors[op.outputs[0]].name + "'" + (failure_.empty() ? "" : ": " + failure_);
+  return false;
+}
+
+xnn_status XnnExecutor::SegmentBuilder::DefineConvolution(const Op& op, bool int8, uint32_t y) {
+  const Tensor& w = model_.tensors[op.inputs[1]];
+  const bool dense = op.type == OpType::kConv2D;
+  const int channels_out = dense ? w.shape[0] : w.shape[3];
+  uint32_t bias, f;
+  if (int8) {
+    if (!x_.DefineInt8Weights(subgraph_, op, &f, &bias) && failure_.empty())
+      failure_ = "cannot define int8 weights";
+  } else {
+    f = Value(op.inputs[1]);
+    if (op.inputs[2] >= 0) {
+      bias = Value(op.inputs[2]);
+    } else {
+      x_.zero_biases_.emplace_back(static_cast<size_t>(channels_out), 0.0f);
+      bias = Static1d(x_.zero_biases_.back());
+    }
+  }
+  const uint32_t in = Value(op.inputs[0], int8);
+  const int channels_in = model_.tensors[op.inputs[0]].shape[3];
+  const float lo = op.clamp.min, hi = op.clamp.max;
+  if (dense)
+    return xnn_define_convolution_2d(subgraph_, op.pad_top, op.pad_right, op.pad_bottom,
+                                     op.pad_left, op.kernel_h, op.kernel_w, op.stride_h,
+                                     op.stride_w, op.dilation_h, op.dilation_w, 1, channels_in,
+                                     channels_out, lo, hi, in, f, bias, y, 0);
+  return xnn_define_depthwise_convolution_2d(
+      subgraph_, op.pad_top, op.pad_right, op.pad_bottom, op.pad_left, op.kernel_h, op.kernel_w,
+      op.stride_h, op.stride_w, op.dilation_h, op.dilation_w, op.depth_multiplier, channels_in, lo,
+      hi, in, f, bias, y, 0);
+}
+
+// Every op type but the convolutions (and concatenations, which run as copies).
+xnn_status XnnExecutor::SegmentBuilder::DefineNode(const Op& op, bool int8, uint32_t y) {
+  const float lo = op.clamp.min, hi = op.clamp.max;
+  switch (op.type) {
+    case OpType::kFullyConnected: {
+      const uint32_t in = Value(op.inputs[0]), f = Value(op.inputs[1]);
+      const uint32_t b = op.inputs[2] >= 0 ? Value(op.inputs[2]) : XNN_INVALID_VALUE_ID;
+      return xnn_define_fully_connected(subgraph_, lo, hi, in, f, b, y,
+                                        XNN_FLAG_TENSORFLOW_RESHAPE_2D);
+    }
+    case OpType::kAdd:
+      return xnn_define_add2(subgraph_, lo, hi, Value(op.inputs[0], int8),
+                             Value(op.inputs[1], int8), y, 0);
+    case OpType::kPRelu: {
+      const uint32_t in = Value(op.inputs[0]);
+      return xnn_define_prelu(subgraph_, in, Static1d(model_.tensors[op.inputs[1]].data), y, 0);
+    }
+    case OpType::kMaxPool2D:
+      return xnn_define_max_pooling_2d(subgraph_, op.pad_top, op.pad_right, op.pad_bottom,
+                                       op.pad_left, op.kernel_h, op.kernel_w, op.stride_h,
+                                       op.stride_w, 1, 1, lo, hi, Value(op.inputs[0]), y, 0);
+    case OpType::kReshape: {
+      const std::vector<size_t> dims = x_.XnnDims(op.outputs[0]);
+      return xnn_define_static_reshape(subgraph_, dims.size(), dims.data(), Value(op.inputs[0]), y,
+                                       0);
+    }
+    case OpType::kPad: {
+      std::vector<size_t> before(op.pad_before.begin(), op.pad_before.end());
+      std::vector<size_t> after(op.pad_after.begin(), op.pad_after.end());
+      return xnn_define_static_constant_pad(subgraph_, before.data(), after.data(), 0.0f,
+                                            Value(op.inputs[0]), y, 0);
+    }
+    case OpType::kResizeBilinear: {
+      const Tensor& out = model_.tensors[op.outputs[0]];
+      uint32_t flags = 0;
+      if (op.align_corners)
+        flags = XNN_FLAG_ALIGN_CORNERS;
+      else if (!op.half_pixel_centers)
+        flags = XNN_FLAG_TENSORFLOW_LEGACY_MODE;
+      return xnn_define_static_resize_bilinear_2d(subgraph_, out.shape[1], out.shape[2],
+                                                  Value(op.inputs[0]), y, flags);
+    }
+    case OpType::kLogistic:
+      return xnn_define_sigmoid(subgraph_, Value(op.inputs[0]), y, 0);
+    case OpType::kMean:
+      return xnn_define_global_average_pooling_2d(
+          subgraph_, -std::numeric_limits<float>::infinity(),
+          std::numeric_limits<float>::infinity(), Value(op.inputs[0]), y, 0);
+    default:
+      return xnn_status_invalid_parameter;
+  }
+}
+
 bool XnnExecutor::BuildSegment(const std::vector<const Op*>& ops, int segment,
                                const ThreadPool* pool, std::string* error) {
   xnn_subgraph_t subgraph = nullptr;
@@ -262,166 +450,9 @@ bool XnnExecutor::BuildSegment(const std::vector<const Op*>& ops, int segment,
     *error = model_->source + ": xnn_create_subgraph failed";
     return false;
   }
-  // Values by (tensor, int8?). A tensor's own value has the type of the op
-  // that writes it here (float for constants and this segment's inputs); an
-  // op that needs the other type gets a Convert of it. External buffers are
-  // always float.
-  std::map<std::pair<int, bool>, uint32_t> ids;
-  std::map<int, bool> own_int8;
-  std::vector<xnn_external_value> externals;
-  std::string failure;
-  auto define = [&](int t, bool int8) -> uint32_t {
-    const Tensor& tensor = model_->tensors[t];
-    const std::vector<size_t> dims = XnnDims(t);
-    uint32_t id = XNN_INVALID_VALUE_ID;
-    uint32_t flags = 0;
-    uint32_t external_id = XNN_INVALID_VALUE_ID;
-    const void* data = nullptr;
-    if (tensor.is_constant) {
-      data = tensor.data.data();
-    } else if (!int8 && buffers_.count(t)) {
-      external_id = static_cast<uint32_t>(t);
-      flags = producer_segment_[t] == segment ? XNN_VALUE_FLAG_EXTERNAL_OUTPUT
-                                              : XNN_VALUE_FLAG_EXTERNAL_INPUT;
-      externals.push_back({external_id, buffers_[t].data()});
-    }
-    xnn_status status;
-    if (int8) {
-      const QuantParams q = ParamsOf(*Range(t));
-      status = xnn_define_quantized_tensor_value(subgraph, xnn_datatype_qint8, q.zero_point,
-                                                 q.scale, dims.size(), dims.data(), nullptr,
-                                                 XNN_INVALID_VALUE_ID, 0, &id);
-    } else {
-      status = xnn_define_tensor_value(subgraph, xnn_datatype_fp32, dims.size(), dims.data(), data,
-                                       external_id, flags, &id);
-    }
-    if (status != xnn_status_success && failure.empty())
-      failure = "cannot define tensor '" + tensor.name + "'";
-    ids[{t, int8}] = id;
-    return id;
-  };
-  auto convert = [&](uint32_t from, uint32_t to) {
-    if (xnn_define_convert(subgraph, from, to, 0) != xnn_status_success && failure.empty())
-      failure = "cannot convert between float and int8";
-  };
-  auto value = [&](int t, bool int8 = false) -> uint32_t {
-    const auto it = ids.find({t, int8});
-    if (it != ids.end()) return it->second;
-    const bool own = own_int8.count(t) && own_int8[t];
-    if (!ids.count({t, own})) define(t, own);
-    if (own == int8) return ids[{t, own}];
-    const uint32_t from = ids[{t, own}];
-    const uint32_t to = define(t, int8);
-    convert(from, to);
-    return to;
-  };
-  auto static_1d = [&](const std::vector<float>& values) {
-    uint32_t id = XNN_INVALID_VALUE_ID;
-    const size_t dims[1] = {values.size()};
-    xnn_define_tensor_value(subgraph, xnn_datatype_fp32, 1, dims, values.data(),
-                            XNN_INVALID_VALUE_ID, 0, &id);
-    return id;
-  };
+  SegmentBuilder builder(this, segment, subgraph);
   for (const Op* op : ops) {
-    xnn_status status = xnn_status_success;
-    const bool int8 = Quantized(*op);
-    own_int8[op->outputs[0]] = int8;
-    const uint32_t y = define(op->outputs[0], int8);
-    const float lo = op->clamp.min, hi = op->clamp.max;
-    switch (op->type) {
-      case OpType::kConv2D:
-      case OpType::kDepthwiseConv2D: {
-        const Tensor& w = model_->tensors[op->inputs[1]];
-        const int channels_out = op->type == OpType::kConv2D ? w.shape[0] : w.shape[3];
-        uint32_t bias, f;
-        if (int8) {
-          if (!DefineInt8Weights(subgraph, *op, &f, &bias) && failure.empty())
-            failure = "cannot define int8 weights";
-        } else if (op->inputs[2] >= 0) {
-          bias = value(op->inputs[2]);
-        } else {
-          zero_biases_.emplace_back(static_cast<size_t>(channels_out), 0.0f);
-          bias = static_1d(zero_biases_.back());
-        }
-        if (!int8) f = value(op->inputs[1]);
-        const uint32_t x = value(op->inputs[0], int8);
-        const int channels_in = model_->tensors[op->inputs[0]].shape[3];
-        if (op->type == OpType::kConv2D) {
-          status = xnn_define_convolution_2d(subgraph, op->pad_top, op->pad_right, op->pad_bottom,
-                                             op->pad_left, op->kernel_h, op->kernel_w, op->stride_h,
-                                             op->stride_w, op->dilation_h, op->dilation_w, 1,
-                                             channels_in, channels_out, lo, hi, x, f, bias, y, 0);
-        } else {
-          status = xnn_define_depthwise_convolution_2d(
-              subgraph, op->pad_top, op->pad_right, op->pad_bottom, op->pad_left, op->kernel_h,
-              op->kernel_w, op->stride_h, op->stride_w, op->dilation_h, op->dilation_w,
-              op->depth_multiplier, channels_in, lo, hi, x, f, bias, y, 0);
-        }
-        break;
-      }
-      case OpType::kFullyConnected: {
-        const uint32_t x = value(op->inputs[0]), f = value(op->inputs[1]);
-        const uint32_t b = op->inputs[2] >= 0 ? value(op->inputs[2]) : XNN_INVALID_VALUE_ID;
-        status = xnn_define_fully_connected(subgraph, lo, hi, x, f, b, y,
-                                            XNN_FLAG_TENSORFLOW_RESHAPE_2D);
-        break;
-      }
-      case OpType::kAdd:
-        status = xnn_define_add2(subgraph, lo, hi, value(op->inputs[0], int8),
-                                 value(op->inputs[1], int8), y, 0);
-        break;
-      case OpType::kPRelu: {
-        const Tensor& alpha = model_->tensors[op->inputs[1]];
-        const uint32_t x = value(op->inputs[0]);
-        status = xnn_define_prelu(subgraph, x, static_1d(alpha.data), y, 0);
-        break;
-      }
-      case OpType::kMaxPool2D:
-        status = xnn_define_max_pooling_2d(subgraph, op->pad_top, op->pad_right, op->pad_bottom,
-                                           op->pad_left, op->kernel_h, op->kernel_w, op->stride_h,
-                                           op->stride_w, 1, 1, lo, hi, value(op->inputs[0]), y, 0);
-        break;
-      case OpType::kReshape: {
-        const std::vector<size_t> dims = XnnDims(op->outputs[0]);
-        status = xnn_define_static_reshape(subgraph, dims.size(), dims.data(), value(op->inputs[0]),
-                                           y, 0);
-        break;
-      }
-      case OpType::kPad: {
-        std::vector<size_t> before(op->pad_before.begin(), op->pad_before.end());
-        std::vector<size_t> after(op->pad_after.begin(), op->pad_after.end());
-        status = xnn_define_static_constant_pad(subgraph, before.data(), after.data(), 0.0f,
-                                                value(op->inputs[0]), y, 0);
-        break;
-      }
-      case OpType::kResizeBilinear: {
-        const Tensor& out = model_->tensors[op->outputs[0]];
-        uint32_t flags = 0;
-        if (op->align_corners)
-          flags = XNN_FLAG_ALIGN_CORNERS;
-        else if (!op->half_pixel_centers)
-          flags = XNN_FLAG_TENSORFLOW_LEGACY_MODE;
-        status = xnn_define_static_resize_bilinear_2d(subgraph, out.shape[1], out.shape[2],
-                                                      value(op->inputs[0]), y, flags);
-        break;
-      }
-      case OpType::kLogistic:
-        status = xnn_define_sigmoid(subgraph, value(op->inputs[0]), y, 0);
-        break;
-      case OpType::kMean:
-        status = xnn_define_global_average_pooling_2d(
-            subgraph, -std::numeric_limits<float>::infinity(),
-            std::numeric_limits<float>::infinity(), value(op->inputs[0]), y, 0);
-        break;
-      case OpType::kConcatenation:
-        status = xnn_status_invalid_parameter;
-        break;
-    }
-    // An int8 result leaving the segment goes out as float.
-    if (int8 && buffers_.count(op->outputs[0])) convert(y, define(op->outputs[0], false));
-    if (!failure.empty() || status != xnn_status_success) {
-      *error = model_->source + ": XNNPACK rejected " + OpTypeName(op->type) + " writing '" +
-               model_->tensors[op->outputs[0]].name + "'" + (failure.empty() ? "" : ": " + failure);
+    if (!builder.AddOp(*op, error)) {
       xnn_delete_subgraph(subgraph);
       return false;
     }
@@ -436,7 +467,8 @@ bool XnnExecutor::BuildSegment(const std::vector<const Op*>& ops, int segment,
     return false;
   }
   steps_.push_back(step);
-  if (xnn_setup_runtime(step.runtime, externals.size(), externals.data()) != xnn_status_success) {
+  if (xnn_setup_runtime(step.runtime, builder.externals().size(), builder.externals().data()) !=
+      xnn_status_success) {
     *error = model_->source + ": xnn_setup_runtime failed";
     return false;
   }

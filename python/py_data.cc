@@ -84,7 +84,7 @@ void WriteFormatPy(const std::string& name, const std::string& path, const py::d
 py::array_t<double> Features(const py::dict& arrays, const std::string& kind, bool smooth) {
   FeatureOptions options;
   if (!ParseFeatureKind(kind, &options.kind))
-    Raise("features: kind must be '4d' or '126d', got '" + kind + "'");
+    Raise("features: kind must be '4d', 'bearings' or '126d', got '" + kind + "'");
   options.smooth = smooth;
   const Dataset data = FromArrays(arrays);
   if (options.kind == FeatureKind::k126D && data.wrists_only)
@@ -344,9 +344,10 @@ Parameters
 ----------
 arrays : dict
     Frame arrays.
-kind : {'4d', '126d'}, optional
-    '4d': [|d|, d/|d|] with d = left wrist - right wrist; '126d': the 42
-    joints, right hand first.
+kind : {'4d', 'bearings', '126d'}, optional
+    '4d': [|d|, d/|d|] with d = left wrist - right wrist; 'bearings': per
+    hand, right first, [present, w/|w|] of the wrist w (zeros when absent,
+    so frames with one hand count); '126d': the 42 joints, right hand first.
 smooth : bool, optional
     Kalman-RTS smoothing of every joint track first (default False).
 

@@ -90,7 +90,7 @@ py::tuple TrainPy(const py::object& arrays, const std::string& arch, const std::
   if (!ParseArch(arch, &c.arch))
     Raise("arch: expected gru, mlp, nn or constant, got '" + arch + "'");
   if (!ParseFeatureKind(features, &c.features.kind))
-    Raise("features: expected 4d or 126d, got '" + features + "'");
+    Raise("features: expected 4d, bearings or 126d, got '" + features + "'");
   if (!ParseTargetMode(target, &c.target))
     Raise("target: expected relative or absolute, got '" + target + "'");
   c.window = c.arch == Arch::kGru ? window : 1;

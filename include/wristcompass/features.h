@@ -1,10 +1,14 @@
 // Per-frame features and the sliding windows the networks read.
 //
 // 4D inter-wrist feature (paper eq. 1):  d = left_wrist - right_wrist (camera
-// frame), f = [ |d|, d/|d| ].  126D: the 42 joints, right hand first
-// (right joints 0..20, then left 0..20), x,y,z each, camera frame, metres.
+// frame), f = [ |d|, d/|d| ].  Bearings (8D): per hand, right first,
+// [present, w/|w|] with w the wrist in the camera frame (zeros for an absent
+// hand), so a frame with one hand still has a feature.  126D: the 42 joints,
+// right hand first (right joints 0..20, then left 0..20), x,y,z each, camera
+// frame, metres.
 // A frame is VALID for a feature when every hand it needs is present (4D: both
-// wrists; 126D: both hands). Invalid frames are dropped, never interpolated;
+// wrists; bearings: either wrist; 126D: both hands). Invalid frames are
+// dropped, never interpolated;
 // a window is the W most recent valid frames, so it may span gaps.
 // Normalisation: z-score with TRAINING statistics, then subtract the mean of
 // the normalised features of the same video only (per-video centring).
@@ -19,10 +23,13 @@
 
 namespace wc {
 
-enum class FeatureKind { k4D, k126D };
-int FeatureDim(FeatureKind kind);           // 4 or 126
-const char* FeatureName(FeatureKind kind);  // "4d" or "126d"
+enum class FeatureKind { k4D, k126D, kBearings };
+int FeatureDim(FeatureKind kind);           // 4, 126 or 8
+const char* FeatureName(FeatureKind kind);  // "4d", "126d" or "bearings"
 bool ParseFeatureKind(const std::string& s, FeatureKind* kind);
+
+// Whether the frame has the hands `kind` needs (both, or for bearings either).
+bool HasHandsFor(const Frame& frame, FeatureKind kind);
 
 // Writes FeatureDim(kind) values; false (and nothing written) when the frame is
 // not valid for this feature, or when |d| is below 1 mm for 4D.

@@ -1,4 +1,4 @@
-// Per-frame features (4D inter-wrist, 126D joints), their z-score statistics,
+// Per-frame features (4D inter-wrist, 8D wrist bearings, 126D joints), their z-score statistics,
 // per-video centring, and the sliding windows the networks read.
 #include "wristcompass/features.h"
 
@@ -24,7 +24,7 @@ bool AllFinite(const Hand& hand, int joints) {
 class JointSource {
  public:
   JointSource(const Sequence& seq, const FeatureOptions& options)
-      : seq_(seq), joints_per_hand_(options.kind == FeatureKind::k4D ? 1 : kJointsPerHand) {
+      : seq_(seq), joints_per_hand_(options.kind == FeatureKind::k126D ? kJointsPerHand : 1) {
     if (!options.smooth) return;
     const size_t n = seq.frames.size();
     std::vector<double> times(n);
@@ -72,26 +72,73 @@ class JointSource {
 
 }  // namespace
 
-int FeatureDim(FeatureKind kind) { return kind == FeatureKind::k4D ? 4 : 6 * kJointsPerHand; }
+int FeatureDim(FeatureKind kind) {
+  switch (kind) {
+    case FeatureKind::k4D:
+      return 4;
+    case FeatureKind::kBearings:
+      return 8;
+    case FeatureKind::k126D:
+      break;
+  }
+  return 6 * kJointsPerHand;
+}
 
-const char* FeatureName(FeatureKind kind) { return kind == FeatureKind::k4D ? "4d" : "126d"; }
+const char* FeatureName(FeatureKind kind) {
+  switch (kind) {
+    case FeatureKind::k4D:
+      return "4d";
+    case FeatureKind::kBearings:
+      return "bearings";
+    case FeatureKind::k126D:
+      break;
+  }
+  return "126d";
+}
 
 bool ParseFeatureKind(const std::string& s, FeatureKind* kind) {
   std::string lower(s);
   for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (lower == "4d") {
-    *kind = FeatureKind::k4D;
-    return true;
-  }
-  if (lower == "126d") {
-    *kind = FeatureKind::k126D;
-    return true;
+  for (FeatureKind k : {FeatureKind::k4D, FeatureKind::kBearings, FeatureKind::k126D}) {
+    if (lower == FeatureName(k)) {
+      *kind = k;
+      return true;
+    }
   }
   return false;
 }
 
+bool HasHandsFor(const Frame& frame, FeatureKind kind) {
+  if (kind == FeatureKind::kBearings) return frame.right.present || frame.left.present;
+  return frame.right.present && frame.left.present;
+}
+
+namespace {
+
+// [present, wrist / |wrist|] of one hand; zeros when absent. False when a
+// present wrist is not finite or within 1 mm of the camera centre.
+bool WristBearing(const Hand& hand, double* out) {
+  std::fill(out, out + 4, 0.0);
+  if (!hand.present) return true;
+  const Vec3 w = hand.wrist();
+  const double n = w.norm();
+  if (!(n >= kMinWristDistance) || !std::isfinite(n)) return false;
+  out[0] = 1;
+  for (int a = 0; a < 3; ++a) out[1 + a] = w[a] / n;
+  return true;
+}
+
+}  // namespace
+
 bool ComputeFrameFeature(const Frame& frame, FeatureKind kind, double* out) {
-  if (!frame.right.present || !frame.left.present) return false;
+  if (!HasHandsFor(frame, kind)) return false;
+  if (kind == FeatureKind::kBearings) {
+    double bearings[8];  // written only when both hands pass
+    if (!WristBearing(frame.right, bearings) || !WristBearing(frame.left, bearings + 4))
+      return false;
+    std::copy(bearings, bearings + 8, out);
+    return true;
+  }
   if (kind == FeatureKind::k4D) {
     const Vec3 d = frame.left.wrist() - frame.right.wrist();  // left minus right
     const double n = d.norm();
@@ -125,7 +172,7 @@ VideoFeatures ExtractVideoFeatures(const Sequence& seq, const FeatureOptions& op
   std::vector<double> f(dim);
   for (size_t i = 0; i < n; ++i) {
     const Frame& raw = seq.frames[i];
-    if (!raw.right.present || !raw.left.present) continue;
+    if (!HasHandsFor(raw, options.kind)) continue;
     if (ComputeFrameFeature(source.Get(i), options.kind, f.data()))
       out.frames.push_back(static_cast<int>(i));
   }

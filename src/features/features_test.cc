@@ -46,6 +46,36 @@ TEST(Features, KindNamesAndDimensions) {
   EXPECT_EQ(k, FeatureKind::k4D);
   EXPECT_FALSE(ParseFeatureKind("6d", &k));
   EXPECT_EQ(k, FeatureKind::k4D);
+  EXPECT_EQ(FeatureDim(FeatureKind::kBearings), 8);
+  EXPECT_TRUE(ParseFeatureKind(FeatureName(FeatureKind::kBearings), &k));
+  EXPECT_EQ(k, FeatureKind::kBearings);
+}
+
+TEST(Features, BearingsAreRightFirstWithPresenceAndKeepOneHandFrames) {
+  const Hand r = MakeHand(Vec3(0.0, 0.3, 0.4)), l = MakeHand(Vec3(-0.6, 0.0, 0.8));
+  double out[8];
+  ASSERT_TRUE(ComputeFrameFeature(MakeFrame(0, r, l), FeatureKind::kBearings, out));
+  const double both[8] = {1, 0.0, 0.6, 0.8, 1, -0.6, 0.0, 0.8};
+  for (int c = 0; c < 8; ++c) EXPECT_NEAR(out[c], both[c], 1e-15) << c;
+  ASSERT_TRUE(ComputeFrameFeature(MakeFrame(0, Missing(), l), FeatureKind::kBearings, out));
+  const double left_only[8] = {0, 0, 0, 0, 1, -0.6, 0.0, 0.8};
+  for (int c = 0; c < 8; ++c) EXPECT_NEAR(out[c], left_only[c], 1e-15) << c;
+  // No hand, or a wrist at the camera centre: nothing written.
+  std::fill(out, out + 8, 42.0);
+  EXPECT_FALSE(
+      ComputeFrameFeature(MakeFrame(0, Missing(), Missing()), FeatureKind::kBearings, out));
+  EXPECT_FALSE(ComputeFrameFeature(MakeFrame(0, r, MakeHand(Vec3(0, 0, 0.0005))),
+                                   FeatureKind::kBearings, out));
+  for (double v : out) EXPECT_EQ(v, 42.0);
+  // A video: one-hand frames are valid for bearings, not for 4D.
+  Sequence seq;
+  seq.frames = {MakeFrame(0, r, l), MakeFrame(1, r, Missing()), MakeFrame(2, Missing(), Missing()),
+                MakeFrame(3, Missing(), l)};
+  FeatureOptions o;
+  o.kind = FeatureKind::kBearings;
+  EXPECT_EQ(ExtractVideoFeatures(seq, o).frames, (std::vector<int>{0, 1, 3}));
+  o.kind = FeatureKind::k4D;
+  EXPECT_EQ(ExtractVideoFeatures(seq, o).frames, (std::vector<int>{0}));
 }
 
 TEST(Features, InterWristFeatureIsLeftMinusRight) {

@@ -29,7 +29,10 @@ std::function<int()> Setup(CLI::App* app) {
                   "also write the summary: configuration, windows, best epoch and per epoch "
                   "the training loss and validation error (the learning curve `report` draws)");
   app->add_option("--arch", o->arch, "gru | mlp | nn | constant")->capture_default_str();
-  app->add_option("--features", o->features, "4d | 126d")->capture_default_str();
+  app->add_option("--features", o->features,
+                  "4d | bearings | 126d (bearings: each wrist's direction and presence, so frames "
+                  "with one hand count)")
+      ->capture_default_str();
   app->add_option("--target", o->target, "relative (to each video's mean) | absolute (the paper's)")
       ->capture_default_str();
   app->add_option("--window", o->window, "GRU window W (valid frames)")->capture_default_str();

@@ -1,0 +1,132 @@
+#!/usr/bin/python3
+"""Where the visual rotation goes wrong, per clip (docs/results-real.md, "HD-EPIC kitchens").
+
+Usage: vision_report.py TRUTH.csv VISUAL.csv EVAL.json [EVAL.json ...]
+
+TRUTH.csv  sequence CSV with world_R_cam (qw..qz) per labelled frame
+VISUAL.csv the visual track (`visual`, `extract --visual-out`): prev_R_cam per frame
+EVAL.json  `eval --json` of a rotation track against TRUTH.csv (vision alone, fused, ...);
+           the first one is the track the per-clip and confidence figures are about
+
+Prints, for each EVAL.json: the pooled median error beside constant-R, the ratio, the clips worse
+than constant; then, for the first: the clips in thirds by the camera's speed (median degrees per
+second between labelled frames), the frame-to-frame error of the visual rotation against the labels'
+(the drift per frame) by speed, and how well the visual confidence ranks that frame error (the
+Spearman correlation, and the error on the least and most confident fifths of the frames).
+"""
+import csv
+import json
+import math
+import sys
+
+import numpy as np
+
+
+def quat_to_mat(w, x, y, z):
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def angle_deg(r):
+    return math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(r) - 1) / 2))))
+
+
+def read_rotations(path):
+    """video -> {frame: (3x3 rotation, row)} for rows with qw..qz."""
+    out = {}
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            if row.get("qw", "") == "":
+                continue
+            q = [float(row[k]) for k in ("qw", "qx", "qy", "qz")]
+            out.setdefault(row["video"], {})[int(row["frame"])] = (quat_to_mat(*q), row)
+    return out
+
+
+def median(values):
+    return float(np.median(values)) if len(values) else float("nan")
+
+
+def ranks(values):
+    order = np.argsort(values, kind="stable")
+    r = np.empty(len(values))
+    r[order] = np.arange(len(values))
+    return r
+
+
+def summary(name, ev):
+    per_video = ev["per_video"]
+    errors = [e for v in per_video for e in v.get("error_deg", [])]
+    constant = [e for v in per_video for e in v.get("constant_error_deg", [])]
+    worse = sorted((v["median_deg"] - v["constant_median_deg"], v["video"], v["median_deg"],
+                    v["constant_median_deg"]) for v in per_video
+                   if v["median_deg"] > v["constant_median_deg"])
+    print(f"{name}: {median(errors):.2f} deg against constant-R {median(constant):.2f} "
+          f"({median(errors) / median(constant):.2f}x), {len(per_video)} clips, "
+          f"{len(worse)} worse than constant")
+    for _, video, err, const in worse[::-1][:5]:
+        print(f"    worse: {video} {err:.2f} against {const:.2f}")
+
+
+def main(argv):
+    if len(argv) < 4:
+        sys.exit(__doc__)
+    truth = read_rotations(argv[1])
+    visual = read_rotations(argv[2])
+    evals = []
+    for path in argv[3:]:
+        with open(path) as f:
+            evals.append((path, json.load(f)))
+    for path, ev in evals:
+        summary(path, ev)
+    per_video = {v["video"]: v for v in evals[0][1]["per_video"]}
+
+    speed, frame_err, conf, frame_speed = {}, [], [], []
+    for video, frames in truth.items():
+        idx = sorted(frames)
+        steps = [(a, b) for a, b in zip(idx, idx[1:]) if b == a + 1]
+        if not steps:
+            continue
+        fps = 1.0 / max(1e-6, float(frames[idx[1]][1]["time"]) - float(frames[idx[0]][1]["time"])) \
+            if len(idx) > 1 else 15.0
+        rates = [angle_deg(frames[a][0].T @ frames[b][0]) * fps for a, b in steps]
+        speed[video] = median(rates)
+        for (a, b), rate in zip(steps, rates):
+            v = visual.get(video, {}).get(b)
+            if v is None or v[1].get("valid") != "1":
+                continue
+            truth_prev_R_cam = frames[a][0].T @ frames[b][0]
+            frame_err.append(angle_deg(truth_prev_R_cam.T @ v[0]))
+            conf.append(float(v[1]["confidence"]))
+            frame_speed.append(rate)
+
+    clips = sorted((s, v) for v, s in speed.items() if v in per_video)
+    print(f"-- {evals[0][0]}, clips in thirds by the camera's speed (median deg/s):")
+    for k in range(3):
+        part = clips[k * len(clips) // 3:(k + 1) * len(clips) // 3]
+        if not part:
+            continue
+        errs = [e for _, v in part for e in per_video[v].get("error_deg", [])]
+        consts = [e for _, v in part for e in per_video[v].get("constant_error_deg", [])]
+        print(f"    {part[0][0]:5.1f}-{part[-1][0]:5.1f} deg/s, {len(part)} clips: "
+              f"{median(errs):.2f} against constant-R {median(consts):.2f}")
+
+    frame_err, conf, frame_speed = map(np.array, (frame_err, conf, frame_speed))
+    print(f"-- the visual rotation frame to frame against the labels' ({len(frame_err)} frames): "
+          f"median {median(frame_err):.3f} deg, 90th percentile {np.percentile(frame_err, 90):.3f}")
+    edges = np.percentile(frame_speed, [0, 33.3, 66.7, 100])
+    for lo, hi in zip(edges, edges[1:]):
+        sel = (frame_speed >= lo) & (frame_speed <= hi)
+        print(f"    turning {lo:5.1f}-{hi:5.1f} deg/s: median {median(frame_err[sel]):.3f} deg, "
+              f"per degree turned {median(frame_err[sel] / np.maximum(frame_speed[sel] / 15, 1e-3)):.3f}")
+    rho = np.corrcoef(ranks(conf), ranks(frame_err))[0, 1]
+    low, high = conf <= np.percentile(conf, 20), conf >= np.percentile(conf, 80)
+    print(f"    confidence against frame error: Spearman {rho:+.3f}; least confident fifth "
+          f"{median(frame_err[low]):.3f} deg, most confident fifth {median(frame_err[high]):.3f}")
+
+
+if __name__ == "__main__":
+    main(sys.argv)

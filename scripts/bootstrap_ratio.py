@@ -29,6 +29,8 @@ def paired(a, b):
     """video -> (errors of a, errors of b) on the frames both evaluate."""
     out = {}
     for video, va in a.items():
+        if not va.get("error_deg"):  # a clip without predictions: only in the coverage
+            continue
         if b is None:
             out[video] = (np.array(va["error_deg"]), np.array(va["constant_error_deg"]))
             continue

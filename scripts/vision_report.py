@@ -90,9 +90,8 @@ def main(argv):
         steps = [(a, b) for a, b in zip(idx, idx[1:]) if b == a + 1]
         if not steps:
             continue
-        fps = 1.0 / max(1e-6, float(frames[idx[1]][1]["time"]) - float(frames[idx[0]][1]["time"])) \
-            if len(idx) > 1 else 15.0
-        rates = [angle_deg(frames[a][0].T @ frames[b][0]) * fps for a, b in steps]
+        dt = [float(frames[b][1]["time"]) - float(frames[a][1]["time"]) for a, b in steps]
+        rates = [angle_deg(frames[a][0].T @ frames[b][0]) / max(t, 1e-6) for (a, b), t in zip(steps, dt)]
         speed[video] = median(rates)
         for (a, b), rate in zip(steps, rates):
             v = visual.get(video, {}).get(b)
@@ -120,8 +119,7 @@ def main(argv):
     edges = np.percentile(frame_speed, [0, 33.3, 66.7, 100])
     for lo, hi in zip(edges, edges[1:]):
         sel = (frame_speed >= lo) & (frame_speed <= hi)
-        print(f"    turning {lo:5.1f}-{hi:5.1f} deg/s: median {median(frame_err[sel]):.3f} deg, "
-              f"per degree turned {median(frame_err[sel] / np.maximum(frame_speed[sel] / 15, 1e-3)):.3f}")
+        print(f"    turning {lo:5.1f}-{hi:5.1f} deg/s: median {median(frame_err[sel]):.3f} deg")
     rho = np.corrcoef(ranks(conf), ranks(frame_err))[0, 1]
     low, high = conf <= np.percentile(conf, 20), conf >= np.percentile(conf, 80)
     print(f"    confidence against frame error: Spearman {rho:+.3f}; least confident fifth "

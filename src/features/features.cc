@@ -72,36 +72,39 @@ class JointSource {
 
 }  // namespace
 
-int FeatureDim(FeatureKind kind) {
-  switch (kind) {
-    case FeatureKind::k4D:
-      return 4;
-    case FeatureKind::kBearings:
-      return 8;
-    case FeatureKind::k126D:
-      break;
-  }
-  return 6 * kJointsPerHand;
+namespace {
+
+// Every feature kind once: its name (as `--features` and model files spell
+// it) and its dimension.
+struct FeatureKindInfo {
+  FeatureKind kind;
+  const char* name;
+  int dim;
+};
+constexpr FeatureKindInfo kFeatureKinds[] = {
+    {FeatureKind::k4D, "4d", 4},
+    {FeatureKind::kBearings, "bearings", 8},
+    {FeatureKind::k126D, "126d", 6 * kJointsPerHand},
+};
+
+const FeatureKindInfo& InfoOf(FeatureKind kind) {
+  for (const FeatureKindInfo& info : kFeatureKinds)
+    if (info.kind == kind) return info;
+  return kFeatureKinds[0];  // unreachable: every enumerator is in the table
 }
 
-const char* FeatureName(FeatureKind kind) {
-  switch (kind) {
-    case FeatureKind::k4D:
-      return "4d";
-    case FeatureKind::kBearings:
-      return "bearings";
-    case FeatureKind::k126D:
-      break;
-  }
-  return "126d";
-}
+}  // namespace
+
+int FeatureDim(FeatureKind kind) { return InfoOf(kind).dim; }
+
+const char* FeatureName(FeatureKind kind) { return InfoOf(kind).name; }
 
 bool ParseFeatureKind(const std::string& s, FeatureKind* kind) {
   std::string lower(s);
   for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  for (FeatureKind k : {FeatureKind::k4D, FeatureKind::kBearings, FeatureKind::k126D}) {
-    if (lower == FeatureName(k)) {
-      *kind = k;
+  for (const FeatureKindInfo& info : kFeatureKinds) {
+    if (lower == info.name) {
+      *kind = info.kind;
       return true;
     }
   }

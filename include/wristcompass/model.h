@@ -67,7 +67,12 @@ struct TrainParams {
   int batch_size = 64;
   int max_epochs = 40;
   int patience = 6;           // early stopping: epochs without val gain
-  double val_fraction = 0.2;  // frame-level, stratified by subject
+  double val_fraction = 0.2;  // of the frames or of the videos, per subject
+  // What early stopping validates on: a fraction of each subject's frames
+  // (the paper's split: windows of one video fall on both sides, so it
+  // measures fit more than generalisation) or of its videos (VideoLevelSplit).
+  enum class ValSplit { kFrames, kVideos };
+  ValSplit val_split = ValSplit::kFrames;
   uint64_t seed = 0;
   int ensemble = 1;      // K members trained with seeds seed..seed+K-1
   int threads = 0;       // GRU gradient threads; 0 = all cores
@@ -186,8 +191,8 @@ class Model {
 // models/README.md says how).
 std::string DefaultModelPath();
 
-// Trains on `data` (frames with ground truth), holding out a frame-level
-// `val_fraction` stratified by subject for early stopping only. The model's
+// Trains on `data` (frames with ground truth), holding out `val_fraction` of
+// each subject's frames or videos (val_split) for early stopping only. The model's
 // fps is the data's (MeasureFps); videos whose rate differs from it by more
 // than 5% are first resampled to it (a note on stderr when progress is on).
 // TrainOnSplit, whose frames are given, refuses such a mix instead.

@@ -46,6 +46,19 @@ struct VisualOptions {
   int klt_levels = 3;               // pyramid levels above the base
   RotationSolver solver = RotationSolver::kRotationOnly;
   double inlier_threshold_deg = 0.25;  // angle between a bearing and its model
+  // A frame whose fit still fails at inlier_threshold_deg is fitted once more
+  // at this angle, needing half its tracked corners as inliers (fast turns
+  // blur and shear the view; 0 or less than the inlier angle: no retry). Its
+  // confidence is scaled by the ratio of the two angles.
+  double retry_threshold_deg = 1.0;
+  // A frame whose corners do not fit is tracked once more from where the
+  // shift of the whole view (phase correlation) puts them: turns too fast for
+  // KLT's pyramid.
+  bool recover_by_shift = true;
+  // A frame without a rotation keeps the last frame with one: frames up to
+  // this long after it are matched against it, and the first that matches
+  // carries the rotation over the gap. 0: a keyframe starts at once.
+  double bridge_seconds = 0.5;
   int ransac_iterations = 200;
   // Below this many inliers a frame is blind: no rotation, a new keyframe.
   int min_inliers = 15;
@@ -106,8 +119,9 @@ class VisualRotation {
   static std::unique_ptr<VisualRotation> Create(const VisualOptions& options, std::string* error);
   virtual ~VisualRotation() = default;
   // The next frame of one video, with its lens and the hands found in it (to
-  // mask; may be empty). The first frame, and every frame after a blind one,
-  // starts a keyframe and is itself invalid (nothing to compare with).
+  // mask; may be empty). The first frame starts a keyframe and is itself
+  // invalid (nothing to compare with); so is a blind frame more than
+  // VisualOptions::bridge_seconds after the last frame with a rotation.
   virtual bool Process(const ImageView& image, const Intrinsics& intrinsics,
                        const std::vector<HandObservation>& hands, int64_t index, double time,
                        VisualStep* out, std::string* error) = 0;

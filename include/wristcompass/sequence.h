@@ -153,6 +153,13 @@ struct FrameRef {
 void FrameLevelSplit(const std::vector<FrameRef>& candidates, const Dataset& data, double fraction,
                      uint64_t seed, std::vector<FrameRef>* train, std::vector<FrameRef>* val);
 
+// A video-level split: within each subject, a random `fraction` of the videos
+// (rounded, at most all but one) goes to validation with all its candidate
+// frames, so that validation measures videos the training never saw.
+// Deterministic for a seed; each side keeps the candidates' order.
+void VideoLevelSplit(const std::vector<FrameRef>& candidates, const Dataset& data, double fraction,
+                     uint64_t seed, std::vector<FrameRef>* train, std::vector<FrameRef>* val);
+
 // Subject-level k-fold: subjects are shuffled with the seed and dealt into k
 // folds; returns, per fold, the sequence indices whose subject is held out.
 // Sequences with an empty subject are treated as their own subject (video id).

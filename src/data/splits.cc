@@ -75,6 +75,31 @@ void FrameLevelSplit(const std::vector<FrameRef>& candidates, const Dataset& dat
   }
 }
 
+void VideoLevelSplit(const std::vector<FrameRef>& candidates, const Dataset& data, double fraction,
+                     uint64_t seed, std::vector<FrameRef>* train, std::vector<FrameRef>* val) {
+  train->clear();
+  val->clear();
+  fraction = std::clamp(fraction, 0.0, 1.0);
+  std::vector<char> has(data.sequences.size(), 0);
+  for (const FrameRef& ref : candidates)
+    if (ref.sequence >= 0 && ref.sequence < static_cast<int>(has.size())) has[ref.sequence] = 1;
+  std::map<std::string, std::vector<int>> by_subject;  // videos with candidates
+  for (size_t s = 0; s < has.size(); ++s)
+    if (has[s]) by_subject[SubjectKey(data.sequences[s])].push_back(static_cast<int>(s));
+  std::vector<char> is_val(data.sequences.size(), 0);
+  for (auto& [subject, videos] : by_subject) {
+    std::mt19937_64 rng(SubjectSeed(seed, subject));
+    Shuffle(&videos, rng);
+    const size_t n_val = std::min(static_cast<size_t>(std::llround(fraction * videos.size())),
+                                  videos.size() - 1);  // a subject keeps a training video
+    for (size_t k = 0; k < n_val; ++k) is_val[videos[k]] = 1;
+  }
+  for (const FrameRef& ref : candidates) {
+    if (ref.sequence < 0 || ref.sequence >= static_cast<int>(has.size())) continue;
+    (is_val[ref.sequence] ? val : train)->push_back(ref);
+  }
+}
+
 std::vector<std::vector<int>> SubjectFolds(const Dataset& data, int k, uint64_t seed) {
   if (k < 1) return {};
   std::map<std::string, std::vector<int>> by_subject;

@@ -1,5 +1,5 @@
-// Tests of the frame-level split (stratified by subject, deterministic) and of
-// subject-level folds (a partition of the subjects).
+// Tests of the frame- and video-level splits (stratified by subject,
+// deterministic) and of subject-level folds (a partition of the subjects).
 #include <gtest/gtest.h>
 
 #include <map>
@@ -74,6 +74,44 @@ TEST(FrameLevelSplit, StratifiedBySubjectAndAPartition) {
   for (const FrameRef& r : train) train_videos.insert(r.sequence);
   EXPECT_EQ(val_videos.size(), d.sequences.size());
   EXPECT_EQ(train_videos.size(), d.sequences.size());
+}
+
+TEST(VideoLevelSplit, WholeVideosPerSubjectAndAlwaysATrainingVideo) {
+  // S1: 5 videos, S2: 1 video, S3: 2 videos; only every other frame is a candidate.
+  const Dataset d = MakeDataset({{"S1", 10},
+                                 {"S2", 12},
+                                 {"S1", 14},
+                                 {"S3", 16},
+                                 {"S1", 18},
+                                 {"S1", 20},
+                                 {"S3", 22},
+                                 {"S1", 24}});
+  std::vector<FrameRef> cand;
+  for (const FrameRef& r : AllFrames(d))
+    if (r.frame % 2 == 0) cand.push_back(r);
+  std::vector<FrameRef> train, val;
+  VideoLevelSplit(cand, d, 0.4, 3, &train, &val);
+  EXPECT_EQ(train.size() + val.size(), cand.size());
+  std::map<int, int> side;  // video -> 0 train, 1 val; a video is on one side only
+  for (const FrameRef& r : train) EXPECT_NE(side.emplace(r.sequence, 0).first->second, 1);
+  for (const FrameRef& r : val) EXPECT_NE(side.emplace(r.sequence, 1).first->second, 0);
+  for (const FrameRef& r : val) EXPECT_EQ(r.frame % 2, 0);  // only candidates
+  std::map<std::string, int> val_videos;
+  for (const auto& [video, is_val] : side) val_videos[d.sequences[video].subject] += is_val;
+  EXPECT_EQ(val_videos["S1"], 2);  // round(0.4 * 5)
+  EXPECT_EQ(val_videos["S2"], 0);  // its only video trains
+  EXPECT_EQ(val_videos["S3"], 1);  // round(0.8), and one is left to train on
+  for (const auto* part : {&train, &val})
+    for (size_t i = 1; i < part->size(); ++i) EXPECT_LT(Key((*part)[i - 1]), Key((*part)[i]));
+  std::vector<FrameRef> train2, val2, train3, val3;
+  VideoLevelSplit(cand, d, 0.4, 3, &train2, &val2);
+  EXPECT_TRUE(Same(val, val2));
+  bool differs = false;
+  for (uint64_t seed = 4; seed < 12 && !differs; ++seed) {
+    VideoLevelSplit(cand, d, 0.4, seed, &train3, &val3);
+    differs = !Same(val, val3);
+  }
+  EXPECT_TRUE(differs);
 }
 
 TEST(FrameLevelSplit, DeterministicForASeed) {

@@ -1,5 +1,5 @@
 // Training: windows and targets from a Dataset, Adam on the geodesic loss,
-// early stopping on a frame-level validation split; the baselines nn and
+// early stopping on a frame- or video-level validation split; the baselines nn and
 // constant are "trained" here too (a memory bank, a mean rotation).
 #include <Eigen/Dense>
 #include <chrono>
@@ -272,9 +272,11 @@ bool Train(const Dataset& original, const ModelConfig& config, const TrainParams
     return false;
   }
   std::vector<FrameRef> train, val;
-  if (config.arch == Arch::kGru || config.arch == Arch::kMlp)
-    FrameLevelSplit(candidates, data, params.val_fraction, params.seed, &train, &val);
-  else
+  if (config.arch == Arch::kGru || config.arch == Arch::kMlp) {
+    const auto split =
+        params.val_split == TrainParams::ValSplit::kVideos ? VideoLevelSplit : FrameLevelSplit;
+    split(candidates, data, params.val_fraction, params.seed, &train, &val);
+  } else
     train = candidates;
   return TrainOnSplit(data, train, val, config, params, model, summary, error);
 }

@@ -117,11 +117,12 @@ TEST(RotationSolver, RefusesTooFewPairs) {
 class Panorama {
  public:
   Panorama() : texture_(512, 1024, CV_8U) {
+    cv::RNG rng(7);  // the same texture whichever tests ran before
     cv::Mat noise(64, 128, CV_8U);
-    cv::randu(noise, 0, 256);
+    rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
     cv::resize(noise, texture_, texture_.size(), 0, 0, cv::INTER_CUBIC);
     cv::Mat fine(512, 1024, CV_8U);
-    cv::randu(fine, 0, 64);
+    rng.fill(fine, cv::RNG::UNIFORM, 0, 64);
     cv::GaussianBlur(fine, fine, cv::Size(5, 5), 1.5);
     texture_ += fine;
   }
@@ -176,25 +177,61 @@ TEST(VisualRotation, FollowsARenderedRotationAndSaysWhenItIsBlind) {
   }
   EXPECT_FALSE(track.steps[0].valid);
   EXPECT_TRUE(track.steps[0].keyframe);
-  for (int t : {30, 31, 32}) EXPECT_FALSE(track.steps[t].valid) << t;  // blank, blank, restart
-  int valid = 0;
+  for (int t : {30, 31}) EXPECT_FALSE(track.steps[t].valid) << t;  // blank, blank
+  // Frame 32 is matched against frame 29, the last with a rotation: its
+  // increment carries the whole gap.
+  int valid = 0, last = 0;
   for (int t = 1; t < 60; ++t) {
     const VisualStep& s = track.steps[t];
     if (!s.valid) continue;
     ++valid;
-    const Mat3 truth_prev_R_cam =
-        truth.frames[t - 1].world_R_cam->transpose() * *truth.frames[t].world_R_cam;
-    EXPECT_LT(GeodesicDistanceDeg(s.prev_R_cam, truth_prev_R_cam), 0.1) << "frame " << t;
+    const Mat3 truth_last_R_cam =
+        truth.frames[last].world_R_cam->transpose() * *truth.frames[t].world_R_cam;
+    EXPECT_LT(GeodesicDistanceDeg(s.prev_R_cam, truth_last_R_cam), 0.1) << "frame " << t;
     EXPECT_GE(s.inliers, 50) << t;
     EXPECT_GT(s.confidence, 0.5) << t;
+    last = t;
   }
-  EXPECT_EQ(valid, 56);
-  // Chained over the first stretch (before the blank frames): no drift to speak of.
-  Sequence chained = ChainVisualTrack(track);
-  chained.frames.resize(30);
-  Sequence first = truth;
-  first.frames.resize(30);
-  EXPECT_LT(AlignedMedianDeg(chained, first), 0.15);
+  EXPECT_EQ(valid, 57);
+  // Chained over the whole clip, across the blank frames: no drift to speak of.
+  EXPECT_LT(AlignedMedianDeg(ChainVisualTrack(track), truth), 0.15);
+}
+
+// Per frame, the visual increment's error against a rendered head turn that
+// jumps 20 degrees between two frames after a repeated frame (as in video
+// with duplicated frames); NaN where vision is blind.
+std::vector<double> FastTurnErrors(const VisualOptions& options) {
+  const int w = 320, h = 240;
+  const Intrinsics k = IntrinsicsFromFov(70, w, h);
+  const Panorama pano;
+  std::string error;
+  auto visual = VisualRotation::Create(options, &error);
+  EXPECT_TRUE(visual) << error;
+  std::vector<double> errors;
+  Mat3 world_R_cam = Mat3::Identity();
+  for (int t = 0; t < 30 && visual; ++t) {
+    const double yaw = t == 15 ? 0 : t == 16 ? 20 : 1;
+    const Mat3 step = FromYawPitchRoll({DegToRad(yaw), DegToRad(yaw / 4), 0});
+    world_R_cam = world_R_cam * step;
+    const cv::Mat frame = pano.Render(k, w, h, world_R_cam);
+    VisualStep out;
+    EXPECT_TRUE(visual->Process(View(frame), k, {}, t, t / 15.0, &out, &error)) << error;
+    errors.push_back(out.valid ? GeodesicDistanceDeg(out.prev_R_cam, step) : NAN);
+  }
+  return errors;
+}
+
+TEST(VisualRotation, RecoversATurnTooFastForKltFromTheViewsShift) {
+  VisualOptions options;
+  options.mask_hands = false;
+  const std::vector<double> errors = FastTurnErrors(options);
+  ASSERT_EQ(errors.size(), 30u);
+  for (int t = 1; t < 30; ++t) EXPECT_LT(errors[t], 0.2) << "frame " << t;
+  // KLT alone loses the corners on the jump, and the turn is lost.
+  options.recover_by_shift = false;
+  options.retry_threshold_deg = 0;
+  options.bridge_seconds = 0;
+  EXPECT_TRUE(std::isnan(FastTurnErrors(options)[16]));
 }
 
 // A hand of 21 landmarks spread over a disc of `radius` pixels at `centre`
@@ -296,6 +333,14 @@ TEST(VisualRotation, OptionsAreValidated) {
   o = VisualOptions();
   o.inlier_threshold_deg = 0;
   EXPECT_FALSE(o.IsValid(&error));
+  o = VisualOptions();
+  o.retry_threshold_deg = -1;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("retry"), std::string::npos) << error;
+  o = VisualOptions();
+  o.bridge_seconds = NAN;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("bridge"), std::string::npos) << error;
 }
 
 // ---- A real Aria clip against COLMAP ----------------------------------------

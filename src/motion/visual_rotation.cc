@@ -1,6 +1,12 @@
 // VisualRotation by KLT from a keyframe: corners detected on the keyframe
 // (outside the hands), tracked frame to frame, their keyframe bearings matched
 // with the current ones by a robust rotation fit.
+//
+// Fast turns (VisualOptions): a frame whose corners do not fit is tracked again
+// from where the whole view's shift puts them (recover_by_shift), then fitted
+// at a wider angle (retry_threshold_deg); a frame that still fails keeps the
+// last frame with a rotation, and the next frames are matched against it
+// (bridge_seconds) instead of losing the rotation over the failed ones.
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
@@ -13,6 +19,9 @@
 
 namespace wc {
 namespace {
+
+// OpenCV's default stopping rule for KLT.
+const cv::TermCriteria kKltStop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
 
 bool Fail(const std::string& message, std::string* error) {
   *error = message;
@@ -39,7 +48,22 @@ class KltVisualRotation : public VisualRotation {
   void HideBackground(const std::vector<HandObservation>& hands);
   Vec3 Bearing(const cv::Point2f& p) const;
   void StartKeyframe(const Mat3& world_R_key);
-  bool Solve(const std::vector<Vec3>& a, const std::vector<Vec3>& b, motion::RotationFit* fit);
+  bool Solve(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double threshold_deg,
+             motion::RotationFit* fit);
+  // The corners tracked into this frame: where (moved), their keyframe
+  // bearings (a), their bearings here (b) and their indices (which).
+  struct Matches {
+    std::vector<cv::Point2f> moved;
+    std::vector<Vec3> a, b;
+    std::vector<int> which;
+  };
+  bool Fit(const Matches& m, double threshold_deg, double min_fraction, motion::RotationFit* fit);
+  bool TrackAndFit(Matches* m, motion::RotationFit* fit, bool* retried);
+  cv::Point2f ViewShift() const;
+  Matches Track(const std::vector<cv::Point2f>& guess);
+  bool Bridge(double time, VisualStep* out);
+  void Accept(const motion::RotationFit& fit, bool retried, const Matches& m, double time,
+              VisualStep* out);
   double Spread(const std::vector<cv::Point2f>& points) const;
 
   VisualOptions o_;
@@ -49,10 +73,12 @@ class KltVisualRotation : public VisualRotation {
   cv::Mat grey_, mask_, static_mask_;
   std::vector<cv::Mat> pyramid_, prev_pyramid_;  // KLT pyramids, built once per frame
   bool have_key_ = false;
+  // prev is the last frame with a rotation.
   Mat3 world_R_key_ = Mat3::Identity(), world_R_prev_ = Mat3::Identity();
   std::vector<Vec3> key_bearings_;   // of the keyframe's surviving corners
-  std::vector<cv::Point2f> points_;  // where they are in the previous frame
+  std::vector<cv::Point2f> points_;  // where they are in frame prev
   int key_corners_ = 0, key_age_ = 0;
+  double prev_time_ = 0;  // of frame prev
   double last_ms_ = 0;
 };
 
@@ -134,10 +160,45 @@ void KltVisualRotation::StartKeyframe(const Mat3& world_R_key) {
 }
 
 bool KltVisualRotation::Solve(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
-                              motion::RotationFit* fit) {
-  const double t = DegToRad(o_.inlier_threshold_deg);
+                              double threshold_deg, motion::RotationFit* fit) {
+  const double t = DegToRad(threshold_deg);
   if (o_.solver == RotationSolver::kEssential) return motion::FitRotationEssential(a, b, t, fit);
   return motion::FitRotationRansac(a, b, t, o_.ransac_iterations, &rng_, fit);
+}
+
+// A fit at `threshold_deg` with min_inliers, and at least `min_fraction` of
+// the tracked corners, as inliers.
+bool KltVisualRotation::Fit(const Matches& m, double threshold_deg, double min_fraction,
+                            motion::RotationFit* fit) {
+  const int tracked = static_cast<int>(m.a.size());
+  return tracked >= o_.min_inliers && Solve(m.a, m.b, threshold_deg, fit) &&
+         fit->inliers >= std::max<double>(o_.min_inliers, min_fraction * tracked);
+}
+
+// Tracks the corners into this frame and fits the rotation: from where they
+// were; failing that, from where the view's shift puts them; failing that,
+// either track at the retry angle with half its corners as inliers.
+bool KltVisualRotation::TrackAndFit(Matches* m, motion::RotationFit* fit, bool* retried) {
+  *retried = false;
+  *m = Track(points_);
+  if (Fit(*m, o_.inlier_threshold_deg, 0, fit)) return true;
+  Matches shifted;
+  if (o_.recover_by_shift) {
+    const cv::Point2f shift = ViewShift();
+    std::vector<cv::Point2f> guess = points_;
+    for (cv::Point2f& p : guess) p += shift;
+    shifted = Track(guess);
+    if (Fit(shifted, o_.inlier_threshold_deg, 0, fit)) {
+      *m = std::move(shifted);
+      return true;
+    }
+  }
+  if (!(o_.retry_threshold_deg > o_.inlier_threshold_deg)) return false;
+  *retried = true;
+  if (Fit(*m, o_.retry_threshold_deg, 0.5, fit)) return true;
+  if (!Fit(shifted, o_.retry_threshold_deg, 0.5, fit)) return false;
+  *m = std::move(shifted);
+  return true;
 }
 
 // Area of the points' convex hull over half the frame's, at most 1.
@@ -146,6 +207,92 @@ double KltVisualRotation::Spread(const std::vector<cv::Point2f>& points) const {
   std::vector<cv::Point2f> hull;
   cv::convexHull(points, hull);
   return std::min(1.0, cv::contourArea(hull) / (0.5 * grey_.cols * grey_.rows));
+}
+
+// How far the view moved from frame prev to this one (processing pixels): the
+// peak of the phase correlation of the two frames at a quarter of the width,
+// the masked parts (the hands, which turn with the camera) set to grey.
+cv::Point2f KltVisualRotation::ViewShift() const {
+  const double f = 0.25;
+  cv::Mat small_mask;
+  cv::resize(mask_, small_mask, cv::Size(), f, f, cv::INTER_NEAREST);
+  const auto shrink = [&](const cv::Mat& image) {
+    cv::Mat small, out;
+    cv::resize(image, small, small_mask.size(), 0, 0, cv::INTER_AREA);
+    small.setTo(cv::mean(small, small_mask), small_mask == 0);
+    small.convertTo(out, CV_32F);
+    return out;
+  };
+  const cv::Mat a = shrink(prev_pyramid_[0]), b = shrink(pyramid_[0]);
+  cv::Mat window;
+  cv::createHanningWindow(window, a.size(), CV_32F);
+  const cv::Point2d shift = cv::phaseCorrelate(a, b, window);
+  return cv::Point2f(static_cast<float>(shift.x / f), static_cast<float>(shift.y / f));
+}
+
+// Tracks the corners from frame prev into this frame, KLT starting at `guess`.
+KltVisualRotation::Matches KltVisualRotation::Track(const std::vector<cv::Point2f>& guess) {
+  const cv::Size window(o_.klt_window, o_.klt_window);
+  std::vector<uchar> ok;
+  std::vector<float> err;
+  std::vector<cv::Point2f> moved = guess;
+  cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid_, points_, moved, ok, err, window, o_.klt_levels,
+                           kKltStop, cv::OPTFLOW_USE_INITIAL_FLOW);
+  Matches m;
+  m.moved = moved;
+  for (size_t i = 0; i < moved.size(); ++i) {
+    const cv::Point p(cvRound(moved[i].x), cvRound(moved[i].y));
+    if (!ok[i] || p.x < 0 || p.y < 0 || p.x >= mask_.cols || p.y >= mask_.rows ||
+        !mask_.at<uchar>(p))
+      continue;
+    m.a.push_back(key_bearings_[i]);
+    m.b.push_back(Bearing(moved[i]));
+    m.which.push_back(static_cast<int>(i));
+  }
+  return m;
+}
+
+// A frame without a rotation: within bridge_seconds of frame prev the next
+// frame is matched against prev again (true); otherwise a keyframe starts here.
+bool KltVisualRotation::Bridge(double time, VisualStep* out) {
+  if (have_key_ && !points_.empty() && time - prev_time_ <= o_.bridge_seconds + 1e-9) return true;
+  StartKeyframe(world_R_prev_);
+  out->keyframe = true;
+  prev_time_ = time;
+  return false;
+}
+
+// Records a solved frame: its rotation, its inliers as the corners tracked on,
+// and a new keyframe when the old one has worn out.
+void KltVisualRotation::Accept(const motion::RotationFit& fit, bool retried, const Matches& m,
+                               double time, VisualStep* out) {
+  const Mat3 world_R_cam = world_R_key_ * fit.a_R_b;
+  out->valid = true;
+  out->prev_R_cam = world_R_prev_.transpose() * world_R_cam;
+  out->inliers = fit.inliers;
+  out->residual_deg = fit.residual_deg;
+  std::vector<Vec3> kept_bearings;
+  std::vector<cv::Point2f> kept_points;
+  for (size_t j = 0; j < m.which.size(); ++j)
+    if (fit.inlier[j]) {
+      kept_bearings.push_back(key_bearings_[m.which[j]]);
+      kept_points.push_back(m.moved[m.which[j]]);
+    }
+  out->spread = Spread(kept_points);
+  out->confidence =
+      std::min(1.0, fit.inliers / (4.0 * o_.min_inliers)) * std::min(1.0, out->spread / 0.3);
+  if (retried) out->confidence *= o_.inlier_threshold_deg / o_.retry_threshold_deg;
+  key_bearings_.swap(kept_bearings);
+  points_.swap(kept_points);
+  world_R_prev_ = world_R_cam;
+  prev_time_ = time;
+  ++key_age_;
+  if (fit.inliers < o_.keyframe_min_fraction * key_corners_ ||
+      GeodesicDistanceDeg(fit.a_R_b, Mat3::Identity()) > o_.keyframe_max_angle_deg ||
+      key_age_ >= o_.keyframe_max_frames) {
+    StartKeyframe(world_R_cam);
+    out->keyframe = true;
+  }
 }
 
 bool KltVisualRotation::Process(const ImageView& image, const Intrinsics& k,
@@ -157,61 +304,20 @@ bool KltVisualRotation::Process(const ImageView& image, const Intrinsics& k,
   out->time = time;
   k_ = k;
   if (!Prepare(image, hands, index, error)) return false;
-  const cv::Size window(o_.klt_window, o_.klt_window);
-  cv::buildOpticalFlowPyramid(grey_, pyramid_, window, o_.klt_levels);
+  cv::buildOpticalFlowPyramid(grey_, pyramid_, cv::Size(o_.klt_window, o_.klt_window),
+                              o_.klt_levels);
   motion::RotationFit fit;
-  std::vector<cv::Point2f> moved;
-  std::vector<Vec3> a, b;
-  std::vector<int> which;
-  if (have_key_ && !points_.empty()) {
-    std::vector<uchar> ok;
-    std::vector<float> err;
-    cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid_, points_, moved, ok, err, window,
-                             o_.klt_levels);
-    for (size_t i = 0; i < moved.size(); ++i) {
-      const cv::Point p(cvRound(moved[i].x), cvRound(moved[i].y));
-      if (!ok[i] || p.x < 0 || p.y < 0 || p.x >= mask_.cols || p.y >= mask_.rows ||
-          !mask_.at<uchar>(p))
-        continue;
-      a.push_back(key_bearings_[i]);
-      b.push_back(Bearing(moved[i]));
-      which.push_back(static_cast<int>(i));
-    }
-    out->tracked = static_cast<int>(a.size());
-  }
-  const bool solved = have_key_ && out->tracked >= o_.min_inliers && Solve(a, b, &fit) &&
-                      fit.inliers >= o_.min_inliers;
-  if (!solved) {  // blind: hold the rotation, start again from this frame
-    StartKeyframe(world_R_prev_);
-    out->keyframe = true;
+  Matches m;
+  bool retried = false;
+  const bool solved = have_key_ && !points_.empty() && TrackAndFit(&m, &fit, &retried);
+  out->tracked = static_cast<int>(m.a.size());
+  bool keep_prev = false;
+  if (solved) {
+    Accept(fit, retried, m, time, out);
   } else {
-    const Mat3 world_R_cam = world_R_key_ * fit.a_R_b;
-    out->valid = true;
-    out->prev_R_cam = world_R_prev_.transpose() * world_R_cam;
-    out->inliers = fit.inliers;
-    out->residual_deg = fit.residual_deg;
-    std::vector<Vec3> kept_bearings;
-    std::vector<cv::Point2f> kept_points;
-    for (size_t j = 0; j < which.size(); ++j)
-      if (fit.inlier[j]) {
-        kept_bearings.push_back(key_bearings_[which[j]]);
-        kept_points.push_back(moved[which[j]]);
-      }
-    out->spread = Spread(kept_points);
-    out->confidence =
-        std::min(1.0, fit.inliers / (4.0 * o_.min_inliers)) * std::min(1.0, out->spread / 0.3);
-    key_bearings_.swap(kept_bearings);
-    points_.swap(kept_points);
-    world_R_prev_ = world_R_cam;
-    ++key_age_;
-    if (fit.inliers < o_.keyframe_min_fraction * key_corners_ ||
-        GeodesicDistanceDeg(fit.a_R_b, Mat3::Identity()) > o_.keyframe_max_angle_deg ||
-        key_age_ >= o_.keyframe_max_frames) {
-      StartKeyframe(world_R_cam);
-      out->keyframe = true;
-    }
+    keep_prev = Bridge(time, out);
   }
-  std::swap(prev_pyramid_, pyramid_);
+  if (!keep_prev) std::swap(prev_pyramid_, pyramid_);
   last_ms_ =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return true;
@@ -226,6 +332,9 @@ bool VisualOptions::IsValid(std::string* error) const {
   if (klt_window < 5 || klt_levels < 0) return Fail("visual: KLT window >= 5, levels >= 0", error);
   if (!(inlier_threshold_deg > 0 && inlier_threshold_deg < 10))
     return Fail("visual: inlier threshold must be in (0, 10) deg", error);
+  if (!(retry_threshold_deg >= 0 && retry_threshold_deg < 10))
+    return Fail("visual: retry inlier threshold must be in [0, 10) deg", error);
+  if (!(bridge_seconds >= 0)) return Fail("visual: bridge seconds must be >= 0", error);
   if (ransac_iterations < 1) return Fail("visual: RANSAC iterations must be >= 1", error);
   if (min_inliers < 5) return Fail("visual: min inliers must be at least 5", error);
   if (!(keyframe_min_fraction >= 0 && keyframe_min_fraction <= 1))

@@ -11,6 +11,7 @@ namespace {
 struct Opts {
   std::vector<std::string> data;
   std::string out, init, json, arch = "gru", features = "4d", target = "relative";
+  std::string val_split = "frames";
   int window = 12, epochs = -1, ensemble = 1, threads = 0, patience = -1, batch = -1;
   uint64_t seed = 0;
   double lr = -1, output_smoothing = 0, output_gain = 1;
@@ -40,6 +41,10 @@ std::function<int()> Setup(CLI::App* app) {
                   "maximum epochs (default " + std::to_string(d.max_epochs) + ")");
   app->add_option("--patience", o->patience,
                   "early-stopping patience (default " + std::to_string(d.patience) + ")");
+  app->add_option("--val-split", o->val_split,
+                  "early stopping validates on a fifth of each subject's frames (frames, the "
+                  "paper's) or of its videos (videos: videos the training never saw)")
+      ->capture_default_str();
   app->add_option("--batch", o->batch, "batch size (default " + std::to_string(d.batch_size) + ")");
   app->add_option("--lr", o->lr, "Adam learning rate (default 5e-4)");
   app->add_option("--seed", o->seed, "random seed")->capture_default_str();
@@ -85,6 +90,13 @@ std::function<int()> Setup(CLI::App* app) {
     }
     c.output = {o->output_smoothing, o->output_gain};
     if (!c.output.IsValid(&err)) return Fail("train", "--output-smoothing/--output-gain: " + err);
+    if (o->val_split == "videos")
+      p.val_split = TrainParams::ValSplit::kVideos;
+    else if (o->val_split != "frames")
+      return Fail("train", "--val-split: expected frames or videos, got '" + o->val_split + "'");
+    if (c.arch != Arch::kGru && c.arch != Arch::kMlp && app->count("--val-split") > 0)
+      return Fail("train", "--val-split applies to --arch gru and mlp only (" + o->arch +
+                               " does not stop early)");
     if (app->count("--epochs") > 0) p.max_epochs = o->epochs;
     if (app->count("--patience") > 0) p.patience = o->patience;
     if (app->count("--batch") > 0) p.batch_size = o->batch;

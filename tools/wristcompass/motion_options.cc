@@ -19,6 +19,19 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
           ->capture_default_str(),
       app->add_option("--min-inliers", v.min_inliers, "fewer visual inliers: the frame is blind")
           ->capture_default_str(),
+      app->add_option("--retry-inlier-deg", v.retry_threshold_deg,
+                      "a visual fit that fails at --inlier-deg is tried once at this angle "
+                      "(fast turns; 0: never)")
+          ->capture_default_str(),
+      app->add_option("--bridge-s", v.bridge_seconds,
+                      "a blind frame keeps the last frame with a rotation, and frames up to this "
+                      "many seconds after it are matched against it (0: start again at once)")
+          ->capture_default_str(),
+      app->add_option("--keyframe-fraction", v.keyframe_min_fraction,
+                      "a new visual keyframe when fewer of its corners than this are inliers")
+          ->capture_default_str(),
+      app->add_flag("--no-shift-recovery", o->no_shift_recovery,
+                    "a failed visual frame is not tracked again from the whole view's shift"),
       app->add_option("--visual-mask-top", v.mask_top,
                       "pixel rows at the top kept out of the corners"),
       app->add_option("--visual-mask-bottom", v.mask_bottom, "pixel rows at the bottom kept out"),
@@ -51,6 +64,7 @@ bool ToVisualOptions(const VisualCliOptions& o, const ExtractOptions& video, Vis
     return false;
   }
   out->mask_hands = !o.no_hand_mask;
+  out->recover_by_shift = !o.no_shift_recovery;
   UseLensLimit(video, out);
   return out->IsValid(error);
 }

@@ -14,6 +14,7 @@ struct VisualCliOptions {
   std::string solver = "rotation";
   std::string hide_background;  // blank|blur:FROM-TO, empty: none
   bool no_hand_mask = false;
+  bool no_shift_recovery = false;
 };
 // `with_hand_mask_flag`: whether the command offers --no-hand-mask (a command
 // that tracks the hands anyway always masks them).

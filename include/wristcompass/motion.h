@@ -55,9 +55,10 @@ struct VisualOptions {
   // shift of the whole view (phase correlation) puts them: turns too fast for
   // KLT's pyramid.
   bool recover_by_shift = true;
-  // A frame without a rotation keeps the last frame with one: frames up to
-  // this long after it are matched against it, and the first that matches
-  // carries the rotation over the gap. 0: a keyframe starts at once.
+  // A blind frame starts a keyframe, but the last frame with a rotation is
+  // kept: frames up to this long after it are matched against it first, and
+  // the first that matches carries the rotation over the gap. 0: only the
+  // blind frame's keyframe.
   double bridge_seconds = 0.5;
   int ransac_iterations = 200;
   // Below this many inliers a frame is blind: no rotation, a new keyframe.
@@ -120,8 +121,9 @@ class VisualRotation {
   virtual ~VisualRotation() = default;
   // The next frame of one video, with its lens and the hands found in it (to
   // mask; may be empty). The first frame starts a keyframe and is itself
-  // invalid (nothing to compare with); so is a blind frame more than
-  // VisualOptions::bridge_seconds after the last frame with a rotation.
+  // invalid (nothing to compare with). After a blind frame the next frames
+  // are matched against the last frame with a rotation (for
+  // VisualOptions::bridge_seconds) and, failing that, against the blind frame.
   virtual bool Process(const ImageView& image, const Intrinsics& intrinsics,
                        const std::vector<HandObservation>& hands, int64_t index, double time,
                        VisualStep* out, std::string* error) = 0;

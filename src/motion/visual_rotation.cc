@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "motion/rotation_solver.h"
 #include "vision/hand_mask.h"
@@ -37,31 +38,44 @@ class KltVisualRotation : public VisualRotation {
                VisualStep* out, std::string* error) override;
   double last_ms() const override { return last_ms_; }
   void Reset() override {
-    have_key_ = false;
+    live_.reset();
+    fresh_.reset();
     world_R_prev_ = Mat3::Identity();
     rng_.seed(o_.seed);
   }
 
  private:
-  bool Prepare(const ImageView& image, const std::vector<HandObservation>& hands, int64_t index,
-               std::string* error);
-  void HideBackground(const std::vector<HandObservation>& hands);
-  Vec3 Bearing(const cv::Point2f& p) const;
-  void StartKeyframe(const Mat3& world_R_key);
-  bool Solve(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double threshold_deg,
-             motion::RotationFit* fit);
-  // The corners tracked into this frame: where (moved), their keyframe
-  // bearings (a), their bearings here (b) and their indices (which).
+  // Corners being tracked: where they are in the anchor frame (the last frame
+  // they were tracked to), its KLT pyramid and time, and their bearings in the
+  // keyframe they were found on.
+  struct Anchor {
+    std::vector<cv::Mat> pyramid;
+    std::vector<cv::Point2f> points;
+    std::vector<Vec3> key_bearings;
+    Mat3 world_R_key = Mat3::Identity();
+    int key_corners = 0, key_age = 0;
+    double time = 0;
+  };
+  // Corners tracked into this frame: where (moved), their keyframe bearings
+  // (a), their bearings here (b) and their indices in the anchor (which).
   struct Matches {
     std::vector<cv::Point2f> moved;
     std::vector<Vec3> a, b;
     std::vector<int> which;
   };
+
+  bool Prepare(const ImageView& image, const std::vector<HandObservation>& hands, int64_t index,
+               std::string* error);
+  void HideBackground(const std::vector<HandObservation>& hands);
+  Vec3 Bearing(const cv::Point2f& p) const;
+  void DetectCorners(const Mat3& world_R_key, Anchor* anchor) const;
+  Anchor NewKeyframe(const Mat3& world_R_key, double time);
+  bool Solve(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double threshold_deg,
+             motion::RotationFit* fit);
   bool Fit(const Matches& m, double threshold_deg, double min_fraction, motion::RotationFit* fit);
-  bool TrackAndFit(Matches* m, motion::RotationFit* fit, bool* retried);
-  cv::Point2f ViewShift() const;
-  Matches Track(const std::vector<cv::Point2f>& guess);
-  bool Bridge(double time, VisualStep* out);
+  bool TrackAndFit(const Anchor& from, Matches* m, motion::RotationFit* fit, bool* retried);
+  cv::Point2f ViewShift(const Anchor& from) const;
+  Matches Track(const Anchor& from, const std::vector<cv::Point2f>& guess) const;
   void Accept(const motion::RotationFit& fit, bool retried, const Matches& m, double time,
               VisualStep* out);
   double Spread(const std::vector<cv::Point2f>& points) const;
@@ -71,14 +85,12 @@ class KltVisualRotation : public VisualRotation {
   Intrinsics k_;
   double scale_ = 1;
   cv::Mat grey_, mask_, static_mask_;
-  std::vector<cv::Mat> pyramid_, prev_pyramid_;  // KLT pyramids, built once per frame
-  bool have_key_ = false;
-  // prev is the last frame with a rotation.
-  Mat3 world_R_key_ = Mat3::Identity(), world_R_prev_ = Mat3::Identity();
-  std::vector<Vec3> key_bearings_;   // of the keyframe's surviving corners
-  std::vector<cv::Point2f> points_;  // where they are in frame prev
-  int key_corners_ = 0, key_age_ = 0;
-  double prev_time_ = 0;  // of frame prev
+  std::vector<cv::Mat> pyramid_;  // this frame's KLT pyramid, built once
+  // live_: tracked into every frame with a rotation (prev: the last such
+  // frame). fresh_: a keyframe on the last blind frame, tried when live_,
+  // kept for bridge_seconds after prev, does not match.
+  std::optional<Anchor> live_, fresh_;
+  Mat3 world_R_prev_ = Mat3::Identity();
   double last_ms_ = 0;
 };
 
@@ -147,16 +159,25 @@ Vec3 KltVisualRotation::Bearing(const cv::Point2f& p) const {
   return Vec3((u.x() - k_.cx) / k_.fx, (u.y() - k_.cy) / k_.fy, 1).normalized();
 }
 
-void KltVisualRotation::StartKeyframe(const Mat3& world_R_key) {
-  std::vector<cv::Point2f> corners;
-  cv::goodFeaturesToTrack(grey_, corners, o_.max_features, 0.01, o_.min_feature_distance, mask_);
-  points_ = corners;
-  key_bearings_.clear();
-  for (const cv::Point2f& p : corners) key_bearings_.push_back(Bearing(p));
-  key_corners_ = static_cast<int>(corners.size());
-  key_age_ = 0;
-  world_R_key_ = world_R_key;
-  have_key_ = true;
+// Makes `anchor` a keyframe on this frame: corners found outside the mask.
+void KltVisualRotation::DetectCorners(const Mat3& world_R_key, Anchor* anchor) const {
+  cv::goodFeaturesToTrack(grey_, anchor->points, o_.max_features, 0.01, o_.min_feature_distance,
+                          mask_);
+  anchor->key_bearings.clear();
+  for (const cv::Point2f& p : anchor->points) anchor->key_bearings.push_back(Bearing(p));
+  anchor->key_corners = static_cast<int>(anchor->points.size());
+  anchor->key_age = 0;
+  anchor->world_R_key = world_R_key;
+}
+
+// A keyframe on this frame, taking its pyramid.
+KltVisualRotation::Anchor KltVisualRotation::NewKeyframe(const Mat3& world_R_key, double time) {
+  Anchor anchor;
+  anchor.pyramid = std::move(pyramid_);
+  pyramid_ = {};
+  anchor.time = time;
+  DetectCorners(world_R_key, &anchor);
+  return anchor;
 }
 
 bool KltVisualRotation::Solve(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
@@ -178,16 +199,18 @@ bool KltVisualRotation::Fit(const Matches& m, double threshold_deg, double min_f
 // Tracks the corners into this frame and fits the rotation: from where they
 // were; failing that, from where the view's shift puts them; failing that,
 // either track at the retry angle with half its corners as inliers.
-bool KltVisualRotation::TrackAndFit(Matches* m, motion::RotationFit* fit, bool* retried) {
+bool KltVisualRotation::TrackAndFit(const Anchor& from, Matches* m, motion::RotationFit* fit,
+                                    bool* retried) {
   *retried = false;
-  *m = Track(points_);
+  if (from.points.empty()) return false;
+  *m = Track(from, from.points);
   if (Fit(*m, o_.inlier_threshold_deg, 0, fit)) return true;
   Matches shifted;
   if (o_.recover_by_shift) {
-    const cv::Point2f shift = ViewShift();
-    std::vector<cv::Point2f> guess = points_;
+    const cv::Point2f shift = ViewShift(from);
+    std::vector<cv::Point2f> guess = from.points;
     for (cv::Point2f& p : guess) p += shift;
-    shifted = Track(guess);
+    shifted = Track(from, guess);
     if (Fit(shifted, o_.inlier_threshold_deg, 0, fit)) {
       *m = std::move(shifted);
       return true;
@@ -209,10 +232,10 @@ double KltVisualRotation::Spread(const std::vector<cv::Point2f>& points) const {
   return std::min(1.0, cv::contourArea(hull) / (0.5 * grey_.cols * grey_.rows));
 }
 
-// How far the view moved from frame prev to this one (processing pixels): the
+// How far the view moved from the anchor frame to this one (processing pixels): the
 // peak of the phase correlation of the two frames at a quarter of the width,
 // the masked parts (the hands, which turn with the camera) set to grey.
-cv::Point2f KltVisualRotation::ViewShift() const {
+cv::Point2f KltVisualRotation::ViewShift(const Anchor& from) const {
   const double f = 0.25;
   cv::Mat small_mask;
   cv::resize(mask_, small_mask, cv::Size(), f, f, cv::INTER_NEAREST);
@@ -223,21 +246,22 @@ cv::Point2f KltVisualRotation::ViewShift() const {
     small.convertTo(out, CV_32F);
     return out;
   };
-  const cv::Mat a = shrink(prev_pyramid_[0]), b = shrink(pyramid_[0]);
+  const cv::Mat a = shrink(from.pyramid[0]), b = shrink(pyramid_[0]);
   cv::Mat window;
   cv::createHanningWindow(window, a.size(), CV_32F);
   const cv::Point2d shift = cv::phaseCorrelate(a, b, window);
   return cv::Point2f(static_cast<float>(shift.x / f), static_cast<float>(shift.y / f));
 }
 
-// Tracks the corners from frame prev into this frame, KLT starting at `guess`.
-KltVisualRotation::Matches KltVisualRotation::Track(const std::vector<cv::Point2f>& guess) {
+// Tracks the anchor's corners into this frame, KLT starting at `guess`.
+KltVisualRotation::Matches KltVisualRotation::Track(const Anchor& from,
+                                                    const std::vector<cv::Point2f>& guess) const {
   const cv::Size window(o_.klt_window, o_.klt_window);
   std::vector<uchar> ok;
   std::vector<float> err;
   std::vector<cv::Point2f> moved = guess;
-  cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid_, points_, moved, ok, err, window, o_.klt_levels,
-                           kKltStop, cv::OPTFLOW_USE_INITIAL_FLOW);
+  cv::calcOpticalFlowPyrLK(from.pyramid, pyramid_, from.points, moved, ok, err, window,
+                           o_.klt_levels, kKltStop, cv::OPTFLOW_USE_INITIAL_FLOW);
   Matches m;
   m.moved = moved;
   for (size_t i = 0; i < moved.size(); ++i) {
@@ -245,28 +269,19 @@ KltVisualRotation::Matches KltVisualRotation::Track(const std::vector<cv::Point2
     if (!ok[i] || p.x < 0 || p.y < 0 || p.x >= mask_.cols || p.y >= mask_.rows ||
         !mask_.at<uchar>(p))
       continue;
-    m.a.push_back(key_bearings_[i]);
+    m.a.push_back(from.key_bearings[i]);
     m.b.push_back(Bearing(moved[i]));
     m.which.push_back(static_cast<int>(i));
   }
   return m;
 }
 
-// A frame without a rotation: within bridge_seconds of frame prev the next
-// frame is matched against prev again (true); otherwise a keyframe starts here.
-bool KltVisualRotation::Bridge(double time, VisualStep* out) {
-  if (have_key_ && !points_.empty() && time - prev_time_ <= o_.bridge_seconds + 1e-9) return true;
-  StartKeyframe(world_R_prev_);
-  out->keyframe = true;
-  prev_time_ = time;
-  return false;
-}
-
-// Records a solved frame: its rotation, its inliers as the corners tracked on,
-// and a new keyframe when the old one has worn out.
+// Records a solved frame on live_: its rotation, its inliers as the corners
+// tracked on, and a new keyframe when the old one has worn out.
 void KltVisualRotation::Accept(const motion::RotationFit& fit, bool retried, const Matches& m,
                                double time, VisualStep* out) {
-  const Mat3 world_R_cam = world_R_key_ * fit.a_R_b;
+  Anchor& live = *live_;
+  const Mat3 world_R_cam = live.world_R_key * fit.a_R_b;
   out->valid = true;
   out->prev_R_cam = world_R_prev_.transpose() * world_R_cam;
   out->inliers = fit.inliers;
@@ -275,22 +290,23 @@ void KltVisualRotation::Accept(const motion::RotationFit& fit, bool retried, con
   std::vector<cv::Point2f> kept_points;
   for (size_t j = 0; j < m.which.size(); ++j)
     if (fit.inlier[j]) {
-      kept_bearings.push_back(key_bearings_[m.which[j]]);
+      kept_bearings.push_back(live.key_bearings[m.which[j]]);
       kept_points.push_back(m.moved[m.which[j]]);
     }
   out->spread = Spread(kept_points);
   out->confidence =
       std::min(1.0, fit.inliers / (4.0 * o_.min_inliers)) * std::min(1.0, out->spread / 0.3);
   if (retried) out->confidence *= o_.inlier_threshold_deg / o_.retry_threshold_deg;
-  key_bearings_.swap(kept_bearings);
-  points_.swap(kept_points);
+  live.key_bearings.swap(kept_bearings);
+  live.points.swap(kept_points);
+  std::swap(live.pyramid, pyramid_);  // pyramid_'s buffers are reused by the next frame
+  live.time = time;
   world_R_prev_ = world_R_cam;
-  prev_time_ = time;
-  ++key_age_;
-  if (fit.inliers < o_.keyframe_min_fraction * key_corners_ ||
+  ++live.key_age;
+  if (fit.inliers < o_.keyframe_min_fraction * live.key_corners ||
       GeodesicDistanceDeg(fit.a_R_b, Mat3::Identity()) > o_.keyframe_max_angle_deg ||
-      key_age_ >= o_.keyframe_max_frames) {
-    StartKeyframe(world_R_cam);
+      live.key_age >= o_.keyframe_max_frames) {
+    DetectCorners(world_R_cam, &live);
     out->keyframe = true;
   }
 }
@@ -309,15 +325,25 @@ bool KltVisualRotation::Process(const ImageView& image, const Intrinsics& k,
   motion::RotationFit fit;
   Matches m;
   bool retried = false;
-  const bool solved = have_key_ && !points_.empty() && TrackAndFit(&m, &fit, &retried);
-  out->tracked = static_cast<int>(m.a.size());
-  bool keep_prev = false;
-  if (solved) {
-    Accept(fit, retried, m, time, out);
-  } else {
-    keep_prev = Bridge(time, out);
+  bool solved = live_ && TrackAndFit(*live_, &m, &fit, &retried);
+  if (!solved && fresh_ && TrackAndFit(*fresh_, &m, &fit, &retried)) {
+    live_ = std::move(fresh_);  // the bridge did not hold: go on from the blind frame
+    solved = true;
   }
-  if (!keep_prev) std::swap(prev_pyramid_, pyramid_);
+  out->tracked = static_cast<int>(m.a.size());
+  if (solved) {
+    fresh_.reset();
+    Accept(fit, retried, m, time, out);
+  } else {  // blind: hold the rotation; a keyframe here, live_ kept while it may bridge
+    const bool bridging = live_ && time - live_->time <= o_.bridge_seconds + 1e-9;
+    if (bridging) {
+      fresh_ = NewKeyframe(world_R_prev_, time);
+    } else {
+      live_ = NewKeyframe(world_R_prev_, time);
+      fresh_.reset();
+    }
+    out->keyframe = true;
+  }
   last_ms_ =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return true;

@@ -27,9 +27,6 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
                       "a blind frame keeps the last frame with a rotation, and frames up to this "
                       "many seconds after it are matched against it (0: start again at once)")
           ->capture_default_str(),
-      app->add_option("--keyframe-fraction", v.keyframe_min_fraction,
-                      "a new visual keyframe when fewer of its corners than this are inliers")
-          ->capture_default_str(),
       app->add_flag("--no-shift-recovery", o->no_shift_recovery,
                     "a failed visual frame is not tracked again from the whole view's shift"),
       app->add_option("--visual-mask-top", v.mask_top,

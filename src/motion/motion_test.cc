@@ -197,10 +197,12 @@ TEST(VisualRotation, FollowsARenderedRotationAndSaysWhenItIsBlind) {
   EXPECT_LT(AlignedMedianDeg(ChainVisualTrack(track), truth), 0.15);
 }
 
-// Per frame, the visual increment's error against a rendered head turn that
-// jumps 20 degrees between two frames after a repeated frame (as in video
-// with duplicated frames); NaN where vision is blind.
-std::vector<double> FastTurnErrors(const VisualOptions& options) {
+// Per frame, the error of vision's increment against the rendered one (deg;
+// NaN where vision is blind): a 320 x 240 camera turning by steps[t] between
+// frames at `fps`, with hands[t] in view (none past the end of `hands`).
+std::vector<double> RenderedIncrementErrors(
+    const VisualOptions& options, const std::vector<Mat3>& steps, double fps,
+    const std::vector<std::vector<HandObservation>>& hands) {
   const int w = 320, h = 240;
   const Intrinsics k = IntrinsicsFromFov(70, w, h);
   const Panorama pano;
@@ -209,16 +211,28 @@ std::vector<double> FastTurnErrors(const VisualOptions& options) {
   EXPECT_TRUE(visual) << error;
   std::vector<double> errors;
   Mat3 world_R_cam = Mat3::Identity();
-  for (int t = 0; t < 30 && visual; ++t) {
-    const double yaw = t == 15 ? 0 : t == 16 ? 20 : 1;
-    const Mat3 step = FromYawPitchRoll({DegToRad(yaw), DegToRad(yaw / 4), 0});
-    world_R_cam = world_R_cam * step;
+  for (size_t t = 0; t < steps.size() && visual; ++t) {
+    world_R_cam = world_R_cam * steps[t];
     const cv::Mat frame = pano.Render(k, w, h, world_R_cam);
     VisualStep out;
-    EXPECT_TRUE(visual->Process(View(frame), k, {}, t, t / 15.0, &out, &error)) << error;
-    errors.push_back(out.valid ? GeodesicDistanceDeg(out.prev_R_cam, step) : NAN);
+    EXPECT_TRUE(visual->Process(View(frame), k,
+                                t < hands.size() ? hands[t] : std::vector<HandObservation>{},
+                                static_cast<int64_t>(t), t / fps, &out, &error))
+        << error;
+    errors.push_back(out.valid ? GeodesicDistanceDeg(out.prev_R_cam, steps[t]) : NAN);
   }
   return errors;
+}
+
+// A head turn that jumps 20 degrees between two frames after a repeated
+// frame (as in video with duplicated frames), at 15 frames/s.
+std::vector<double> FastTurnErrors(const VisualOptions& options) {
+  std::vector<Mat3> steps;
+  for (int t = 0; t < 30; ++t) {
+    const double yaw = t == 15 ? 0 : t == 16 ? 20 : 1;
+    steps.push_back(FromYawPitchRoll({DegToRad(yaw), DegToRad(yaw / 4), 0}));
+  }
+  return RenderedIncrementErrors(options, steps, 15, {});
 }
 
 TEST(VisualRotation, RecoversATurnTooFastForKltFromTheViewsShift) {
@@ -247,32 +261,20 @@ HandObservation DiscHand(const Eigen::Vector2d& centre, double radius) {
   return hand;
 }
 
-// The rendered rotation with one hand in view and the background hidden on
-// frames 20-39 by `hide`; per frame, whether vision gave a rotation and its
-// error (deg; NaN when blind).
+// The rendered rotation at 30 frames/s with one hand in view and the
+// background hidden on frames 20-39 by `hide`.
 std::vector<double> HiddenBackgroundErrors(VisualOptions::Hide hide) {
-  const int w = 320, h = 240;
-  const Intrinsics k = IntrinsicsFromFov(70, w, h);
-  const Panorama pano;
   VisualOptions options;
   options.hide = hide;
   options.hide_from = 20;
   options.hide_to = 39;
-  std::string error;
-  auto visual = VisualRotation::Create(options, &error);
-  EXPECT_TRUE(visual) << error;
-  std::vector<double> errors;
-  Mat3 world_R_cam = Mat3::Identity();
-  for (int t = 0; t < 60 && visual; ++t) {
-    const Mat3 step = FromYawPitchRoll({DegToRad(1), DegToRad(0.3), DegToRad(0.2)});
-    world_R_cam = world_R_cam * step;
-    const cv::Mat frame = pano.Render(k, w, h, world_R_cam);
-    const std::vector<HandObservation> hands = {DiscHand({200 + t, 150}, 30)};
-    VisualStep out;
-    EXPECT_TRUE(visual->Process(View(frame), k, hands, t, t / 30.0, &out, &error)) << error;
-    errors.push_back(out.valid ? GeodesicDistanceDeg(out.prev_R_cam, step) : NAN);
+  std::vector<Mat3> steps;
+  std::vector<std::vector<HandObservation>> hands;
+  for (int t = 0; t < 60; ++t) {
+    steps.push_back(FromYawPitchRoll({DegToRad(1), DegToRad(0.3), DegToRad(0.2)}));
+    hands.push_back({DiscHand({200 + t, 150}, 30)});
   }
-  return errors;
+  return RenderedIncrementErrors(options, steps, 30, hands);
 }
 
 TEST(VisualRotation, AHiddenBackgroundBlindsVisionOrBlursItsView) {

@@ -48,10 +48,16 @@ struct HandTrackerOptions {
   // or when empty the shipped ones (models/hand_landmark_full_int8.json).
   bool int8_landmarks = false;
   std::string int8_ranges;
+  // With int8_landmarks: the landmark model's first int8_float_ops
+  // convolutions, depthwise convolutions and additions stay float32 (the
+  // rest int8); 0 quantises them all. At most the model's count of them
+  // (checked when the model is loaded).
+  int int8_float_ops = 0;
   // threads >= 1, max_hands 1 or 2, confidences in [0, 1], palm_every in
-  // [1, 1000] and 1 without tracking, int8 only with the full models and
-  // int8_ranges only with int8; the message names the CLI flag where there is
-  // one (Python: the same name, underscores).
+  // [1, 1000] and 1 without tracking, int8 only with the full models,
+  // int8_ranges and int8_float_ops only with int8 and int8_float_ops >= 0;
+  // the message names the CLI flag where there is one (Python: the same
+  // name, underscores).
   bool IsValid(std::string* error) const;
 };
 

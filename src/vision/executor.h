@@ -58,6 +58,11 @@ struct XnnOptions {
   // addition whose tensors all have a range here; the rest stays float32,
   // with conversions between. Must outlive the executor's creation.
   const Int8Calibration* int8 = nullptr;
+  // With `int8`: the first int8_float_ops of those ops (convolutions,
+  // depthwise convolutions and additions, in model order; Int8CandidateOps)
+  // stay float32 whatever their ranges. 0 quantises all that can be; the
+  // count of them gives float32 throughout.
+  int int8_float_ops = 0;
   // One runtime per op, every activation tensor in its own buffer (for
   // calibration: slow).
   bool keep_all_tensors = false;
@@ -65,6 +70,15 @@ struct XnnOptions {
   // ops are then lost, so the sum exceeds a normal Invoke a little).
   bool profile = false;
 };
+
+// The ops that XnnOptions::int8 can run in int8: the convolutions, depthwise
+// convolutions and additions of `model`, in order.
+int Int8CandidateOps(const Model& model);
+
+// Whether `float_ops` is a valid XnnOptions::int8_float_ops for `model`: in
+// [0, Int8CandidateOps(model)]; else false with a one-line *error naming the
+// CLI flag (--int8-float-ops) and the bounds. CreateXnnExecutor checks it.
+bool CheckInt8FloatOps(const Model& model, int float_ops, std::string* error);
 
 // Makes XNNPACK pick its AVX2/FMA kernels even on an AVX-512 CPU, so that one
 // machine can measure what AVX2-only CPUs get (the same kernels, not the same

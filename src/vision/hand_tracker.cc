@@ -116,6 +116,7 @@ bool HandTrackerImpl::Init(const HandTrackerOptions& options, std::string* error
             : !int8_.FromFile(options.int8_ranges, error))
       return false;
     xnn.int8 = &int8_;
+    xnn.int8_float_ops = options.int8_float_ops;
   }
   // The executor checks that the ranges are the landmark model's.
   const auto landmarker = [&](const vision::ThreadPool* pool,
@@ -125,6 +126,7 @@ bool HandTrackerImpl::Init(const HandTrackerOptions& options, std::string* error
     return false;
   };
   if (!load("palm_detection", &palm) || !load("hand_landmark", &landmark) ||
+      !vision::CheckInt8FloatOps(*landmark, xnn.int8_float_ops, error) ||
       !vision::PalmDetector::Create(palm, pool_.get(), &palm_, error) ||
       !landmarker(pool_.get(), &landmarker_))
     return false;
@@ -289,6 +291,10 @@ bool HandTrackerOptions::IsValid(std::string* error) const {
     return fail("the int8 landmark model is the full one: not with the lite models");
   if (!int8_ranges.empty() && !int8_landmarks)
     return fail("--int8-ranges needs the int8 landmark model (--hand-model int8)");
+  if (int8_float_ops != 0 && !int8_landmarks)
+    return fail("--int8-float-ops needs the int8 landmark model (--hand-model int8)");
+  if (int8_float_ops < 0)
+    return fail("--int8-float-ops must be at least 0, got " + std::to_string(int8_float_ops));
   return true;
 }
 

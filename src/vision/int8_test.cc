@@ -2,12 +2,15 @@
 // judged by (vision/landmark_agreement.h), on real Aria clips.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "vision/int8.h"
 #include "vision/landmark_agreement.h"
 #include "vision/model_files.h"
+#include "wristcompass/hand_tracker.h"
 
 namespace wc::vision {
 namespace {
@@ -44,6 +47,116 @@ TEST(Int8, CalibrationRoundTripsAndBadFilesAreNamed) {
   EXPECT_FALSE(
       back.FromJson(R"({"model_sha256":"x","samples":1,"ranges":{"t":[3,1]}})", "r.json", &error));
   EXPECT_EQ(error, "r.json: ranges.t: min and max must be finite, min <= max");
+}
+
+// The full landmark model with the shipped ranges; false (the test skips)
+// when the model is missing.
+bool LoadFullWithRanges(std::shared_ptr<Model>* model, Int8Calibration* ranges) {
+  if (!std::ifstream(ModelFilePath("hand_landmark_full"))) return false;
+  std::string error;
+  *model = std::make_shared<Model>();
+  EXPECT_TRUE(LoadTfliteModel(ModelFilePath("hand_landmark_full"), model->get(), &error)) << error;
+  EXPECT_TRUE(ranges->FromJson(ShippedLandmarkInt8Ranges(), "shipped", &error)) << error;
+  return true;
+}
+
+// Runs `options` on one fixed pseudo-random input in [0, 1].
+std::unique_ptr<Executor> RunOnNoise(std::shared_ptr<const Model> model,
+                                     const XnnOptions& options) {
+  std::unique_ptr<Executor> x;
+  std::string error;
+  EXPECT_TRUE(CreateXnnExecutor(model, nullptr, &x, &error, options)) << error;
+  if (!x) return nullptr;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const Tensor& in = model->tensors[model->inputs[0]];
+  for (size_t i = 0; i < in.NumElements(); ++i) x->input(0)[i] = u(rng);
+  EXPECT_TRUE(x->Invoke(&error)) << error;
+  return x;
+}
+
+bool SameFloats(const float* a, const float* b, size_t n) {
+  return std::memcmp(a, b, n * sizeof(float)) == 0;
+}
+
+// int8_float_ops keeps a float32 prefix: with every candidate op kept the
+// graph is float32 throughout (bit for bit the float executor's outputs);
+// with K kept, the K-th candidate's output is float's bit for bit and the
+// next one's, in int8, is not.
+TEST(Int8, FloatOpsKeepTheFirstOpsInFloat32) {
+  std::shared_ptr<Model> model;
+  Int8Calibration ranges;
+  if (!LoadFullWithRanges(&model, &ranges)) GTEST_SKIP() << "hand_landmark_full missing";
+  const int n = Int8CandidateOps(*model);
+  ASSERT_GT(n, 10);
+  XnnOptions fp32, all_float, int8;
+  int8.int8 = all_float.int8 = &ranges;
+  all_float.int8_float_ops = n;
+  const auto f = RunOnNoise(model, fp32), a = RunOnNoise(model, all_float),
+             q = RunOnNoise(model, int8);
+  ASSERT_TRUE(f && a && q);
+  bool int8_differs = false;
+  for (size_t i = 0; i < model->outputs.size(); ++i) {
+    const size_t size = model->tensors[model->outputs[i]].NumElements();
+    EXPECT_TRUE(SameFloats(f->output(i), a->output(i), size)) << "output " << i;
+    int8_differs = int8_differs || !SameFloats(f->output(i), q->output(i), size);
+  }
+  EXPECT_TRUE(int8_differs);
+  // The candidates' outputs, in order; every tensor kept to look at them.
+  std::vector<int> outputs;
+  for (const Op& op : model->ops)
+    if (op.type == OpType::kConv2D || op.type == OpType::kDepthwiseConv2D ||
+        op.type == OpType::kAdd)
+      outputs.push_back(op.outputs[0]);
+  ASSERT_EQ(static_cast<int>(outputs.size()), n);
+  XnnOptions kept = fp32;
+  kept.keep_all_tensors = true;
+  const auto every = RunOnNoise(model, kept);
+  kept.int8 = &ranges;
+  for (int k : {0, 1, 3}) {
+    kept.int8_float_ops = k;
+    const auto x = RunOnNoise(model, kept);
+    ASSERT_TRUE(x);
+    for (int c = 0; c <= k; ++c) {
+      const int t = outputs[c];
+      const bool same = SameFloats(every->tensor(t), x->tensor(t), model->tensors[t].NumElements());
+      EXPECT_EQ(same, c < k) << "K = " << k << ", candidate " << c << " ('"
+                             << model->tensors[t].name << "')";
+    }
+  }
+}
+
+TEST(Int8, FloatOpsOutsideTheModelsCountAreRefused) {
+  std::shared_ptr<Model> model;
+  Int8Calibration ranges;
+  if (!LoadFullWithRanges(&model, &ranges)) GTEST_SKIP() << "hand_landmark_full missing";
+  const int n = Int8CandidateOps(*model);
+  XnnOptions options;
+  options.int8 = &ranges;
+  std::unique_ptr<Executor> x;
+  std::string error;
+  for (int k : {-1, n + 1}) {
+    options.int8_float_ops = k;
+    EXPECT_FALSE(CreateXnnExecutor(model, nullptr, &x, &error, options));
+    EXPECT_EQ(error, "--int8-float-ops must be in [0, " + std::to_string(n) +
+                         "] (the convolutions, depthwise convolutions and additions of " +
+                         model->source + "), got " + std::to_string(k));
+  }
+  // The tracker refuses it without int8 or below 0 before loading anything,
+  // and above the count once the model is loaded.
+  HandTrackerOptions o;
+  o.int8_float_ops = 2;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "--int8-float-ops needs the int8 landmark model (--hand-model int8)");
+  o.int8_landmarks = true;
+  EXPECT_TRUE(o.IsValid(&error)) << error;
+  o.int8_float_ops = -1;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "--int8-float-ops must be at least 0, got -1");
+  o.int8_float_ops = n + 1;
+  EXPECT_FALSE(HandTracker::Create(o, &error));
+  EXPECT_EQ(error.rfind("--int8-float-ops must be in [0, " + std::to_string(n) + "]", 0), 0u)
+      << error;
 }
 
 }  // namespace

@@ -73,10 +73,35 @@ bool LimitXnnKernelsToAvx2(std::string* error) {
 
 namespace {
 
+bool IsInt8Candidate(const Op& op) {
+  return op.type == OpType::kConv2D || op.type == OpType::kDepthwiseConv2D ||
+         op.type == OpType::kAdd;
+}
+
+}  // namespace
+
+int Int8CandidateOps(const Model& model) {
+  return static_cast<int>(std::count_if(model.ops.begin(), model.ops.end(), IsInt8Candidate));
+}
+
+bool CheckInt8FloatOps(const Model& model, int float_ops, std::string* error) {
+  const int candidates = Int8CandidateOps(model);
+  if (float_ops >= 0 && float_ops <= candidates) return true;
+  *error = "--int8-float-ops must be in [0, " + std::to_string(candidates) +
+           "] (the convolutions, depthwise convolutions and additions of " + model.source +
+           "), got " + std::to_string(float_ops);
+  return false;
+}
+
+namespace {
+
 class XnnExecutor : public Executor {
  public:
   XnnExecutor(std::shared_ptr<const Model> model, const XnnOptions& options)
       : Executor(std::move(model)), options_(options) {
+    int candidates = 0;
+    for (const Op& op : model_->ops)
+      kept_float_.push_back(IsInt8Candidate(op) && candidates++ < options_.int8_float_ops);
     if (options_.profile) {
       options_.keep_all_tensors = true;
       op_ms_.assign(model_->ops.size(), 0.0);
@@ -117,6 +142,7 @@ class XnnExecutor : public Executor {
   bool DefineInt8Weights(xnn_subgraph_t subgraph, const Op& op, uint32_t* filter, uint32_t* bias);
 
   XnnOptions options_;
+  std::vector<bool> kept_float_;  // per op: in the float prefix (int8_float_ops)
 
   std::vector<Step> steps_;  // with keep_all_tensors: one per op, in order
   std::vector<double> op_ms_;
@@ -138,9 +164,7 @@ const ActivationRange* XnnExecutor::Range(int tensor) const {
 }
 
 bool XnnExecutor::Quantized(const Op& op) const {
-  if (!options_.int8) return false;
-  if (op.type != OpType::kConv2D && op.type != OpType::kDepthwiseConv2D && op.type != OpType::kAdd)
-    return false;
+  if (!options_.int8 || !IsInt8Candidate(op) || kept_float_[&op - model_->ops.data()]) return false;
   if (!Range(op.outputs[0])) return false;
   const bool conv = op.type != OpType::kAdd;
   for (size_t i = 0; i < op.inputs.size(); ++i) {
@@ -518,6 +542,7 @@ bool XnnExecutor::RunStep(const Step& step, std::string* error) {
 bool CreateXnnExecutor(std::shared_ptr<const Model> model, const ThreadPool* pool,
                        std::unique_ptr<Executor>* out, std::string* error,
                        const XnnOptions& options) {
+  if (!CheckInt8FloatOps(*model, options.int8_float_ops, error)) return false;
   if (options.int8 && options.int8->model_sha256 != model->sha256) {
     *error = model->source + ": the int8 calibration is for another model (sha256 " +
              options.int8->model_sha256.substr(0, 12) + "..., this one " +

@@ -48,6 +48,10 @@ void AddVideoOptions(CLI::App* app, bool many, VideoOptions* o) {
   app->add_option("--int8-ranges", o->int8_ranges,
                   "with --hand-model int8: activation ranges from wristcompass-landmark-bench "
                   "--calibrate (default: the shipped ones)");
+  app->add_option("--int8-float-ops", o->int8_float_ops,
+                  "with --hand-model int8: the landmark model's first K convolutions, depthwise "
+                  "convolutions and additions stay float32 (0: all in int8)")
+      ->capture_default_str();
   app->add_option("--threads", o->threads,
                   "inference threads; with 2+, two tracked hands run at once (decoding runs "
                   "on its own thread besides)")
@@ -92,6 +96,7 @@ bool ToExtractOptions(const VideoOptions& o, ExtractOptions* out, std::string* e
   out->fov_deg = o.fov;
   out->image_fps = o.fps;
   out->tracker.int8_ranges = o.int8_ranges;
+  out->tracker.int8_float_ops = o.int8_float_ops;
   out->tracker.threads = o.threads;
   out->tracker.model_dir = o.models_dir;
   out->tracker.tracking = !o.no_tracking;

@@ -3,7 +3,11 @@
 // models) feeds the landmark model goes through the full float32 model (the
 // reference) and each candidate, one after the other, one thread:
 //   lite   the lite model, float32;
-//   int8   the full model in int8 with the ranges of --int8 RANGES.json.
+//   int8   the full model in int8 with the ranges of --int8 RANGES.json;
+//   int8-fK  with --int8-float-ops K,K,... (a list; `all` for every one):
+//          the same with the first K convolutions, depthwise convolutions
+//          and additions in float32, one candidate per K (and no lite).
+// The candidates run side by side, each on every crop.
 // --calibrate RANGES.json VIDEO... writes those ranges from the videos'
 // crops instead (use other videos than the measured ones). --profile first
 // prints where each model's time goes, per op type, one thread.
@@ -11,6 +15,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <sstream>
 #include <map>
 #include <memory>
 #include <string>
@@ -77,10 +83,23 @@ bool Profile(std::shared_ptr<const wc::vision::Model> model, const wc::vision::X
   return true;
 }
 
-void PrintRow(const char* name, const wc::vision::LandmarkAgreement& a) {
-  std::printf("%-6s %6lld %8.3f %8.3f %8.2f %9.2f %8.2f %9lld %10lld %9.2f %9.2f   x%.2f\n", name,
-              static_cast<long long>(a.crops), a.median_px, a.p95_px, a.max_px, a.world_median_mm,
-              a.world_p95_mm, static_cast<long long>(a.presence_flips),
+// "0,2,all" -> {0, 2, all}; false on anything else.
+bool ParseFloatOps(const std::string& list, int all, std::vector<int>* out) {
+  std::stringstream in(list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    const long k = item == "all" ? all : std::strtol(item.c_str(), &end, 10);
+    if (item != "all" && (item.empty() || *end != '\0')) return false;
+    out->push_back(static_cast<int>(k));
+  }
+  return !out->empty();
+}
+
+void PrintRow(const std::string& name, const wc::vision::LandmarkAgreement& a) {
+  std::printf("%-9s %6lld %8.3f %8.3f %8.2f %9.2f %8.2f %9lld %10lld %9.2f %9.2f   x%.2f\n",
+              name.c_str(), static_cast<long long>(a.crops), a.median_px, a.p95_px, a.max_px,
+              a.world_median_mm, a.world_p95_mm, static_cast<long long>(a.presence_flips),
               static_cast<long long>(a.handedness_flips), a.reference_ms, a.candidate_ms,
               a.reference_ms / a.candidate_ms);
 }
@@ -88,7 +107,7 @@ void PrintRow(const char* name, const wc::vision::LandmarkAgreement& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string calibrate_out, int8_ranges;
+  std::string calibrate_out, int8_ranges, float_ops_list;
   std::vector<std::string> videos;
   bool profile = false, avx2_kernels = false;
   for (int i = 1; i < argc; ++i) {
@@ -99,6 +118,8 @@ int main(int argc, char** argv) {
       calibrate_out = argv[++i];
     else if (a == "--int8" && i + 1 < argc)
       int8_ranges = argv[++i];
+    else if (a == "--int8-float-ops" && i + 1 < argc)
+      float_ops_list = argv[++i];
     else if (a == "--profile")
       profile = true;
     else if (!a.empty() && a[0] != '-')
@@ -107,12 +128,13 @@ int main(int argc, char** argv) {
       videos.clear(), i = argc;
   }
   const bool calibrating = !calibrate_out.empty();
-  if ((videos.empty() && !profile) || (calibrating && (!int8_ranges.empty() || profile))) {
-    std::fprintf(
-        stderr,
-        "usage: wristcompass-landmark-bench [--profile] [--int8 RANGES.json] [--avx2-kernels]\n"
-        "                                  [VIDEO...]\n"
-        "       wristcompass-landmark-bench --calibrate RANGES.json VIDEO...\n");
+  if ((videos.empty() && !profile) || (calibrating && (!int8_ranges.empty() || profile)) ||
+      (!float_ops_list.empty() && int8_ranges.empty())) {
+    std::fprintf(stderr,
+                 "usage: wristcompass-landmark-bench [--profile] [--int8 RANGES.json "
+                 "[--int8-float-ops K,...]]\n"
+                 "                                  [--avx2-kernels] [VIDEO...]\n"
+                 "       wristcompass-landmark-bench --calibrate RANGES.json VIDEO...\n");
     return 2;
   }
   std::string error;
@@ -137,12 +159,30 @@ int main(int argc, char** argv) {
   if (!int8_ranges.empty() && !calibration.FromFile(int8_ranges, &error)) return Fail(error);
   wc::vision::XnnOptions int8;
   int8.int8 = &calibration;
-  std::unique_ptr<HandLandmarker> reference, candidates[2];
-  if (!HandLandmarker::Create(full, nullptr, &reference, &error) ||
-      !HandLandmarker::Create(lite, nullptr, &candidates[0], &error) ||
-      (!int8_ranges.empty() &&
-       !HandLandmarker::Create(full, nullptr, &candidates[1], &error, int8)))
-    return Fail(error);
+  std::vector<int> float_ops;
+  if (!float_ops_list.empty() &&
+      !ParseFloatOps(float_ops_list, wc::vision::Int8CandidateOps(*full), &float_ops))
+    return Fail("--int8-float-ops: expected a comma-separated list of counts or all, got '" +
+                float_ops_list + "'");
+  std::unique_ptr<HandLandmarker> reference;
+  std::vector<std::unique_ptr<HandLandmarker>> candidates;
+  std::vector<std::string> names;
+  if (!HandLandmarker::Create(full, nullptr, &reference, &error)) return Fail(error);
+  const auto add = [&](std::shared_ptr<const wc::vision::Model> model,
+                       const wc::vision::XnnOptions& options, const std::string& name) {
+    candidates.emplace_back();
+    names.push_back(name);
+    return HandLandmarker::Create(model, nullptr, &candidates.back(), &error, options);
+  };
+  if (float_ops.empty()) {
+    if (!add(lite, {}, "lite") || (!int8_ranges.empty() && !add(full, int8, "int8")))
+      return Fail(error);
+  }
+  for (int k : float_ops) {
+    wc::vision::XnnOptions options = int8;
+    options.int8_float_ops = k;
+    if (!add(full, options, "int8-f" + std::to_string(k))) return Fail(error);
+  }
   std::printf("CPU: %s\n", wc::bench::CpuAndBuild(avx2_kernels).c_str());
   if (profile) {
     const auto palm_full = Load("palm_detection_full", &error);
@@ -159,19 +199,21 @@ int main(int argc, char** argv) {
       "against the full float32 model on the tracked crops of %zu videos, one thread; "
       "px and mm: per crop, the mean over 21 landmarks\n",
       videos.size());
-  std::printf("%-6s %6s %8s %8s %8s %9s %8s %9s %10s %9s %9s\n", "model", "crops", "med px",
+  if (!float_ops.empty())
+    std::printf(
+        "int8-fK: the first K of the model's %d convolutions, depthwise convolutions and "
+        "additions in float32, the rest in int8\n",
+        wc::vision::Int8CandidateOps(*full));
+  std::printf("%-9s %6s %8s %8s %8s %9s %8s %9s %10s %9s %9s\n", "model", "crops", "med px",
               "p95 px", "max px", "med mm", "p95 mm", "presence", "handedness", "full ms",
               "this ms");
-  const char* names[2] = {"lite", "int8"};
-  for (int c = 0; c < 2; ++c) {
-    if (!candidates[c]) continue;
-    wc::vision::LandmarkAgreement a;
-    if (!wc::vision::CompareLandmarkers(videos, tracking, reference.get(), candidates[c].get(), &a,
-                                        &error))
-      return Fail(error);
-    PrintRow(names[c], a);
-    std::fflush(stdout);
-  }
+  std::vector<HandLandmarker*> compared;
+  for (const auto& c : candidates) compared.push_back(c.get());
+  std::vector<wc::vision::LandmarkAgreement> agreements;
+  if (!wc::vision::CompareLandmarkers(videos, tracking, reference.get(), compared, &agreements,
+                                      &error))
+    return Fail(error);
+  for (size_t c = 0; c < candidates.size(); ++c) PrintRow(names[c], agreements[c]);
   std::printf(
       "(presence, handedness: crops whose decision at 0.5 differs from the full "
       "model's)\n");

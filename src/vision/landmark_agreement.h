@@ -41,4 +41,12 @@ bool CompareLandmarkers(const std::vector<std::string>& videos, const HandTracke
                         HandLandmarker* reference, HandLandmarker* candidate,
                         LandmarkAgreement* out, std::string* error);
 
+// The same for several candidates side by side: the crops are tracked once,
+// and on each the reference runs first, then every candidate (their order
+// rotating from crop to crop); (*out)[i] is candidates[i]'s, each with the
+// same reference_ms.
+bool CompareLandmarkers(const std::vector<std::string>& videos, const HandTrackerOptions& tracking,
+                        HandLandmarker* reference, const std::vector<HandLandmarker*>& candidates,
+                        std::vector<LandmarkAgreement>* out, std::string* error);
+
 }  // namespace wc::vision

@@ -142,8 +142,8 @@ TEST(Int8, FloatOpsOutsideTheModelsCountAreRefused) {
                          "] (the convolutions, depthwise convolutions and additions of " +
                          model->source + "), got " + std::to_string(k));
   }
-  // The tracker refuses it without int8 or below 0 before loading anything,
-  // and above the count once the model is loaded.
+  // HandTrackerOptions::IsValid refuses it without int8 or below 0, and
+  // HandTracker::Create above the model's count.
   HandTrackerOptions o;
   o.int8_float_ops = 2;
   EXPECT_FALSE(o.IsValid(&error));

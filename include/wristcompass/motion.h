@@ -35,6 +35,7 @@ namespace wc {
 enum class RotationSolver {
   kRotationOnly,  // bearings b_key = R b_cam, 2-point RANSAC then least squares
   kEssential,     // five-point essential matrix (OpenCV), R from its decomposition
+  kSelect,        // per frame, whichever of the two explains the corners better (GRIC)
 };
 
 struct VisualOptions {
@@ -46,6 +47,13 @@ struct VisualOptions {
   int klt_levels = 3;               // pyramid levels above the base
   RotationSolver solver = RotationSolver::kRotationOnly;
   double inlier_threshold_deg = 0.25;  // angle between a bearing and its model
+  // kSelect: the essential matrix is tried on a frame where fewer than
+  // select_below_fraction of the tracked corners fit the rotation alone, at
+  // its own inlier angle (to the epipolar plane); bearing_sigma_deg, the
+  // noise of one tracked corner, weighs the two models' residuals.
+  double select_below_fraction = 0.5;
+  double essential_threshold_deg = 0.1;
+  double bearing_sigma_deg = 0.1;
   // A frame whose fit still fails at inlier_threshold_deg is fitted once more
   // at this angle, needing half its tracked corners as inliers (fast turns
   // blur and shear the view; 0 or less than the inlier angle: no retry). Its

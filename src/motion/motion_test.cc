@@ -102,12 +102,54 @@ TEST(RotationSolver, EssentialSeparatesTranslationFromRotation) {
   EXPECT_GT(GeodesicDistanceDeg(kabsch, p.a_R_b), 0.5);  // what the parallax costs it
 }
 
+// Each bearing turned by a random angle of about `deg` (tracking noise).
+void Jitter(std::vector<Vec3>* bearings, double deg, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0, DegToRad(deg) / std::sqrt(2.0));
+  for (Vec3& v : *bearings) {
+    const Vec3 axis = v.unitOrthogonal(), other = v.cross(axis);
+    v = (v + n(rng) * axis + n(rng) * other).normalized();
+  }
+}
+
+TEST(RotationSolver, SelectionKeepsTheRotationModelUnlessTranslationExplainsMore) {
+  motion::ModelSelection o;
+  o.rotation_threshold_rad = DegToRad(0.25);
+  o.essential_threshold_rad = DegToRad(0.1);
+  o.sigma_rad = DegToRad(0.05);
+  o.rotation_fraction = 1.01;  // always weigh both models by GRIC
+  for (const bool moved : {false, true}) {
+    // 20 cm sideways at 2-8 m: parallax of up to 5.7 deg.
+    SCOPED_TRACE(moved ? "20 cm sideways" : "a pure rotation");
+    Pairs p = MakePairs(200, 0.2, moved ? Vec3(0.2, 0.05, 0) : Vec3::Zero(), 5);
+    Jitter(&p.a, 0.03, 6);
+    std::mt19937_64 rng(7);
+    motion::RotationFit fit;
+    ASSERT_TRUE(motion::FitRotationSelected(p.a, p.b, o, &rng, &fit));
+    EXPECT_EQ(fit.essential, moved);
+    EXPECT_LT(GeodesicDistanceDeg(fit.a_R_b, p.a_R_b), 0.1);
+    EXPECT_GE(fit.inliers, 140);
+    // Without parallax the result is the rotation-only fit itself; with it,
+    // that fit is off by what the parallax costs it.
+    motion::RotationFit rotation_only;
+    std::mt19937_64 rng2(7);
+    motion::FitRotationRansac(p.a, p.b, o.rotation_threshold_rad, 200, &rng2, &rotation_only);
+    if (moved)
+      EXPECT_GT(GeodesicDistanceDeg(rotation_only.a_R_b, p.a_R_b), 0.5);
+    else
+      EXPECT_LT(GeodesicDistanceDeg(fit.a_R_b, rotation_only.a_R_b), 1e-9);
+  }
+}
+
 TEST(RotationSolver, RefusesTooFewPairs) {
   const Pairs p = MakePairs(2, 0, Vec3::Zero(), 4);
   std::mt19937_64 rng(1);
   motion::RotationFit fit;
   EXPECT_FALSE(motion::FitRotationRansac(p.a, p.b, 0.01, 10, &rng, &fit));
   EXPECT_FALSE(motion::FitRotationEssential(p.a, p.b, 0.01, &fit));
+  motion::ModelSelection o;
+  o.rotation_threshold_rad = o.essential_threshold_rad = o.sigma_rad = 0.01;
+  EXPECT_FALSE(motion::FitRotationSelected(p.a, p.b, o, &rng, &fit));
 }
 
 // ---- The tracker on rendered frames -----------------------------------------
@@ -343,6 +385,14 @@ TEST(VisualRotation, OptionsAreValidated) {
   o.bridge_seconds = NAN;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("bridge"), std::string::npos) << error;
+  o = VisualOptions();
+  o.select_below_fraction = 1.5;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("model selection"), std::string::npos) << error;
+  o = VisualOptions();
+  o.bearing_sigma_deg = 0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("bearing noise"), std::string::npos) << error;
 }
 
 // ---- A real Aria clip against COLMAP ----------------------------------------

@@ -83,8 +83,9 @@ bool FitRotationRansac(const std::vector<Vec3>& a, const std::vector<Vec3>& b, d
 }
 
 bool FitRotationEssential(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
-                          double threshold_rad, RotationFit* fit) {
+                          double threshold_rad, RotationFit* fit, uint64_t seed) {
   *fit = RotationFit();
+  cv::theRNG().state = seed;  // OpenCV's RANSAC draws from the thread's generator
   const double min_z = std::cos(DegToRad(80));
   std::vector<cv::Point2d> pa, pb;
   std::vector<int> used;
@@ -101,8 +102,10 @@ bool FitRotationEssential(const std::vector<Vec3>& a, const std::vector<Vec3>& b
   if (E.rows != 3 || E.cols != 3) return false;  // none, or several solutions stacked
   cv::Mat R, t;
   if (cv::recoverPose(E, pb, pa, cv::Mat::eye(3, 3, CV_64F), R, t, mask) < 5) return false;
-  for (int r = 0; r < 3; ++r)
+  for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) fit->a_R_b(r, c) = R.at<double>(r, c);
+    fit->a_t_b(r) = t.at<double>(r);
+  }
   fit->inlier.assign(a.size(), 0);
   double sum = 0;
   for (size_t k = 0; k < used.size(); ++k) {
@@ -115,6 +118,73 @@ bool FitRotationEssential(const std::vector<Vec3>& a, const std::vector<Vec3>& b
   }
   fit->residual_deg = fit->inliers > 0 ? RadToDeg(std::sqrt(sum / fit->inliers)) : 0;
   return fit->inliers >= 5;
+}
+
+namespace {
+
+// Torr's GRIC of a two-view model over every pair: robust squared residuals
+// (in units of the bearing noise, capped where an outlier starts) plus the
+// cost of the model's dimension d and its k parameters (4 data dimensions per
+// pair: two bearings).
+double Gric(const std::vector<double>& residual_rad, double sigma_rad, int d, int k) {
+  const double r = 4, n = static_cast<double>(residual_rad.size());
+  double sum = 0;
+  for (double e : residual_rad) sum += std::min(e * e / (sigma_rad * sigma_rad), 2 * (r - d));
+  return sum + std::log(r) * d * n + std::log(r * n) * k;
+}
+
+std::vector<double> RotationResiduals(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
+                                      const Mat3& a_R_b) {
+  std::vector<double> e(a.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    const Vec3 rb = a_R_b * b[i];
+    e[i] = std::atan2(a[i].cross(rb).norm(), a[i].dot(rb));
+  }
+  return e;
+}
+
+// Angle of a from the epipolar plane through a_R_b * b and a_t_b.
+std::vector<double> EpipolarResiduals(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
+                                      const Mat3& a_R_b, const Vec3& a_t_b) {
+  std::vector<double> e(a.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    const Vec3 n = (a_R_b * b[i]).cross(a_t_b);
+    e[i] = n.norm() > 0 ? std::asin(std::min(1.0, std::abs(a[i].dot(n)) / n.norm())) : M_PI;
+  }
+  return e;
+}
+
+}  // namespace
+
+bool FitRotationSelected(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
+                         const ModelSelection& o, std::mt19937_64* rng, RotationFit* fit) {
+  RotationFit rotation, essential;
+  const bool has_rotation =
+      FitRotationRansac(a, b, o.rotation_threshold_rad, o.iterations, rng, &rotation);
+  if (has_rotation && rotation.inliers >= o.rotation_fraction * static_cast<double>(a.size())) {
+    *fit = std::move(rotation);
+    return true;
+  }
+  const bool has_essential =
+      FitRotationEssential(a, b, o.essential_threshold_rad, &essential, (*rng)());
+  if (!has_essential) {
+    *fit = std::move(rotation);
+    return has_rotation;
+  }
+  const std::vector<double> epipolar =
+      EpipolarResiduals(a, b, essential.a_R_b, essential.a_t_b);
+  if (has_rotation && Gric(RotationResiduals(a, b, rotation.a_R_b), o.sigma_rad, 2, 3) <=
+                          Gric(epipolar, o.sigma_rad, 3, 5)) {
+    *fit = std::move(rotation);
+    return true;
+  }
+  *fit = std::move(essential);
+  fit->essential = true;
+  double sum = 0;  // the residual is to the epipolar plane, not the rotation alone
+  for (size_t i = 0; i < a.size(); ++i)
+    if (fit->inlier[i]) sum += epipolar[i] * epipolar[i];
+  fit->residual_deg = RadToDeg(std::sqrt(sum / fit->inliers));
+  return true;
 }
 
 }  // namespace wc::motion

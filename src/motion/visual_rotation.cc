@@ -183,7 +183,17 @@ KltVisualRotation::Anchor KltVisualRotation::NewKeyframe(const Mat3& world_R_key
 bool KltVisualRotation::Solve(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
                               double threshold_deg, motion::RotationFit* fit) {
   const double t = DegToRad(threshold_deg);
-  if (o_.solver == RotationSolver::kEssential) return motion::FitRotationEssential(a, b, t, fit);
+  if (o_.solver == RotationSolver::kEssential)
+    return motion::FitRotationEssential(a, b, t, fit, rng_());
+  if (o_.solver == RotationSolver::kSelect) {
+    motion::ModelSelection select;
+    select.rotation_threshold_rad = t;
+    select.essential_threshold_rad = DegToRad(o_.essential_threshold_deg);
+    select.sigma_rad = DegToRad(o_.bearing_sigma_deg);
+    select.rotation_fraction = o_.select_below_fraction;
+    select.iterations = o_.ransac_iterations;
+    return motion::FitRotationSelected(a, b, select, &rng_, fit);
+  }
   return motion::FitRotationRansac(a, b, t, o_.ransac_iterations, &rng_, fit);
 }
 
@@ -358,6 +368,12 @@ bool VisualOptions::IsValid(std::string* error) const {
   if (klt_window < 5 || klt_levels < 0) return Fail("visual: KLT window >= 5, levels >= 0", error);
   if (!(inlier_threshold_deg > 0 && inlier_threshold_deg < 10))
     return Fail("visual: inlier threshold must be in (0, 10) deg", error);
+  if (!(essential_threshold_deg > 0 && essential_threshold_deg < 10))
+    return Fail("visual: essential inlier threshold must be in (0, 10) deg", error);
+  if (!(bearing_sigma_deg > 0 && bearing_sigma_deg < 10))
+    return Fail("visual: bearing noise must be in (0, 10) deg", error);
+  if (!(select_below_fraction >= 0 && select_below_fraction <= 1))
+    return Fail("visual: the model selection's inlier fraction must be in [0, 1]", error);
   if (!(retry_threshold_deg >= 0 && retry_threshold_deg < 10))
     return Fail("visual: retry inlier threshold must be in [0, 10) deg", error);
   if (!(bridge_seconds >= 0)) return Fail("visual: bridge seconds must be >= 0", error);

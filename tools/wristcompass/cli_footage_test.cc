@@ -446,4 +446,44 @@ TEST(CamerasCli, RefusedBeforeAnythingIsWritten) {
   EXPECT_NE(Exec("extract " + three + " --cameras " + small + " --check" + never).code, 0);
 }
 
+// ---- The visual rotation on a kitchen clip that walks: P01-...-670 (90 frames
+// at 15 frames/s, near counters, the wearer moving) has parallax the rotation
+// alone reads as turn; COLMAP agrees with its labels to 0.6 deg.
+
+TEST(VisualCli, ModelSelectionRecoversAKitchenClipTheRotationAloneLoses) {
+  const std::string id = "P01-20240203-135502-670";
+  if (!fs::exists(HdEpic() + "/labels.csv") || !fs::exists(Clip(id.c_str())))
+    GTEST_SKIP() << HdEpic() << " missing";
+  const std::string d = Dir() + "/select";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const std::string table = SmallTable(d + "/cameras.csv", {id});
+  {  // the clip's labels under their header
+    std::ifstream in(HdEpic() + "/labels.csv");
+    std::ofstream out(d + "/truth.csv");
+    std::string line;
+    std::getline(in, line);
+    out << line << "\n";
+    while (std::getline(in, line))
+      if (line.rfind(id + ",", 0) == 0) out << line << "\n";
+  }
+  std::map<std::string, double> median, constant;
+  for (const std::string solver : {"rotation", "select"}) {
+    const std::string track = d + "/" + solver + ".csv", rot = d + "/" + solver + "_rot.csv";
+    CliRun v = Exec("visual " + Clip(id.c_str()) + " --cameras " + table +
+                    " --no-hand-mask --quiet --solver " + solver + " -o " + track);
+    ASSERT_EQ(v.code, 0) << v.err;
+    ASSERT_EQ(Exec("fuse " + track + " -o " + rot).code, 0);
+    CliRun e = Exec("eval " + d + "/truth.csv " + rot + " --json " + d + "/" + solver + ".json");
+    ASSERT_EQ(e.code, 0) << e.err;
+    std::ifstream in(d + "/" + solver + ".json");
+    const auto report = nlohmann::json::parse(in);
+    median[solver] = report.at("median_deg");
+    constant[solver] = report.at("constant_median_deg");
+  }
+  EXPECT_GT(median["rotation"], constant["rotation"]);  // worse than holding still
+  EXPECT_LT(median["select"], 3.0);
+  EXPECT_LT(median["select"], 0.3 * constant["select"]);
+}
+
 }  // namespace

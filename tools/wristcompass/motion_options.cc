@@ -7,8 +7,10 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
   VisualOptions& v = o->visual;
   std::vector<CLI::Option*> added = {
       app->add_option("--solver", o->solver,
-                      "visual two-view model: rotation (2-point RANSAC on bearings) or essential "
-                      "(five-point, OpenCV)")
+                      "visual two-view model: rotation (2-point RANSAC on bearings), essential "
+                      "(five-point, OpenCV), or select (per frame, the essential matrix where "
+                      "fewer than half the corners fit the rotation alone and its GRIC is lower: "
+                      "a wearer who walks or leans over near counters)")
           ->capture_default_str(),
       app->add_option("--visual-width", v.process_width,
                       "visual tracking on frames shrunk to this width")
@@ -52,8 +54,10 @@ bool ToVisualOptions(const VisualCliOptions& o, const ExtractOptions& video, Vis
     out->solver = RotationSolver::kRotationOnly;
   } else if (o.solver == "essential") {
     out->solver = RotationSolver::kEssential;
+  } else if (o.solver == "select") {
+    out->solver = RotationSolver::kSelect;
   } else {
-    *error = "--solver: expected rotation or essential, got '" + o.solver + "'";
+    *error = "--solver: expected rotation, essential or select, got '" + o.solver + "'";
     return false;
   }
   if (!o.hide_background.empty() && !ParseHideBackground(o.hide_background, out, error)) {

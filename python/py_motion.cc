@@ -21,10 +21,7 @@ py::dict VisualPy(const std::string& input, const std::optional<std::vector<doub
   std::string error;
   if (!video.IsValid(&error)) Raise(error);
   VisualOptions options;
-  if (solver != "rotation" && solver != "essential")
-    Raise("solver: expected 'rotation' or 'essential', got '" + solver + "'");
-  options.solver =
-      solver == "essential" ? RotationSolver::kEssential : RotationSolver::kRotationOnly;
+  if (!ParseRotationSolver(solver, &options.solver, &error)) Raise("solver: " + error);
   options.mask_top = mask_top;
   options.mask_bottom = mask_bottom;
   options.mask_hands = mask_hands;

@@ -95,6 +95,9 @@ struct VisualOptions {
   bool IsValid(std::string* error) const;
 };
 
+// "rotation", "essential" or "select" into *out; false naming the choices.
+bool ParseRotationSolver(const std::string& name, RotationSolver* out, std::string* error);
+
 // "blank:FROM-TO" or "blur:FROM-TO" (frame numbers, FROM <= TO) into
 // options->hide, hide_from and hide_to; false naming what is wrong.
 bool ParseHideBackground(const std::string& text, VisualOptions* options, std::string* error);

@@ -393,6 +393,18 @@ bool VisualOptions::IsValid(std::string* error) const {
   return true;
 }
 
+bool ParseRotationSolver(const std::string& name, RotationSolver* out, std::string* error) {
+  const std::pair<const char*, RotationSolver> known[] = {{"rotation", RotationSolver::kRotationOnly},
+                                                          {"essential", RotationSolver::kEssential},
+                                                          {"select", RotationSolver::kSelect}};
+  for (const auto& [text, solver] : known)
+    if (name == text) {
+      *out = solver;
+      return true;
+    }
+  return Fail("expected rotation, essential or select, got '" + name + "'", error);
+}
+
 bool ParseHideBackground(const std::string& text, VisualOptions* options, std::string* error) {
   const auto number = [](const std::string& s, int64_t* v) {
     if (s.empty() || s.size() > 15 || s.find_first_not_of("0123456789") != std::string::npos)

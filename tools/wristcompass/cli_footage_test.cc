@@ -280,7 +280,8 @@ TEST(Cli, VisualTrackAndFusionOnARealAriaClip) {
   no = Exec("predict " + d + "/data.csv --hand-sigma 3 -o " + d + "/never.csv");
   EXPECT_NE(no.err.find("--hand-sigma needs --visual"), std::string::npos) << no.err;
   no = Exec("visual " + clip + " --solver magic -o " + d + "/never.csv");
-  EXPECT_NE(no.err.find("--solver: expected rotation or essential"), std::string::npos) << no.err;
+  EXPECT_NE(no.err.find("--solver: expected rotation, essential or select"), std::string::npos)
+      << no.err;
   no = Exec("visual " + clip + " --hide-background fog:1-2 -o " + d + "/never.csv");
   EXPECT_NE(no.err.find("--hide-background: hidden background 'fog:1-2'"), std::string::npos)
       << no.err;

@@ -50,14 +50,8 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
 bool ToVisualOptions(const VisualCliOptions& o, const ExtractOptions& video, VisualOptions* out,
                      std::string* error) {
   *out = o.visual;
-  if (o.solver == "rotation") {
-    out->solver = RotationSolver::kRotationOnly;
-  } else if (o.solver == "essential") {
-    out->solver = RotationSolver::kEssential;
-  } else if (o.solver == "select") {
-    out->solver = RotationSolver::kSelect;
-  } else {
-    *error = "--solver: expected rotation, essential or select, got '" + o.solver + "'";
+  if (!ParseRotationSolver(o.solver, &out->solver, error)) {
+    *error = "--solver: " + *error;
     return false;
   }
   if (!o.hide_background.empty() && !ParseHideBackground(o.hide_background, out, error)) {

@@ -53,9 +53,14 @@ struct HandTrackerOptions {
   // rest int8); 0 quantises them all. At most the model's count of them
   // (checked when the model is loaded).
   int int8_float_ops = 0;
+  // With int8_landmarks: the last int8_float_tail of them stay float32 too
+  // (the layers that carry most of int8's metric-hand error); 0 keeps none.
+  // At most the model's count (checked when the model is loaded).
+  int int8_float_tail = 0;
   // threads >= 1, max_hands 1 or 2, confidences in [0, 1], palm_every in
   // [1, 1000] and 1 without tracking, int8 only with the full models,
-  // int8_ranges and int8_float_ops only with int8 and int8_float_ops >= 0;
+  // int8_ranges, int8_float_ops and int8_float_tail only with int8, and the
+  // last two >= 0;
   // the message names the CLI flag where there is one (Python: the same
   // name, underscores).
   bool IsValid(std::string* error) const;

@@ -63,6 +63,9 @@ struct XnnOptions {
   // stay float32 whatever their ranges. 0 quantises all that can be; the
   // count of them gives float32 throughout.
   int int8_float_ops = 0;
+  // With `int8`: the last int8_float_tail of those ops stay float32 too (a
+  // float32 suffix; it may overlap the prefix). 0 keeps none.
+  int int8_float_tail = 0;
   // One runtime per op, every activation tensor in its own buffer (for
   // calibration: slow).
   bool keep_all_tensors = false;
@@ -79,6 +82,9 @@ int Int8CandidateOps(const Model& model);
 // [0, Int8CandidateOps(model)]; else false with a one-line *error naming the
 // CLI flag (--int8-float-ops) and the bounds. CreateXnnExecutor checks it.
 bool CheckInt8FloatOps(const Model& model, int float_ops, std::string* error);
+
+// The same for XnnOptions::int8_float_tail (--int8-float-tail).
+bool CheckInt8FloatTail(const Model& model, int float_tail, std::string* error);
 
 // Makes XNNPACK pick its AVX2/FMA kernels even on an AVX-512 CPU, so that one
 // machine can measure what AVX2-only CPUs get (the same kernels, not the same

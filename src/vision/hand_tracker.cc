@@ -117,6 +117,7 @@ bool HandTrackerImpl::Init(const HandTrackerOptions& options, std::string* error
       return false;
     xnn.int8 = &int8_;
     xnn.int8_float_ops = options.int8_float_ops;
+    xnn.int8_float_tail = options.int8_float_tail;
   }
   // The executor checks that the ranges are the landmark model's.
   const auto landmarker = [&](const vision::ThreadPool* pool,
@@ -127,6 +128,7 @@ bool HandTrackerImpl::Init(const HandTrackerOptions& options, std::string* error
   };
   if (!load("palm_detection", &palm) || !load("hand_landmark", &landmark) ||
       !vision::CheckInt8FloatOps(*landmark, xnn.int8_float_ops, error) ||
+      !vision::CheckInt8FloatTail(*landmark, xnn.int8_float_tail, error) ||
       !vision::PalmDetector::Create(palm, pool_.get(), &palm_, error) ||
       !landmarker(pool_.get(), &landmarker_))
     return false;
@@ -295,6 +297,10 @@ bool HandTrackerOptions::IsValid(std::string* error) const {
     return fail("--int8-float-ops needs the int8 landmark model (--hand-model int8)");
   if (int8_float_ops < 0)
     return fail("--int8-float-ops must be at least 0, got " + std::to_string(int8_float_ops));
+  if (int8_float_tail != 0 && !int8_landmarks)
+    return fail("--int8-float-tail needs the int8 landmark model (--hand-model int8)");
+  if (int8_float_tail < 0)
+    return fail("--int8-float-tail must be at least 0, got " + std::to_string(int8_float_tail));
   return true;
 }
 

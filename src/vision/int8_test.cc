@@ -2,6 +2,7 @@
 // judged by (vision/landmark_agreement.h), on real Aria clips.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -156,6 +157,94 @@ TEST(Int8, FloatOpsOutsideTheModelsCountAreRefused) {
   o.int8_float_ops = n + 1;
   EXPECT_FALSE(HandTracker::Create(o, &error));
   EXPECT_EQ(error.rfind("--int8-float-ops must be in [0, " + std::to_string(n) + "]", 0), 0u)
+      << error;
+}
+
+// The number of distinct values among n floats: at most 256 for a tensor
+// that an int8 op wrote (one scale and zero point per tensor).
+size_t DistinctValues(const float* v, size_t n) {
+  std::vector<float> sorted(v, v + n);
+  std::sort(sorted.begin(), sorted.end());
+  return static_cast<size_t>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
+}
+
+// int8_float_tail keeps a float32 suffix: with every candidate op in it, or
+// with a prefix and a suffix that cover them all between them, the graph is
+// float32 throughout (bit for bit the float executor's outputs); with T
+// kept, the last T candidates write float32 tensors (more than 256 distinct
+// values) and the one before them an int8 one.
+TEST(Int8, FloatTailKeepsTheLastOpsInFloat32) {
+  std::shared_ptr<Model> model;
+  Int8Calibration ranges;
+  if (!LoadFullWithRanges(&model, &ranges)) GTEST_SKIP() << "hand_landmark_full missing";
+  const int n = Int8CandidateOps(*model);
+  ASSERT_GT(n, 10);
+  XnnOptions fp32, all_tail, split;
+  all_tail.int8 = split.int8 = &ranges;
+  all_tail.int8_float_tail = n;
+  split.int8_float_ops = 20;
+  split.int8_float_tail = n - 20;
+  const auto f = RunOnNoise(model, fp32), a = RunOnNoise(model, all_tail),
+             s = RunOnNoise(model, split);
+  ASSERT_TRUE(f && a && s);
+  for (size_t i = 0; i < model->outputs.size(); ++i) {
+    const size_t size = model->tensors[model->outputs[i]].NumElements();
+    EXPECT_TRUE(SameFloats(f->output(i), a->output(i), size)) << "output " << i;
+    EXPECT_TRUE(SameFloats(f->output(i), s->output(i), size)) << "output " << i;
+  }
+  std::vector<int> outputs;
+  for (const Op& op : model->ops)
+    if (op.type == OpType::kConv2D || op.type == OpType::kDepthwiseConv2D ||
+        op.type == OpType::kAdd)
+      outputs.push_back(op.outputs[0]);
+  ASSERT_EQ(static_cast<int>(outputs.size()), n);
+  XnnOptions kept;
+  kept.keep_all_tensors = true;
+  kept.int8 = &ranges;
+  for (int t : {1, 3, 8}) {
+    kept.int8_float_tail = t;
+    const auto x = RunOnNoise(model, kept);
+    ASSERT_TRUE(x);
+    for (int c = n - t - 1; c < n; ++c) {
+      const int id = outputs[c];
+      const size_t distinct = DistinctValues(x->tensor(id), model->tensors[id].NumElements());
+      EXPECT_EQ(distinct > 256, c >= n - t)
+          << "T = " << t << ", candidate " << c << " ('" << model->tensors[id].name << "'), "
+          << distinct << " distinct values";
+    }
+  }
+}
+
+TEST(Int8, FloatTailOutsideTheModelsCountIsRefused) {
+  std::shared_ptr<Model> model;
+  Int8Calibration ranges;
+  if (!LoadFullWithRanges(&model, &ranges)) GTEST_SKIP() << "hand_landmark_full missing";
+  const int n = Int8CandidateOps(*model);
+  XnnOptions options;
+  options.int8 = &ranges;
+  std::unique_ptr<Executor> x;
+  std::string error;
+  for (int t : {-1, n + 1}) {
+    options.int8_float_tail = t;
+    EXPECT_FALSE(CreateXnnExecutor(model, nullptr, &x, &error, options));
+    EXPECT_EQ(error, "--int8-float-tail must be in [0, " + std::to_string(n) +
+                         "] (the convolutions, depthwise convolutions and additions of " +
+                         model->source + "), got " + std::to_string(t));
+  }
+  // HandTrackerOptions::IsValid refuses it without int8 or below 0, and
+  // HandTracker::Create above the model's count.
+  HandTrackerOptions o;
+  o.int8_float_tail = 2;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "--int8-float-tail needs the int8 landmark model (--hand-model int8)");
+  o.int8_landmarks = true;
+  EXPECT_TRUE(o.IsValid(&error)) << error;
+  o.int8_float_tail = -1;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "--int8-float-tail must be at least 0, got -1");
+  o.int8_float_tail = n + 1;
+  EXPECT_FALSE(HandTracker::Create(o, &error));
+  EXPECT_EQ(error.rfind("--int8-float-tail must be in [0, " + std::to_string(n) + "]", 0), 0u)
       << error;
 }
 

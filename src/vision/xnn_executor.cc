@@ -84,13 +84,25 @@ int Int8CandidateOps(const Model& model) {
   return static_cast<int>(std::count_if(model.ops.begin(), model.ops.end(), IsInt8Candidate));
 }
 
-bool CheckInt8FloatOps(const Model& model, int float_ops, std::string* error) {
+namespace {
+
+bool CheckCount(const Model& model, const char* flag, int count, std::string* error) {
   const int candidates = Int8CandidateOps(model);
-  if (float_ops >= 0 && float_ops <= candidates) return true;
-  *error = "--int8-float-ops must be in [0, " + std::to_string(candidates) +
+  if (count >= 0 && count <= candidates) return true;
+  *error = std::string(flag) + " must be in [0, " + std::to_string(candidates) +
            "] (the convolutions, depthwise convolutions and additions of " + model.source +
-           "), got " + std::to_string(float_ops);
+           "), got " + std::to_string(count);
   return false;
+}
+
+}  // namespace
+
+bool CheckInt8FloatOps(const Model& model, int float_ops, std::string* error) {
+  return CheckCount(model, "--int8-float-ops", float_ops, error);
+}
+
+bool CheckInt8FloatTail(const Model& model, int float_tail, std::string* error) {
+  return CheckCount(model, "--int8-float-tail", float_tail, error);
 }
 
 namespace {
@@ -99,9 +111,14 @@ class XnnExecutor : public Executor {
  public:
   XnnExecutor(std::shared_ptr<const Model> model, const XnnOptions& options)
       : Executor(std::move(model)), options_(options) {
+    const int tail_start = Int8CandidateOps(*model_) - options_.int8_float_tail;
     int candidates = 0;
-    for (const Op& op : model_->ops)
-      kept_float_.push_back(IsInt8Candidate(op) && candidates++ < options_.int8_float_ops);
+    for (const Op& op : model_->ops) {
+      const bool candidate = IsInt8Candidate(op);
+      const int index = candidate ? candidates++ : -1;
+      kept_float_.push_back(candidate &&
+                            (index < options_.int8_float_ops || index >= tail_start));
+    }
     if (options_.profile) {
       options_.keep_all_tensors = true;
       op_ms_.assign(model_->ops.size(), 0.0);
@@ -142,7 +159,7 @@ class XnnExecutor : public Executor {
   bool DefineInt8Weights(xnn_subgraph_t subgraph, const Op& op, uint32_t* filter, uint32_t* bias);
 
   XnnOptions options_;
-  std::vector<bool> kept_float_;  // per op: in the float prefix (int8_float_ops)
+  std::vector<bool> kept_float_;  // per op: in the float prefix or suffix
 
   std::vector<Step> steps_;  // with keep_all_tensors: one per op, in order
   std::vector<double> op_ms_;
@@ -542,7 +559,9 @@ bool XnnExecutor::RunStep(const Step& step, std::string* error) {
 bool CreateXnnExecutor(std::shared_ptr<const Model> model, const ThreadPool* pool,
                        std::unique_ptr<Executor>* out, std::string* error,
                        const XnnOptions& options) {
-  if (!CheckInt8FloatOps(*model, options.int8_float_ops, error)) return false;
+  if (!CheckInt8FloatOps(*model, options.int8_float_ops, error) ||
+      !CheckInt8FloatTail(*model, options.int8_float_tail, error))
+    return false;
   if (options.int8 && options.int8->model_sha256 != model->sha256) {
     *error = model->source + ": the int8 calibration is for another model (sha256 " +
              options.int8->model_sha256.substr(0, 12) + "..., this one " +

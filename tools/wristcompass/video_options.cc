@@ -52,6 +52,10 @@ void AddVideoOptions(CLI::App* app, bool many, VideoOptions* o) {
                   "with --hand-model int8: the landmark model's first K convolutions, depthwise "
                   "convolutions and additions stay float32 (0: all in int8)")
       ->capture_default_str();
+  app->add_option("--int8-float-tail", o->int8_float_tail,
+                  "with --hand-model int8: the landmark model's last K convolutions, depthwise "
+                  "convolutions and additions stay float32 too (0: none)")
+      ->capture_default_str();
   app->add_option("--threads", o->threads,
                   "inference threads; with 2+, two tracked hands run at once (decoding runs "
                   "on its own thread besides)")
@@ -97,6 +101,7 @@ bool ToExtractOptions(const VideoOptions& o, ExtractOptions* out, std::string* e
   out->image_fps = o.fps;
   out->tracker.int8_ranges = o.int8_ranges;
   out->tracker.int8_float_ops = o.int8_float_ops;
+  out->tracker.int8_float_tail = o.int8_float_tail;
   out->tracker.threads = o.threads;
   out->tracker.model_dir = o.models_dir;
   out->tracker.tracking = !o.no_tracking;

@@ -23,7 +23,7 @@ struct VideoOptions {
   double fov = kDefaultHorizontalFovDeg, fps = 30.0;
   int threads = DefaultThreads();  // min(2, cores): two hands at once
   int palm_every = 1;
-  int int8_float_ops = 0;
+  int int8_float_ops = 0, int8_float_tail = 0;
   bool no_tracking = false, mirrored = false, quiet = false;
 };
 

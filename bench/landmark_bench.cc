@@ -6,7 +6,9 @@
 //   int8   the full model in int8 with the ranges of --int8 RANGES.json;
 //   int8-fK  with --int8-float-ops K,K,... (a list; `all` for every one):
 //          the same with the first K convolutions, depthwise convolutions
-//          and additions in float32, one candidate per K (and no lite).
+//          and additions in float32, one candidate per K (and no lite);
+//   int8-fK-tT  with --int8-float-tail T,T,... too: and the last T of them
+//          in float32, one candidate per (K, T) (K = 0 without the first).
 // The candidates run side by side, each on every crop.
 // --calibrate RANGES.json VIDEO... writes those ranges from the videos'
 // crops instead (use other videos than the measured ones). --profile first
@@ -97,7 +99,7 @@ bool ParseFloatOps(const std::string& list, int all, std::vector<int>* out) {
 }
 
 void PrintRow(const std::string& name, const wc::vision::LandmarkAgreement& a) {
-  std::printf("%-9s %6lld %8.3f %8.3f %8.2f %9.2f %8.2f %9lld %10lld %9.2f %9.2f   x%.2f\n",
+  std::printf("%-13s %6lld %8.3f %8.3f %8.2f %9.2f %8.2f %9lld %10lld %9.2f %9.2f   x%.2f\n",
               name.c_str(), static_cast<long long>(a.crops), a.median_px, a.p95_px, a.max_px,
               a.world_median_mm, a.world_p95_mm, static_cast<long long>(a.presence_flips),
               static_cast<long long>(a.handedness_flips), a.reference_ms, a.candidate_ms,
@@ -107,7 +109,7 @@ void PrintRow(const std::string& name, const wc::vision::LandmarkAgreement& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string calibrate_out, int8_ranges, float_ops_list;
+  std::string calibrate_out, int8_ranges, float_ops_list, float_tail_list;
   std::vector<std::string> videos;
   bool profile = false, avx2_kernels = false;
   for (int i = 1; i < argc; ++i) {
@@ -120,6 +122,8 @@ int main(int argc, char** argv) {
       int8_ranges = argv[++i];
     else if (a == "--int8-float-ops" && i + 1 < argc)
       float_ops_list = argv[++i];
+    else if (a == "--int8-float-tail" && i + 1 < argc)
+      float_tail_list = argv[++i];
     else if (a == "--profile")
       profile = true;
     else if (!a.empty() && a[0] != '-')
@@ -129,10 +133,11 @@ int main(int argc, char** argv) {
   }
   const bool calibrating = !calibrate_out.empty();
   if ((videos.empty() && !profile) || (calibrating && (!int8_ranges.empty() || profile)) ||
-      (!float_ops_list.empty() && int8_ranges.empty())) {
+      ((!float_ops_list.empty() || !float_tail_list.empty()) && int8_ranges.empty())) {
     std::fprintf(stderr,
                  "usage: wristcompass-landmark-bench [--profile] [--int8 RANGES.json "
-                 "[--int8-float-ops K,...]]\n"
+                 "[--int8-float-ops K,...]\n"
+                 "                                  [--int8-float-tail T,...]]\n"
                  "                                  [--avx2-kernels] [VIDEO...]\n"
                  "       wristcompass-landmark-bench --calibrate RANGES.json VIDEO...\n");
     return 2;
@@ -164,6 +169,13 @@ int main(int argc, char** argv) {
       !ParseFloatOps(float_ops_list, wc::vision::Int8CandidateOps(*full), &float_ops))
     return Fail("--int8-float-ops: expected a comma-separated list of counts or all, got '" +
                 float_ops_list + "'");
+  std::vector<int> float_tails;
+  if (!float_tail_list.empty() &&
+      !ParseFloatOps(float_tail_list, wc::vision::Int8CandidateOps(*full), &float_tails))
+    return Fail("--int8-float-tail: expected a comma-separated list of counts or all, got '" +
+                float_tail_list + "'");
+  if (float_ops.empty() && !float_tails.empty()) float_ops = {0};
+  if (float_tails.empty()) float_tails = {0};
   std::unique_ptr<HandLandmarker> reference;
   std::vector<std::unique_ptr<HandLandmarker>> candidates;
   std::vector<std::string> names;
@@ -178,11 +190,15 @@ int main(int argc, char** argv) {
     if (!add(lite, {}, "lite") || (!int8_ranges.empty() && !add(full, int8, "int8")))
       return Fail(error);
   }
-  for (int k : float_ops) {
-    wc::vision::XnnOptions options = int8;
-    options.int8_float_ops = k;
-    if (!add(full, options, "int8-f" + std::to_string(k))) return Fail(error);
-  }
+  for (int k : float_ops)
+    for (int t : float_tails) {
+      wc::vision::XnnOptions options = int8;
+      options.int8_float_ops = k;
+      options.int8_float_tail = t;
+      const std::string name =
+          "int8-f" + std::to_string(k) + (t ? "-t" + std::to_string(t) : std::string());
+      if (!add(full, options, name)) return Fail(error);
+    }
   std::printf("CPU: %s\n", wc::bench::CpuAndBuild(avx2_kernels).c_str());
   if (profile) {
     const auto palm_full = Load("palm_detection_full", &error);
@@ -202,9 +218,9 @@ int main(int argc, char** argv) {
   if (!float_ops.empty())
     std::printf(
         "int8-fK: the first K of the model's %d convolutions, depthwise convolutions and "
-        "additions in float32, the rest in int8\n",
+        "additions in float32 (-tT: and the last T), the rest in int8\n",
         wc::vision::Int8CandidateOps(*full));
-  std::printf("%-9s %6s %8s %8s %8s %9s %8s %9s %10s %9s %9s\n", "model", "crops", "med px",
+  std::printf("%-13s %6s %8s %8s %8s %9s %8s %9s %10s %9s %9s\n", "model", "crops", "med px",
               "p95 px", "max px", "med mm", "p95 mm", "presence", "handedness", "full ms",
               "this ms");
   std::vector<HandLandmarker*> compared;

@@ -4,8 +4,11 @@
 // tracking (and with the visual rotation in the same pass, as `run` does),
 // on a 1080p video. The first line names the CPU and its vector extensions.
 //
-// Usage: wristcompass-vision-bench [VIDEO] [--model full|lite] [--repeats N]
+// Usage: wristcompass-vision-bench [VIDEO] [--model full|lite|int8] [--repeats N]
 //                                  [--palm-every K] [--avx2-kernels]
+//                                  [--int8-float-ops K] [--int8-float-tail T]
+// --model int8 is `run`'s --hand-model int8 (the shipped ranges), with its
+// --int8-float-ops and --int8-float-tail, in every stage and pass.
 // --avx2-kernels makes XNNPACK keep to its AVX2 kernels on an AVX-512 CPU (for
 // what AVX2-only CPUs get; ATEN_CPU_CAPABILITY=avx2 and OPENBLAS_CORETYPE=Haswell
 // limit libtorch and OpenBLAS, Debian's OpenCV stops at AVX2; the CPU line says so).
@@ -29,6 +32,7 @@
 #include "bench_cpu.h"
 #include "vision/executor.h"
 #include "vision/hand_landmarker.h"
+#include "vision/int8.h"
 #include "vision/model_files.h"
 #include "vision/palm_detector.h"
 #include "wristcompass/eval.h"
@@ -116,13 +120,12 @@ bool TwoTrackedHands(const cv::Mat& photo,
 
 // See main(): the palm_every policy against MediaPipe's rule, frames
 // alternating between the two trackers.
-bool PalmPolicy(const std::string& video, const std::string& variant, int palm_every,
-                std::string* error) {
+bool PalmPolicy(const std::string& video, const wc::HandTrackerOptions& hand_model,
+                int palm_every, std::string* error) {
   std::unique_ptr<wc::HandTracker> trackers[2];
   for (int m = 0; m < 2; ++m) {
-    wc::HandTrackerOptions options;
+    wc::HandTrackerOptions options = hand_model;
     options.threads = 2;
-    options.lite = variant == "lite";
     options.palm_every = m == 0 ? 1 : palm_every;
     trackers[m] = wc::HandTracker::Create(options, error);
     if (!trackers[m]) return false;
@@ -163,13 +166,18 @@ bool PalmPolicy(const std::string& video, const std::string& variant, int palm_e
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string video, variant = "full";
+  std::string video, model_name = "full";
   int repeats = 30, palm_every = 5;
+  wc::HandTrackerOptions hand_model;  // the hand model options of every pass
   bool avx2_kernels = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--model" && i + 1 < argc)
-      variant = argv[++i];
+      model_name = argv[++i];
+    else if (arg == "--int8-float-ops" && i + 1 < argc)
+      hand_model.int8_float_ops = std::atoi(argv[++i]);
+    else if (arg == "--int8-float-tail" && i + 1 < argc)
+      hand_model.int8_float_tail = std::atoi(argv[++i]);
     else if (arg == "--repeats" && i + 1 < argc)
       repeats = std::atoi(argv[++i]);
     else if (arg == "--palm-every" && i + 1 < argc)
@@ -180,13 +188,29 @@ int main(int argc, char** argv) {
       video = arg;
     else {
       std::fprintf(stderr,
-                   "usage: %s [VIDEO] [--model full|lite] [--repeats N] [--palm-every K] "
-                   "[--avx2-kernels]\n",
+                   "usage: %s [VIDEO] [--model full|lite|int8] [--repeats N] [--palm-every K] "
+                   "[--avx2-kernels] [--int8-float-ops K] [--int8-float-tail T]\n",
                    argv[0]);
       return 2;
     }
   }
   std::string error;
+  if (!wc::SetHandModel(model_name, &hand_model, &error) || !hand_model.IsValid(&error)) {
+    std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
+    return 2;
+  }
+  const std::string variant = hand_model.lite ? "lite" : "full";
+  wc::vision::Int8Calibration int8_ranges;
+  wc::vision::XnnOptions landmark_xnn;
+  if (hand_model.int8_landmarks) {
+    if (!int8_ranges.FromJson(wc::vision::ShippedLandmarkInt8Ranges(), "shipped", &error)) {
+      std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
+      return 1;
+    }
+    landmark_xnn.int8 = &int8_ranges;
+    landmark_xnn.int8_float_ops = hand_model.int8_float_ops;
+    landmark_xnn.int8_float_tail = hand_model.int8_float_tail;
+  }
   if (avx2_kernels && !wc::vision::LimitXnnKernelsToAvx2(&error)) {
     std::fprintf(stderr, "vision-bench: --avx2-kernels: %s\n", error.c_str());
     return 1;
@@ -236,8 +260,10 @@ int main(int argc, char** argv) {
   }
   const int frames_total = static_cast<int>(probe.get(cv::CAP_PROP_FRAME_COUNT));
   std::printf("CPU: %s\n", wc::bench::CpuAndBuild(avx2_kernels).c_str());
-  std::printf("video %s: %dx%d, %d frames; models %s; %d repeats per stage\n", video.c_str(),
-              first.cols, first.rows, frames_total, variant.c_str(), repeats);
+  std::printf("video %s: %dx%d, %d frames; models %s (int8 float ops %d, tail %d); %d repeats "
+              "per stage\n",
+              video.c_str(), first.cols, first.rows, frames_total, model_name.c_str(),
+              hand_model.int8_float_ops, hand_model.int8_float_tail, repeats);
 
   Row rows[2];
   for (int threads : {1, 2}) {
@@ -255,7 +281,8 @@ int main(int argc, char** argv) {
     std::unique_ptr<wc::vision::PalmDetector> palm;
     std::unique_ptr<wc::vision::HandLandmarker> landmarker;
     if (!wc::vision::PalmDetector::Create(palm_model, &pool, &palm, &error) ||
-        !wc::vision::HandLandmarker::Create(landmark_model, &pool, &landmarker, &error)) {
+        !wc::vision::HandLandmarker::Create(landmark_model, &pool, &landmarker, &error,
+                                            landmark_xnn)) {
       std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
       return 1;
     }
@@ -287,8 +314,8 @@ int main(int argc, char** argv) {
 
     // End to end with tracking: decode thread + tracker, as `extract` runs.
     wc::ExtractOptions options;
+    options.tracker = hand_model;
     options.tracker.threads = threads;
-    options.tracker.lite = variant == "lite";
     wc::Sequence seq;
     wc::ExtractStats stats;
     const double main0 = CpuMs(CLOCK_THREAD_CPUTIME_ID), process0 = CpuMs(CLOCK_PROCESS_CPUTIME_ID);
@@ -386,8 +413,8 @@ int main(int argc, char** argv) {
   std::vector<std::pair<std::string, wc::HandTrackerOptions>> modes(3);
   for (int mode = 0; mode < 3; ++mode) {
     wc::HandTrackerOptions& options = modes[mode].second;
+    options = hand_model;
     options.threads = mode == 2 ? 1 : 2;
-    options.lite = variant == "lite";
     options.parallel_hands = mode == 0;
   }
   modes[0].first = "2 threads, one hand per thread (default)";
@@ -404,6 +431,13 @@ int main(int argc, char** argv) {
     if (!wc::SetHandModel(name, &options, &error)) return 1;
     modes.push_back({std::string("hand model ") + name + ", 2 threads", options});
   }
+  if (hand_model.int8_float_ops || hand_model.int8_float_tail) {
+    wc::HandTrackerOptions options = hand_model;
+    options.threads = 2;
+    modes.push_back({"hand model int8, float ops " + std::to_string(options.int8_float_ops) +
+                         ", tail " + std::to_string(options.int8_float_tail) + ", 2 threads",
+                     options});
+  }
   if (!TwoTrackedHands(two_hands, modes, 0, repeats, &error)) {
     std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
     return 1;
@@ -414,7 +448,7 @@ int main(int argc, char** argv) {
   // (palm detection makes the per-frame cost bimodal, so the mean is what
   // sets the rate), palm calls, and frames where the K tracker has fewer
   // hands (re-acquisitions it missed or delayed).
-  if (!PalmPolicy(video, variant, palm_every, &error)) {
+  if (!PalmPolicy(video, hand_model, palm_every, &error)) {
     std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
     return 1;
   }

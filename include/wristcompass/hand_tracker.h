@@ -42,10 +42,12 @@ struct HandTrackerOptions {
   int palm_every = 1;
   bool mirrored = false;  // frames are mirrored (a selfie preview)
   // The full landmark model in int8 (XNNPACK's QS8/QC8 operators; palm
-  // detection stays float32): faster on AVX2-only CPUs, a little less
-  // accurate (README, "Speed of the hand front end"). The activation ranges
-  // are `int8_ranges` (a JSON of `wristcompass-landmark-bench --calibrate`),
-  // or when empty the shipped ones (models/hand_landmark_full_int8.json).
+  // detection stays float32): faster on AVX2 kernels (x1.3-1.8 per crop) and
+  // on some AVX-512 CPUs (x1.15 on an AMD EPYC, x1.00 on an Intel Xeon), a
+  // little less accurate (docs/benchmarks.md, "int8 and lite, per crop" and
+  // the sections after it). The activation ranges are `int8_ranges` (a JSON
+  // of `wristcompass-landmark-bench --calibrate`), or when empty the shipped
+  // ones (models/hand_landmark_full_int8.json).
   bool int8_landmarks = false;
   std::string int8_ranges;
   // With int8_landmarks: the landmark model's first int8_float_ops

@@ -2,8 +2,10 @@
 // operators: activation ranges observed on calibration inputs (RangeRecorder),
 // stored as JSON (Int8Calibration), and the quantisation parameters derived
 // from them. Internal to the library. The hand tracker runs the landmark
-// model so on request (HandTrackerOptions::int8_landmarks): on AVX2 kernels
-// it is faster than float32, on AVX-512 it is not (docs/benchmarks.md, "int8 and lite, per crop").
+// model so on request (HandTrackerOptions::int8_landmarks): faster than
+// float32 on AVX2 kernels (x1.3-1.8 per crop), by the CPU on AVX-512 ones
+// (x1.15 on an AMD EPYC, x1.00 on an Intel Xeon) (docs/benchmarks.md, "int8
+// with a float32 prefix, per crop" and "int8 and lite, per crop").
 //
 // Scheme (TFLite's): activations per tensor, asymmetric int8,
 //   real = scale * (q - zero_point), the range widened to contain 0;

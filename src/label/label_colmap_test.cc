@@ -118,7 +118,9 @@ TEST(LabelVideo, RealAriaClipRegistersAndAgreesWithTheHomographyRotation) {
     const Mat3 sfm = world_R_cam[b].transpose() * world_R_cam[a];  // cam_b_R_cam_a
     const Mat3 homography = HomographyRotation(grey.at(a), grey.at(b), k, mask);
     errors.push_back(GeodesicDistanceDeg(sfm, homography));
-    turns.push_back(GeodesicDistanceDeg(sfm, Mat3::Identity()));
+    // Slow or fast by the homography's turn: COLMAP's own varies from run to
+    // run on the fastest pairs (9.9-15.7 deg for frames 10-15).
+    turns.push_back(GeodesicDistanceDeg(homography, Mat3::Identity()));
     std::printf("frames %lld-%lld: turn %.2f deg, SfM vs homography %.2f deg\n",
                 static_cast<long long>(a), static_cast<long long>(b), turns.back(), errors.back());
   }

@@ -127,7 +127,13 @@ TEST(Int8, FloatOpsKeepTheFirstOpsInFloat32) {
   }
 }
 
-TEST(Int8, FloatOpsOutsideTheModelsCountAreRefused) {
+// An int8 float prefix or tail (the XnnOptions and HandTrackerOptions field,
+// and its CLI flag) outside [0, the model's count] is refused by the executor,
+// by HandTrackerOptions::IsValid (without int8, or below 0) and by
+// HandTracker::Create (above the count), each in one line naming the flag.
+void ExpectRefusedOutsideTheCount(int XnnOptions::*xnn_field,
+                                  int HandTrackerOptions::*tracker_field,
+                                  const std::string& flag) {
   std::shared_ptr<Model> model;
   Int8Calibration ranges;
   if (!LoadFullWithRanges(&model, &ranges)) GTEST_SKIP() << "hand_landmark_full missing";
@@ -137,27 +143,29 @@ TEST(Int8, FloatOpsOutsideTheModelsCountAreRefused) {
   std::unique_ptr<Executor> x;
   std::string error;
   for (int k : {-1, n + 1}) {
-    options.int8_float_ops = k;
+    options.*xnn_field = k;
     EXPECT_FALSE(CreateXnnExecutor(model, nullptr, &x, &error, options));
-    EXPECT_EQ(error, "--int8-float-ops must be in [0, " + std::to_string(n) +
+    EXPECT_EQ(error, flag + " must be in [0, " + std::to_string(n) +
                          "] (the convolutions, depthwise convolutions and additions of " +
                          model->source + "), got " + std::to_string(k));
   }
-  // HandTrackerOptions::IsValid refuses it without int8 or below 0, and
-  // HandTracker::Create above the model's count.
   HandTrackerOptions o;
-  o.int8_float_ops = 2;
+  o.*tracker_field = 2;
   EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_EQ(error, "--int8-float-ops needs the int8 landmark model (--hand-model int8)");
+  EXPECT_EQ(error, flag + " needs the int8 landmark model (--hand-model int8)");
   o.int8_landmarks = true;
   EXPECT_TRUE(o.IsValid(&error)) << error;
-  o.int8_float_ops = -1;
+  o.*tracker_field = -1;
   EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_EQ(error, "--int8-float-ops must be at least 0, got -1");
-  o.int8_float_ops = n + 1;
+  EXPECT_EQ(error, flag + " must be at least 0, got -1");
+  o.*tracker_field = n + 1;
   EXPECT_FALSE(HandTracker::Create(o, &error));
-  EXPECT_EQ(error.rfind("--int8-float-ops must be in [0, " + std::to_string(n) + "]", 0), 0u)
-      << error;
+  EXPECT_EQ(error.rfind(flag + " must be in [0, " + std::to_string(n) + "]", 0), 0u) << error;
+}
+
+TEST(Int8, FloatOpsOutsideTheModelsCountAreRefused) {
+  ExpectRefusedOutsideTheCount(&XnnOptions::int8_float_ops, &HandTrackerOptions::int8_float_ops,
+                               "--int8-float-ops");
 }
 
 // The number of distinct values among n floats: at most 256 for a tensor
@@ -216,36 +224,8 @@ TEST(Int8, FloatTailKeepsTheLastOpsInFloat32) {
 }
 
 TEST(Int8, FloatTailOutsideTheModelsCountIsRefused) {
-  std::shared_ptr<Model> model;
-  Int8Calibration ranges;
-  if (!LoadFullWithRanges(&model, &ranges)) GTEST_SKIP() << "hand_landmark_full missing";
-  const int n = Int8CandidateOps(*model);
-  XnnOptions options;
-  options.int8 = &ranges;
-  std::unique_ptr<Executor> x;
-  std::string error;
-  for (int t : {-1, n + 1}) {
-    options.int8_float_tail = t;
-    EXPECT_FALSE(CreateXnnExecutor(model, nullptr, &x, &error, options));
-    EXPECT_EQ(error, "--int8-float-tail must be in [0, " + std::to_string(n) +
-                         "] (the convolutions, depthwise convolutions and additions of " +
-                         model->source + "), got " + std::to_string(t));
-  }
-  // HandTrackerOptions::IsValid refuses it without int8 or below 0, and
-  // HandTracker::Create above the model's count.
-  HandTrackerOptions o;
-  o.int8_float_tail = 2;
-  EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_EQ(error, "--int8-float-tail needs the int8 landmark model (--hand-model int8)");
-  o.int8_landmarks = true;
-  EXPECT_TRUE(o.IsValid(&error)) << error;
-  o.int8_float_tail = -1;
-  EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_EQ(error, "--int8-float-tail must be at least 0, got -1");
-  o.int8_float_tail = n + 1;
-  EXPECT_FALSE(HandTracker::Create(o, &error));
-  EXPECT_EQ(error.rfind("--int8-float-tail must be in [0, " + std::to_string(n) + "]", 0), 0u)
-      << error;
+  ExpectRefusedOutsideTheCount(&XnnOptions::int8_float_tail, &HandTrackerOptions::int8_float_tail,
+                               "--int8-float-tail");
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 // front end (decode, palm, landmark, PnP, GRU batch and online, the visual
 // rotation) on one and two threads, and the end-to-end frames per second with
 // tracking (and with the visual rotation in the same pass, as `run` does),
-// on a 1080p video. The first line names the CPU and its vector extensions.
+// on a 1080p video; then side by side: hand-tracking modes and models, palm
+// detection policies, and the visual rotation's solvers (rotation, select).
+// The first line names the CPU and its vector extensions.
 //
 // Usage: wristcompass-vision-bench [VIDEO] [--model full|lite|int8] [--repeats N]
 //                                  [--palm-every K] [--avx2-kernels]
@@ -26,6 +28,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -163,21 +166,73 @@ bool PalmPolicy(const std::string& video, const wc::HandTrackerOptions& hand_mod
   return true;
 }
 
+// See main(): the visual rotation's solvers side by side on the same frames
+// and hand masks (one tracker at 1 thread feeds both; which solver runs first
+// alternates by frame); thread CPU ms per frame of each.
+bool VisualSolvers(const std::string& video, const wc::HandTrackerOptions& hand_model,
+                   std::string* error) {
+  const char* names[2] = {"rotation", "select"};
+  std::unique_ptr<wc::VisualRotation> solvers[2];
+  for (int m = 0; m < 2; ++m) {
+    wc::VisualOptions options;
+    if (!wc::ParseRotationSolver(names[m], &options.solver, error)) return false;
+    if (!(solvers[m] = wc::VisualRotation::Create(options, error))) return false;
+  }
+  std::vector<double> ms[2];
+  int fits[2] = {0, 0};
+  const wc::FrameObserver observe = [&](const wc::ImageView& image, const wc::Intrinsics& k,
+                                        const wc::Frame& f,
+                                        const std::vector<wc::HandObservation>& hands,
+                                        std::string* err) {
+    for (int i = 0; i < 2; ++i) {
+      const int m = (f.index + i) % 2;
+      wc::VisualStep step;
+      const double cpu0 = CpuMs(CLOCK_THREAD_CPUTIME_ID);
+      if (!solvers[m]->Process(image, k, hands, f.index, f.time, &step, err)) return false;
+      ms[m].push_back(CpuMs(CLOCK_THREAD_CPUTIME_ID) - cpu0);
+      fits[m] += step.valid;
+    }
+    return true;
+  };
+  wc::ExtractOptions options;
+  options.tracker = hand_model;
+  options.tracker.threads = 1;
+  wc::Sequence seq;
+  wc::ExtractStats stats;
+  if (!wc::ExtractSequence(video, options, nullptr, observe, &seq, &stats, error)) return false;
+  if (ms[0].empty()) return (*error = video + ": no frames", false);
+  std::printf("\nvisual rotation solvers, side by side on %zu frames (thread CPU ms per frame):\n",
+              ms[0].size());
+  double mean[2];
+  for (int m = 0; m < 2; ++m) {
+    mean[m] = 0;
+    for (double x : ms[m]) mean[m] += x / ms[m].size();
+    std::vector<double> sorted = ms[m];
+    std::sort(sorted.begin(), sorted.end());
+    std::printf("--solver %-9s median %6.2f  mean %6.2f  p90 %6.2f  max %7.2f  x%.2f mean  "
+                "(%d frames with a rotation)\n",
+                names[m], wc::Median(ms[m]), mean[m], sorted[sorted.size() * 9 / 10],
+                sorted.back(), mean[m] / mean[0], fits[m]);
+  }
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string video, model_name = "full";
   int repeats = 30, palm_every = 5;
   wc::HandTrackerOptions hand_model;  // the hand model options of every pass
+  std::optional<int> float_ops, float_tail;  // unset: the model's own (SetHandModel)
   bool avx2_kernels = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--model" && i + 1 < argc)
       model_name = argv[++i];
     else if (arg == "--int8-float-ops" && i + 1 < argc)
-      hand_model.int8_float_ops = std::atoi(argv[++i]);
+      float_ops = std::atoi(argv[++i]);
     else if (arg == "--int8-float-tail" && i + 1 < argc)
-      hand_model.int8_float_tail = std::atoi(argv[++i]);
+      float_tail = std::atoi(argv[++i]);
     else if (arg == "--repeats" && i + 1 < argc)
       repeats = std::atoi(argv[++i]);
     else if (arg == "--palm-every" && i + 1 < argc)
@@ -195,7 +250,13 @@ int main(int argc, char** argv) {
     }
   }
   std::string error;
-  if (!wc::SetHandModel(model_name, &hand_model, &error) || !hand_model.IsValid(&error)) {
+  if (!wc::SetHandModel(model_name, &hand_model, &error)) {
+    std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
+    return 2;
+  }
+  if (float_ops) hand_model.int8_float_ops = *float_ops;
+  if (float_tail) hand_model.int8_float_tail = *float_tail;
+  if (!hand_model.IsValid(&error)) {
     std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
     return 2;
   }
@@ -431,7 +492,8 @@ int main(int argc, char** argv) {
     if (!wc::SetHandModel(name, &options, &error)) return 1;
     modes.push_back({std::string("hand model ") + name + ", 2 threads", options});
   }
-  if (hand_model.int8_float_ops || hand_model.int8_float_tail) {
+  if (hand_model.int8_landmarks && (hand_model.int8_float_ops != wc::kInt8FloatOps ||
+                                    hand_model.int8_float_tail != wc::kInt8FloatTail)) {
     wc::HandTrackerOptions options = hand_model;
     options.threads = 2;
     modes.push_back({"hand model int8, float ops " + std::to_string(options.int8_float_ops) +
@@ -449,6 +511,10 @@ int main(int argc, char** argv) {
   // sets the rate), palm calls, and frames where the K tracker has fewer
   // hands (re-acquisitions it missed or delayed).
   if (!PalmPolicy(video, hand_model, palm_every, &error)) {
+    std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
+    return 1;
+  }
+  if (!VisualSolvers(video, hand_model, &error)) {
     std::fprintf(stderr, "vision-bench: %s\n", error.c_str());
     return 1;
   }

@@ -184,8 +184,9 @@ fov : float, optional
 distortion : str, optional
     "opencv:k1,k2,p1,p2[,k3]" or "fisheye:k1,k2,k3,k4".
 hand_model : str, optional
-    "full" (default), "lite", or "int8" (full, the landmark model in int8:
-    faster on AVX2-only CPUs, a little less accurate).
+    "full" (default), "lite", or "int8" (full, the landmark model in int8
+    but for its first 10 and last 5 ops: x1.5-1.6 per hand on AVX2 kernels,
+    about x1.05 on AVX-512 ones, a little less accurate).
 threads : int, optional
     Inference threads (default 2: two tracked hands at once).
 mirrored : bool, optional

@@ -53,11 +53,13 @@ struct HandTrackerOptions {
   // With int8_landmarks: the landmark model's first int8_float_ops
   // convolutions, depthwise convolutions and additions stay float32 (the
   // rest int8); 0 quantises them all. At most the model's count of them
-  // (checked when the model is loaded).
+  // (checked when the model is loaded). SetHandModel("int8") sets
+  // kInt8FloatOps.
   int int8_float_ops = 0;
   // With int8_landmarks: the last int8_float_tail of them stay float32 too
   // (the layers that carry most of int8's metric-hand error); 0 keeps none.
   // At most the model's count (checked when the model is loaded).
+  // SetHandModel("int8") sets kInt8FloatTail.
   int int8_float_tail = 0;
   // threads >= 1, max_hands 1 or 2, confidences in [0, 1], palm_every in
   // [1, 1000] and 1 without tracking, int8 only with the full models,
@@ -68,9 +70,18 @@ struct HandTrackerOptions {
   bool IsValid(std::string* error) const;
 };
 
+// int8's float32 head and tail: of the landmark model's 56 convolutions,
+// depthwise convolutions and additions, the first 10 and the last 5 stay
+// float32 (chosen per crop on dev clips by a rule fixed beforehand:
+// docs/benchmarks.md, "int8 with a float32 prefix and tail, per crop").
+constexpr int kInt8FloatOps = 10;
+constexpr int kInt8FloatTail = 5;
+
 // The hand models by name, as --hand-model and Python's hand_model take them:
-// "full", "lite" or "int8" (full, the landmark model in int8). Sets `lite`
-// and `int8_landmarks`; false naming the choices otherwise.
+// "full", "lite" or "int8" (full, the landmark model in int8 but for its
+// first kInt8FloatOps and last kInt8FloatTail ops). Sets `lite`,
+// `int8_landmarks`, `int8_float_ops` and `int8_float_tail` (0 but for int8);
+// false naming the choices otherwise.
 bool SetHandModel(const std::string& name, HandTrackerOptions* options, std::string* error);
 
 // One hand found in a frame: what the overlay draws and tests inspect.

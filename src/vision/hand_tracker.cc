@@ -309,6 +309,8 @@ bool SetHandModel(const std::string& name, HandTrackerOptions* options, std::str
     return (*error = "--hand-model: expected full, lite or int8, got '" + name + "'", false);
   options->lite = name == "lite";
   options->int8_landmarks = name == "int8";
+  options->int8_float_ops = options->int8_landmarks ? kInt8FloatOps : 0;
+  options->int8_float_tail = options->int8_landmarks ? kInt8FloatTail : 0;
   return true;
 }
 

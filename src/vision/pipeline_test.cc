@@ -697,10 +697,15 @@ TEST(HandTracker, HandModelNamesAndTheirRefusals) {
   ASSERT_TRUE(SetHandModel("int8", &o, &error));
   EXPECT_TRUE(o.int8_landmarks);
   EXPECT_FALSE(o.lite);
+  EXPECT_EQ(o.int8_float_ops, kInt8FloatOps);
+  EXPECT_EQ(o.int8_float_tail, kInt8FloatTail);
   EXPECT_TRUE(o.IsValid(&error)) << error;
   ASSERT_TRUE(SetHandModel("lite", &o, &error));
   EXPECT_TRUE(o.lite);
   EXPECT_FALSE(o.int8_landmarks);
+  EXPECT_EQ(o.int8_float_ops, 0);  // nothing of int8's left behind
+  EXPECT_EQ(o.int8_float_tail, 0);
+  EXPECT_TRUE(o.IsValid(&error)) << error;
   EXPECT_FALSE(SetHandModel("huge", &o, &error));
   EXPECT_EQ(error, "--hand-model: expected full, lite or int8, got 'huge'");
   o.int8_landmarks = true;  // and lite
@@ -735,44 +740,70 @@ TEST(HandTracker, Int8RangesOfAnotherModelOrFileAreNamed) {
 // sides as float's on 81% of the frames; on 19 dev clips 22 mm and 86%,
 // docs/results-real.md). A wrong scale or zero point loses the hands or moves them by
 // decimetres.
+// Against the float model on the frames where it has both hands: the share of
+// them int8 keeps, the share it keeps on the same sides, and the median wrist
+// distance in mm.
+struct Int8Agreement {
+  double kept = 0, same_sides = 0, median_mm = 0;
+};
+
+// Plain int8 (every op quantised) and SetHandModel("int8") (its first and last
+// ops in float32) follow the float model on a real clip the ranges were not
+// calibrated on; the float32 head and tail keep the sides and the wrists far
+// closer (on 19 HOT3D dev clips: 2.0% of frames swapped against 13.8%, 5.6 mm
+// against 21.9).
 TEST(HandTracker, Int8LandmarksFollowFloatOnARealClip) {
   // Both hands are in view on most of clip-002044's 150 frames.
   const std::string clip = std::string(WC_SHARED_DIR) + "/data/hot3d_clips/clip-002044.mp4";
   if (!ModelsPresent() || !std::filesystem::exists(clip)) GTEST_SKIP() << clip << " missing";
-  std::unique_ptr<HandTracker> trackers[2];
+  std::unique_ptr<HandTracker> trackers[3];  // float, plain int8, int8 as shipped
   std::string error;
-  for (int q = 0; q < 2; ++q) {
+  for (int q = 0; q < 3; ++q) {
     HandTrackerOptions o;
     o.int8_landmarks = q == 1;
+    if (q == 2) {
+      ASSERT_TRUE(SetHandModel("int8", &o, &error));
+    }
     trackers[q] = HandTracker::Create(o, &error);
     ASSERT_TRUE(trackers[q]) << error;
   }
   cv::VideoCapture video(clip);
   cv::Mat img;
-  int both = 0, same_sides = 0;
-  std::vector<double> mm;
+  int both = 0, kept[3] = {0, 0, 0}, same_sides[3] = {0, 0, 0};
+  std::vector<double> mm[3];
   while (video.read(img)) {
-    Frame f[2];
-    for (int q = 0; q < 2; ++q)
+    Frame f[3];
+    for (int q = 0; q < 3; ++q)
       ASSERT_TRUE(
           trackers[q]->Process(View(img), IntrinsicsFromFov(90, img.cols, img.rows), &f[q], &error))
           << error;
     if (!(f[0].right.present && f[0].left.present)) continue;
     ++both;
-    if (!(f[1].right.present && f[1].left.present)) continue;
-    const double r = (f[0].right.wrist() - f[1].right.wrist()).norm();
-    const double l = (f[0].left.wrist() - f[1].left.wrist()).norm();
-    const double swapped = (f[0].right.wrist() - f[1].left.wrist()).norm();
-    if (r < swapped) ++same_sides;
-    mm.push_back(1000 * r);
-    mm.push_back(1000 * l);
+    for (int q = 1; q < 3; ++q) {
+      if (!(f[q].right.present && f[q].left.present)) continue;
+      ++kept[q];
+      const double r = (f[0].right.wrist() - f[q].right.wrist()).norm();
+      const double l = (f[0].left.wrist() - f[q].left.wrist()).norm();
+      if (r < (f[0].right.wrist() - f[q].left.wrist()).norm()) ++same_sides[q];
+      mm[q].push_back(1000 * r);
+      mm[q].push_back(1000 * l);
+    }
   }
   ASSERT_GE(both, 100);
-  EXPECT_GE(static_cast<double>(mm.size()) / 2, 0.9 * both);  // int8 keeps both hands
-  EXPECT_GE(same_sides, 0.7 * mm.size() / 2);
-  std::nth_element(mm.begin(), mm.begin() + mm.size() / 2, mm.end());
-  EXPECT_LT(mm[mm.size() / 2], 50.0);
-  EXPECT_GT(mm[mm.size() / 2], 0.0);  // it is int8, not the float model again
+  Int8Agreement a[3];
+  for (int q = 1; q < 3; ++q) {
+    ASSERT_FALSE(mm[q].empty());
+    std::nth_element(mm[q].begin(), mm[q].begin() + mm[q].size() / 2, mm[q].end());
+    a[q] = {static_cast<double>(kept[q]) / both, static_cast<double>(same_sides[q]) / kept[q],
+            mm[q][mm[q].size() / 2]};
+    EXPECT_GE(a[q].kept, 0.9) << q;  // int8 keeps both hands
+    EXPECT_GT(a[q].median_mm, 0.0) << q;  // it is int8, not the float model again
+  }
+  EXPECT_GE(a[1].same_sides, 0.7);
+  EXPECT_LT(a[1].median_mm, 50.0);
+  EXPECT_GE(a[2].same_sides, 0.95);
+  EXPECT_LT(a[2].median_mm, 15.0);
+  EXPECT_LT(a[2].median_mm, 0.6 * a[1].median_mm);
 }
 
 TEST(HandTracker, ACorruptPalmModelEndsAtOnceAndIsNamed) {

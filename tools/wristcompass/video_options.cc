@@ -8,6 +8,7 @@
 #include <mutex>
 #include <set>
 #include <thread>
+#include <tuple>
 
 #include "motion_options.h"
 
@@ -42,20 +43,21 @@ void AddVideoOptions(CLI::App* app, bool many, VideoOptions* o) {
                       "horizontal field of view in degrees, used when --intrinsics is not given")
           ->capture_default_str());
   app->add_option("--hand-model", o->hand_model,
-                  "MediaPipe hand models: full, lite, or int8 (full, the landmark model in int8: "
-                  "faster on AVX2-only CPUs)")
+                  "MediaPipe hand models: full, lite, or int8 (full, the landmark model in int8 "
+                  "but for its first and last ops: x1.5-1.6 per hand on AVX2 kernels, about "
+                  "x1.05 on AVX-512 ones)")
       ->capture_default_str();
   app->add_option("--int8-ranges", o->int8_ranges,
                   "with --hand-model int8: activation ranges from wristcompass-landmark-bench "
                   "--calibrate (default: the shipped ones)");
   app->add_option("--int8-float-ops", o->int8_float_ops,
                   "with --hand-model int8: the landmark model's first K convolutions, depthwise "
-                  "convolutions and additions stay float32 (0: all in int8)")
-      ->capture_default_str();
+                  "convolutions and additions stay float32 (default " +
+                      std::to_string(kInt8FloatOps) + "; 0: all in int8)");
   app->add_option("--int8-float-tail", o->int8_float_tail,
                   "with --hand-model int8: the landmark model's last K convolutions, depthwise "
-                  "convolutions and additions stay float32 too (0: none)")
-      ->capture_default_str();
+                  "convolutions and additions stay float32 too (default " +
+                      std::to_string(kInt8FloatTail) + "; 0: none)");
   app->add_option("--threads", o->threads,
                   "inference threads; with 2+, two tracked hands run at once (decoding runs "
                   "on its own thread besides)")
@@ -100,8 +102,15 @@ bool ToExtractOptions(const VideoOptions& o, ExtractOptions* out, std::string* e
   out->fov_deg = o.fov;
   out->image_fps = o.fps;
   out->tracker.int8_ranges = o.int8_ranges;
-  out->tracker.int8_float_ops = o.int8_float_ops;
-  out->tracker.int8_float_tail = o.int8_float_tail;
+  for (const auto& [given, field, flag] :
+       {std::tuple{o.int8_float_ops, &out->tracker.int8_float_ops, "--int8-float-ops"},
+        std::tuple{o.int8_float_tail, &out->tracker.int8_float_tail, "--int8-float-tail"}}) {
+    if (!given) continue;
+    if (!out->tracker.int8_landmarks)
+      return (*error = std::string(flag) + " needs the int8 landmark model (--hand-model int8)",
+              false);
+    *field = *given;
+  }
   out->tracker.threads = o.threads;
   out->tracker.model_dir = o.models_dir;
   out->tracker.tracking = !o.no_tracking;

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,7 +24,7 @@ struct VideoOptions {
   double fov = kDefaultHorizontalFovDeg, fps = 30.0;
   int threads = DefaultThreads();  // min(2, cores): two hands at once
   int palm_every = 1;
-  int int8_float_ops = 0, int8_float_tail = 0;
+  std::optional<int> int8_float_ops, int8_float_tail;  // unset: the hand model's own
   bool no_tracking = false, mirrored = false, quiet = false;
 };
 

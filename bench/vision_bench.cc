@@ -9,8 +9,10 @@
 // Usage: wristcompass-vision-bench [VIDEO] [--model full|lite|int8] [--repeats N]
 //                                  [--palm-every K] [--avx2-kernels]
 //                                  [--int8-float-ops K] [--int8-float-tail T]
-// --model int8 is `run`'s --hand-model int8 (the shipped ranges), with its
-// --int8-float-ops and --int8-float-tail, in every stage and pass.
+// --model int8 is `run`'s --hand-model int8 (its default: the shipped ranges,
+// kInt8FloatOps and kInt8FloatTail unless --int8-float-ops and
+// --int8-float-tail say otherwise), in every stage and pass; without --model
+// the bench runs full, the float32 reference.
 // --avx2-kernels makes XNNPACK keep to its AVX2 kernels on an AVX-512 CPU (for
 // what AVX2-only CPUs get; ATEN_CPU_CAPABILITY=avx2 and OPENBLAS_CORETYPE=Haswell
 // limit libtorch and OpenBLAS, Debian's OpenCV stops at AVX2; the CPU line says so).

@@ -15,7 +15,7 @@ py::dict VisualPy(const std::string& input, const std::optional<std::vector<doub
                   bool mask_hands, const std::string& solver, int threads,
                   const std::optional<std::string>& hide_background) {
   ExtractOptions video;
-  video.tracker = TrackerOptions("full", threads, false, true);
+  video.tracker = TrackerOptions(kDefaultHandModel, threads, false, true);
   CameraOptions(intrinsics, distortion, camera, &video);
   video.fov_deg = fov;
   std::string error;

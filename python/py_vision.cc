@@ -167,7 +167,8 @@ HandTrackerOptions TrackerOptions(const std::string& hand_model, int threads, bo
 void BindVision(py::module_& m) {
   m.def("extract", &ExtractPy, py::arg("input"), py::arg("intrinsics") = py::none(),
         py::arg("fov") = kDefaultHorizontalFovDeg, py::arg("distortion") = py::none(),
-        py::arg("hand_model") = "full", py::arg("threads") = 2, py::arg("mirrored") = false,
+        py::arg("hand_model") = std::string(kDefaultHandModel), py::arg("threads") = 2,
+        py::arg("mirrored") = false,
         py::arg("tracking") = true, py::arg("fps") = 30.0, py::arg("camera") = py::none(),
         py::arg("palm_every") = 1,
         R"(Both hands' 21 joints in the camera frame from a video or image folder
@@ -184,9 +185,10 @@ fov : float, optional
 distortion : str, optional
     "opencv:k1,k2,p1,p2[,k3]" or "fisheye:k1,k2,k3,k4".
 hand_model : str, optional
-    "full" (default), "lite", or "int8" (full, the landmark model in int8
-    but for its first 10 and last 5 ops: x1.5-1.6 per hand on AVX2 kernels,
-    about x1.05 on AVX-512 ones, a little less accurate).
+    "int8" (default: the full landmark model in int8 but for its first 10
+    and last 5 ops; x1.5-1.6 per hand on AVX2 kernels, about x1.05 on
+    AVX-512 ones, within noise of full downstream), "full" (float32, the
+    reference) or "lite".
 threads : int, optional
     Inference threads (default 2: two tracked hands at once).
 mirrored : bool, optional
@@ -217,7 +219,8 @@ Returns
 
   py::class_<PyHandTracker>(m, "HandTracker", R"(The video front end one frame at a time, for
 frames decoded elsewhere. Frames must be BGR, uint8, (H, W, 3).)")
-      .def(py::init<const std::string&, int, bool, bool, int>(), py::arg("hand_model") = "full",
+      .def(py::init<const std::string&, int, bool, bool, int>(),
+           py::arg("hand_model") = std::string(kDefaultHandModel),
            py::arg("threads") = 2, py::arg("mirrored") = false, py::arg("tracking") = true,
            py::arg("palm_every") = 1)
       .def("process", &PyHandTracker::Process, py::arg("image"), py::arg("intrinsics") = py::none(),

@@ -18,6 +18,14 @@
 
 namespace wc {
 
+// A default-constructed HandTrackerOptions runs the full float32 models, the
+// reference the others are measured against. The CLI and the Python module
+// start from SetHandModel(kDefaultHandModel) instead: int8 landmarks with a
+// float32 head and tail, within noise of full downstream on dev clips of
+// both datasets and x1.5 per hand on AVX2 kernels (docs/results-real.md, "The
+// hand front ends downstream").
+inline constexpr char kDefaultHandModel[] = "int8";
+
 struct HandTrackerOptions {
   // Folder with {palm_detection,hand_landmark}_{full,lite}.tflite; empty means
   // the cache filled by scripts/fetch_models.

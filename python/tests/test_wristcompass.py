@@ -336,7 +336,8 @@ class VisionTest(unittest.TestCase):
 
     def test_the_int8_hand_model_finds_the_same_hands(self):
         image = wc.read_image(PHOTO)
-        full = {h["side"]: h for h in wc.HandTracker(tracking=False).process(image, fov=60)}
+        full = {h["side"]: h for h in
+                wc.HandTracker(hand_model="full", tracking=False).process(image, fov=60)}
         int8 = {h["side"]: h for h in
                 wc.HandTracker(hand_model="int8", tracking=False).process(image, fov=60)}
         self.assertEqual(sorted(int8), ["left", "right"])

@@ -50,7 +50,7 @@ TEST(Cli, LabelExtractJoinPredictEvalOnARealAriaClip) {
   EXPECT_GE(stats[0]["registered_fraction"].get<double>(), 0.9);
   EXPECT_GE(stats[0]["labelled"].get<int>(), 140);
   EXPECT_LT(stats[0]["mean_reprojection_px"].get<double>(), 1.5);
-  CliRun x = Exec("extract " + clip + camera + " -o " + d + "/tracks.csv");
+  CliRun x = Exec("extract " + clip + camera + " --hand-model full -o " + d + "/tracks.csv");
   ASSERT_EQ(x.code, 0) << x.err;
   // The int8 landmark model on the same clip finds about as many bimanual
   // frames (docs/results-real.md: 90-93% of full's are kept); with lite it is refused.

@@ -242,7 +242,7 @@ TEST(Cli, OptionsThatCannotApplyAreRefused) {
       {"extract " + d + " --no-tracking --palm-every 3 -o " + d + "/x.csv",
        "--palm-every needs tracking"},
       {"run " + d + " --palm-every 0 -o " + d + "/x.csv", "--palm-every must be in [1, 1000]"},
-      {"extract " + d + " --int8-float-ops 0 -o " + d + "/x.csv",
+      {"extract " + d + " --hand-model full --int8-float-ops 0 -o " + d + "/x.csv",
        "--int8-float-ops needs the int8 landmark model (--hand-model int8)"},
       {"run " + d + " --hand-model lite --int8-float-tail 5 -o " + d + "/x.csv",
        "--int8-float-tail needs the int8 landmark model (--hand-model int8)"},

@@ -43,9 +43,9 @@ void AddVideoOptions(CLI::App* app, bool many, VideoOptions* o) {
                       "horizontal field of view in degrees, used when --intrinsics is not given")
           ->capture_default_str());
   app->add_option("--hand-model", o->hand_model,
-                  "MediaPipe hand models: full, lite, or int8 (full, the landmark model in int8 "
-                  "but for its first and last ops: x1.5-1.6 per hand on AVX2 kernels, about "
-                  "x1.05 on AVX-512 ones)")
+                  "MediaPipe hand models: int8 (the full landmark model in int8 but for its "
+                  "first and last ops: x1.5-1.6 per hand on AVX2 kernels, about x1.05 on AVX-512 "
+                  "ones), full (float32, the reference) or lite")
       ->capture_default_str();
   app->add_option("--int8-ranges", o->int8_ranges,
                   "with --hand-model int8: activation ranges from wristcompass-landmark-bench "

@@ -18,7 +18,7 @@ int DefaultThreads();
 
 struct VideoOptions {
   std::vector<std::string> inputs;
-  std::string intrinsics, distortion, camera, hand_model = "full", models_dir, int8_ranges;
+  std::string intrinsics, distortion, camera, hand_model = kDefaultHandModel, models_dir, int8_ranges;
   std::string cameras;                   // a camera table: each input's camera is its row
   std::vector<CLI::Option*> one_camera;  // --intrinsics, --camera, --fov: not with --cameras
   double fov = kDefaultHorizontalFovDeg, fps = 30.0;

@@ -54,6 +54,11 @@ struct VisualOptions {
   double select_below_fraction = 0.5;
   double essential_threshold_deg = 0.1;
   double bearing_sigma_deg = 0.1;
+  // kSelect: nor on a frame whose rotation-only fit turns faster than this
+  // from the last frame with a rotation (degrees per second; 0: no limit).
+  // Fast turns blur the corners, and the five-point model reads the blur as
+  // translation.
+  double select_max_turn_deg_s = 0;
   // A frame whose fit still fails at inlier_threshold_deg is fitted once more
   // at this angle, needing half its tracked corners as inliers (fast turns
   // blur and shear the view; 0 or less than the inlier angle: no retry). Its

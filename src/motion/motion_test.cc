@@ -141,6 +141,29 @@ TEST(RotationSolver, SelectionKeepsTheRotationModelUnlessTranslationExplainsMore
   }
 }
 
+// A frame that turns further from the last frame than max_turn_rad keeps the
+// rotation-only fit even where the essential matrix explains more; within
+// the limit, selection goes on as without one.
+TEST(RotationSolver, SelectionKeepsTheRotationModelOnAFastTurn) {
+  motion::ModelSelection o;
+  o.rotation_threshold_rad = DegToRad(0.25);
+  o.essential_threshold_rad = DegToRad(0.1);
+  o.sigma_rad = DegToRad(0.05);
+  o.rotation_fraction = 1.01;
+  Pairs p = MakePairs(200, 0.2, Vec3(0.2, 0.05, 0), 5);  // parallax: the essential model wins
+  Jitter(&p.a, 0.03, 6);
+  o.max_turn_rad = DegToRad(2);
+  for (const double last_deg : {0.5, 5.0}) {  // the last frame this far from the truth
+    SCOPED_TRACE(last_deg);
+    o.key_R_last = p.a_R_b * Eigen::AngleAxisd(DegToRad(last_deg), Vec3::UnitY()).matrix();
+    std::mt19937_64 rng(7);
+    motion::RotationFit fit;
+    ASSERT_TRUE(motion::FitRotationSelected(p.a, p.b, o, &rng, &fit));
+    EXPECT_EQ(fit.essential, last_deg < 2);
+    if (last_deg < 2) EXPECT_LT(GeodesicDistanceDeg(fit.a_R_b, p.a_R_b), 0.1);
+  }
+}
+
 TEST(RotationSolver, RefusesTooFewPairs) {
   const Pairs p = MakePairs(2, 0, Vec3::Zero(), 4);
   std::mt19937_64 rng(1);
@@ -393,6 +416,10 @@ TEST(VisualRotation, OptionsAreValidated) {
   o.bearing_sigma_deg = 0;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("bearing noise"), std::string::npos) << error;
+  o = VisualOptions();
+  o.select_max_turn_deg_s = -1;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("turn limit"), std::string::npos) << error;
 }
 
 // ---- A real Aria clip against COLMAP ----------------------------------------

@@ -161,7 +161,10 @@ bool FitRotationSelected(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
   RotationFit rotation, essential;
   const bool has_rotation =
       FitRotationRansac(a, b, o.rotation_threshold_rad, o.iterations, rng, &rotation);
-  if (has_rotation && rotation.inliers >= o.rotation_fraction * static_cast<double>(a.size())) {
+  const bool fast_turn =
+      o.max_turn_rad > 0 && GeodesicDistance(o.key_R_last, rotation.a_R_b) > o.max_turn_rad;
+  if (has_rotation &&
+      (fast_turn || rotation.inliers >= o.rotation_fraction * static_cast<double>(a.size()))) {
     *fit = std::move(rotation);
     return true;
   }

@@ -51,6 +51,11 @@ struct ModelSelection {
   double rotation_fraction = 0.5;
   double sigma_rad = 0;  // noise of one bearing
   int iterations = 200;  // the rotation-only RANSAC's ceiling
+  // With max_turn_rad > 0: the rotation-only fit is kept, essential matrix
+  // untried, when it is more than max_turn_rad from key_R_last (the last
+  // frame's rotation from the same keyframe): a fast turn.
+  Mat3 key_R_last = Mat3::Identity();
+  double max_turn_rad = 0;
 };
 bool FitRotationSelected(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
                          const ModelSelection& options, std::mt19937_64* rng, RotationFit* fit);

@@ -70,9 +70,10 @@ class KltVisualRotation : public VisualRotation {
   Vec3 Bearing(const cv::Point2f& p) const;
   void DetectCorners(const Mat3& world_R_key, Anchor* anchor) const;
   Anchor NewKeyframe(const Mat3& world_R_key, double time);
-  bool Solve(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double threshold_deg,
-             motion::RotationFit* fit);
-  bool Fit(const Matches& m, double threshold_deg, double min_fraction, motion::RotationFit* fit);
+  bool Solve(const Anchor& from, const std::vector<Vec3>& a, const std::vector<Vec3>& b,
+             double threshold_deg, motion::RotationFit* fit);
+  bool Fit(const Anchor& from, const Matches& m, double threshold_deg, double min_fraction,
+           motion::RotationFit* fit);
   bool TrackAndFit(const Anchor& from, Matches* m, motion::RotationFit* fit, bool* retried);
   cv::Point2f ViewShift(const Anchor& from) const;
   Matches Track(const Anchor& from, const std::vector<cv::Point2f>& guess) const;
@@ -83,6 +84,7 @@ class KltVisualRotation : public VisualRotation {
   VisualOptions o_;
   std::mt19937_64 rng_;
   Intrinsics k_;
+  double time_ = 0;  // of the frame being processed
   double scale_ = 1;
   cv::Mat grey_, mask_, static_mask_;
   std::vector<cv::Mat> pyramid_;  // this frame's KLT pyramid, built once
@@ -180,8 +182,9 @@ KltVisualRotation::Anchor KltVisualRotation::NewKeyframe(const Mat3& world_R_key
   return anchor;
 }
 
-bool KltVisualRotation::Solve(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
-                              double threshold_deg, motion::RotationFit* fit) {
+bool KltVisualRotation::Solve(const Anchor& from, const std::vector<Vec3>& a,
+                              const std::vector<Vec3>& b, double threshold_deg,
+                              motion::RotationFit* fit) {
   const double t = DegToRad(threshold_deg);
   if (o_.solver == RotationSolver::kEssential)
     return motion::FitRotationEssential(a, b, t, fit, rng_());
@@ -192,6 +195,10 @@ bool KltVisualRotation::Solve(const std::vector<Vec3>& a, const std::vector<Vec3
     select.sigma_rad = DegToRad(o_.bearing_sigma_deg);
     select.rotation_fraction = o_.select_below_fraction;
     select.iterations = o_.ransac_iterations;
+    if (o_.select_max_turn_deg_s > 0) {  // the turn from the anchor frame, at most this
+      select.key_R_last = from.world_R_key.transpose() * world_R_prev_;
+      select.max_turn_rad = DegToRad(o_.select_max_turn_deg_s * std::max(0.0, time_ - from.time));
+    }
     return motion::FitRotationSelected(a, b, select, &rng_, fit);
   }
   return motion::FitRotationRansac(a, b, t, o_.ransac_iterations, &rng_, fit);
@@ -199,10 +206,10 @@ bool KltVisualRotation::Solve(const std::vector<Vec3>& a, const std::vector<Vec3
 
 // A fit at `threshold_deg` with min_inliers, and at least `min_fraction` of
 // the tracked corners, as inliers.
-bool KltVisualRotation::Fit(const Matches& m, double threshold_deg, double min_fraction,
-                            motion::RotationFit* fit) {
+bool KltVisualRotation::Fit(const Anchor& from, const Matches& m, double threshold_deg,
+                            double min_fraction, motion::RotationFit* fit) {
   const int tracked = static_cast<int>(m.a.size());
-  return tracked >= o_.min_inliers && Solve(m.a, m.b, threshold_deg, fit) &&
+  return tracked >= o_.min_inliers && Solve(from, m.a, m.b, threshold_deg, fit) &&
          fit->inliers >= std::max<double>(o_.min_inliers, min_fraction * tracked);
 }
 
@@ -214,22 +221,22 @@ bool KltVisualRotation::TrackAndFit(const Anchor& from, Matches* m, motion::Rota
   *retried = false;
   if (from.points.empty()) return false;
   *m = Track(from, from.points);
-  if (Fit(*m, o_.inlier_threshold_deg, 0, fit)) return true;
+  if (Fit(from, *m, o_.inlier_threshold_deg, 0, fit)) return true;
   Matches shifted;
   if (o_.recover_by_shift) {
     const cv::Point2f shift = ViewShift(from);
     std::vector<cv::Point2f> guess = from.points;
     for (cv::Point2f& p : guess) p += shift;
     shifted = Track(from, guess);
-    if (Fit(shifted, o_.inlier_threshold_deg, 0, fit)) {
+    if (Fit(from, shifted, o_.inlier_threshold_deg, 0, fit)) {
       *m = std::move(shifted);
       return true;
     }
   }
   if (!(o_.retry_threshold_deg > o_.inlier_threshold_deg)) return false;
   *retried = true;
-  if (Fit(*m, o_.retry_threshold_deg, 0.5, fit)) return true;
-  if (!Fit(shifted, o_.retry_threshold_deg, 0.5, fit)) return false;
+  if (Fit(from, *m, o_.retry_threshold_deg, 0.5, fit)) return true;
+  if (!Fit(from, shifted, o_.retry_threshold_deg, 0.5, fit)) return false;
   *m = std::move(shifted);
   return true;
 }
@@ -329,6 +336,7 @@ bool KltVisualRotation::Process(const ImageView& image, const Intrinsics& k,
   out->index = index;
   out->time = time;
   k_ = k;
+  time_ = time;
   if (!Prepare(image, hands, index, error)) return false;
   cv::buildOpticalFlowPyramid(grey_, pyramid_, cv::Size(o_.klt_window, o_.klt_window),
                               o_.klt_levels);
@@ -374,6 +382,8 @@ bool VisualOptions::IsValid(std::string* error) const {
     return Fail("visual: bearing noise must be in (0, 10) deg", error);
   if (!(select_below_fraction >= 0 && select_below_fraction <= 1))
     return Fail("visual: the model selection's inlier fraction must be in [0, 1]", error);
+  if (!(select_max_turn_deg_s >= 0))
+    return Fail("visual: the model selection's turn limit must be >= 0 deg/s", error);
   if (!(retry_threshold_deg >= 0 && retry_threshold_deg < 10))
     return Fail("visual: retry inlier threshold must be in [0, 10) deg", error);
   if (!(bridge_seconds >= 0)) return Fail("visual: bridge seconds must be >= 0", error);

@@ -12,6 +12,10 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
                       "fewer than half the corners fit the rotation alone and its GRIC is lower: "
                       "a wearer who walks or leans over near counters)")
           ->capture_default_str(),
+      o->select_max_turn = app->add_option(
+          "--select-max-turn", v.select_max_turn_deg_s,
+          "with --solver select: no essential matrix on a frame that turns faster than this, "
+          "degrees per second (fast turns blur the corners; 0: no limit)"),
       app->add_option("--visual-width", v.process_width,
                       "visual tracking on frames shrunk to this width")
           ->capture_default_str(),
@@ -52,6 +56,11 @@ bool ToVisualOptions(const VisualCliOptions& o, const ExtractOptions& video, Vis
   *out = o.visual;
   if (!ParseRotationSolver(o.solver, &out->solver, error)) {
     *error = "--solver: " + *error;
+    return false;
+  }
+  if (o.select_max_turn && o.select_max_turn->count() > 0 &&
+      out->solver != RotationSolver::kSelect) {
+    *error = "--select-max-turn applies with --solver select only";
     return false;
   }
   if (!o.hide_background.empty() && !ParseHideBackground(o.hide_background, out, error)) {

@@ -15,6 +15,7 @@ struct VisualCliOptions {
   std::string hide_background;  // blank|blur:FROM-TO, empty: none
   bool no_hand_mask = false;
   bool no_shift_recovery = false;
+  CLI::Option* select_max_turn = nullptr;  // given only with --solver select
 };
 // `with_hand_mask_flag`: whether the command offers --no-hand-mask (a command
 // that tracks the hands anyway always masks them).

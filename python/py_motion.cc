@@ -127,12 +127,14 @@ void BindMotion(py::module_& m) {
   m.def("visual", &VisualPy, py::arg("input"), py::arg("intrinsics") = py::none(),
         py::arg("fov") = kDefaultHorizontalFovDeg, py::arg("distortion") = py::none(),
         py::arg("camera") = py::none(), py::arg("mask_top") = 0, py::arg("mask_bottom") = 0,
-        py::arg("mask_hands") = true, py::arg("solver") = "rotation", py::arg("threads") = 2,
+        py::arg("mask_hands") = true, py::arg("solver") = "select", py::arg("threads") = 2,
         py::arg("hide_background") = py::none(),
         R"(The camera's rotation from the static background, frame to frame (as
 `wristcompass visual`): KLT corners from keyframes, the tracked hands masked
-out (mask_hands; needs the hand models), RANSAC rotation ("rotation") or
-essential matrix ("essential"). Camera arguments as in `extract`.
+out (mask_hands; needs the hand models); solver "select" (default: the
+five-point essential matrix where the rotation alone fits fewer than half the
+corners, the turn is below 60 degrees/s and its GRIC is lower), "rotation"
+(RANSAC rotation only) or "essential" (the essential matrix on every frame). Camera arguments as in `extract`.
 hide_background: "blank:FROM-TO" or "blur:FROM-TO", a stress test: on those
 frames the view outside the tracked hands is blanked or blurred first (as
 `--hide-background`; needs mask_hands).

@@ -45,7 +45,7 @@ struct VisualOptions {
   double min_feature_distance = 8;  // between corners, processing pixels
   int klt_window = 21;              // pixels
   int klt_levels = 3;               // pyramid levels above the base
-  RotationSolver solver = RotationSolver::kRotationOnly;
+  RotationSolver solver = RotationSolver::kSelect;
   double inlier_threshold_deg = 0.25;  // angle between a bearing and its model
   // kSelect: the essential matrix is tried on a frame where fewer than
   // select_below_fraction of the tracked corners fit the rotation alone, at
@@ -58,7 +58,7 @@ struct VisualOptions {
   // from the last frame with a rotation (degrees per second; 0: no limit).
   // Fast turns blur the corners, and the five-point model reads the blur as
   // translation.
-  double select_max_turn_deg_s = 0;
+  double select_max_turn_deg_s = 60;
   // A frame whose fit still fails at inlier_threshold_deg is fitted once more
   // at this angle, needing half its tracked corners as inliers (fast turns
   // blur and shear the view; 0 or less than the inlier angle: no retry). Its

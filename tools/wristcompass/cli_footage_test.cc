@@ -469,10 +469,16 @@ TEST(VisualCli, ModelSelectionRecoversAKitchenClipTheRotationAloneLoses) {
       if (line.rfind(id + ",", 0) == 0) out << line << "\n";
   }
   std::map<std::string, double> median, constant;
-  for (const std::string solver : {"rotation", "select"}) {
+  // The default (select, the essential matrix kept off turns above 60
+  // degrees/s), rotation alone, and select on every turn.
+  const std::map<std::string, std::string> solvers = {
+      {"default", ""},
+      {"rotation", " --solver rotation"},
+      {"select-any-turn", " --solver select --select-max-turn 0"}};
+  for (const auto& [solver, flags] : solvers) {
     const std::string track = d + "/" + solver + ".csv", rot = d + "/" + solver + "_rot.csv";
     CliRun v = Exec("visual " + Clip(id.c_str()) + " --cameras " + table +
-                    " --no-hand-mask --quiet --solver " + solver + " -o " + track);
+                    " --no-hand-mask --quiet" + flags + " -o " + track);
     ASSERT_EQ(v.code, 0) << v.err;
     ASSERT_EQ(Exec("fuse " + track + " -o " + rot).code, 0);
     CliRun e = Exec("eval " + d + "/truth.csv " + rot + " --json " + d + "/" + solver + ".json");
@@ -483,8 +489,11 @@ TEST(VisualCli, ModelSelectionRecoversAKitchenClipTheRotationAloneLoses) {
     constant[solver] = report.at("constant_median_deg");
   }
   EXPECT_GT(median["rotation"], constant["rotation"]);  // worse than holding still
-  EXPECT_LT(median["select"], 3.0);
-  EXPECT_LT(median["select"], 0.3 * constant["select"]);
+  EXPECT_LT(median["select-any-turn"], 3.0);
+  EXPECT_LT(median["select-any-turn"], 0.3 * constant["select-any-turn"]);
+  // The turn limit gives back part of it on this clip's fast turns (4.5).
+  EXPECT_LT(median["default"], 0.6 * constant["default"]);
+  EXPECT_LT(median["default"], 0.4 * median["rotation"]);
 }
 
 }  // namespace

@@ -246,7 +246,7 @@ TEST(Cli, OptionsThatCannotApplyAreRefused) {
        "--int8-float-ops needs the int8 landmark model (--hand-model int8)"},
       {"run " + d + " --hand-model lite --int8-float-tail 5 -o " + d + "/x.csv",
        "--int8-float-tail needs the int8 landmark model (--hand-model int8)"},
-      {"visual " + d + " --select-max-turn 60 -o " + d + "/x.csv",
+      {"visual " + d + " --solver rotation --select-max-turn 60 -o " + d + "/x.csv",
        "--select-max-turn applies with --solver select only"},
       {"ablate --transfer " + d + "/s.csv", "data cannot apply with --transfer"},
       {"ablate --transfer --folds 3", "--folds cannot apply with --transfer"},

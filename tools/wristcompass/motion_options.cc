@@ -7,15 +7,16 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
   VisualOptions& v = o->visual;
   std::vector<CLI::Option*> added = {
       app->add_option("--solver", o->solver,
-                      "visual two-view model: rotation (2-point RANSAC on bearings), essential "
-                      "(five-point, OpenCV), or select (per frame, the essential matrix where "
-                      "fewer than half the corners fit the rotation alone and its GRIC is lower: "
-                      "a wearer who walks or leans over near counters)")
-          ->capture_default_str(),
+                      "visual two-view model: select (the default: per frame, the essential "
+                      "matrix where fewer than half the corners fit the rotation alone, the turn "
+                      "is slower than --select-max-turn and its GRIC is lower: a wearer who walks "
+                      "or leans over near counters), rotation (2-point RANSAC on bearings), or "
+                      "essential (five-point, OpenCV)"),
       o->select_max_turn = app->add_option(
           "--select-max-turn", v.select_max_turn_deg_s,
           "with --solver select: no essential matrix on a frame that turns faster than this, "
-          "degrees per second (fast turns blur the corners; 0: no limit)"),
+          "degrees per second (fast turns blur the corners; 0: no limit)")
+          ->capture_default_str(),
       app->add_option("--visual-width", v.process_width,
                       "visual tracking on frames shrunk to this width")
           ->capture_default_str(),
@@ -54,7 +55,7 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
 bool ToVisualOptions(const VisualCliOptions& o, const ExtractOptions& video, VisualOptions* out,
                      std::string* error) {
   *out = o.visual;
-  if (!ParseRotationSolver(o.solver, &out->solver, error)) {
+  if (!o.solver.empty() && !ParseRotationSolver(o.solver, &out->solver, error)) {
     *error = "--solver: " + *error;
     return false;
   }

@@ -11,7 +11,7 @@ namespace wc::cli {
 
 struct VisualCliOptions {
   VisualOptions visual;
-  std::string solver = "rotation";
+  std::string solver;  // empty: VisualOptions' own (select)
   std::string hide_background;  // blank|blur:FROM-TO, empty: none
   bool no_hand_mask = false;
   bool no_shift_recovery = false;

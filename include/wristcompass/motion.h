@@ -54,7 +54,7 @@ struct VisualOptions {
   double select_below_fraction = 0.5;
   double essential_threshold_deg = 0.1;
   double bearing_sigma_deg = 0.1;
-  // kSelect: nor on a frame whose rotation-only fit turns faster than this
+  // kSelect: and only where the rotation-only fit turns at most this fast
   // from the last frame with a rotation (degrees per second; 0: no limit).
   // Fast turns blur the corners, and the five-point model reads the blur as
   // translation.

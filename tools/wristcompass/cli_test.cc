@@ -166,12 +166,20 @@ TEST(Cli, KilledMidwayLeavesThePreviousOutputIntact) {
     std::ofstream(d + "/" + out) << before;
   EXPECT_TRUE(KillMidway("train " + d + "/sim.csv -o " + d + "/m.wcm --epochs 200", 2500));
   EXPECT_EQ(Slurp(d + "/m.wcm"), before);
-  const std::string clip = std::string(WC_SHARED_DIR) + "/data/hot3d_clips/clip-001907.mp4";
-  if (fs::exists(clip) && fs::exists(wc::vision::ModelFilePath("hand_landmark_full"))) {
-    EXPECT_TRUE(KillMidway("extract " + clip + " -o " + d + "/tracks.csv --threads 1", 2500));
+  // Six real clips (900 frames, several seconds on one thread), so that the
+  // kill lands midway however fast the hand model is.
+  std::string clips;
+  bool have_clips = true;
+  for (const char* id : {"001852", "001856", "001859", "001867", "001868", "001907"}) {
+    const std::string clip = std::string(WC_SHARED_DIR) + "/data/hot3d_clips/clip-" + id + ".mp4";
+    have_clips = have_clips && fs::exists(clip);
+    clips += clip + " ";
+  }
+  if (have_clips && fs::exists(wc::vision::ModelFilePath("hand_landmark_full"))) {
+    EXPECT_TRUE(KillMidway("extract " + clips + "-o " + d + "/tracks.csv --threads 1", 2500));
     EXPECT_EQ(Slurp(d + "/tracks.csv"), before);
   } else if (std::getenv("WC_REQUIRE_DATA")) {
-    ADD_FAILURE() << clip << " or the hand models missing";
+    ADD_FAILURE() << "the HOT3D clips or the hand models missing";
   }
   // convert of a big file (12 copies of the videos under other ids): killed
   // while it reads or writes.

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Where the visual rotation goes wrong, per clip (docs/results-real.md, "HD-EPIC kitchens").
 
-Usage: vision_report.py TRUTH.csv VISUAL.csv EVAL.json [EVAL.json ...]
+Usage: vision_report.py TRUTH.csv VISUAL.csv EVAL.json [EVAL.json ...] [--window W OTHER.csv]
 
 TRUTH.csv  sequence CSV with world_R_cam (qw..qz) per labelled frame
 VISUAL.csv the visual track (`visual`, `extract --visual-out`): prev_R_cam per frame
@@ -13,6 +13,9 @@ than constant; then, for the first: the clips in thirds by the camera's speed (m
 second between labelled frames), the frame-to-frame error of the visual rotation against the labels'
 (the drift per frame) by speed, and how well the visual confidence ranks that frame error (the
 Spearman correlation, and the error on the least and most confident fifths of the frames).
+With --window W OTHER.csv (another visual track of the same clips, e.g. another --solver): the
+rotation over every W-frame window of labelled frames, VISUAL's and OTHER's against the labels', by
+the labels' turn in degrees per frame (docs/experiments.md, "The turn limit of --solver select").
 """
 import csv
 import json
@@ -46,6 +49,42 @@ def read_rotations(path):
     return out
 
 
+def chained(visual):
+    """video -> {frame: world_R_cam}, the product of the track's prev_R_cam."""
+    out = {}
+    for video, frames in visual.items():
+        r = np.eye(3)
+        for frame in sorted(frames):
+            r = r @ frames[frame][0]
+            out.setdefault(video, {})[frame] = r
+    return out
+
+
+def windows_by_turn(truth, a, b, w, names):
+    """Median window error of tracks a and b by the labels' turn per frame."""
+    a, b = chained(a), chained(b)
+    rows = []
+    for video, frames in truth.items():
+        ta, tb = a.get(video, {}), b.get(video, {})
+        for f in frames:
+            g = f - w
+            if g not in frames or not all(k in t for t in (ta, tb) for k in (f, g)):
+                continue
+            turn = frames[g][0].T @ frames[f][0]
+            rows.append((angle_deg(turn) / w, angle_deg((ta[g].T @ ta[f]).T @ turn),
+                         angle_deg((tb[g].T @ tb[f]).T @ turn)))
+    rows = np.array(rows)
+    print(f"-- {w}-frame windows ({len(rows)}), error against the labels' turn: {names[0]} / "
+          f"{names[1]}, by the turn in deg/frame")
+    edges = [0, 0.25, 0.5, 1, 1.5, 2, 3, 5, math.inf]
+    for lo, hi in zip(edges, edges[1:]):
+        sel = (rows[:, 0] >= lo) & (rows[:, 0] < hi)
+        if sel.any():
+            print(f"    {lo:4.2f}-{hi:4.2f}: {sel.sum():6d} windows, median {median(rows[sel, 1]):.3f}"
+                  f" / {median(rows[sel, 2]):.3f} deg, mean difference "
+                  f"{np.mean(rows[sel, 2] - rows[sel, 1]):+.3f}")
+
+
 def median(values):
     return float(np.median(values)) if len(values) else float("nan")
 
@@ -72,6 +111,13 @@ def summary(name, ev):
 
 
 def main(argv):
+    window = None
+    if "--window" in argv:
+        at = argv.index("--window")
+        if len(argv) < at + 3:
+            sys.exit(__doc__)
+        window = (int(argv[at + 1]), argv[at + 2])
+        argv = argv[:at] + argv[at + 3:]
     if len(argv) < 4:
         sys.exit(__doc__)
     truth = read_rotations(argv[1])
@@ -124,6 +170,8 @@ def main(argv):
     low, high = conf <= np.percentile(conf, 20), conf >= np.percentile(conf, 80)
     print(f"    confidence against frame error: Spearman {rho:+.3f}; least confident fifth "
           f"{median(frame_err[low]):.3f} deg, most confident fifth {median(frame_err[high]):.3f}")
+    if window:
+        windows_by_turn(truth, visual, read_rotations(window[1]), window[0], (argv[2], window[1]))
 
 
 if __name__ == "__main__":

@@ -122,9 +122,18 @@ struct VisualStep {
   int inliers = 0;          // of them, consistent with the rotation
   double residual_deg = 0;  // RMS angle of the inliers to the model
   double spread = 0;        // inliers' spread over the view, in [0, 1]
-  // In [0, 1]: 1 for a well-spread, well-populated fit; 0 when blind.
+  // In (0, 1], 0 when blind: VisualConfidence of the frame's turn and its
+  // inlier share, scaled down after a retry at the wider angle.
   double confidence = 0;
 };
+
+// A visual increment's confidence, the ratio of the error of a still,
+// all-inlier frame to the error expected of this one: 1 / ((1 + 6 turn_deg)
+// (1 + 2 (1 - inlier_fraction))). On real footage a frame's rotation error is
+// a steady share of its turn (parallax from the wearer's own motion) and grows
+// as fewer tracked corners fit; docs/results-real.md says how well it ranks
+// the errors.
+double VisualConfidence(double turn_deg, double inlier_fraction);
 
 struct VisualTrack {
   std::string video;
@@ -173,9 +182,9 @@ struct FusionOptions {
   // weighs less). A frame's `hand_spread_deg`, when given, adds in quadrature.
   static constexpr double kHandSigmaDeg = 20, kCausalHandSigmaDeg = 40;
   double hand_sigma_deg = 0;
-  // Noise of one confident visual increment; a less confident one has
-  // visual_sigma_deg / confidence.
-  double visual_sigma_deg = 0.1;
+  // Noise of a still, all-inlier visual increment; any other has
+  // visual_sigma_deg / confidence (VisualConfidence).
+  double visual_sigma_deg = 0.01;
   // Process noise of a frame on which vision is blind (the head may turn).
   double blind_sigma_deg = 1;
   // Uncertainty of the first frame's orientation before any measurement.

@@ -213,6 +213,22 @@ class Panorama {
 
 ImageView View(const cv::Mat& bgr) { return ImageView{bgr.data, bgr.cols, bgr.rows, bgr.step[0]}; }
 
+TEST(VisualConfidence, FallsWithTheTurnAndTheOutliers) {
+  EXPECT_DOUBLE_EQ(VisualConfidence(0, 1), 1);
+  EXPECT_NEAR(VisualConfidence(1, 1), 1.0 / 7, 1e-12);     // 0.05 + 0.3 deg against 0.05
+  EXPECT_NEAR(VisualConfidence(0, 0.5), 1.0 / 2, 1e-12);   // half the corners off
+  EXPECT_NEAR(VisualConfidence(0.5, 0.75), 1.0 / 6, 1e-12);
+  double last = 2;
+  for (double turn = 0; turn < 20; turn += 0.5) {
+    const double c = VisualConfidence(turn, 0.9);
+    EXPECT_LT(c, last) << turn;
+    EXPECT_GT(c, 0) << turn;
+    last = c;
+  }
+  EXPECT_DOUBLE_EQ(VisualConfidence(-1, 1.5), 1);  // out-of-range inputs are clamped
+  EXPECT_DOUBLE_EQ(VisualConfidence(0, -1), VisualConfidence(0, 0));
+}
+
 TEST(VisualRotation, FollowsARenderedRotationAndSaysWhenItIsBlind) {
   const int w = 320, h = 240;
   const Intrinsics k = IntrinsicsFromFov(70, w, h);
@@ -254,10 +270,12 @@ TEST(VisualRotation, FollowsARenderedRotationAndSaysWhenItIsBlind) {
         truth.frames[last].world_R_cam->transpose() * *truth.frames[t].world_R_cam;
     EXPECT_LT(GeodesicDistanceDeg(s.prev_R_cam, truth_last_R_cam), 0.1) << "frame " << t;
     EXPECT_GE(s.inliers, 50) << t;
-    EXPECT_GT(s.confidence, 0.5) << t;
+    EXPECT_GT(s.confidence, 0.02) << t;
     last = t;
   }
   EXPECT_EQ(valid, 57);
+  // Frame 32 carries the three frames' turn of the gap: less sure than one frame's.
+  EXPECT_LT(track.steps[32].confidence, 0.6 * track.steps[20].confidence);
   // Chained over the whole clip, across the blank frames: no drift to speak of.
   EXPECT_LT(AlignedMedianDeg(ChainVisualTrack(track), truth), 0.15);
 }

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -311,8 +312,8 @@ void KltVisualRotation::Accept(const motion::RotationFit& fit, bool retried, con
       kept_points.push_back(m.moved[m.which[j]]);
     }
   out->spread = Spread(kept_points);
-  out->confidence =
-      std::min(1.0, fit.inliers / (4.0 * o_.min_inliers)) * std::min(1.0, out->spread / 0.3);
+  out->confidence = VisualConfidence(GeodesicDistanceDeg(out->prev_R_cam, Mat3::Identity()),
+                                     fit.inliers / std::max<double>(1, m.a.size()));
   if (retried) out->confidence *= o_.inlier_threshold_deg / o_.retry_threshold_deg;
   live.key_bearings.swap(kept_bearings);
   live.points.swap(kept_points);
@@ -368,6 +369,15 @@ bool KltVisualRotation::Process(const ImageView& image, const Intrinsics& k,
 }
 
 }  // namespace
+
+double VisualConfidence(double turn_deg, double inlier_fraction) {
+  // Fitted on dev footage (HD-EPIC tune, HOT3D dev blocks): a frame's error
+  // is about 0.05 + 0.3 x its turn (degrees), times 1 + 2 x the share of
+  // tracked corners that are not inliers.
+  const double per_degree = 6, per_outlier_share = 2;
+  return 1 / ((1 + per_degree * std::max(0.0, turn_deg)) *
+              (1 + per_outlier_share * (1 - std::clamp(inlier_fraction, 0.0, 1.0))));
+}
 
 bool VisualOptions::IsValid(std::string* error) const {
   if (process_width < 64) return Fail("visual: process width must be at least 64", error);

@@ -329,6 +329,18 @@ std::string SmallTable(const std::string& path, const std::vector<std::string>& 
   return path;
 }
 
+// The real labels of `ids`, under their header, in a file of its own.
+void SmallLabels(const std::string& path, const std::vector<std::string>& ids) {
+  std::ifstream in(HdEpic() + "/labels.csv");
+  std::ofstream out(path);
+  std::string line;
+  std::getline(in, line);
+  out << line << "\n";
+  while (std::getline(in, line))
+    for (const std::string& id : ids)
+      if (line.rfind(id + ",", 0) == 0) out << line << "\n";
+}
+
 bool OneErrorLine(const CliRun& r) {
   return r.err.find("error:") != std::string::npos && r.err.find("error:") == r.err.rfind("error:");
 }
@@ -459,15 +471,7 @@ TEST(VisualCli, ModelSelectionRecoversAKitchenClipTheRotationAloneLoses) {
   fs::remove_all(d);
   fs::create_directories(d);
   const std::string table = SmallTable(d + "/cameras.csv", {id});
-  {  // the clip's labels under their header
-    std::ifstream in(HdEpic() + "/labels.csv");
-    std::ofstream out(d + "/truth.csv");
-    std::string line;
-    std::getline(in, line);
-    out << line << "\n";
-    while (std::getline(in, line))
-      if (line.rfind(id + ",", 0) == 0) out << line << "\n";
-  }
+  SmallLabels(d + "/truth.csv", {id});
   std::map<std::string, double> median, constant;
   // The default (select, the essential matrix kept off turns above 60
   // degrees/s), rotation alone, and select on every turn.
@@ -494,6 +498,59 @@ TEST(VisualCli, ModelSelectionRecoversAKitchenClipTheRotationAloneLoses) {
   // The turn limit gives back part of it on this clip's fast turns (4.5).
   EXPECT_LT(median["default"], 0.6 * constant["default"]);
   EXPECT_LT(median["default"], 0.4 * median["rotation"]);
+}
+
+
+// The confidence of the visual increments ranks their errors: on three
+// kitchen clips, the least confident fifth of the frames is off the labels'
+// frame-to-frame rotation by at least three times the most confident fifth
+// (the confidence of VisualConfidence's form before it: 1.2 times).
+TEST(VisualCli, ConfidenceRanksTheFrameErrorsOnKitchenClips) {
+  const std::vector<std::string> ids = {"P01-20240203-135502-670", kA, kB};
+  if (!fs::exists(HdEpic() + "/labels.csv")) GTEST_SKIP() << HdEpic() << " missing";
+  const std::string d = Dir() + "/confidence";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  std::string clips;
+  for (const std::string& id : ids) clips += " " + Clip(id.c_str());
+  const std::string table = SmallTable(d + "/cameras.csv", ids);
+  SmallLabels(d + "/truth.csv", ids);
+  const CliRun v = Exec("visual" + clips + " --cameras " + table + " --no-hand-mask --quiet -o " +
+                        d + "/track.csv");
+  ASSERT_EQ(v.code, 0) << v.err;
+  std::vector<wc::VisualTrack> tracks;
+  wc::Dataset truth;
+  std::string error;
+  ASSERT_TRUE(wc::ReadVisualCsv(d + "/track.csv", &tracks, &error)) << error;
+  ASSERT_TRUE(wc::ReadSequenceCsv(d + "/truth.csv", &truth, &error)) << error;
+  std::vector<std::pair<double, double>> confidence_error;
+  for (const wc::VisualTrack& track : tracks) {
+    std::map<int64_t, wc::Mat3> label;
+    for (const wc::Sequence& seq : truth.sequences)
+      if (seq.video == track.video)
+        for (const wc::Frame& f : seq.frames)
+          if (f.world_R_cam) label[f.index] = *f.world_R_cam;
+    for (size_t t = 1; t < track.steps.size(); ++t) {
+      const wc::VisualStep& s = track.steps[t];
+      if (!s.valid || !track.steps[t - 1].valid || !label.count(s.index) ||
+          !label.count(s.index - 1))
+        continue;
+      const wc::Mat3 truth_prev_R_cam = label[s.index - 1].transpose() * label[s.index];
+      confidence_error.emplace_back(s.confidence,
+                                    wc::GeodesicDistanceDeg(s.prev_R_cam, truth_prev_R_cam));
+    }
+  }
+  ASSERT_GT(confidence_error.size(), 200u);
+  std::sort(confidence_error.begin(), confidence_error.end());
+  const size_t n = confidence_error.size(), fifth = n / 5;
+  const auto median_error = [&](size_t from, size_t to) {
+    std::vector<double> e;
+    for (size_t i = from; i < to; ++i) e.push_back(confidence_error[i].second);
+    std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+    return e[e.size() / 2];
+  };
+  const double least = median_error(0, fifth), most = median_error(n - fifth, n);
+  EXPECT_GT(least, 3 * most) << "least confident fifth " << least << " deg, most " << most;
 }
 
 }  // namespace

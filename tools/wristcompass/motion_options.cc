@@ -80,7 +80,7 @@ std::vector<CLI::Option*> AddFusionOptions(CLI::App* app, FusionOptions* o) {
                       "fusion: the hand model's orientation noise per frame, degrees "
                       "(default: 20, with --causal 40)"),
       app->add_option("--visual-sigma", o->visual_sigma_deg,
-                      "fusion: noise of a confident visual increment, degrees")
+                      "fusion: noise of a still, all-inlier visual increment, degrees (any other: over its confidence)")
           ->capture_default_str(),
       app->add_option("--blind-sigma", o->blind_sigma_deg,
                       "fusion: process noise of a frame where vision is blind, degrees")

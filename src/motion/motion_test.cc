@@ -215,8 +215,8 @@ ImageView View(const cv::Mat& bgr) { return ImageView{bgr.data, bgr.cols, bgr.ro
 
 TEST(VisualConfidence, FallsWithTheTurnAndTheOutliers) {
   EXPECT_DOUBLE_EQ(VisualConfidence(0, 1), 1);
-  EXPECT_NEAR(VisualConfidence(1, 1), 1.0 / 7, 1e-12);     // 0.05 + 0.3 deg against 0.05
-  EXPECT_NEAR(VisualConfidence(0, 0.5), 1.0 / 2, 1e-12);   // half the corners off
+  EXPECT_NEAR(VisualConfidence(1, 1), 1.0 / 7, 1e-12);    // 0.05 + 0.3 deg against 0.05
+  EXPECT_NEAR(VisualConfidence(0, 0.5), 1.0 / 2, 1e-12);  // half the corners off
   EXPECT_NEAR(VisualConfidence(0.5, 0.75), 1.0 / 6, 1e-12);
   double last = 2;
   for (double turn = 0; turn < 20; turn += 0.5) {

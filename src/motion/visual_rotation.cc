@@ -414,9 +414,10 @@ bool VisualOptions::IsValid(std::string* error) const {
 }
 
 bool ParseRotationSolver(const std::string& name, RotationSolver* out, std::string* error) {
-  const std::pair<const char*, RotationSolver> known[] = {{"rotation", RotationSolver::kRotationOnly},
-                                                          {"essential", RotationSolver::kEssential},
-                                                          {"select", RotationSolver::kSelect}};
+  const std::pair<const char*, RotationSolver> known[] = {
+      {"rotation", RotationSolver::kRotationOnly},
+      {"essential", RotationSolver::kEssential},
+      {"select", RotationSolver::kSelect}};
   for (const auto& [text, solver] : known)
     if (name == text) {
       *out = solver;

@@ -500,11 +500,9 @@ TEST(VisualCli, ModelSelectionRecoversAKitchenClipTheRotationAloneLoses) {
   EXPECT_LT(median["default"], 0.4 * median["rotation"]);
 }
 
-
 // The confidence of the visual increments ranks their errors: on three
 // kitchen clips, the least confident fifth of the frames is off the labels'
-// frame-to-frame rotation by at least three times the most confident fifth
-// (the confidence of VisualConfidence's form before it: 1.2 times).
+// frame-to-frame rotation by at least three times the most confident fifth.
 TEST(VisualCli, ConfidenceRanksTheFrameErrorsOnKitchenClips) {
   const std::vector<std::string> ids = {"P01-20240203-135502-670", kA, kB};
   if (!fs::exists(HdEpic() + "/labels.csv")) GTEST_SKIP() << HdEpic() << " missing";

@@ -12,11 +12,12 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
                       "is slower than --select-max-turn and its GRIC is lower: a wearer who walks "
                       "or leans over near counters), rotation (2-point RANSAC on bearings), or "
                       "essential (five-point, OpenCV)"),
-      o->select_max_turn = app->add_option(
-          "--select-max-turn", v.select_max_turn_deg_s,
-          "with --solver select: no essential matrix on a frame that turns faster than this, "
-          "degrees per second (fast turns blur the corners; 0: no limit)")
-          ->capture_default_str(),
+      o->select_max_turn =
+          app->add_option("--select-max-turn", v.select_max_turn_deg_s,
+                          "with --solver select: no essential matrix on a frame that turns faster "
+                          "than this, "
+                          "degrees per second (fast turns blur the corners; 0: no limit)")
+              ->capture_default_str(),
       app->add_option("--visual-width", v.process_width,
                       "visual tracking on frames shrunk to this width")
           ->capture_default_str(),
@@ -80,7 +81,8 @@ std::vector<CLI::Option*> AddFusionOptions(CLI::App* app, FusionOptions* o) {
                       "fusion: the hand model's orientation noise per frame, degrees "
                       "(default: 20, with --causal 40)"),
       app->add_option("--visual-sigma", o->visual_sigma_deg,
-                      "fusion: noise of a still, all-inlier visual increment, degrees (any other: over its confidence)")
+                      "fusion: noise of a still, all-inlier visual increment, degrees (any other: "
+                      "over its confidence)")
           ->capture_default_str(),
       app->add_option("--blind-sigma", o->blind_sigma_deg,
                       "fusion: process noise of a frame where vision is blind, degrees")

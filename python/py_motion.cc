@@ -12,7 +12,7 @@ namespace {
 py::dict VisualPy(const std::string& input, const std::optional<std::vector<double>>& intrinsics,
                   double fov, const std::optional<std::string>& distortion,
                   const std::optional<std::string>& camera, int mask_top, int mask_bottom,
-                  bool mask_hands, const std::string& solver, int threads,
+                  bool mask_hands, const std::optional<std::string>& solver, int threads,
                   const std::optional<std::string>& hide_background) {
   ExtractOptions video;
   video.tracker = TrackerOptions(kDefaultHandModel, threads, false, true);
@@ -21,7 +21,7 @@ py::dict VisualPy(const std::string& input, const std::optional<std::vector<doub
   std::string error;
   if (!video.IsValid(&error)) Raise(error);
   VisualOptions options;
-  if (!ParseRotationSolver(solver, &options.solver, &error)) Raise("solver: " + error);
+  if (solver && !ParseRotationSolver(*solver, &options.solver, &error)) Raise("solver: " + error);
   options.mask_top = mask_top;
   options.mask_bottom = mask_bottom;
   options.mask_hands = mask_hands;
@@ -127,14 +127,15 @@ void BindMotion(py::module_& m) {
   m.def("visual", &VisualPy, py::arg("input"), py::arg("intrinsics") = py::none(),
         py::arg("fov") = kDefaultHorizontalFovDeg, py::arg("distortion") = py::none(),
         py::arg("camera") = py::none(), py::arg("mask_top") = 0, py::arg("mask_bottom") = 0,
-        py::arg("mask_hands") = true, py::arg("solver") = "select", py::arg("threads") = 2,
+        py::arg("mask_hands") = true, py::arg("solver") = py::none(), py::arg("threads") = 2,
         py::arg("hide_background") = py::none(),
         R"(The camera's rotation from the static background, frame to frame (as
 `wristcompass visual`): KLT corners from keyframes, the tracked hands masked
-out (mask_hands; needs the hand models); solver "select" (default: the
-five-point essential matrix where the rotation alone fits fewer than half the
-corners, the turn is below 60 degrees/s and its GRIC is lower), "rotation"
-(RANSAC rotation only) or "essential" (the essential matrix on every frame). Camera arguments as in `extract`.
+out (mask_hands; needs the hand models); solver "select" (None, the default:
+the five-point essential matrix where the rotation alone fits fewer than half
+the corners, the turn is below 60 degrees/s and its GRIC is lower), "rotation"
+(RANSAC rotation only) or "essential" (the essential matrix on every frame).
+Camera arguments as in `extract`.
 hide_background: "blank:FROM-TO" or "blur:FROM-TO", a stress test: on those
 frames the view outside the tracked hands is blanked or blurred first (as
 `--hide-background`; needs mask_hands).

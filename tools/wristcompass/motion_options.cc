@@ -13,10 +13,10 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
                       "or leans over near counters), rotation (2-point RANSAC on bearings), or "
                       "essential (five-point, OpenCV)"),
       o->select_max_turn =
-          app->add_option("--select-max-turn", v.select_max_turn_deg_s,
-                          "with --solver select: no essential matrix on a frame that turns faster "
-                          "than this, "
-                          "degrees per second (fast turns blur the corners; 0: no limit)")
+          app->add_option(
+                 "--select-max-turn", v.select_max_turn_deg_s,
+                 "with --solver select: no essential matrix on a frame that turns faster "
+                 "than this, degrees per second (fast turns blur the corners; 0: no limit)")
               ->capture_default_str(),
       app->add_option("--visual-width", v.process_width,
                       "visual tracking on frames shrunk to this width")

@@ -13,6 +13,7 @@
 #include <functional>
 #include <string>
 
+#include "wristcompass/motion.h"
 #include "wristcompass/sequence.h"
 #include "wristcompass/vision.h"
 
@@ -31,7 +32,10 @@ struct LabelOptions {
   // Frames between two registered keyframes at most this many frames apart
   // are interpolated (slerp); others stay unlabelled. 0: 2 * step.
   int max_gap = 0;
-  double min_registered = 0.6;    // fraction of keyframes; fewer is an error
+  double min_registered = 0.6;  // fraction of keyframes; fewer is an error
+  // COLMAP runs again, up to this many times in all, until every keyframe
+  // registers (its mapper is not deterministic); the best run is kept.
+  int max_runs = 3;
   int max_image_size = 1280;      // SIFT on frames scaled down to this
   int threads = 1;                // COLMAP's threads
   std::string colmap = "colmap";  // the executable
@@ -62,6 +66,22 @@ using LabelProgress = std::function<void(const std::string& stage, int64_t frame
 bool LabelVideo(const std::string& input, const LabelOptions& options,
                 const LabelProgress& progress, Sequence* out, LabelStats* stats,
                 std::string* error);
+
+// LabelOptions for AnchorVisualTrackBySfm: the camera and hand tracker of
+// `video`, SfM on every step-th frame, COLMAP run once, and the track
+// anchored when at least 30% of the keyframes register.
+LabelOptions SfmAnchorLabelOptions(const ExtractOptions& video, int step);
+
+// A visual track held to structure-from-motion: LabelVideo on `input` with
+// `options` (its registered keyframes alone, no slerp, at least
+// min_registered of them), then AnchorVisualTrack with the keyframes'
+// rotations. `track` is the same video's track (TrackVisualRotation or
+// `extract`'s). When COLMAP registers too few keyframes the track is left as
+// it is and `why_unanchored` says so; other failures return false.
+bool AnchorVisualTrackBySfm(const std::string& input, const LabelOptions& options,
+                            const AnchorOptions& anchor, const LabelProgress& progress,
+                            VisualTrack* track, LabelStats* label_stats, AnchorStats* stats,
+                            std::string* why_unanchored, std::string* error);
 
 // Ground truth into tracks: each frame of `tracks` gets the world_R_cam of the
 // frame with the same video and index in `truth`, or none (rotations `tracks`

@@ -246,4 +246,34 @@ bool FuseDataset(const Dataset& hands, const std::vector<double>* spread_deg,
                  const std::vector<VisualTrack>& visual, const FusionOptions& options, Dataset* out,
                  FusionStats* total, std::string* error);
 
+// ---- Anchoring to absolute rotations ---------------------------------------
+
+// A visual track held to absolute rotations of some of its frames (anchors:
+// world_R_cam in any one world, e.g. structure-from-motion keyframes; see
+// AnchorVisualTrackBySfm in label.h): the track's increments are fused with
+// the anchors (FuseRotations, the anchors as measurements of noise sigma_deg)
+// and each frame's increment is re-derived from the smoothed rotations, so
+// that chaining the track follows the anchors and vision fills between them.
+struct AnchorOptions {
+  double sigma_deg = 0.5;          // an anchor's error
+  double visual_sigma_deg = 0.05;  // a still, all-inlier increment's error
+  double gate_sigmas = 5;          // anchors further off are dropped
+  bool IsValid(std::string* error) const;
+};
+
+struct AnchorStats {
+  int64_t anchors = 0;  // frames of the track with an anchor
+  int64_t used = 0;     // of them, not dropped by the gate
+  int64_t bridged = 0;  // blind frames between two used anchors, given their turn
+};
+
+// Re-derives `track`'s increments from its fusion with `anchors` (matched by
+// frame index; their world is found by FuseRotations). Invariants: a frame's
+// confidence is kept; a blind frame stays blind unless it lies between the
+// first and last anchored frames, where it takes the turn the anchors give it
+// and the confidence of a frame of that turn with no inliers. With no anchor
+// used the track is left as it is. False on an empty or unordered track.
+bool AnchorVisualTrack(const Sequence& anchors, const AnchorOptions& options, VisualTrack* track,
+                       AnchorStats* stats, std::string* error);
+
 }  // namespace wc

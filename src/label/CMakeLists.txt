@@ -1,8 +1,9 @@
 # label: camera rotation labels for a video by structure-from-motion (Debian's
-# COLMAP run as a subprocess), hands masked by the vision front end.
+# COLMAP run as a subprocess), hands masked by the vision front end; a visual
+# track anchored to its keyframes.
 wc_component(label
   SOURCES label.cc colmap_runner.cc
-  DEPS wc_vision wc_formats wc_geometry)
+  DEPS wc_vision wc_motion wc_formats wc_geometry)
 
 # The test's independent rotation estimate uses OpenCV's KLT (video module).
 find_package(OpenCV 4 REQUIRED COMPONENTS video)

@@ -144,6 +144,7 @@ bool LabelOptions::IsValid(std::string* error) const {
     return Fail("--min-registered must be in (0, 1]", error);
   if (max_image_size < 64) return Fail("--max-image-size must be at least 64", error);
   if (threads < 1) return Fail("--threads must be at least 1", error);
+  if (max_runs < 1) return Fail("COLMAP's runs must be at least 1", error);
   return true;
 }
 
@@ -194,8 +195,8 @@ bool LabelVideo(const std::string& input, const LabelOptions& options,
   // COLMAP 3.8 is not deterministic (its worker threads seed their random
   // generators from the clock, whatever --random_seed says): on a marginal
   // clip one run may split the keyframes into two models. Until every
-  // keyframe registers, run it again, up to kSfmRuns times, keeping the best.
-  constexpr int kSfmRuns = 3;
+  // keyframe registers, run it again, up to max_runs times, keeping the best.
+  const int runs = options.max_runs;
   auto registered = [](const std::vector<label::ColmapModel>& m) {
     return m.empty() ? int64_t{0} : static_cast<int64_t>(m[0].cam_R_world.size());
   };
@@ -207,10 +208,10 @@ bool LabelVideo(const std::string& input, const LabelOptions& options,
       return false;
     }
     if (run == 1 || registered(run_models) > registered(models)) models = std::move(run_models);
-    if (registered(models) == stats->keyframes || run == kSfmRuns) break;
+    if (registered(models) == stats->keyframes || run == runs) break;
     stage("only " + std::to_string(registered(models)) + " of " + std::to_string(stats->keyframes) +
           " keyframes registered; COLMAP again (run " + std::to_string(run + 1) + " of " +
-          std::to_string(kSfmRuns) + ")");
+          std::to_string(runs) + ")");
   }
   stats->models = static_cast<int>(models.size());
   stats->registered = registered(models);
@@ -236,6 +237,39 @@ bool LabelVideo(const std::string& input, const LabelOptions& options,
   Interpolate(d, models[0], options.max_gap > 0 ? options.max_gap : 2 * options.step, &seq);
   stats->labelled = static_cast<int64_t>(seq.frames.size());
   *out = std::move(seq);
+  return true;
+}
+
+LabelOptions SfmAnchorLabelOptions(const ExtractOptions& video, int step) {
+  LabelOptions o;
+  o.video = video;
+  o.step = step;
+  o.max_runs = 1;
+  o.min_registered = 0.3;
+  return o;
+}
+
+bool AnchorVisualTrackBySfm(const std::string& input, const LabelOptions& options,
+                            const AnchorOptions& anchor, const LabelProgress& progress,
+                            VisualTrack* track, LabelStats* label_stats, AnchorStats* stats,
+                            std::string* why_unanchored, std::string* error) {
+  *stats = AnchorStats();
+  why_unanchored->clear();
+  if (!anchor.IsValid(error)) return false;
+  LabelOptions o = options;
+  o.max_gap = 1;  // the registered keyframes alone
+  Sequence keyframes;
+  if (!LabelVideo(input, o, progress, &keyframes, label_stats, error)) {
+    // COLMAP ran and registered too few keyframes: the track stays as it is.
+    const bool too_few =
+        label_stats->colmap_seconds > 0 && label_stats->registered_fraction() < o.min_registered;
+    if (!too_few) return false;
+    *why_unanchored = *error;
+    error->clear();
+    return true;
+  }
+  if (!AnchorVisualTrack(keyframes, anchor, track, stats, error))
+    return Fail(input + ": " + *error, error);
   return true;
 }
 

@@ -3,7 +3,7 @@
 # Kalman filter and RTS smoother on SO(3)).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc video calib3d)
 wc_component(motion
-  SOURCES rotation_solver.cc visual_rotation.cc visual_track.cc fusion.cc
+  SOURCES rotation_solver.cc visual_rotation.cc visual_track.cc fusion.cc anchor.cc
   DEPS wc_vision wc_data wc_geometry ${OpenCV_LIBS})
 
 wc_test(motion_test SOURCES motion_test.cc DEPS wc_motion LABELS real-data PROPERTIES TIMEOUT 300)

@@ -717,6 +717,69 @@ TEST(Fusion, TheHandModelsWorldMayBeFarFromTheFirstCamera) {
   }
 }
 
+// ---- Anchoring ------------------------------------------------------------------
+
+TEST(Anchor, HoldsADriftingTrackToItsAnchorsAndBridgesTheBlindStretch) {
+  // Vision over-turns by 10% (parallax read as turn) and is blind over frames
+  // 100-159; anchors on every 3rd frame, 0.3 deg off, in a world 150 deg from
+  // the first camera, one of them 20 deg off.
+  Scenario s = MakeScenario(11);
+  for (VisualStep& v : s.visual.steps)
+    if (v.valid) {
+      v.prev_R_cam = ExpSO3(1.1 * LogSO3(v.prev_R_cam));
+      v.confidence = 0.5;
+    }
+  const Mat3 far = ExpSO3(Vec3(0.3, -0.5, 0.8).normalized() * DegToRad(150));
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n(0, DegToRad(0.3) / std::sqrt(3.0));
+  Sequence anchors;
+  for (const Frame& f : s.truth.frames)
+    if (f.index % 3 == 0) {
+      Frame a = f;
+      a.world_R_cam = far * *f.world_R_cam * ExpSO3(Vec3(n(rng), n(rng), n(rng)));
+      anchors.frames.push_back(a);
+    }
+  anchors.frames[40].world_R_cam =
+      *anchors.frames[40].world_R_cam * ExpSO3(DegToRad(20) * Vec3::UnitX());
+  VisualTrack anchored = s.visual;
+  AnchorStats stats;
+  std::string error;
+  ASSERT_TRUE(AnchorVisualTrack(anchors, AnchorOptions(), &anchored, &stats, &error)) << error;
+  EXPECT_EQ(stats.anchors, 100);
+  EXPECT_EQ(stats.used, 99) << "the anchor 20 deg off must be gated";
+  EXPECT_EQ(stats.bridged, 60);
+  const double before = AlignedMedianDeg(ChainVisualTrack(s.visual), s.truth);
+  const Sequence chained = ChainVisualTrack(anchored);
+  EXPECT_GT(before, 3);
+  EXPECT_LT(AlignedMedianDeg(chained, s.truth), 0.3) << before;
+  // The chain starts at the first camera, as the truth does: over the blind
+  // stretch (a turn of about 20 deg) it stays within a degree.
+  EXPECT_LT(MedianErrorDeg(chained, s.truth, 100, 160), 1)
+      << MedianErrorDeg(ChainVisualTrack(s.visual), s.truth, 100, 160);
+  EXPECT_GT(MedianErrorDeg(ChainVisualTrack(s.visual), s.truth, 100, 160), 2);
+  EXPECT_FALSE(anchored.steps[0].valid);
+  for (size_t t = 1; t < anchored.steps.size(); ++t) {
+    const bool blind = !s.visual.steps[t].valid;
+    EXPECT_TRUE(anchored.steps[t].valid) << t;
+    if (blind)
+      EXPECT_LE(anchored.steps[t].confidence, 1.0 / 3) << t;
+    else
+      EXPECT_EQ(anchored.steps[t].confidence, 0.5) << t;
+  }
+  // No anchor: the track as it was.
+  VisualTrack same = s.visual;
+  ASSERT_TRUE(AnchorVisualTrack(Sequence(), AnchorOptions(), &same, &stats, &error)) << error;
+  EXPECT_EQ(stats.used, 0);
+  for (size_t t = 0; t < same.steps.size(); ++t) {
+    EXPECT_EQ(same.steps[t].valid, s.visual.steps[t].valid);
+    EXPECT_EQ(GeodesicDistanceDeg(same.steps[t].prev_R_cam, s.visual.steps[t].prev_R_cam), 0);
+  }
+  AnchorOptions bad;
+  bad.sigma_deg = 0;
+  EXPECT_FALSE(AnchorVisualTrack(anchors, bad, &same, &stats, &error));
+  EXPECT_NE(error.find("sigma"), std::string::npos) << error;
+}
+
 TEST(Fusion, GrossHandErrorsAreGatedAndBadInputRefused) {
   Scenario s = MakeScenario(9);
   for (Frame& f : s.hands.frames)  // the model flips round on frames 200-240

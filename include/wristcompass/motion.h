@@ -254,10 +254,13 @@ bool FuseDataset(const Dataset& hands, const std::vector<double>* spread_deg,
 // the anchors (FuseRotations, the anchors as measurements of noise sigma_deg)
 // and each frame's increment is re-derived from the smoothed rotations, so
 // that chaining the track follows the anchors and vision fills between them.
+// The defaults were chosen on 15 HD-EPIC tune clips with COLMAP's keyframes at
+// step 3 (docs/results-real.md): the anchors' error and a realistic visual
+// noise (the fusion with the hands trusts vision ten times more).
 struct AnchorOptions {
-  double sigma_deg = 0.5;          // an anchor's error
-  double visual_sigma_deg = 0.05;  // a still, all-inlier increment's error
-  double gate_sigmas = 5;          // anchors further off are dropped
+  double sigma_deg = 0.25;        // an anchor's error
+  double visual_sigma_deg = 0.1;  // a still, all-inlier increment's error
+  double gate_sigmas = 5;         // anchors further off are dropped
   bool IsValid(std::string* error) const;
 };
 

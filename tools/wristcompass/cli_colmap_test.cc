@@ -1,5 +1,6 @@
-// End-to-end test of the real `wristcompass` binary from COLMAP labels to
-// eval on a real Aria clip (runs COLMAP: labelled external).
+// End-to-end tests of the real `wristcompass` binary that run COLMAP
+// (labelled external): from COLMAP labels to eval on a real Aria clip, and a
+// kitchen clip's visual track anchored to COLMAP's keyframes.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -85,6 +86,48 @@ TEST(Cli, LabelExtractJoinPredictEvalOnARealAriaClip) {
   EXPECT_NE(r.err.find("too few for structure-from-motion"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("error:"), r.err.rfind("error:")) << "one error line: " << r.err;
   EXPECT_FALSE(fs::exists(d + "/never.csv"));
+}
+
+// The visual track of a kitchen clip that walks (P01-...-670: 90 frames at 15
+// frames/s, near counters; the two-view fits read the wearer's motion as
+// turn), anchored to COLMAP's keyframes by `visual --sfm-step` and `run
+// --sfm-step`, against the same clip's labels (ViPE's, independent of COLMAP).
+TEST(VisualCli, SfmAnchorsHoldAKitchenClipToItsLabels) {
+  const std::string id = "P01-20240203-135502-670";
+  if (!fs::exists(HdEpic() + "/labels.csv") || !fs::exists(Clip(id.c_str())))
+    GTEST_SKIP() << HdEpic() << " missing";
+  if (!fs::exists(wc::vision::ModelFilePath("hand_landmark_full")))
+    GTEST_SKIP() << "models missing: run scripts/fetch_models";
+  const std::string d = Dir() + "/anchored";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const std::string clip = Clip(id.c_str()) + " --cameras " + SmallTable(d + "/cameras.csv", {id});
+  const std::string truth = SmallLabels(d + "/truth.csv", {id});
+  const auto median = [&](const std::string& rotations) {
+    CliRun e = Exec("eval " + truth + " " + rotations + " --json " + rotations + ".json");
+    EXPECT_EQ(e.code, 0) << e.err;
+    std::ifstream in(rotations + ".json");
+    return nlohmann::json::parse(in).at("median_deg").get<double>();
+  };
+  CliRun plain = Exec("visual " + clip + " --quiet -o " + d + "/plain.csv");
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  CliRun anchored = Exec("visual " + clip + " --sfm-step 3 -o " + d + "/anchored.csv");
+  ASSERT_EQ(anchored.code, 0) << anchored.err;
+  EXPECT_NE(anchored.err.find("keyframes (COLMAP registered"), std::string::npos) << anchored.err;
+  for (const char* track : {"plain", "anchored"})
+    ASSERT_EQ(Exec("fuse " + d + "/" + track + ".csv -o " + d + "/" + track + "_rot.csv").code, 0);
+  const double before = median(d + "/plain_rot.csv"), after = median(d + "/anchored_rot.csv");
+  // COLMAP at step 3 agrees with these labels to about 0.6 deg.
+  EXPECT_LT(after, 1.0) << "plain " << before;
+  EXPECT_LT(after, 0.5 * before);
+  // run: the hands fused with the anchored track, which --visual-out writes.
+  CliRun r = Exec("run " + clip + " --sfm-step 3 --visual-out " + d + "/run_visual.csv -o " + d +
+                  "/run.csv");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("run: " + id + "; anchored to "), std::string::npos) << r.err;
+  EXPECT_LT(median(d + "/run.csv"), 1.0);
+  ASSERT_EQ(Exec("fuse " + d + "/run_visual.csv -o " + d + "/run_visual_rot.csv").code, 0);
+  EXPECT_LT(median(d + "/run_visual_rot.csv"), 1.0);
 }
 
 }  // namespace

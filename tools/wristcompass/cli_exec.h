@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "testing/scratch_dir.h"
 
@@ -49,6 +50,36 @@ inline std::string Slurp(const std::string& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// ---- The HD-EPIC sample (../shared/data/hdepic) ----
+
+inline std::string HdEpic() {
+  return std::filesystem::path(std::string(WC_SHARED_DIR) + "/data/hdepic")
+      .lexically_normal()
+      .string();
+}
+inline std::string Clip(const char* id) { return HdEpic() + "/clips/" + id + ".mp4"; }
+
+// The rows of the sample's `table` (cameras.csv, labels.csv) whose video is one
+// of `ids`, under its header, in a file of its own at `path`; returns `path`.
+inline std::string SampleRows(const std::string& table, const std::string& path,
+                              const std::vector<std::string>& ids) {
+  std::ifstream in(HdEpic() + "/" + table);
+  std::ofstream out(path);
+  std::string line;
+  std::getline(in, line);
+  out << line << "\n";
+  while (std::getline(in, line))
+    for (const std::string& id : ids)
+      if (line.rfind(id + ",", 0) == 0) out << line << "\n";
+  return path;
+}
+inline std::string SmallTable(const std::string& path, const std::vector<std::string>& ids) {
+  return SampleRows("cameras.csv", path, ids);
+}
+inline std::string SmallLabels(const std::string& path, const std::vector<std::string>& ids) {
+  return SampleRows("labels.csv", path, ids);
 }
 
 }  // namespace wc::test

@@ -311,36 +311,6 @@ constexpr const char* kA = "P05-20240427-143353-387";  // fx 274.7, cameras.csv:
 constexpr const char* kB = "P04-20240414-072251-185";  // fx 282.5, cameras.csv:278
 constexpr const char* kC = "P02-20240210-100308-37";
 
-std::string HdEpic() {
-  return fs::path(std::string(WC_SHARED_DIR) + "/data/hdepic").lexically_normal().string();
-}
-std::string Clip(const char* id) { return HdEpic() + "/clips/" + id + ".mp4"; }
-
-// The real table's rows of `ids`, under its header, in a file of its own.
-std::string SmallTable(const std::string& path, const std::vector<std::string>& ids) {
-  std::ifstream in(HdEpic() + "/cameras.csv");
-  std::string line, text;
-  std::getline(in, text);
-  text += "\n";
-  while (std::getline(in, line))
-    for (const std::string& id : ids)
-      if (line.rfind(id + ",", 0) == 0) text += line + "\n";
-  std::ofstream(path) << text;
-  return path;
-}
-
-// The real labels of `ids`, under their header, in a file of its own.
-void SmallLabels(const std::string& path, const std::vector<std::string>& ids) {
-  std::ifstream in(HdEpic() + "/labels.csv");
-  std::ofstream out(path);
-  std::string line;
-  std::getline(in, line);
-  out << line << "\n";
-  while (std::getline(in, line))
-    for (const std::string& id : ids)
-      if (line.rfind(id + ",", 0) == 0) out << line << "\n";
-}
-
 bool OneErrorLine(const CliRun& r) {
   return r.err.find("error:") != std::string::npos && r.err.find("error:") == r.err.rfind("error:");
 }

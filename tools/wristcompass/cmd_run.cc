@@ -8,6 +8,7 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 
 #include "command.h"
 #include "motion_options.h"
@@ -26,6 +27,7 @@ struct Opts {
   bool causal = false, hands_only = false, check = false;
   VisualCliOptions visual;
   FusionOptions fusion;
+  SfmCliOptions sfm;
   std::vector<CLI::Option*> visual_flags, fusion_flags;
 };
 
@@ -34,6 +36,7 @@ struct Prepared {
   Model model;
   ExtractOptions extract;
   std::unique_ptr<VisualRotation> rotation;  // null with --hands-only
+  VisualOptions visual;
   std::unique_ptr<RotationWriter> writer;
   std::string video;
 };
@@ -89,6 +92,12 @@ int RunOffline(Opts& o, Prepared& p) {
   Dataset pred = PredictDataset(p.model, data, p.model.ensemble_size() > 1 ? &spread : nullptr,
                                 PredictOptions());
   if (p.rotation) {
+    std::mutex print;
+    std::string anchoring;
+    if (!AnchorBySfm(o.sfm, "run", o.video_options.inputs.at(0), p.extract, p.visual,
+                     o.video_options.quiet, &print, &track, &anchoring, &error))
+      return Fail("run", error);
+    if (!anchoring.empty()) std::fprintf(stderr, "run: %s%s\n", p.video.c_str(), anchoring.c_str());
     FusionStats fused;
     Sequence out;
     if (!FuseRotations(pred.sequences[0], spread, track, o.fusion, &out, &fused, &error) ||
@@ -196,6 +205,7 @@ std::function<int()> Setup(CLI::App* app) {
   o->visual_flags.push_back(
       app->add_option("--visual-out", o->visual_out, "also write the visual track"));
   o->fusion_flags = AddFusionOptions(app, &o->fusion);
+  AddSfmOptions(app, &o->sfm);
   app->add_flag("--check", o->check,
                 "check the options and the model file, then stop (exit 0 "
                 "when they are good; nothing is decoded)");
@@ -208,10 +218,15 @@ std::function<int()> Setup(CLI::App* app) {
     const bool fuse = !o->hands_only;
     std::vector<CLI::Option*> fuse_only = o->visual_flags;
     fuse_only.insert(fuse_only.end(), o->fusion_flags.begin(), o->fusion_flags.end());
-    VisualOptions visual;
+    VisualOptions& visual = p.visual;
     if (!OnlyWith(fuse, fuse_only, "does not apply with --hands-only", &error) ||
-        (fuse && !ToVisualOptions(o->visual, p.extract, &visual, &error)))
+        (fuse && !ToVisualOptions(o->visual, p.extract, &visual, &error)) ||
+        !CheckSfmOptions(o->sfm, &error))
       return Fail("run", error);
+    if (o->sfm.step > 0 && (o->hands_only || o->causal))
+      return Fail("run",
+                  std::string("--sfm-step does not apply with ") +
+                      (o->hands_only ? "--hands-only" : "--causal (it needs the whole video)"));
     o->fusion.causal = o->causal;
     if (fuse && !(p.rotation = VisualRotation::Create(visual, &error))) return Fail("run", error);
     p.video = VideoIdOf(o->video_options.inputs.at(0));

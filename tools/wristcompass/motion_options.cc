@@ -1,5 +1,9 @@
 #include "motion_options.h"
 
+#include <cstdio>
+
+#include "wristcompass/label.h"
+
 namespace wc::cli {
 
 std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_flag,
@@ -91,6 +95,65 @@ std::vector<CLI::Option*> AddFusionOptions(CLI::App* app, FusionOptions* o) {
                       "fusion: hand measurements this many sigmas off the prediction are dropped")
           ->capture_default_str(),
   };
+}
+
+void AddSfmOptions(CLI::App* app, SfmCliOptions* o) {
+  app->add_option("--sfm-step", o->step,
+                  "anchor the visual track to structure-from-motion: COLMAP on every N-th frame "
+                  "(hands masked), its registered keyframes fused with the track; slow (about "
+                  "0.6 s per frame at N = 3: docs/method.md); 0: none")
+      ->capture_default_str();
+  o->needs_step = {app->add_option("--sfm-sigma", o->anchor.sigma_deg,
+                                   "with --sfm-step: a COLMAP keyframe's rotation error, degrees")
+                       ->capture_default_str(),
+                   app->add_option("--colmap", o->colmap, "with --sfm-step: the COLMAP executable")
+                       ->capture_default_str()};
+}
+
+bool CheckSfmOptions(const SfmCliOptions& o, std::string* error) {
+  if (o.step < 0) {
+    *error = "--sfm-step must be >= 0 (0: no anchoring)";
+    return false;
+  }
+  return OnlyWith(o.step > 0, o.needs_step, "needs --sfm-step", error) && o.anchor.IsValid(error);
+}
+
+bool AnchorBySfm(const SfmCliOptions& o, const std::string& command, const std::string& input,
+                 const ExtractOptions& video, const VisualOptions& visual, bool quiet,
+                 std::mutex* print, VisualTrack* track, std::string* summary, std::string* error) {
+  summary->clear();
+  if (o.step == 0) return true;
+  LabelOptions label = SfmAnchorLabelOptions(video, o.step);
+  label.mask_top = visual.mask_top;
+  label.mask_bottom = visual.mask_bottom;
+  label.mask_hands = visual.mask_hands;
+  label.colmap = o.colmap;
+  LabelProgress progress;
+  if (!quiet)
+    progress = [print, command, id = track->video](const std::string& stage, int64_t frames) {
+      if (stage == "decoding") return;
+      std::lock_guard<std::mutex> lock(*print);
+      std::fprintf(stderr, "%s: %s: COLMAP %s (%lld frames)\n", command.c_str(), id.c_str(),
+                   stage.c_str(), static_cast<long long>(frames));
+    };
+  LabelStats ls;
+  AnchorStats as;
+  std::string why_not;
+  if (!AnchorVisualTrackBySfm(input, label, o.anchor, progress, track, &ls, &as, &why_not, error))
+    return false;
+  if (!why_not.empty()) {
+    *summary = "; not anchored: " + why_not;
+    return true;
+  }
+  char line[240];
+  std::snprintf(line, sizeof(line),
+                "; anchored to %lld of %lld keyframes (COLMAP registered %lld in %.0f s), %lld "
+                "blind frames bridged",
+                static_cast<long long>(as.used), static_cast<long long>(ls.keyframes),
+                static_cast<long long>(ls.registered), ls.seconds,
+                static_cast<long long>(as.bridged));
+  *summary = line;
+  return true;
 }
 
 bool OnlyWith(bool enabled, const std::vector<CLI::Option*>& options, const std::string& reason,

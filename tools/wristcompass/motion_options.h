@@ -1,8 +1,10 @@
 // The options of the visual rotation and of the fusion, shared by `visual`,
-// `extract --visual-out`, `fuse`, `predict --visual` and `run --fuse`.
+// `extract --visual-out`, `fuse`, `predict --visual` and `run --fuse`, and the
+// anchoring to structure-from-motion of `visual` and `run`.
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <mutex>
 #include <string>
 
 #include "wristcompass/motion.h"
@@ -11,7 +13,7 @@ namespace wc::cli {
 
 struct VisualCliOptions {
   VisualOptions visual;
-  std::string solver;  // empty: VisualOptions' own (select)
+  std::string solver;           // empty: VisualOptions' own (select)
   std::string hide_background;  // blank|blur:FROM-TO, empty: none
   bool no_hand_mask = false;
   bool no_shift_recovery = false;
@@ -27,6 +29,25 @@ bool ToVisualOptions(const VisualCliOptions& o, const ExtractOptions& video, Vis
                      std::string* error);
 
 std::vector<CLI::Option*> AddFusionOptions(CLI::App* app, FusionOptions* o);
+
+// --sfm-step and the options that need it.
+struct SfmCliOptions {
+  int step = 0;  // 0: no anchoring
+  AnchorOptions anchor;
+  std::string colmap = "colmap";
+  std::vector<CLI::Option*> needs_step;
+};
+void AddSfmOptions(CLI::App* app, SfmCliOptions* o);
+// False naming the option at fault.
+bool CheckSfmOptions(const SfmCliOptions& o, std::string* error);
+// With o.step > 0, anchors `track` (of `input`) to COLMAP's keyframes
+// (AnchorVisualTrackBySfm with the camera, masks and hand tracker the track
+// was made with); `summary` gets "; anchored to ..." or "; not anchored: ..."
+// for the command's line. COLMAP's stages go to stderr as "<command>: <video>:
+// COLMAP <stage>" unless `quiet`, `print` held while writing.
+bool AnchorBySfm(const SfmCliOptions& o, const std::string& command, const std::string& input,
+                 const ExtractOptions& video, const VisualOptions& visual, bool quiet,
+                 std::mutex* print, VisualTrack* track, std::string* summary, std::string* error);
 
 // False naming the first of `options` that was given when `enabled` is false,
 // then `reason` ("--inlier-deg needs --visual-out"): an option that cannot

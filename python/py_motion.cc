@@ -3,6 +3,7 @@
 #include "py_common.h"
 
 #include "motion/visual_track.h"
+#include "wristcompass/label.h"
 #include "wristcompass/motion.h"
 
 namespace wc::python {
@@ -13,7 +14,8 @@ py::dict VisualPy(const std::string& input, const std::optional<std::vector<doub
                   double fov, const std::optional<std::string>& distortion,
                   const std::optional<std::string>& camera, int mask_top, int mask_bottom,
                   bool mask_hands, const std::optional<std::string>& solver, int threads,
-                  const std::optional<std::string>& hide_background) {
+                  const std::optional<std::string>& hide_background, int sfm_step,
+                  double sfm_sigma) {
   ExtractOptions video;
   video.tracker = TrackerOptions(kDefaultHandModel, threads, false, true);
   CameraOptions(intrinsics, distortion, camera, &video);
@@ -27,11 +29,21 @@ py::dict VisualPy(const std::string& input, const std::optional<std::vector<doub
   options.mask_hands = mask_hands;
   if (hide_background && !ParseHideBackground(*hide_background, &options, &error)) Raise(error);
   UseLensLimit(video, &options);
+  SfmAnchorOptions sfm;
+  sfm.step = sfm_step;
+  sfm.anchor.sigma_deg = sfm_sigma;
+  if (sfm_step < 0 || (sfm_step > 0 && !sfm.IsValid(&error)))
+    Raise(sfm_step < 0 ? "sfm_step must be >= 0 (0: no anchoring)" : error);
   VisualTrack track;
+  LabelStats label;
+  AnchorStats anchored;
+  std::string why_unanchored;
   bool ok;
   {
     py::gil_scoped_release release;
-    ok = TrackVisualRotation(input, video, options, &track, &error);
+    ok = TrackVisualRotation(input, video, options, &track, &error) &&
+         (sfm_step == 0 || AnchorVisualTrackBySfm(input, video, options, sfm, nullptr, &track,
+                                                  &label, &anchored, &why_unanchored, &error));
   }
   if (!ok) Raise(error);
   const py::ssize_t n = static_cast<py::ssize_t>(track.steps.size());
@@ -58,6 +70,12 @@ py::dict VisualPy(const std::string& input, const std::optional<std::vector<doub
   d["prev_R_cam"] = rotation;
   d["inliers"] = inliers;
   d["confidence"] = confidence;
+  if (sfm_step > 0) {
+    d["anchors"] = anchored.used;
+    d["sfm_keyframes"] = label.keyframes;
+    d["sfm_registered"] = label.registered;
+    d["unanchored_why"] = why_unanchored;
+  }
   return d;
 }
 
@@ -128,7 +146,8 @@ void BindMotion(py::module_& m) {
         py::arg("fov") = kDefaultHorizontalFovDeg, py::arg("distortion") = py::none(),
         py::arg("camera") = py::none(), py::arg("mask_top") = 0, py::arg("mask_bottom") = 0,
         py::arg("mask_hands") = true, py::arg("solver") = py::none(), py::arg("threads") = 2,
-        py::arg("hide_background") = py::none(),
+        py::arg("hide_background") = py::none(), py::arg("sfm_step") = 0,
+        py::arg("sfm_sigma") = AnchorOptions().sigma_deg,
         R"(The camera's rotation from the static background, frame to frame (as
 `wristcompass visual`): KLT corners from keyframes, the tracked hands masked
 out (mask_hands; needs the hand models); solver "select" (None, the default:
@@ -139,13 +158,18 @@ Camera arguments as in `extract`.
 hide_background: "blank:FROM-TO" or "blur:FROM-TO", a stress test: on those
 frames the view outside the tracked hands is blanked or blurred first (as
 `--hide-background`; needs mask_hands).
+sfm_step: N > 0 anchors the track to COLMAP's keyframes (as `--sfm-step`):
+COLMAP on every N-th frame, its registered keyframes (each off by about
+sfm_sigma degrees) fused with the track. Slow: about 0.6 s per frame at 3.
 
 Returns
 -------
 dict
     video (str); per decoded frame: frame, time, valid (False where vision is
     blind), prev_R_cam (N, 3, 3: this frame's camera into the previous
-    frame's; identity where not valid), inliers, confidence (0..1).)");
+    frame's; identity where not valid), inliers, confidence (0..1); with
+    sfm_step: anchors (keyframes used), sfm_keyframes, sfm_registered, and
+    unanchored_why (empty, or why COLMAP gave too little to anchor to).)");
 
   m.def("fuse", &FusePy, py::arg("visual"), py::arg("hands") = py::none(),
         py::arg("hand_sigma") = FusionOptions().hand_sigma_deg,

@@ -67,20 +67,27 @@ bool LabelVideo(const std::string& input, const LabelOptions& options,
                 const LabelProgress& progress, Sequence* out, LabelStats* stats,
                 std::string* error);
 
-// LabelOptions for AnchorVisualTrackBySfm: the camera and hand tracker of
-// `video`, SfM on every step-th frame, COLMAP run once, and the track
-// anchored when at least 30% of the keyframes register.
-LabelOptions SfmAnchorLabelOptions(const ExtractOptions& video, int step);
+// Anchoring a visual track to structure-from-motion (AnchorVisualTrackBySfm).
+struct SfmAnchorOptions {
+  int step = 3;  // COLMAP on every step-th decoded frame
+  // The track is anchored when at least this share of the keyframes register.
+  double min_registered = 0.3;
+  std::string colmap = "colmap";  // the executable
+  AnchorOptions anchor;
+  bool IsValid(std::string* error) const;
+};
 
-// A visual track held to structure-from-motion: LabelVideo on `input` with
-// `options` (its registered keyframes alone, no slerp, at least
-// min_registered of them), then AnchorVisualTrack with the keyframes'
-// rotations. `track` is the same video's track (TrackVisualRotation or
-// `extract`'s). When COLMAP registers too few keyframes the track is left as
-// it is and `why_unanchored` says so; other failures return false.
-bool AnchorVisualTrackBySfm(const std::string& input, const LabelOptions& options,
-                            const AnchorOptions& anchor, const LabelProgress& progress,
-                            VisualTrack* track, LabelStats* label_stats, AnchorStats* stats,
+// A visual track held to structure-from-motion: COLMAP (LabelVideo, run once)
+// on every sfm.step-th frame of `input`, with the camera, hand tracker and
+// masks the track was made with (`video`, `visual`), then AnchorVisualTrack
+// with the registered keyframes' rotations (no slerp). `track` is the same
+// video's track (TrackVisualRotation or `extract`'s). When fewer than
+// sfm.min_registered of the keyframes register, the track is left as it is
+// and `why_unanchored` says so; other failures return false.
+bool AnchorVisualTrackBySfm(const std::string& input, const ExtractOptions& video,
+                            const VisualOptions& visual, const SfmAnchorOptions& sfm,
+                            const LabelProgress& progress, VisualTrack* track,
+                            LabelStats* label_stats, AnchorStats* stats,
                             std::string* why_unanchored, std::string* error);
 
 // Ground truth into tracks: each frame of `tracks` gets the world_R_cam of the

@@ -430,3 +430,7 @@ class MotionTest(unittest.TestCase):
             wc.visual(CLIP, hide_background="fog:1-2")
         with self.assertRaisesRegex(ValueError, "needs the tracked hands"):
             wc.visual(CLIP, mask_hands=False, hide_background="blank:1-2")
+        with self.assertRaisesRegex(ValueError, "sfm_step must be >= 0"):
+            wc.visual(CLIP, sfm_step=-1)
+        with self.assertRaisesRegex(ValueError, "anchor: sigma must be in"):
+            wc.visual(CLIP, sfm_step=3, sfm_sigma=0)

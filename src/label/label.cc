@@ -240,24 +240,31 @@ bool LabelVideo(const std::string& input, const LabelOptions& options,
   return true;
 }
 
-LabelOptions SfmAnchorLabelOptions(const ExtractOptions& video, int step) {
-  LabelOptions o;
-  o.video = video;
-  o.step = step;
-  o.max_runs = 1;
-  o.min_registered = 0.3;
-  return o;
+bool SfmAnchorOptions::IsValid(std::string* error) const {
+  if (step < 1) return Fail("the SfM step must be at least 1", error);
+  if (!(min_registered > 0 && min_registered <= 1))
+    return Fail("the SfM share of registered keyframes must be in (0, 1]", error);
+  return anchor.IsValid(error);
 }
 
-bool AnchorVisualTrackBySfm(const std::string& input, const LabelOptions& options,
-                            const AnchorOptions& anchor, const LabelProgress& progress,
-                            VisualTrack* track, LabelStats* label_stats, AnchorStats* stats,
+bool AnchorVisualTrackBySfm(const std::string& input, const ExtractOptions& video,
+                            const VisualOptions& visual, const SfmAnchorOptions& sfm,
+                            const LabelProgress& progress, VisualTrack* track,
+                            LabelStats* label_stats, AnchorStats* stats,
                             std::string* why_unanchored, std::string* error) {
   *stats = AnchorStats();
   why_unanchored->clear();
-  if (!anchor.IsValid(error)) return false;
-  LabelOptions o = options;
+  if (!sfm.IsValid(error)) return false;
+  LabelOptions o;
+  o.video = video;
+  o.step = sfm.step;
   o.max_gap = 1;  // the registered keyframes alone
+  o.max_runs = 1;
+  o.min_registered = sfm.min_registered;
+  o.mask_top = visual.mask_top;
+  o.mask_bottom = visual.mask_bottom;
+  o.mask_hands = visual.mask_hands;
+  o.colmap = sfm.colmap;
   Sequence keyframes;
   if (!LabelVideo(input, o, progress, &keyframes, label_stats, error)) {
     // COLMAP ran and registered too few keyframes: the track stays as it is.
@@ -268,7 +275,7 @@ bool AnchorVisualTrackBySfm(const std::string& input, const LabelOptions& option
     error->clear();
     return true;
   }
-  if (!AnchorVisualTrack(keyframes, anchor, track, stats, error))
+  if (!AnchorVisualTrack(keyframes, sfm.anchor, track, stats, error))
     return Fail(input + ": " + *error, error);
   return true;
 }

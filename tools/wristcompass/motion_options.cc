@@ -103,11 +103,12 @@ void AddSfmOptions(CLI::App* app, SfmCliOptions* o) {
                   "(hands masked), its registered keyframes fused with the track; slow (about "
                   "0.6 s per frame at N = 3: docs/method.md); 0: none")
       ->capture_default_str();
-  o->needs_step = {app->add_option("--sfm-sigma", o->anchor.sigma_deg,
-                                   "with --sfm-step: a COLMAP keyframe's rotation error, degrees")
-                       ->capture_default_str(),
-                   app->add_option("--colmap", o->colmap, "with --sfm-step: the COLMAP executable")
-                       ->capture_default_str()};
+  o->needs_step = {
+      app->add_option("--sfm-sigma", o->sfm.anchor.sigma_deg,
+                      "with --sfm-step: a COLMAP keyframe's rotation error, degrees")
+          ->capture_default_str(),
+      app->add_option("--colmap", o->sfm.colmap, "with --sfm-step: the COLMAP executable")
+          ->capture_default_str()};
 }
 
 bool CheckSfmOptions(const SfmCliOptions& o, std::string* error) {
@@ -115,7 +116,10 @@ bool CheckSfmOptions(const SfmCliOptions& o, std::string* error) {
     *error = "--sfm-step must be >= 0 (0: no anchoring)";
     return false;
   }
-  return OnlyWith(o.step > 0, o.needs_step, "needs --sfm-step", error) && o.anchor.IsValid(error);
+  if (!OnlyWith(o.step > 0, o.needs_step, "needs --sfm-step", error)) return false;
+  SfmAnchorOptions sfm = o.sfm;
+  if (o.step > 0) sfm.step = o.step;
+  return sfm.IsValid(error);
 }
 
 bool AnchorBySfm(const SfmCliOptions& o, const std::string& command, const std::string& input,
@@ -123,11 +127,8 @@ bool AnchorBySfm(const SfmCliOptions& o, const std::string& command, const std::
                  std::mutex* print, VisualTrack* track, std::string* summary, std::string* error) {
   summary->clear();
   if (o.step == 0) return true;
-  LabelOptions label = SfmAnchorLabelOptions(video, o.step);
-  label.mask_top = visual.mask_top;
-  label.mask_bottom = visual.mask_bottom;
-  label.mask_hands = visual.mask_hands;
-  label.colmap = o.colmap;
+  SfmAnchorOptions sfm = o.sfm;
+  sfm.step = o.step;
   LabelProgress progress;
   if (!quiet)
     progress = [print, command, id = track->video](const std::string& stage, int64_t frames) {
@@ -139,7 +140,8 @@ bool AnchorBySfm(const SfmCliOptions& o, const std::string& command, const std::
   LabelStats ls;
   AnchorStats as;
   std::string why_not;
-  if (!AnchorVisualTrackBySfm(input, label, o.anchor, progress, track, &ls, &as, &why_not, error))
+  if (!AnchorVisualTrackBySfm(input, video, visual, sfm, progress, track, &ls, &as, &why_not,
+                              error))
     return false;
   if (!why_not.empty()) {
     *summary = "; not anchored: " + why_not;

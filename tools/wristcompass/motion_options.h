@@ -7,6 +7,7 @@
 #include <mutex>
 #include <string>
 
+#include "wristcompass/label.h"
 #include "wristcompass/motion.h"
 
 namespace wc::cli {
@@ -32,9 +33,8 @@ std::vector<CLI::Option*> AddFusionOptions(CLI::App* app, FusionOptions* o);
 
 // --sfm-step and the options that need it.
 struct SfmCliOptions {
-  int step = 0;  // 0: no anchoring
-  AnchorOptions anchor;
-  std::string colmap = "colmap";
+  int step = 0;  // 0: no anchoring; else SfmAnchorOptions::step
+  SfmAnchorOptions sfm;
   std::vector<CLI::Option*> needs_step;
 };
 void AddSfmOptions(CLI::App* app, SfmCliOptions* o);

@@ -73,6 +73,7 @@ struct SfmAnchorOptions {
   // The track is anchored when at least this share of the keyframes register.
   double min_registered = 0.3;
   std::string colmap = "colmap";  // the executable
+  std::string workdir;            // COLMAP's work kept in workdir/<video>; empty: not kept
   AnchorOptions anchor;
   bool IsValid(std::string* error) const;
 };

@@ -204,7 +204,10 @@ bool LabelVideo(const std::string& input, const LabelOptions& options,
   for (int run = 1;; ++run) {
     if (!label::RunSequentialSfm(job, stage, error) ||
         !label::ReadColmapModels(job, &run_models, error)) {
-      *error = input + ": " + *error + (temporary ? "; --keep-workdir DIR keeps the log" : "");
+      *error =
+          input + ": " + *error +
+          (temporary ? "; keep COLMAP's work folder (--keep-workdir, --sfm-workdir) for its log"
+                     : "");
       return false;
     }
     if (run == 1 || registered(run_models) > registered(models)) models = std::move(run_models);
@@ -223,10 +226,11 @@ bool LabelVideo(const std::string& input, const LabelOptions& options,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - colmap_start).count();
   stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (stats->registered_fraction() < options.min_registered) {
-    char why[200];
+    char why[320];
     std::snprintf(why, sizeof(why),
-                  ": only %lld of %lld keyframes registered in one model (%.0f%%, below "
-                  "--min-registered %.0f%%; --keep-workdir keeps COLMAP's log)",
+                  ": only %lld of %lld keyframes registered in one model (%.0f%%, below the "
+                  "%.0f%% required; COLMAP's work folder, kept by --keep-workdir or "
+                  "--sfm-workdir, has its log)",
                   static_cast<long long>(stats->registered),
                   static_cast<long long>(stats->keyframes), 100 * stats->registered_fraction(),
                   100 * options.min_registered);
@@ -265,6 +269,7 @@ bool AnchorVisualTrackBySfm(const std::string& input, const ExtractOptions& vide
   o.mask_bottom = visual.mask_bottom;
   o.mask_hands = visual.mask_hands;
   o.colmap = sfm.colmap;
+  if (!sfm.workdir.empty()) o.workdir = sfm.workdir + "/" + VideoIdOf(input);
   Sequence keyframes;
   if (!LabelVideo(input, o, progress, &keyframes, label_stats, error)) {
     // COLMAP ran and registered too few keyframes: the track stays as it is.

@@ -22,6 +22,21 @@ TEST(LabelOptions, IsValidNamesTheOption) {
   o.min_registered = 1.5;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("--min-registered"), std::string::npos);
+  o = LabelOptions();
+  o.max_runs = 0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("runs must be at least 1"), std::string::npos);
+  SfmAnchorOptions sfm;
+  EXPECT_TRUE(sfm.IsValid(&error)) << error;
+  sfm.step = 0;
+  EXPECT_FALSE(sfm.IsValid(&error));
+  sfm = SfmAnchorOptions();
+  sfm.min_registered = 0;
+  EXPECT_FALSE(sfm.IsValid(&error));
+  sfm = SfmAnchorOptions();
+  sfm.anchor.gate_sigmas = 0;
+  EXPECT_FALSE(sfm.IsValid(&error));
+  EXPECT_NE(error.find("gate"), std::string::npos);
 }
 
 TEST(JoinGroundTruth, MatchesVideoAndFrameAndClearsOthers) {

@@ -470,6 +470,23 @@ TEST(VisualCli, ModelSelectionRecoversAKitchenClipTheRotationAloneLoses) {
   EXPECT_LT(median["default"], 0.4 * median["rotation"]);
 }
 
+// Anchoring that cannot run COLMAP fails in one line naming the video and the
+// executable, and writes nothing.
+TEST(VisualCli, AnchoringWithoutColmapFailsInOneLine) {
+  if (!fs::exists(HdEpic() + "/cameras.csv") || !fs::exists(Clip(kA)))
+    GTEST_SKIP() << HdEpic() << " missing";
+  const std::string d = Dir() + "/no_colmap";
+  fs::create_directories(d);
+  const CliRun r = Exec("visual " + Clip(kA) + " --cameras " + SmallTable(d + "/c.csv", {kA}) +
+                        " --sfm-step 3 --colmap /nonexistent/colmap -o " + d + "/never.csv");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find(std::string(kA) + ".mp4: /nonexistent/colmap: cannot be started"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(OneErrorLine(r)) << r.err;
+  EXPECT_FALSE(fs::exists(d + "/never.csv"));
+}
+
 // The confidence of the visual increments ranks their errors: on three
 // kitchen clips, the least confident fifth of the frames is off the labels'
 // frame-to-frame rotation by at least three times the most confident fifth.

@@ -108,7 +108,10 @@ void AddSfmOptions(CLI::App* app, SfmCliOptions* o) {
                       "with --sfm-step: a COLMAP keyframe's rotation error, degrees")
           ->capture_default_str(),
       app->add_option("--colmap", o->sfm.colmap, "with --sfm-step: the COLMAP executable")
-          ->capture_default_str()};
+          ->capture_default_str(),
+      app->add_option("--sfm-workdir", o->sfm.workdir,
+                      "with --sfm-step: keep COLMAP's work (frames, masks, database, models, log) "
+                      "in DIR/<video>")};
 }
 
 bool CheckSfmOptions(const SfmCliOptions& o, std::string* error) {

@@ -160,7 +160,8 @@ frames the view outside the tracked hands is blanked or blurred first (as
 `--hide-background`; needs mask_hands).
 sfm_step: N > 0 anchors the track to COLMAP's keyframes (as `--sfm-step`):
 COLMAP on every N-th frame, its registered keyframes (each off by about
-sfm_sigma degrees) fused with the track. Slow: about 0.6 s per frame at 3.
+sfm_sigma degrees) fused with the track. Slow: about 0.4 s of CPU per frame
+at 3.
 
 Returns
 -------

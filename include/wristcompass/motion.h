@@ -267,7 +267,7 @@ struct AnchorOptions {
 struct AnchorStats {
   int64_t anchors = 0;  // frames of the track with an anchor
   int64_t used = 0;     // of them, not dropped by the gate
-  int64_t bridged = 0;  // blind frames between two used anchors, given their turn
+  int64_t bridged = 0;  // blind frames between the first and last anchor, given a turn
 };
 
 // Re-derives `track`'s increments from its fusion with `anchors` (matched by

@@ -90,8 +90,8 @@ TEST(Cli, LabelExtractJoinPredictEvalOnARealAriaClip) {
 
 // The visual track of a kitchen clip that walks (P01-...-670: 90 frames at 15
 // frames/s, near counters; the two-view fits read the wearer's motion as
-// turn), anchored to COLMAP's keyframes by `visual --sfm-step` and `run
-// --sfm-step`, against the same clip's labels (ViPE's, independent of COLMAP).
+// turn), anchored to COLMAP's keyframes by `run --sfm-step` and fused with
+// the hands, against the same clip's labels (ViPE's, independent of COLMAP).
 TEST(VisualCli, SfmAnchorsHoldAKitchenClipToItsLabels) {
   const std::string id = "P01-20240203-135502-670";
   if (!fs::exists(HdEpic() + "/labels.csv") || !fs::exists(Clip(id.c_str())))
@@ -111,23 +111,20 @@ TEST(VisualCli, SfmAnchorsHoldAKitchenClipToItsLabels) {
   };
   CliRun plain = Exec("visual " + clip + " --quiet -o " + d + "/plain.csv");
   ASSERT_EQ(plain.code, 0) << plain.err;
-  CliRun anchored = Exec("visual " + clip + " --sfm-step 3 -o " + d + "/anchored.csv");
-  ASSERT_EQ(anchored.code, 0) << anchored.err;
-  EXPECT_NE(anchored.err.find("keyframes (COLMAP registered"), std::string::npos) << anchored.err;
+  // One COLMAP run: run anchors the visual track (--visual-out) and fuses the
+  // hands with it; visual --sfm-step takes the same path (AnchorBySfm).
+  CliRun r = Exec("run " + clip + " --sfm-step 3 --visual-out " + d + "/anchored.csv -o " + d +
+                  "/run.csv");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("run: " + id + "; anchored to "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("keyframes (COLMAP registered"), std::string::npos) << r.err;
   for (const char* track : {"plain", "anchored"})
     ASSERT_EQ(Exec("fuse " + d + "/" + track + ".csv -o " + d + "/" + track + "_rot.csv").code, 0);
   const double before = median(d + "/plain_rot.csv"), after = median(d + "/anchored_rot.csv");
   // COLMAP at step 3 agrees with these labels to about 0.6 deg.
   EXPECT_LT(after, 1.0) << "plain " << before;
   EXPECT_LT(after, 0.5 * before);
-  // run: the hands fused with the anchored track, which --visual-out writes.
-  CliRun r = Exec("run " + clip + " --sfm-step 3 --visual-out " + d + "/run_visual.csv -o " + d +
-                  "/run.csv");
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find("run: " + id + "; anchored to "), std::string::npos) << r.err;
   EXPECT_LT(median(d + "/run.csv"), 1.0);
-  ASSERT_EQ(Exec("fuse " + d + "/run_visual.csv -o " + d + "/run_visual_rot.csv").code, 0);
-  EXPECT_LT(median(d + "/run_visual_rot.csv"), 1.0);
 }
 
 }  // namespace

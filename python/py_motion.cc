@@ -14,8 +14,8 @@ py::dict VisualPy(const std::string& input, const std::optional<std::vector<doub
                   double fov, const std::optional<std::string>& distortion,
                   const std::optional<std::string>& camera, int mask_top, int mask_bottom,
                   bool mask_hands, const std::optional<std::string>& solver, int threads,
-                  const std::optional<std::string>& hide_background, int sfm_step,
-                  double sfm_sigma) {
+                  const std::optional<std::string>& hide_background, int sfm_step, double sfm_sigma,
+                  const std::optional<std::string>& sfm_features) {
   ExtractOptions video;
   video.tracker = TrackerOptions(kDefaultHandModel, threads, false, true);
   CameraOptions(intrinsics, distortion, camera, &video);
@@ -32,6 +32,8 @@ py::dict VisualPy(const std::string& input, const std::optional<std::vector<doub
   SfmAnchorOptions sfm;
   sfm.step = sfm_step;
   sfm.anchor.sigma_deg = sfm_sigma;
+  if (sfm_features && !ParseSfmFeatures(*sfm_features, &sfm.features, &error))
+    Raise("sfm_features: " + error);
   if (sfm_step < 0 || (sfm_step > 0 && !sfm.IsValid(&error)))
     Raise(sfm_step < 0 ? "sfm_step must be >= 0 (0: no anchoring)" : error);
   VisualTrack track;
@@ -147,7 +149,7 @@ void BindMotion(py::module_& m) {
         py::arg("camera") = py::none(), py::arg("mask_top") = 0, py::arg("mask_bottom") = 0,
         py::arg("mask_hands") = true, py::arg("solver") = py::none(), py::arg("threads") = 2,
         py::arg("hide_background") = py::none(), py::arg("sfm_step") = 0,
-        py::arg("sfm_sigma") = AnchorOptions().sigma_deg,
+        py::arg("sfm_sigma") = AnchorOptions().sigma_deg, py::arg("sfm_features") = py::none(),
         R"(The camera's rotation from the static background, frame to frame (as
 `wristcompass visual`): KLT corners from keyframes, the tracked hands masked
 out (mask_hands; needs the hand models); solver "select" (None, the default:
@@ -160,8 +162,8 @@ frames the view outside the tracked hands is blanked or blurred first (as
 `--hide-background`; needs mask_hands).
 sfm_step: N > 0 anchors the track to COLMAP's keyframes (as `--sfm-step`):
 COLMAP on every N-th frame, its registered keyframes (each off by about
-sfm_sigma degrees) fused with the track. Slow: about 0.4 s of CPU per frame
-at 3.
+sfm_sigma degrees) fused with the track; sfm_features "colmap" or "opencv"
+(None: the default, as `--sfm-features`). Slow (docs/results-real.md).
 
 Returns
 -------

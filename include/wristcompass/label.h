@@ -19,6 +19,14 @@
 
 namespace wc {
 
+// Who finds and matches the keyframes' features for COLMAP: COLMAP itself
+// (SIFT, FLANN matching of the sequential pairs), or OpenCV (SIFT, exact
+// brute-force matching of the same pairs with COLMAP's ratio, distance and
+// cross checks), imported into COLMAP, which verifies the matches and maps.
+enum class SfmFeatures { kColmap, kOpenCv };
+const char* SfmFeaturesName(SfmFeatures features);  // "colmap", "opencv"
+bool ParseSfmFeatures(const std::string& name, SfmFeatures* features, std::string* error);
+
 struct LabelOptions {
   // The camera (intrinsics, lens, a fitted lens's valid radius) and the hand
   // tracker that masks the hands; extract's options, so one camera flag set
@@ -36,7 +44,8 @@ struct LabelOptions {
   // COLMAP runs again, up to this many times in all, until every keyframe
   // registers (its mapper is not deterministic); the best run is kept.
   int max_runs = 3;
-  int max_image_size = 1280;      // SIFT on frames scaled down to this
+  SfmFeatures features = SfmFeatures::kColmap;
+  int max_image_size = 1280;      // COLMAP's SIFT on frames scaled down to this
   int threads = 1;                // COLMAP's threads
   std::string colmap = "colmap";  // the executable
   std::string workdir;            // kept there when given; else a temporary one
@@ -72,6 +81,7 @@ struct SfmAnchorOptions {
   int step = 3;  // COLMAP on every step-th decoded frame
   // The track is anchored when at least this share of the keyframes register.
   double min_registered = 0.3;
+  SfmFeatures features = SfmFeatures::kColmap;
   std::string colmap = "colmap";  // the executable
   std::string workdir;            // COLMAP's work kept in workdir/<video>; empty: not kept
   AnchorOptions anchor;

@@ -434,3 +434,5 @@ class MotionTest(unittest.TestCase):
             wc.visual(CLIP, sfm_step=-1)
         with self.assertRaisesRegex(ValueError, "anchor: sigma must be in"):
             wc.visual(CLIP, sfm_step=3, sfm_sigma=0)
+        with self.assertRaisesRegex(ValueError, "sfm_features: unknown features 'orb'"):
+            wc.visual(CLIP, sfm_step=3, sfm_features="orb")

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "data/child_process.h"
+#include "label/sift_matches.h"
 #include "wristcompass/formats.h"
 
 namespace wc::label {
@@ -116,14 +117,24 @@ ColmapCamera ToColmapCamera(const Intrinsics& k, bool known) {
 // matching, mapping) still differs between runs by a fraction of a degree.
 const char* const kSeed = "1";
 
-bool RunSequentialSfm(const ColmapJob& job, const std::function<void(const std::string&)>& stage,
-                      std::string* error) {
+namespace {
+
+// The camera flags of feature_extractor and feature_importer.
+std::vector<std::string> CameraFlags(const ColmapJob& job) {
+  std::vector<std::string> flags = {"--ImageReader.single_camera", "1",
+                                    "--ImageReader.camera_model", job.camera.model};
+  if (!job.camera.params.empty()) {
+    flags.push_back("--ImageReader.camera_params");
+    flags.push_back(Join(job.camera.params));
+  }
+  return flags;
+}
+
+// COLMAP's own SIFT and FLANN matching of the sequential pairs.
+bool ExtractAndMatch(const ColmapJob& job, const std::function<void(const std::string&)>& stage,
+                     std::string* error) {
   const std::string dir = job.workdir, db = dir + "/db.db", log = dir + "/colmap.log";
   const std::string threads = std::to_string(job.threads);
-  std::error_code ec;
-  fs::remove(db, ec);
-  fs::remove_all(dir + "/sparse", ec);
-  fs::create_directories(dir + "/sparse", ec);
   std::vector<std::string> extract = {job.colmap,
                                       "feature_extractor",
                                       "--random_seed",
@@ -132,20 +143,13 @@ bool RunSequentialSfm(const ColmapJob& job, const std::function<void(const std::
                                       db,
                                       "--image_path",
                                       dir + "/images",
-                                      "--ImageReader.single_camera",
-                                      "1",
-                                      "--ImageReader.camera_model",
-                                      job.camera.model,
                                       "--SiftExtraction.use_gpu",
                                       "0",
                                       "--SiftExtraction.num_threads",
                                       threads,
                                       "--SiftExtraction.max_image_size",
                                       std::to_string(job.max_image_size)};
-  if (!job.camera.params.empty()) {
-    extract.push_back("--ImageReader.camera_params");
-    extract.push_back(Join(job.camera.params));
-  }
+  for (const std::string& flag : CameraFlags(job)) extract.push_back(flag);
   if (job.masks) {
     extract.push_back("--ImageReader.mask_path");
     extract.push_back(dir + "/masks");
@@ -153,10 +157,46 @@ bool RunSequentialSfm(const ColmapJob& job, const std::function<void(const std::
   if (stage) stage("features");
   if (!RunLogged(extract, log, "colmap feature_extractor", error)) return false;
   if (stage) stage("matching");
-  if (!RunLogged({job.colmap, "sequential_matcher", "--random_seed", kSeed, "--database_path", db,
-                  "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads", threads,
-                  "--SequentialMatching.overlap", std::to_string(job.overlap)},
-                 log, "colmap sequential_matcher", error))
+  return RunLogged({job.colmap, "sequential_matcher", "--random_seed", kSeed, "--database_path", db,
+                    "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads", threads,
+                    "--SequentialMatching.overlap", std::to_string(job.overlap)},
+                   log, "colmap sequential_matcher", error);
+}
+
+// OpenCV's SIFT and brute-force matches of the same pairs, imported; COLMAP
+// verifies them (two-view geometry) as its matcher would.
+bool ImportSiftMatches(const ColmapJob& job, const std::function<void(const std::string&)>& stage,
+                       std::string* error) {
+  const std::string dir = job.workdir, db = dir + "/db.db", log = dir + "/colmap.log";
+  if (stage) stage("features");
+  SiftMatchOptions sift;
+  sift.overlap = job.overlap;
+  if (!WriteSiftMatches(dir, job.masks, sift, nullptr, error)) return false;
+  std::vector<std::string> import = {
+      job.colmap,     "feature_importer", "--database_path", db,
+      "--image_path", dir + "/images",    "--import_path",   dir + "/features"};
+  for (const std::string& flag : CameraFlags(job)) import.push_back(flag);
+  if (!RunLogged(import, log, "colmap feature_importer", error)) return false;
+  if (stage) stage("matching");
+  return RunLogged(
+      {job.colmap, "matches_importer", "--random_seed", kSeed, "--database_path", db,
+       "--match_list_path", dir + "/matches.txt", "--match_type", "raw", "--SiftMatching.use_gpu",
+       "0", "--SiftMatching.num_threads", std::to_string(job.threads)},
+      log, "colmap matches_importer", error);
+}
+
+}  // namespace
+
+bool RunSequentialSfm(const ColmapJob& job, const std::function<void(const std::string&)>& stage,
+                      std::string* error) {
+  const std::string dir = job.workdir, db = dir + "/db.db", log = dir + "/colmap.log";
+  const std::string threads = std::to_string(job.threads);
+  std::error_code ec;
+  fs::remove(db, ec);
+  fs::remove_all(dir + "/sparse", ec);
+  fs::create_directories(dir + "/sparse", ec);
+  if (!(job.opencv_sift ? ImportSiftMatches(job, stage, error)
+                        : ExtractAndMatch(job, stage, error)))
     return false;
   const std::string refine = job.camera.fixed ? "0" : "1";
   if (stage) stage("mapping");

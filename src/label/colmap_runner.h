@@ -38,8 +38,13 @@ struct ColmapJob {
   ColmapCamera camera;
   int threads = 1, max_image_size = 1280;
   int overlap = 6;  // sequential matching: each image with the next ones
+  // OpenCV's SIFT and matches (sift_matches.h), imported into COLMAP, in
+  // place of its feature_extractor and sequential_matcher.
+  bool opencv_sift = false;
 };
-// feature_extractor, sequential_matcher, mapper; `stage` is called before each.
+// feature_extractor, sequential_matcher, mapper (or OpenCV's features and
+// matches, feature_importer, matches_importer, mapper); `stage` is called
+// before each stage.
 bool RunSequentialSfm(const ColmapJob& job, const std::function<void(const std::string&)>& stage,
                       std::string* error);
 

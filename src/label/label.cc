@@ -136,6 +136,19 @@ void Interpolate(const Decoded& d, const label::ColmapModel& model, int max_gap,
 
 }  // namespace
 
+const char* SfmFeaturesName(SfmFeatures features) {
+  return features == SfmFeatures::kOpenCv ? "opencv" : "colmap";
+}
+
+bool ParseSfmFeatures(const std::string& name, SfmFeatures* features, std::string* error) {
+  for (SfmFeatures f : {SfmFeatures::kColmap, SfmFeatures::kOpenCv})
+    if (name == SfmFeaturesName(f)) {
+      *features = f;
+      return true;
+    }
+  return Fail("unknown features '" + name + "' (colmap or opencv)", error);
+}
+
 bool LabelOptions::IsValid(std::string* error) const {
   if (step < 1) return Fail("--step must be at least 1", error);
   if (mask_top < 0 || mask_bottom < 0) return Fail("--mask-top/--mask-bottom must be >= 0", error);
@@ -187,6 +200,7 @@ bool LabelVideo(const std::string& input, const LabelOptions& options,
   job.camera = label::ToColmapCamera(d.intrinsics, options.video.has_intrinsics);
   job.threads = options.threads;
   job.max_image_size = options.max_image_size;
+  job.opencv_sift = options.features == SfmFeatures::kOpenCv;
   const auto colmap_start = std::chrono::steady_clock::now();
   std::vector<label::ColmapModel> models;
   auto stage = [&](const std::string& s) {
@@ -269,6 +283,7 @@ bool AnchorVisualTrackBySfm(const std::string& input, const ExtractOptions& vide
   o.mask_bottom = visual.mask_bottom;
   o.mask_hands = visual.mask_hands;
   o.colmap = sfm.colmap;
+  o.features = sfm.features;
   if (!sfm.workdir.empty()) o.workdir = sfm.workdir + "/" + VideoIdOf(input);
   Sequence keyframes;
   if (!LabelVideo(input, o, progress, &keyframes, label_stats, error)) {

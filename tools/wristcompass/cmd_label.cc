@@ -19,7 +19,8 @@ namespace {
 struct Opts {
   VideoOptions video;
   LabelOptions label;
-  std::string output, json, keep;
+  std::string output, json, keep, features = "colmap";
+  CLI::Option* max_image_size = nullptr;
   int jobs = 1;
   bool no_hand_mask = false, skip_failed = false;
 };
@@ -99,8 +100,13 @@ void AddOptions(CLI::App* app, Opts* o) {
   app->add_option("--min-registered", l.min_registered,
                   "fail when a smaller fraction of the keyframes registers")
       ->capture_default_str();
-  app->add_option("--max-image-size", l.max_image_size, "SIFT on frames scaled down to this")
+  app->add_option("--features", o->features,
+                  "colmap: COLMAP's SIFT and matching; opencv: OpenCV's SIFT and exact matching "
+                  "of the same pairs, imported into COLMAP (faster: docs/results-real.md)")
       ->capture_default_str();
+  o->max_image_size = app->add_option("--max-image-size", l.max_image_size,
+                                      "with --features colmap: SIFT on frames scaled down to this")
+                          ->capture_default_str();
   app->add_option("--colmap", l.colmap, "the COLMAP executable")->capture_default_str();
   app->add_option("--keep-workdir", o->keep,
                   "keep COLMAP's work (frames, masks, database, models) in DIR/<video>");
@@ -118,6 +124,10 @@ int Run(Opts& o) {
   LabelOptions base = o.label;
   if (!ToExtractOptions(o.video, &base.video, &error)) return Fail("label", error);
   base.mask_hands = !o.no_hand_mask;
+  if (!ParseSfmFeatures(o.features, &base.features, &error))
+    return Fail("label", "--features: " + error);
+  if (base.features != SfmFeatures::kColmap && o.max_image_size->count() > 0)
+    return Fail("label", "--max-image-size needs --features colmap");
   if (o.jobs < 1) return Fail("label", "--jobs must be at least 1");
   const int jobs = JobThreads(n, o.jobs);
   base.threads = std::max(1, o.video.threads / jobs);

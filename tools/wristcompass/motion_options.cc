@@ -109,6 +109,10 @@ void AddSfmOptions(CLI::App* app, SfmCliOptions* o) {
           ->capture_default_str(),
       app->add_option("--colmap", o->sfm.colmap, "with --sfm-step: the COLMAP executable")
           ->capture_default_str(),
+      app->add_option("--sfm-features", o->features,
+                      "with --sfm-step: the keyframes' features and matches, colmap or opencv "
+                      "(label --features)")
+          ->capture_default_str(),
       app->add_option("--sfm-workdir", o->sfm.workdir,
                       "with --sfm-step: keep COLMAP's work (frames, masks, database, models, log) "
                       "in DIR/<video>")};
@@ -122,6 +126,10 @@ bool CheckSfmOptions(const SfmCliOptions& o, std::string* error) {
   if (!OnlyWith(o.step > 0, o.needs_step, "needs --sfm-step", error)) return false;
   SfmAnchorOptions sfm = o.sfm;
   if (o.step > 0) sfm.step = o.step;
+  if (!ParseSfmFeatures(o.features, &sfm.features, error)) {
+    *error = "--sfm-features: " + *error;
+    return false;
+  }
   return sfm.IsValid(error);
 }
 
@@ -132,6 +140,7 @@ bool AnchorBySfm(const SfmCliOptions& o, const std::string& command, const std::
   if (o.step == 0) return true;
   SfmAnchorOptions sfm = o.sfm;
   sfm.step = o.step;
+  if (!ParseSfmFeatures(o.features, &sfm.features, error)) return false;
   LabelProgress progress;
   if (!quiet)
     progress = [print, command, id = track->video](const std::string& stage, int64_t frames) {

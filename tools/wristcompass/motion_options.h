@@ -35,6 +35,7 @@ std::vector<CLI::Option*> AddFusionOptions(CLI::App* app, FusionOptions* o);
 struct SfmCliOptions {
   int step = 0;  // 0: no anchoring; else SfmAnchorOptions::step
   SfmAnchorOptions sfm;
+  std::string features = SfmFeaturesName(SfmAnchorOptions().features);
   std::vector<CLI::Option*> needs_step;
 };
 void AddSfmOptions(CLI::App* app, SfmCliOptions* o);

@@ -44,7 +44,7 @@ struct LabelOptions {
   // COLMAP runs again, up to this many times in all, until every keyframe
   // registers (its mapper is not deterministic); the best run is kept.
   int max_runs = 3;
-  SfmFeatures features = SfmFeatures::kColmap;
+  SfmFeatures features = SfmFeatures::kColmap;  // EPIC Fields' recipe
   int max_image_size = 1280;      // COLMAP's SIFT on frames scaled down to this
   int threads = 1;                // COLMAP's threads
   std::string colmap = "colmap";  // the executable
@@ -81,7 +81,8 @@ struct SfmAnchorOptions {
   int step = 3;  // COLMAP on every step-th decoded frame
   // The track is anchored when at least this share of the keyframes register.
   double min_registered = 0.3;
-  SfmFeatures features = SfmFeatures::kColmap;
+  // OpenCV's: on 15 HD-EPIC tune clips 0.75x COLMAP's error at 0.36x its CPU.
+  SfmFeatures features = SfmFeatures::kOpenCv;
   std::string colmap = "colmap";  // the executable
   std::string workdir;            // COLMAP's work kept in workdir/<video>; empty: not kept
   AnchorOptions anchor;

@@ -101,7 +101,7 @@ void AddSfmOptions(CLI::App* app, SfmCliOptions* o) {
   app->add_option("--sfm-step", o->step,
                   "anchor the visual track to structure-from-motion: COLMAP on every N-th frame "
                   "(hands masked), its registered keyframes fused with the track; slow (about "
-                  "0.4 s of CPU per frame at N = 3: docs/results-real.md); 0: none")
+                  "0.18 s of CPU per frame at N = 3: docs/results-real.md); 0: none")
       ->capture_default_str();
   o->needs_step = {
       app->add_option("--sfm-sigma", o->sfm.anchor.sigma_deg,

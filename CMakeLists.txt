@@ -136,7 +136,7 @@ target_compile_definitions(wc_version PRIVATE WC_VERSION="${PROJECT_VERSION}"
                            WC_BUILD_ARCH="${WC_BUILD_ARCH}" WC_NEEDS_AVX2=${_wc_needs_avx2})
 
 # Concerns, in dependency order. A folder that does not exist yet is skipped.
-foreach(concern geometry data features sim model eval formats vision motion label report batch)
+foreach(concern geometry data features sim model eval formats vision motion label pipeline report batch)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${concern}/CMakeLists.txt)
     add_subdirectory(src/${concern})
   endif()

@@ -10,7 +10,7 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
 endif()
 
 pybind11_add_module(wristcompass_py MODULE wristcompass_py.cc py_data.cc py_model.cc
-  py_vision.cc py_motion.cc)
+  py_vision.cc py_motion.cc py_pipeline.cc)
 set_target_properties(wristcompass_py PROPERTIES
   OUTPUT_NAME wristcompass
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)

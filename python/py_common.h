@@ -67,11 +67,15 @@ void CameraOptions(const std::optional<std::vector<double>>& intrinsics,
                    const std::optional<std::string>& camera, ExtractOptions* out);
 HandTrackerOptions TrackerOptions(const std::string& hand_model, int threads, bool mirrored,
                                   bool tracking, int palm_every = 1);
+// frames, skipped, with_right, with_left, with_both, seconds, intrinsics
+// (py_vision.cc).
+py::dict ExtractStatsDict(const ExtractStats& stats);
 
 // Each adds its area's functions and classes to the module.
 void BindData(py::module_& m);    // CSV, formats, features, simulate
 void BindModel(py::module_& m);   // Model, predict, train, evaluate, OnlinePredictor
 void BindVision(py::module_& m);  // extract, HandTracker, read_image, cache_dir
-void BindMotion(py::module_& m);  // visual, fuse
+void BindMotion(py::module_& m);    // fuse
+void BindPipeline(py::module_& m);  // run, visual
 
 }  // namespace wc::python

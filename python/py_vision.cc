@@ -30,16 +30,7 @@ py::tuple ExtractPy(const std::string& input, const std::optional<std::vector<do
     ok = ExtractSequence(input, options, nullptr, &data.sequences[0], &stats, &error);
   }
   if (!ok) Raise(error);
-  py::dict st;
-  st["frames"] = stats.frames;
-  st["skipped"] = stats.skipped;
-  st["with_right"] = stats.with_right;
-  st["with_left"] = stats.with_left;
-  st["with_both"] = stats.with_both;
-  st["seconds"] = stats.seconds;
-  const Intrinsics& k = stats.intrinsics;
-  st["intrinsics"] = py::make_tuple(k.fx, k.fy, k.cx, k.cy);
-  return py::make_tuple(ToArrays(data), st);
+  return py::make_tuple(ToArrays(data), ExtractStatsDict(stats));
 }
 
 // One image file as an (H, W, 3) uint8 BGR array.
@@ -125,6 +116,19 @@ class PyHandTracker {
 };
 
 }  // namespace
+
+py::dict ExtractStatsDict(const ExtractStats& stats) {
+  py::dict st;
+  st["frames"] = stats.frames;
+  st["skipped"] = stats.skipped;
+  st["with_right"] = stats.with_right;
+  st["with_left"] = stats.with_left;
+  st["with_both"] = stats.with_both;
+  st["seconds"] = stats.seconds;
+  const Intrinsics& k = stats.intrinsics;
+  st["intrinsics"] = py::make_tuple(k.fx, k.fy, k.cx, k.cy);
+  return st;
+}
 
 // The camera part of ExtractOptions from Python arguments: (fx, fy, cx, cy),
 // a camera file, or neither (then the fov guess applies); an optional

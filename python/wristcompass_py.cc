@@ -1,9 +1,9 @@
 // The `wristcompass` Python module: the sequence CSV and every outside format
 // as NumPy arrays, the 4D/126D features, prediction with a model file, the
-// Procrustes-aligned evaluation, and the video front end (extract, a
-// per-frame HandTracker). Errors raise ValueError with the
-// library's one-line message. One file per area: py_data.cc, py_model.cc,
-// py_vision.cc, py_motion.cc.
+// Procrustes-aligned evaluation, the video front end (extract, a per-frame
+// HandTracker) and the whole pipeline (run, visual). Errors raise ValueError
+// with the library's one-line message. One file per area: py_data.cc,
+// py_model.cc, py_vision.cc, py_motion.cc, py_pipeline.cc.
 #include <stdexcept>
 
 #include "py_common.h"
@@ -35,4 +35,5 @@ extras : dict of str -> ndarray of str, shape (N,)
   wc::python::BindModel(m);
   wc::python::BindVision(m);
   wc::python::BindMotion(m);
+  wc::python::BindPipeline(m);
 }

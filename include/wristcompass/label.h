@@ -13,7 +13,6 @@
 #include <functional>
 #include <string>
 
-#include "wristcompass/motion.h"
 #include "wristcompass/sequence.h"
 #include "wristcompass/vision.h"
 
@@ -75,39 +74,5 @@ using LabelProgress = std::function<void(const std::string& stage, int64_t frame
 bool LabelVideo(const std::string& input, const LabelOptions& options,
                 const LabelProgress& progress, Sequence* out, LabelStats* stats,
                 std::string* error);
-
-// Anchoring a visual track to structure-from-motion (AnchorVisualTrackBySfm).
-struct SfmAnchorOptions {
-  int step = 3;  // COLMAP on every step-th decoded frame
-  // The track is anchored when at least this share of the keyframes register.
-  double min_registered = 0.3;
-  // OpenCV's: on 15 HD-EPIC tune clips 0.75x COLMAP's error at 0.36x its CPU.
-  SfmFeatures features = SfmFeatures::kOpenCv;
-  std::string colmap = "colmap";  // the executable
-  std::string workdir;            // COLMAP's work kept in workdir/<video>; empty: not kept
-  AnchorOptions anchor;
-  bool IsValid(std::string* error) const;
-};
-
-// A visual track held to structure-from-motion: COLMAP (LabelVideo, run once)
-// on every sfm.step-th frame of `input`, with the camera, hand tracker and
-// masks the track was made with (`video`, `visual`), then AnchorVisualTrack
-// with the registered keyframes' rotations (no slerp). `track` is the same
-// video's track (TrackVisualRotation or `extract`'s). When fewer than
-// sfm.min_registered of the keyframes register, the track is left as it is
-// and `why_unanchored` says so; other failures return false.
-bool AnchorVisualTrackBySfm(const std::string& input, const ExtractOptions& video,
-                            const VisualOptions& visual, const SfmAnchorOptions& sfm,
-                            const LabelProgress& progress, VisualTrack* track,
-                            LabelStats* label_stats, AnchorStats* stats,
-                            std::string* why_unanchored, std::string* error);
-
-// Ground truth into tracks: each frame of `tracks` gets the world_R_cam of the
-// frame with the same video and index in `truth`, or none (rotations `tracks`
-// had are dropped); a track video without a subject or activity takes its
-// labels' (a dataset's labels name the participant). Returns the number of
-// frames labelled; videos of `truth` absent from `tracks` are counted in
-// *unmatched_videos.
-int64_t JoinGroundTruth(const Dataset& truth, Dataset* tracks, int* unmatched_videos);
 
 }  // namespace wc

@@ -177,6 +177,14 @@ void SubjectsFromIdBlocks(Dataset* data, int blocks);
 // either is; extra columns are kept only when both have the same ones.
 bool AppendDataset(const Dataset& more, Dataset* data, std::string* error);
 
+// Ground truth into tracks: each frame of `tracks` gets the world_R_cam of the
+// frame with the same video and index in `truth`, or none (rotations `tracks`
+// had are dropped); a track video without a subject or activity takes its
+// labels' (a dataset's labels name the participant). Returns the number of
+// frames labelled; videos of `truth` absent from `tracks` are counted in
+// *unmatched_videos.
+int64_t JoinGroundTruth(const Dataset& truth, Dataset* tracks, int* unmatched_videos);
+
 // The sub-dataset with the given sequence indices (copies).
 Dataset Subset(const Dataset& data, const std::vector<int>& sequences);
 

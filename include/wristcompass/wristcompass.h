@@ -14,6 +14,7 @@
 #include "wristcompass/label.h"
 #include "wristcompass/model.h"
 #include "wristcompass/motion.h"
+#include "wristcompass/pipeline.h"
 #include "wristcompass/report.h"
 #include "wristcompass/sequence.h"
 #include "wristcompass/simulate.h"

@@ -391,7 +391,7 @@ class VisionTest(unittest.TestCase):
 
 CLIP = os.path.join(SHARED, "data/hot3d_clips/clip-001907.mp4")
 ARIA_CALIBRATION = os.path.join(HOT3D_ARIA, "mps/slam/online_calibration.jsonl")
-LABELS = os.path.join(os.path.dirname(__file__), "../../src/motion/testdata/clip-001907_colmap.csv")
+LABELS = os.path.join(os.path.dirname(__file__), "../../src/pipeline/testdata/clip-001907_colmap.csv")
 
 
 @needs(os.path.exists(CLIP) and os.path.exists(ARIA_CALIBRATION),

@@ -1,6 +1,7 @@
 // Dataset bookkeeping: frame counts, lookup by video id, and the invariant
 // check shared by the CSV reader's guarantees and the writer's precondition.
 #include <cmath>
+#include <map>
 #include <unordered_set>
 
 #include "wristcompass/sequence.h"
@@ -109,6 +110,33 @@ Dataset Subset(const Dataset& data, const std::vector<int>& sequences) {
     if (i >= 0 && i < static_cast<int>(data.sequences.size()))
       out.sequences.push_back(data.sequences[i]);
   return out;
+}
+
+int64_t JoinGroundTruth(const Dataset& truth, Dataset* tracks, int* unmatched_videos) {
+  int64_t labelled = 0;
+  *unmatched_videos = 0;
+  for (Sequence& s : tracks->sequences)
+    for (Frame& f : s.frames) f.world_R_cam.reset();
+  for (const Sequence& t : truth.sequences) {
+    const int s = tracks->Find(t.video);
+    if (s < 0) {
+      ++*unmatched_videos;
+      continue;
+    }
+    Sequence& track = tracks->sequences[s];
+    if (track.subject.empty()) track.subject = t.subject;
+    if (track.activity.empty()) track.activity = t.activity;
+    std::map<int64_t, const Mat3*> by_index;
+    for (const Frame& f : t.frames)
+      if (f.world_R_cam) by_index[f.index] = &*f.world_R_cam;
+    for (Frame& f : track.frames) {
+      const auto it = by_index.find(f.index);
+      if (it == by_index.end()) continue;
+      f.world_R_cam = *it->second;
+      ++labelled;
+    }
+  }
+  return labelled;
 }
 
 }  // namespace wc

@@ -4,7 +4,7 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS features2d)
 wc_component(label
   SOURCES label.cc colmap_runner.cc sift_matches.cc
-  DEPS wc_vision wc_motion wc_formats wc_geometry opencv_features2d)
+  DEPS wc_vision wc_formats wc_geometry opencv_features2d)
 
 # The test's independent rotation estimate uses OpenCV's KLT (video module).
 find_package(OpenCV 4 REQUIRED COMPONENTS video)

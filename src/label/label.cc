@@ -1,6 +1,6 @@
-// LabelVideo: decode once, keyframes and their masks into a work folder,
-// COLMAP's sequential reconstruction, the largest model's rotations, and
-// slerp across short gaps between registered keyframes.
+// LabelVideo: decode once, keyframes and their masks into a work folder
+// (KeyframeSet), COLMAP's sequential reconstruction, the largest model's
+// rotations, and slerp across short gaps between registered keyframes.
 #include "wristcompass/label.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -13,6 +13,7 @@
 #include <filesystem>
 
 #include "label/colmap_runner.h"
+#include "label/keyframes.h"
 #include "vision/hand_mask.h"
 
 namespace wc {
@@ -60,54 +61,6 @@ struct Decoded {
   Intrinsics intrinsics;
 };
 
-// Writes every step-th frame to images/ (JPEG, quality 95) and its mask to
-// masks/<name>.png, tracking the hands on every frame.
-bool WriteKeyframes(const std::string& input, const LabelOptions& o, const std::string& dir,
-                    const LabelProgress& progress, Decoded* d, std::string* error) {
-  auto reader = FrameReader::Open(input, o.video.image_fps, error);
-  if (!reader) return false;
-  std::unique_ptr<HandTracker> tracker;
-  if (o.mask_hands && !(tracker = HandTracker::Create(o.video.tracker, error))) return false;
-  fs::create_directories(dir + "/images");
-  fs::create_directories(dir + "/masks");
-  cv::Mat base;
-  ImageView view;
-  int64_t index = 0;
-  double time = 0;
-  for (int64_t n = 0; reader->Next(&view, &index, &time); ++n) {
-    const std::string where = input + ": frame " + std::to_string(index) + ": ";
-    if (n == 0 && (!FrameIntrinsics(o.video, view.width, view.height, &d->intrinsics, error) ||
-                   !StaticMask(o, view.width, view.height, d->intrinsics, &base, error))) {
-      *error = where + *error;
-      return false;
-    }
-    if (view.width != base.cols || view.height != base.rows)
-      return Fail(where + "the frame size changed", error);
-    d->index.push_back(index);
-    d->time.push_back(time);
-    Frame frame;
-    if (tracker && !tracker->Process(view, d->intrinsics, &frame, error)) {
-      *error = where + *error;
-      return false;
-    }
-    if (progress && n % 30 == 0) progress("decoding", n);
-    if (n % o.step != 0) continue;
-    const cv::Mat image(view.height, view.width, CV_8UC3, const_cast<uint8_t*>(view.data),
-                        view.stride);
-    char name[32];
-    std::snprintf(name, sizeof(name), "%010lld.jpg", static_cast<long long>(index));
-    cv::Mat mask = base.clone();
-    if (tracker)
-      for (const HandObservation& hand : tracker->observations()) MaskHand(hand, 1.0, &mask);
-    if (!cv::imwrite(dir + "/images/" + name, image, {cv::IMWRITE_JPEG_QUALITY, 95}) ||
-        !cv::imwrite(dir + "/masks/" + name + ".png", mask))
-      return Fail(dir + ": cannot write keyframe " + name, error);
-    d->keyframes.push_back(index);
-  }
-  if (d->index.empty()) return Fail(input + ": no frame could be decoded", error);
-  return true;
-}
-
 // The registered keyframes' rotations, and slerp between two of them at most
 // max_gap frames apart.
 void Interpolate(const Decoded& d, const label::ColmapModel& model, int max_gap, Sequence* out) {
@@ -134,64 +87,127 @@ void Interpolate(const Decoded& d, const label::ColmapModel& model, int max_gap,
   }
 }
 
-}  // namespace
-
-const char* SfmFeaturesName(SfmFeatures features) {
-  return features == SfmFeatures::kOpenCv ? "opencv" : "colmap";
-}
-
-bool ParseSfmFeatures(const std::string& name, SfmFeatures* features, std::string* error) {
-  for (SfmFeatures f : {SfmFeatures::kColmap, SfmFeatures::kOpenCv})
-    if (name == SfmFeaturesName(f)) {
-      *features = f;
-      return true;
-    }
-  return Fail("unknown features '" + name + "' (colmap or opencv)", error);
-}
-
-bool LabelOptions::IsValid(std::string* error) const {
-  if (step < 1) return Fail("--step must be at least 1", error);
-  if (mask_top < 0 || mask_bottom < 0) return Fail("--mask-top/--mask-bottom must be >= 0", error);
-  if (max_gap < 0) return Fail("--max-gap must be >= 0", error);
-  if (!(min_registered > 0 && min_registered <= 1))
-    return Fail("--min-registered must be in (0, 1]", error);
-  if (max_image_size < 64) return Fail("--max-image-size must be at least 64", error);
-  if (threads < 1) return Fail("--threads must be at least 1", error);
-  if (max_runs < 1) return Fail("COLMAP's runs must be at least 1", error);
+// Decodes `input`, tracking the hands when the keyframes mask them, into
+// `keyframes`.
+bool DecodeKeyframes(const std::string& input, const LabelOptions& o,
+                     const LabelProgress& progress, label::KeyframeSet* keyframes,
+                     std::string* error) {
+  auto reader = FrameReader::Open(input, o.video.image_fps, error);
+  if (!reader) return false;
+  std::unique_ptr<HandTracker> tracker;
+  if (o.mask_hands && !(tracker = HandTracker::Create(o.video.tracker, error))) return false;
+  const std::vector<HandObservation> none;
+  ImageView view;
+  int64_t index = 0;
+  double time = 0;
+  for (int64_t n = 0; reader->Next(&view, &index, &time); ++n) {
+    Intrinsics k;
+    Frame frame;
+    if (!FrameIntrinsics(o.video, view.width, view.height, &k, error) ||
+        (tracker && !tracker->Process(view, k, &frame, error)))
+      return Fail(input + ": frame " + std::to_string(index) + ": " + *error, error);
+    if (!keyframes->Add(view, k, index, time, tracker ? tracker->observations() : none, error))
+      return Fail(input + ": frame " + std::to_string(index) + ": " + *error, error);
+    if (progress && n % 30 == 0) progress("decoding", n);
+  }
   return true;
 }
 
-bool LabelVideo(const std::string& input, const LabelOptions& options,
-                const LabelProgress& progress, Sequence* out, LabelStats* stats,
-                std::string* error) {
-  const auto start = std::chrono::steady_clock::now();
-  *stats = LabelStats();
-  if (!options.IsValid(error)) return false;
-  std::string dir = options.workdir;
-  bool temporary = dir.empty();
-  if (temporary) {
-    std::string pattern = (fs::temp_directory_path() / "wristcompass-label-XXXXXX").string();
-    if (!mkdtemp(pattern.data())) return Fail("cannot create a temporary folder", error);
-    dir = pattern;
+}  // namespace
+
+namespace label {
+
+struct KeyframeSet::State {
+  std::string input, dir;
+  LabelOptions options;
+  bool temporary = false;
+  cv::Mat base;  // the mask every keyframe shares
+  Decoded decoded;
+  std::chrono::steady_clock::time_point start;
+  ~State() {
+    std::error_code ec;
+    if (temporary) fs::remove_all(dir, ec);
   }
-  struct Cleanup {
-    std::string dir;
-    bool on;
-    ~Cleanup() {
-      std::error_code ec;
-      if (on) fs::remove_all(dir, ec);
+};
+
+KeyframeSet::KeyframeSet() : state_(new State) {}
+KeyframeSet::~KeyframeSet() = default;
+int64_t KeyframeSet::frames() const { return static_cast<int64_t>(state_->decoded.index.size()); }
+
+std::unique_ptr<KeyframeSet> KeyframeSet::Create(const std::string& input,
+                                                 const LabelOptions& options, std::string* error) {
+  if (!options.IsValid(error)) return nullptr;
+  std::unique_ptr<KeyframeSet> set(new KeyframeSet);
+  State& s = *set->state_;
+  s.start = std::chrono::steady_clock::now();
+  s.input = input;
+  s.options = options;
+  s.dir = options.workdir;
+  if (s.dir.empty()) {
+    std::string pattern = (fs::temp_directory_path() / "wristcompass-label-XXXXXX").string();
+    if (!mkdtemp(pattern.data())) {
+      *error = "cannot create a temporary folder";
+      return nullptr;
     }
-  } cleanup{dir, temporary};
+    s.dir = pattern;
+    s.temporary = true;
+  }
   std::error_code ec;
-  fs::remove_all(dir + "/images", ec);
-  fs::remove_all(dir + "/masks", ec);
-  Decoded d;
-  if (!WriteKeyframes(input, options, dir, progress, &d, error)) return false;
+  fs::remove_all(s.dir + "/images", ec);
+  fs::remove_all(s.dir + "/masks", ec);
+  fs::create_directories(s.dir + "/images", ec);
+  fs::create_directories(s.dir + "/masks", ec);
+  if (ec) {
+    *error = s.dir + ": cannot create the keyframe folders: " + ec.message();
+    return nullptr;
+  }
+  return set;
+}
+
+bool KeyframeSet::Add(const ImageView& view, const Intrinsics& k, int64_t index, double time,
+                      const std::vector<HandObservation>& hands, std::string* error) {
+  State& s = *state_;
+  Decoded& d = s.decoded;
+  if (d.index.empty()) {
+    d.intrinsics = k;
+    if (!StaticMask(s.options, view.width, view.height, k, &s.base, error)) return false;
+  }
+  if (view.width != s.base.cols || view.height != s.base.rows)
+    return Fail("the frame size changed", error);
+  const int64_t n = static_cast<int64_t>(d.index.size());
+  d.index.push_back(index);
+  d.time.push_back(time);
+  if (n % s.options.step != 0) return true;
+  const cv::Mat image(view.height, view.width, CV_8UC3, const_cast<uint8_t*>(view.data),
+                      view.stride);
+  char name[32];
+  std::snprintf(name, sizeof(name), "%010lld.jpg", static_cast<long long>(index));
+  cv::Mat mask = s.base.clone();
+  if (s.options.mask_hands)
+    for (const HandObservation& hand : hands) MaskHand(hand, 1.0, &mask);
+  if (!cv::imwrite(s.dir + "/images/" + name, image, {cv::IMWRITE_JPEG_QUALITY, 95}) ||
+      !cv::imwrite(s.dir + "/masks/" + name + ".png", mask))
+    return Fail(s.dir + ": cannot write keyframe " + name, error);
+  d.keyframes.push_back(index);
+  return true;
+}
+
+bool KeyframeSet::Reconstruct(const LabelProgress& progress, Sequence* out, LabelStats* stats,
+                              std::string* error) {
+  const State& s = *state_;
+  const Decoded& d = s.decoded;
+  const LabelOptions& options = s.options;
+  const std::string& input = s.input;
+  const std::string& dir = s.dir;
+  const bool temporary = s.temporary;
+  const auto& start = s.start;
+  *stats = LabelStats();
+  if (d.index.empty()) return Fail(input + ": no frame could be decoded", error);
   stats->frames = static_cast<int64_t>(d.index.size());
   stats->keyframes = static_cast<int64_t>(d.keyframes.size());
   if (stats->keyframes < 3)
     return Fail(input + ": " + std::to_string(stats->keyframes) +
-                    " keyframes are too few for structure-from-motion (lower --step)",
+                    " keyframes are too few for structure-from-motion (a smaller step)",
                 error);
   label::ColmapJob job;
   job.colmap = options.colmap;
@@ -220,8 +236,8 @@ bool LabelVideo(const std::string& input, const LabelOptions& options,
         !label::ReadColmapModels(job, &run_models, error)) {
       *error =
           input + ": " + *error +
-          (temporary ? "; keep COLMAP's work folder (--keep-workdir, --sfm-workdir) for its log"
-                     : "");
+          (temporary ? "; keep COLMAP's work folder (a work folder of your own) for its log"
+                     : "; COLMAP's log is in " + dir);
       return false;
     }
     if (run == 1 || registered(run_models) > registered(models)) models = std::move(run_models);
@@ -243,8 +259,7 @@ bool LabelVideo(const std::string& input, const LabelOptions& options,
     char why[320];
     std::snprintf(why, sizeof(why),
                   ": only %lld of %lld keyframes registered in one model (%.0f%%, below the "
-                  "%.0f%% required; COLMAP's work folder, kept by --keep-workdir or "
-                  "--sfm-workdir, has its log)",
+                  "%.0f%% required; COLMAP's work folder, when kept, has its log)",
                   static_cast<long long>(stats->registered),
                   static_cast<long long>(stats->keyframes), 100 * stats->registered_fraction(),
                   100 * options.min_registered);
@@ -258,73 +273,40 @@ bool LabelVideo(const std::string& input, const LabelOptions& options,
   return true;
 }
 
-bool SfmAnchorOptions::IsValid(std::string* error) const {
-  if (step < 1) return Fail("the SfM step must be at least 1", error);
-  if (!(min_registered > 0 && min_registered <= 1))
-    return Fail("the SfM share of registered keyframes must be in (0, 1]", error);
-  return anchor.IsValid(error);
+}  // namespace label
+
+const char* SfmFeaturesName(SfmFeatures features) {
+  return features == SfmFeatures::kOpenCv ? "opencv" : "colmap";
 }
 
-bool AnchorVisualTrackBySfm(const std::string& input, const ExtractOptions& video,
-                            const VisualOptions& visual, const SfmAnchorOptions& sfm,
-                            const LabelProgress& progress, VisualTrack* track,
-                            LabelStats* label_stats, AnchorStats* stats,
-                            std::string* why_unanchored, std::string* error) {
-  *stats = AnchorStats();
-  why_unanchored->clear();
-  if (!sfm.IsValid(error)) return false;
-  LabelOptions o;
-  o.video = video;
-  o.step = sfm.step;
-  o.max_gap = 1;  // the registered keyframes alone
-  o.max_runs = 1;
-  o.min_registered = sfm.min_registered;
-  o.mask_top = visual.mask_top;
-  o.mask_bottom = visual.mask_bottom;
-  o.mask_hands = visual.mask_hands;
-  o.colmap = sfm.colmap;
-  o.features = sfm.features;
-  if (!sfm.workdir.empty()) o.workdir = sfm.workdir + "/" + VideoIdOf(input);
-  Sequence keyframes;
-  if (!LabelVideo(input, o, progress, &keyframes, label_stats, error)) {
-    // COLMAP ran and registered too few keyframes: the track stays as it is.
-    const bool too_few =
-        label_stats->colmap_seconds > 0 && label_stats->registered_fraction() < o.min_registered;
-    if (!too_few) return false;
-    *why_unanchored = *error;
-    error->clear();
-    return true;
-  }
-  if (!AnchorVisualTrack(keyframes, sfm.anchor, track, stats, error))
-    return Fail(input + ": " + *error, error);
+bool ParseSfmFeatures(const std::string& name, SfmFeatures* features, std::string* error) {
+  for (SfmFeatures f : {SfmFeatures::kColmap, SfmFeatures::kOpenCv})
+    if (name == SfmFeaturesName(f)) {
+      *features = f;
+      return true;
+    }
+  return Fail("unknown features '" + name + "' (colmap or opencv)", error);
+}
+
+bool LabelOptions::IsValid(std::string* error) const {
+  if (step < 1) return Fail("step must be at least 1", error);
+  if (mask_top < 0 || mask_bottom < 0) return Fail("mask_top and mask_bottom must be >= 0", error);
+  if (max_gap < 0) return Fail("max_gap must be >= 0", error);
+  if (!(min_registered > 0 && min_registered <= 1))
+    return Fail("min_registered must be in (0, 1]", error);
+  if (max_image_size < 64) return Fail("max_image_size must be at least 64", error);
+  if (threads < 1) return Fail("threads must be at least 1", error);
+  if (max_runs < 1) return Fail("max_runs (COLMAP's runs) must be at least 1", error);
   return true;
 }
 
-int64_t JoinGroundTruth(const Dataset& truth, Dataset* tracks, int* unmatched_videos) {
-  int64_t labelled = 0;
-  *unmatched_videos = 0;
-  for (Sequence& s : tracks->sequences)
-    for (Frame& f : s.frames) f.world_R_cam.reset();
-  for (const Sequence& t : truth.sequences) {
-    const int s = tracks->Find(t.video);
-    if (s < 0) {
-      ++*unmatched_videos;
-      continue;
-    }
-    Sequence& track = tracks->sequences[s];
-    if (track.subject.empty()) track.subject = t.subject;
-    if (track.activity.empty()) track.activity = t.activity;
-    std::map<int64_t, const Mat3*> by_index;
-    for (const Frame& f : t.frames)
-      if (f.world_R_cam) by_index[f.index] = &*f.world_R_cam;
-    for (Frame& f : track.frames) {
-      const auto it = by_index.find(f.index);
-      if (it == by_index.end()) continue;
-      f.world_R_cam = *it->second;
-      ++labelled;
-    }
-  }
-  return labelled;
+bool LabelVideo(const std::string& input, const LabelOptions& options,
+                const LabelProgress& progress, Sequence* out, LabelStats* stats,
+                std::string* error) {
+  *stats = LabelStats();
+  auto keyframes = label::KeyframeSet::Create(input, options, error);
+  return keyframes && DecodeKeyframes(input, options, progress, keyframes.get(), error) &&
+         keyframes->Reconstruct(progress, out, stats, error);
 }
 
 }  // namespace wc

@@ -6,5 +6,4 @@ wc_component(motion
   SOURCES rotation_solver.cc visual_rotation.cc visual_track.cc fusion.cc anchor.cc
   DEPS wc_vision wc_data wc_geometry ${OpenCV_LIBS})
 
-wc_test(motion_test SOURCES motion_test.cc DEPS wc_motion LABELS real-data PROPERTIES TIMEOUT 300)
-target_compile_definitions(motion_test PRIVATE WC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+wc_test(motion_test SOURCES motion_test.cc DEPS wc_motion PROPERTIES TIMEOUT 300)

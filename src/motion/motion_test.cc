@@ -13,7 +13,6 @@
 #include <random>
 
 #include "motion/rotation_solver.h"
-#include "motion/visual_track.h"
 #include "testing/scratch_dir.h"
 #include "wristcompass/motion.h"
 
@@ -438,44 +437,6 @@ TEST(VisualRotation, OptionsAreValidated) {
   o.select_max_turn_deg_s = -1;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("turn limit"), std::string::npos) << error;
-}
-
-// ---- A real Aria clip against COLMAP ----------------------------------------
-
-TEST(VisualRotation, RealAriaClipAgreesWithColmapLabels) {
-  const std::string shared = WC_SHARED_DIR;
-  const std::string clip = shared + "/data/hot3d_clips/clip-001907.mp4";
-  const std::string calibration =
-      shared + "/data/hot3d_sample/Aria/P0003_c701bd11/mps/slam/online_calibration.jsonl";
-  if (!fs::exists(clip) || !fs::exists(calibration))
-    GTEST_SKIP() << clip << " or the Aria calibration missing (../shared/data)";
-  ExtractOptions video;
-  std::string error;
-  ASSERT_TRUE(UseCameraFile(calibration, &video, &error)) << error;
-  VisualOptions options;
-  options.mask_hands = false;  // the hand models may be absent; the CLI test masks them
-  options.mask_top = 16;
-  options.mask_bottom = 10;
-  UseLensLimit(video, &options);
-  EXPECT_NEAR(options.valid_radius_fraction, 701.0 / 1408, 0.01);
-  VisualTrack track;
-  ASSERT_TRUE(TrackVisualRotation(clip, video, options, &track, &error)) << error;
-  EXPECT_EQ(track.video, "clip-001907");
-  ASSERT_EQ(track.steps.size(), 150u);
-  int valid = 0;
-  for (const VisualStep& s : track.steps) valid += s.valid;
-  EXPECT_GE(valid, 145);
-  Dataset labels;
-  ASSERT_TRUE(ReadSequenceCsv(
-      std::string(WC_SOURCE_DIR) + "/src/motion/testdata/clip-001907_colmap.csv", &labels, &error))
-      << error;
-  const Sequence& truth = labels.sequences.at(0);
-  const double visual = AlignedMedianDeg(ChainVisualTrack(track), truth);
-  Sequence constant = truth;
-  for (Frame& f : constant.frames) f.world_R_cam = Mat3::Identity();
-  const double still = AlignedMedianDeg(constant, truth);
-  EXPECT_LT(visual, 2.0);
-  EXPECT_LT(visual, 0.3 * still) << "constant-R " << still;
 }
 
 // ---- The visual track CSV -----------------------------------------------------

@@ -1,5 +1,5 @@
-// Whole-video visual tracks: computed from a video, chained into rotations,
-// and written to / read from the visual track CSV.
+// Whole-video visual tracks: chained into rotations, and written to / read
+// from the visual track CSV.
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -8,7 +8,6 @@
 #include <sstream>
 
 #include "data/atomic_file.h"
-#include "motion/visual_track.h"
 #include "wristcompass/motion.h"
 
 namespace wc {
@@ -101,38 +100,6 @@ bool ParseRow(const std::vector<std::string>& f, const int col[kNumColumns], Vis
 }
 
 }  // namespace
-
-bool TrackVisualRotation(const std::string& input, const ExtractOptions& video,
-                         const VisualOptions& options, VisualTrack* out, std::string* error) {
-  auto visual = VisualRotation::Create(options, error);
-  if (!visual) return false;
-  VisualTrack track;
-  track.video = VideoIdOf(input);
-  auto observe = [&](const ImageView& image, const Intrinsics& k, const Frame& frame,
-                     const std::vector<HandObservation>& hands, std::string* err) {
-    track.steps.emplace_back();
-    return visual->Process(image, k, hands, frame.index, frame.time, &track.steps.back(), err);
-  };
-  if (options.mask_hands) {  // the hands tracked, as `extract` does
-    Sequence hands;
-    ExtractStats stats;
-    if (!ExtractSequence(input, video, nullptr, observe, &hands, &stats, error)) return false;
-  } else {
-    auto reader = FrameReader::Open(input, video.image_fps, error);
-    if (!reader) return false;
-    ImageView image;
-    Frame frame;
-    while (reader->Next(&image, &frame.index, &frame.time)) {
-      Intrinsics k;
-      if (!FrameIntrinsics(video, image.width, image.height, &k, error) ||
-          !observe(image, k, frame, {}, error))
-        return Fail(input + ": frame " + std::to_string(frame.index) + ": " + *error, error);
-    }
-  }
-  if (track.steps.empty()) return Fail(input + ": no frame could be decoded", error);
-  *out = std::move(track);
-  return true;
-}
 
 Sequence ChainVisualTrack(const VisualTrack& track) {
   Sequence seq;

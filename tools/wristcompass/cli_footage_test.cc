@@ -193,7 +193,7 @@ TEST(Cli, VisualTrackAndFusionOnARealAriaClip) {
   const std::string calib =
       shared + "/data/hot3d_sample/Aria/P0003_c701bd11/mps/slam/online_calibration.jsonl";
   const std::string labels =
-      std::string(WC_SOURCE_DIR) + "/src/motion/testdata/clip-001907_colmap.csv";
+      std::string(WC_SOURCE_DIR) + "/src/pipeline/testdata/clip-001907_colmap.csv";
   if (!fs::exists(clip) || !fs::exists(calib)) GTEST_SKIP() << clip << " missing";
   if (!fs::exists(wc::vision::ModelFilePath("hand_landmark_full")))
     GTEST_SKIP() << "models missing: run scripts/fetch_models";

@@ -1,22 +1,17 @@
-// wristcompass run: a video -> camera rotations in one pass: the hand front end
-// (as `extract`) and the visual rotation on the same frames, then a trained
-// model (as `predict`) fused with the visual track (as `fuse`), unless
-// --hands-only. Offline, the keypoints and the visual increments are kept
-// until the model predicts the whole video (centred with its mean). With
-// --causal every frame goes through OnlinePredictor and CausalFusion as it is
-// decoded and its row is written at once: memory does not grow with the video.
+// wristcompass run: a video -> camera rotations in one pass (RunVideo): the
+// hands, the background's rotation and, with --sfm-step, COLMAP's keyframes
+// from the same frames; then the hand model fused with the visual track,
+// unless --hands-only. With --causal every row is written as its frame is
+// decoded.
 #include <cinttypes>
-#include <cmath>
 #include <cstdio>
 #include <mutex>
 
 #include "command.h"
 #include "motion_options.h"
 #include "video_options.h"
-#include "data/atomic_file.h"
 #include "wristcompass/formats.h"
-#include "wristcompass/model.h"
-#include "wristcompass/vision.h"
+#include "wristcompass/pipeline.h"
 
 namespace wc::cli {
 namespace {
@@ -29,16 +24,6 @@ struct Opts {
   FusionOptions fusion;
   SfmCliOptions sfm;
   std::vector<CLI::Option*> visual_flags, fusion_flags;
-};
-
-// What both ways of running need, checked before any work.
-struct Prepared {
-  Model model;
-  ExtractOptions extract;
-  std::unique_ptr<VisualRotation> rotation;  // null with --hands-only
-  VisualOptions visual;
-  std::unique_ptr<RotationWriter> writer;
-  std::string video;
 };
 
 void PrintExtractStats(const ExtractStats& stats) {
@@ -57,124 +42,67 @@ void PrintFusionStats(const FusionStats& fused) {
                static_cast<long long>(fused.hand_used), static_cast<long long>(fused.hand_gated));
 }
 
-// The whole video's keypoints and visual track first, then the prediction
-// (centred with the video's mean) and the RTS-smoothed fusion.
-int RunOffline(Opts& o, Prepared& p) {
-  std::string error;
-  VisualTrack track;
-  track.video = p.video;
-  FrameObserver observer;
-  if (p.rotation)
-    observer = [&](const ImageView& image, const Intrinsics& k, const Frame& frame,
-                   const std::vector<HandObservation>& hands, std::string* err) {
-      track.steps.emplace_back();
-      return p.rotation->Process(image, k, hands, frame.index, frame.time, &track.steps.back(),
-                                 err);
-    };
-  Dataset data;
-  data.sequences.emplace_back();
-  ExtractStats stats;
-  VideoProgress progress("run", o.video_options.quiet);
-  const bool ok = ExtractSequence(
-      o.video_options.inputs.at(0), p.extract,
-      [&](const ExtractStats& s, int64_t total) { progress.Update(s, total); }, observer,
-      &data.sequences[0], &stats, &error);
-  progress.Done();
-  PrintNotes("run", stats);
-  if (!ok) return Fail("run", error);
-  PrintExtractStats(stats);
-  if (!o.tracks.empty()) {
-    CsvWriteOptions csv;
-    csv.write_ground_truth = false;
-    if (!WriteSequenceCsv(o.tracks, data, csv, &error)) return Fail("run", error);
+// The library's options from the command line; false naming the option.
+bool ToRunOptions(Opts& o, RunOptions* out, std::string* error) {
+  RunOptions& r = *out;
+  r.mode = o.hands_only ? RunMode::kHandsOnly : RunMode::kFused;
+  r.causal = o.causal;
+  r.keep_hands = !o.tracks.empty();
+  r.keep_visual = !o.visual_out.empty();
+  std::vector<CLI::Option*> fuse_only = o.visual_flags;
+  fuse_only.insert(fuse_only.end(), o.fusion_flags.begin(), o.fusion_flags.end());
+  if (!ToExtractOptions(o.video_options, &r.extract, error) ||
+      !OnlyWith(!o.hands_only, fuse_only, "does not apply with --hands-only", error) ||
+      (!o.hands_only && !ToVisualOptions(o.visual, r.extract, &r.visual, error)) ||
+      !ToSfmAnchorOptions(o.sfm, &r.anchoring, error))
+    return false;
+  if (r.anchoring && (o.hands_only || o.causal)) {
+    *error = std::string("--sfm-step does not apply with ") +
+             (o.hands_only ? "--hands-only" : "--causal (it needs the whole video)");
+    return false;
   }
-  std::vector<double> spread;
-  Dataset pred = PredictDataset(p.model, data, p.model.ensemble_size() > 1 ? &spread : nullptr,
-                                PredictOptions());
-  if (p.rotation) {
-    std::mutex print;
-    std::string anchoring;
-    if (!AnchorBySfm(o.sfm, "run", o.video_options.inputs.at(0), p.extract, p.visual,
-                     o.video_options.quiet, &print, &track, &anchoring, &error))
-      return Fail("run", error);
-    if (!anchoring.empty()) std::fprintf(stderr, "run: %s%s\n", p.video.c_str(), anchoring.c_str());
-    FusionStats fused;
-    Sequence out;
-    if (!FuseRotations(pred.sequences[0], spread, track, o.fusion, &out, &fused, &error) ||
-        (!o.visual_out.empty() && !WriteVisualCsv(o.visual_out, {track}, &error)))
-      return Fail("run", error);
-    PrintFusionStats(fused);
-    pred.sequences[0].frames = std::move(out.frames);
+  r.fusion = o.fusion;
+  r.fusion.causal = o.causal;
+  if (o.format != "csv" && o.format != "tum") {
+    *error = "--format: expected csv or tum, got '" + o.format + "'";
+    return false;
   }
-  size_t n = 0;
-  for (const Frame& f : pred.sequences[0].frames) {
-    n += f.world_R_cam.has_value();
-    p.writer->Write(f.index, f.time, f.world_R_cam);
-  }
-  if (!p.writer->Commit(&error)) return Fail("run", error);
-  std::fprintf(stderr, "run: %zu of %zu frames predicted -> %s (%s)\n", n,
-               pred.sequences[0].frames.size(), o.output.c_str(), o.format.c_str());
-  return 0;
+  return r.IsValid(error);
 }
 
-// Frame by frame: OnlinePredictor, then CausalFusion, and the row written at
-// once. Only --tracks and --visual-out keep their rows until the end.
-int RunCausal(Opts& o, Prepared& p) {
+// One video through RunVideo, each row written as RunVideo gives it, then the
+// summary and the files kept on request.
+int RunOne(const Opts& o, const Model& model, const RunOptions& options, const std::string& input,
+           RotationWriter* writer) {
   std::string error;
-  PredictOptions predict;
-  predict.causal = true;
-  auto online = OnlinePredictor::Create(p.model, predict, &error);
-  std::unique_ptr<CausalFusion> fusion;
-  if (!online || (p.rotation && !(fusion = CausalFusion::Create(o.fusion, &error))))
-    return Fail("run", error);
-  Dataset tracks;
-  tracks.sequences.emplace_back();
-  tracks.sequences[0].video = p.video;
-  VisualTrack track;
-  track.video = p.video;
-  size_t n = 0, frames = 0;
-  FrameObserver observer = [&](const ImageView& image, const Intrinsics& k, const Frame& frame,
-                               const std::vector<HandObservation>& hands, std::string* err) {
-    double spread = NAN;
-    std::optional<Mat3> R = online->Push(frame, &spread);
-    if (!online->error().empty()) {
-      *err = online->error();
-      return false;
-    }
-    if (p.model.ensemble_size() == 1) spread = NAN;
-    if (fusion) {
-      VisualStep step;
-      Mat3 fused;
-      if (!p.rotation->Process(image, k, hands, frame.index, frame.time, &step, err) ||
-          !fusion->Push(step, R, spread, &fused, err))
-        return false;
-      R = fused;
-      if (!o.visual_out.empty()) track.steps.push_back(step);
-    }
-    if (!o.tracks.empty()) tracks.sequences[0].frames.push_back(frame);
-    p.writer->Write(frame.index, frame.time, R);
-    n += R.has_value();
-    ++frames;
+  std::mutex print;
+  VideoProgress progress("run", o.video_options.quiet);
+  RunCallbacks callbacks;
+  callbacks.decoding = [&](const ExtractStats& s, int64_t total) { progress.Update(s, total); };
+  callbacks.sfm = SfmProgress("run", VideoIdOf(input), o.video_options.quiet, &print);
+  callbacks.rotation = [&](const Frame& f, std::string*) {
+    writer->Write(f.index, f.time, f.world_R_cam);
     return true;
   };
-  ExtractStats stats;
-  VideoProgress progress("run", o.video_options.quiet);
-  const bool ok = ExtractSequence(
-      o.video_options.inputs.at(0), p.extract,
-      [&](const ExtractStats& s, int64_t total) { progress.Update(s, total); }, observer, nullptr,
-      &stats, &error);
+  RunResult r;
+  const bool ok = RunVideo(input, &model, options, callbacks, &r, &error);
   progress.Done();
-  PrintNotes("run", stats);
+  PrintNotes("run", r.stats.extract);
   if (!ok) return Fail("run", error);
-  PrintExtractStats(stats);
-  if (fusion) PrintFusionStats(fusion->stats());
+  PrintExtractStats(r.stats.extract);
+  const std::string anchoring = AnchoringSummary(options, r.stats);
+  if (!anchoring.empty()) std::fprintf(stderr, "run: %s%s\n", r.video.c_str(), anchoring.c_str());
+  if (options.mode == RunMode::kFused) PrintFusionStats(r.stats.fusion);
   CsvWriteOptions csv;
   csv.write_ground_truth = false;
+  Dataset tracks;
+  tracks.sequences = {r.hands};
   if ((!o.tracks.empty() && !WriteSequenceCsv(o.tracks, tracks, csv, &error)) ||
-      (!o.visual_out.empty() && !WriteVisualCsv(o.visual_out, {track}, &error)) ||
-      !p.writer->Commit(&error))
+      (!o.visual_out.empty() && !WriteVisualCsv(o.visual_out, {r.visual}, &error)) ||
+      !writer->Commit(&error))
     return Fail("run", error);
-  std::fprintf(stderr, "run: %zu of %zu frames predicted, streamed -> %s (%s)\n", n, frames,
+  std::fprintf(stderr, "run: %" PRId64 " of %" PRId64 " frames predicted%s -> %s (%s)\n",
+               r.stats.with_rotation, r.stats.frames, options.causal ? ", streamed" : "",
                o.output.c_str(), o.format.c_str());
   return 0;
 }
@@ -211,36 +139,22 @@ std::function<int()> Setup(CLI::App* app) {
                 "when they are good; nothing is decoded)");
   return [o]() {
     std::string error;
-    Prepared p;
+    Model model;
+    RunOptions options;
     if (o->model.empty()) o->model = DefaultModelPath();
-    if (!Model::Load(o->model, &p.model, &error)) return Fail("run", error);
-    if (!ToExtractOptions(o->video_options, &p.extract, &error)) return Fail("run", error);
-    const bool fuse = !o->hands_only;
-    std::vector<CLI::Option*> fuse_only = o->visual_flags;
-    fuse_only.insert(fuse_only.end(), o->fusion_flags.begin(), o->fusion_flags.end());
-    VisualOptions& visual = p.visual;
-    if (!OnlyWith(fuse, fuse_only, "does not apply with --hands-only", &error) ||
-        (fuse && !ToVisualOptions(o->visual, p.extract, &visual, &error)) ||
-        !CheckSfmOptions(o->sfm, &error))
+    if (!Model::Load(o->model, &model, &error) || !ToRunOptions(*o, &options, &error))
       return Fail("run", error);
-    if (o->sfm.step > 0 && (o->hands_only || o->causal))
-      return Fail("run",
-                  std::string("--sfm-step does not apply with ") +
-                      (o->hands_only ? "--hands-only" : "--causal (it needs the whole video)"));
-    o->fusion.causal = o->causal;
-    if (fuse && !(p.rotation = VisualRotation::Create(visual, &error))) return Fail("run", error);
-    p.video = VideoIdOf(o->video_options.inputs.at(0));
-    if (o->format != "csv" && o->format != "tum")
-      return Fail("run", "--format: expected csv or tum, got '" + o->format + "'");
+    const std::string& input = o->video_options.inputs.at(0);
     std::vector<ExtractOptions> per_input;
     std::vector<std::string> camera_rows;
-    if (!OptionsPerInput(o->video_options, p.extract, !o->check, &per_input, &camera_rows, &error))
+    if (!OptionsPerInput(o->video_options, options.extract, !o->check, &per_input, &camera_rows,
+                         &error))
       return Fail("run", error);
-    p.extract = per_input[0];
+    options.extract = per_input[0];
     if (o->check) return 0;
-    if (!(p.writer = RotationWriter::Create(o->output, o->format, p.video, &error)))
-      return Fail("run", error);
-    return o->causal ? RunCausal(*o, p) : RunOffline(*o, p);
+    auto writer = RotationWriter::Create(o->output, o->format, VideoIdOf(input), &error);
+    if (!writer) return Fail("run", error);
+    return RunOne(*o, model, options, input, writer.get());
   };
 }
 

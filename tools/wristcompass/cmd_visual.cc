@@ -8,7 +8,6 @@
 
 #include "command.h"
 #include "data/job_pool.h"
-#include "motion/visual_track.h"
 #include "motion_options.h"
 #include "video_options.h"
 
@@ -45,19 +44,20 @@ int Run(Opts& o) {
   const std::vector<std::string>& inputs = o.video.inputs;
   const size_t n = inputs.size();
   std::string error;
-  ExtractOptions video;
-  VisualOptions visual;
-  if (!ToExtractOptions(o.video, &video, &error) ||
-      !ToVisualOptions(o.visual, video, &visual, &error))
+  RunOptions run;
+  run.mode = RunMode::kVisionOnly;
+  run.keep_hands = false;
+  if (!ToExtractOptions(o.video, &run.extract, &error) ||
+      !ToVisualOptions(o.visual, run.extract, &run.visual, &error) ||
+      !ToSfmAnchorOptions(o.sfm, &run.anchoring, &error) || !run.IsValid(&error))
     return Fail("visual", error);
   if (o.jobs < 1) return Fail("visual", "--jobs must be at least 1");
-  if (!CheckSfmOptions(o.sfm, &error)) return Fail("visual", error);
   if (!CheckUniqueVideoIds(inputs, &error)) return Fail("visual", error);
   const int jobs = JobThreads(n, o.jobs);
-  if (jobs > 1) video.tracker.threads = 1;
+  if (jobs > 1) run.extract.tracker.threads = 1;
   std::vector<ExtractOptions> per_input;
   std::vector<std::string> camera_rows;
-  if (!OptionsPerInput(o.video, video, true, &per_input, &camera_rows, &error))
+  if (!OptionsPerInput(o.video, run.extract, true, &per_input, &camera_rows, &error))
     return Fail("visual", error);
   std::vector<VisualTrack> tracks(n);
   std::vector<std::string> anchoring(n);
@@ -70,9 +70,15 @@ int Run(Opts& o) {
     if (outcome.ok && !o.video.quiet) Summarise(inputs[i], tracks[i], anchoring[i], finished, n);
   };
   const std::vector<JobOutcome> out = RunJobs(n, pool, [&](size_t i, std::string* why) {
-    return TrackVisualRotation(inputs[i], per_input[i], visual, &tracks[i], why) &&
-           AnchorBySfm(o.sfm, "visual", inputs[i], per_input[i], visual, o.video.quiet, &print,
-                       &tracks[i], &anchoring[i], why);
+    RunOptions options = run;
+    options.extract = per_input[i];
+    RunCallbacks callbacks;
+    callbacks.sfm = SfmProgress("visual", VideoIdOf(inputs[i]), o.video.quiet, &print);
+    RunResult result;
+    if (!RunVideo(inputs[i], nullptr, options, callbacks, &result, why)) return false;
+    tracks[i] = std::move(result.visual);
+    anchoring[i] = AnchoringSummary(options, result.stats);
+    return true;
   });
   if (const JobOutcome* failed = FirstFailure(out)) return Fail("visual", failed->error);
   if (!WriteVisualCsv(o.output, tracks, &error)) return Fail("visual", error);

@@ -2,7 +2,6 @@
 
 #include <cstdio>
 
-#include "wristcompass/label.h"
 
 namespace wc::cli {
 
@@ -118,56 +117,49 @@ void AddSfmOptions(CLI::App* app, SfmCliOptions* o) {
                       "in DIR/<video>")};
 }
 
-bool CheckSfmOptions(const SfmCliOptions& o, std::string* error) {
+bool ToSfmAnchorOptions(const SfmCliOptions& o, std::optional<SfmAnchorOptions>* out,
+                        std::string* error) {
+  out->reset();
   if (o.step < 0) {
     *error = "--sfm-step must be >= 0 (0: no anchoring)";
     return false;
   }
   if (!OnlyWith(o.step > 0, o.needs_step, "needs --sfm-step", error)) return false;
   SfmAnchorOptions sfm = o.sfm;
-  if (o.step > 0) sfm.step = o.step;
   if (!ParseSfmFeatures(o.features, &sfm.features, error)) {
     *error = "--sfm-features: " + *error;
     return false;
   }
-  return sfm.IsValid(error);
+  if (o.step == 0) return true;
+  sfm.step = o.step;
+  if (!sfm.IsValid(error)) return false;
+  *out = sfm;
+  return true;
 }
 
-bool AnchorBySfm(const SfmCliOptions& o, const std::string& command, const std::string& input,
-                 const ExtractOptions& video, const VisualOptions& visual, bool quiet,
-                 std::mutex* print, VisualTrack* track, std::string* summary, std::string* error) {
-  summary->clear();
-  if (o.step == 0) return true;
-  SfmAnchorOptions sfm = o.sfm;
-  sfm.step = o.step;
-  if (!ParseSfmFeatures(o.features, &sfm.features, error)) return false;
-  LabelProgress progress;
-  if (!quiet)
-    progress = [print, command, id = track->video](const std::string& stage, int64_t frames) {
-      if (stage == "decoding") return;
-      std::lock_guard<std::mutex> lock(*print);
-      std::fprintf(stderr, "%s: %s: COLMAP %s (%lld frames)\n", command.c_str(), id.c_str(),
-                   stage.c_str(), static_cast<long long>(frames));
-    };
-  LabelStats ls;
-  AnchorStats as;
-  std::string why_not;
-  if (!AnchorVisualTrackBySfm(input, video, visual, sfm, progress, track, &ls, &as, &why_not,
-                              error))
-    return false;
-  if (!why_not.empty()) {
-    *summary = "; not anchored: " + why_not;
-    return true;
-  }
+LabelProgress SfmProgress(const std::string& command, const std::string& video, bool quiet,
+                          std::mutex* print) {
+  if (quiet) return nullptr;
+  return [print, command, video](const std::string& stage, int64_t frames) {
+    if (stage == "decoding") return;
+    std::lock_guard<std::mutex> lock(*print);
+    std::fprintf(stderr, "%s: %s: COLMAP %s (%lld frames)\n", command.c_str(), video.c_str(),
+                 stage.c_str(), static_cast<long long>(frames));
+  };
+}
+
+std::string AnchoringSummary(const RunOptions& options, const RunStats& stats) {
+  if (!options.anchoring) return "";
+  if (!stats.unanchored_why.empty()) return "; not anchored: " + stats.unanchored_why;
   char line[240];
   std::snprintf(line, sizeof(line),
                 "; anchored to %lld of %lld keyframes (COLMAP registered %lld in %.0f s), %lld "
                 "blind frames bridged",
-                static_cast<long long>(as.used), static_cast<long long>(ls.keyframes),
-                static_cast<long long>(ls.registered), ls.seconds,
-                static_cast<long long>(as.bridged));
-  *summary = line;
-  return true;
+                static_cast<long long>(stats.anchor.used),
+                static_cast<long long>(stats.sfm.keyframes),
+                static_cast<long long>(stats.sfm.registered), stats.sfm.colmap_seconds,
+                static_cast<long long>(stats.anchor.bridged));
+  return line;
 }
 
 bool OnlyWith(bool enabled, const std::vector<CLI::Option*>& options, const std::string& reason,

@@ -1,5 +1,5 @@
 // The options of the visual rotation and of the fusion, shared by `visual`,
-// `extract --visual-out`, `fuse`, `predict --visual` and `run --fuse`, and the
+// `extract --visual-out`, `fuse`, `predict --visual` and `run`, and the
 // anchoring to structure-from-motion of `visual` and `run`.
 #pragma once
 
@@ -7,8 +7,9 @@
 #include <mutex>
 #include <string>
 
-#include "wristcompass/label.h"
-#include "wristcompass/motion.h"
+#include <optional>
+
+#include "wristcompass/pipeline.h"
 
 namespace wc::cli {
 
@@ -39,16 +40,17 @@ struct SfmCliOptions {
   std::vector<CLI::Option*> needs_step;
 };
 void AddSfmOptions(CLI::App* app, SfmCliOptions* o);
-// False naming the option at fault.
-bool CheckSfmOptions(const SfmCliOptions& o, std::string* error);
-// With o.step > 0, anchors `track` (of `input`) to COLMAP's keyframes
-// (AnchorVisualTrackBySfm with the camera, masks and hand tracker the track
-// was made with); `summary` gets "; anchored to ..." or "; not anchored: ..."
-// for the command's line. COLMAP's stages go to stderr as "<command>: <video>:
-// COLMAP <stage>" unless `quiet`, `print` held while writing.
-bool AnchorBySfm(const SfmCliOptions& o, const std::string& command, const std::string& input,
-                 const ExtractOptions& video, const VisualOptions& visual, bool quiet,
-                 std::mutex* print, VisualTrack* track, std::string* summary, std::string* error);
+// The anchoring of RunOptions: none without --sfm-step; false naming the
+// option at fault.
+bool ToSfmAnchorOptions(const SfmCliOptions& o, std::optional<SfmAnchorOptions>* out,
+                        std::string* error);
+// COLMAP's stages on stderr as "<command>: <video>: COLMAP <stage> (N
+// frames)", `print` held while writing; nothing when `quiet`.
+LabelProgress SfmProgress(const std::string& command, const std::string& video, bool quiet,
+                          std::mutex* print);
+// "; anchored to K of N keyframes (...)" or "; not anchored: WHY" for a
+// video's summary line; empty without anchoring.
+std::string AnchoringSummary(const RunOptions& options, const RunStats& stats);
 
 // False naming the first of `options` that was given when `enabled` is false,
 // then `reason` ("--inlier-deg needs --visual-out"): an option that cannot

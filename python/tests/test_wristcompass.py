@@ -436,3 +436,35 @@ class MotionTest(unittest.TestCase):
             wc.visual(CLIP, sfm_step=3, sfm_sigma=0)
         with self.assertRaisesRegex(ValueError, "sfm_features: unknown features 'orb'"):
             wc.visual(CLIP, sfm_step=3, sfm_features="orb")
+
+    def test_run_a_real_clip_in_every_mode(self):
+        truth = wc.read_csv(LABELS)
+        out = wc.run(CLIP, camera=ARIA_CALIBRATION, mask_top=16, mask_bottom=10)
+        self.assertEqual(out["video"], "clip-001907")
+        self.assertEqual(out["world_R_cam"].shape, (150, 3, 3))
+        self.assertFalse(np.isnan(out["world_R_cam"]).any())      # fused: every frame
+        self.assertEqual(out["stats"]["with_rotation"], 150)
+        self.assertEqual(out["hands"]["right"].shape, (150, 21, 3))
+        self.assertEqual(len(out["visual"]["frame"]), 150)
+        pred = dict(out["hands"])
+        pred["world_R_cam"] = out["world_R_cam"]
+        fused = wc.evaluate(truth, pred)
+        self.assertEqual(fused["coverage"], 1.0)
+        self.assertLess(fused["median_deg"], 0.3 * fused["constant_median_deg"])
+        # The hand model alone: NaN where it has no rotation, no visual track.
+        alone = wc.run(CLIP, mode="hands-only", camera=ARIA_CALIBRATION, causal=True)
+        self.assertIsNone(alone["visual"])
+        predicted = ~np.isnan(alone["world_R_cam"][:, 0, 0])
+        self.assertEqual(int(predicted.sum()), alone["stats"]["with_rotation"])
+        self.assertLessEqual(int(predicted.sum()), alone["stats"]["with_both"])
+        vision = wc.run(CLIP, mode="vision-only", camera=ARIA_CALIBRATION, mask_top=16,
+                        mask_bottom=10)
+        self.assertNotIn("hand_used", vision["stats"])
+        with self.assertRaisesRegex(ValueError, "mode: expected fused"):
+            wc.run(CLIP, mode="eyes")
+        with self.assertRaisesRegex(ValueError, "anchoring needs the whole video"):
+            wc.run(CLIP, causal=True, sfm_step=3)
+        with self.assertRaisesRegex(ValueError, "model does not apply"):
+            wc.run(CLIP, mode="vision-only", model="x.wcm")
+        with self.assertRaisesRegex(ValueError, "sfm_features needs sfm_step"):
+            wc.run(CLIP, sfm_features="opencv")

@@ -190,9 +190,9 @@ distortion : str, optional
     "opencv:k1,k2,p1,p2[,k3]" or "fisheye:k1,k2,k3,k4".
 hand_model : str, optional
     "int8" (default: the full landmark model in int8 but for its first 10
-    and last 5 ops; x1.5-1.6 per hand on AVX2 kernels, about x1.05 on
-    AVX-512 ones, within noise of full downstream), "full" (float32, the
-    reference) or "lite".
+    and last 5 ops; faster than full on AVX2 kernels and within noise of it
+    downstream: docs/benchmarks.md), "full" (float32, the reference) or
+    "lite".
 threads : int, optional
     Inference threads (default 2: two tracked hands at once).
 mirrored : bool, optional

@@ -21,9 +21,9 @@ namespace wc {
 // A default-constructed HandTrackerOptions runs the full float32 models, the
 // reference the others are measured against. The CLI and the Python module
 // start from SetHandModel(kDefaultHandModel) instead: int8 landmarks with a
-// float32 head and tail, within noise of full downstream on dev clips of
-// both datasets and x1.5 per hand on AVX2 kernels (docs/results-real.md, "The
-// hand front ends downstream").
+// float32 head and tail, within noise of full downstream and faster on AVX2
+// kernels (docs/results-real.md, "The hand front ends downstream"; the speed
+// in docs/benchmarks.md).
 inline constexpr char kDefaultHandModel[] = "int8";
 
 struct HandTrackerOptions {
@@ -50,10 +50,9 @@ struct HandTrackerOptions {
   int palm_every = 1;
   bool mirrored = false;  // frames are mirrored (a selfie preview)
   // The full landmark model in int8 (XNNPACK's QS8/QC8 operators; palm
-  // detection stays float32): faster on AVX2 kernels (x1.3-1.8 per crop) and
-  // on some AVX-512 CPUs (x1.15 on an AMD EPYC, x1.00 on an Intel Xeon), a
-  // little less accurate (docs/benchmarks.md, "int8 and lite, per crop" and
-  // the sections after it). The activation ranges are `int8_ranges` (a JSON
+  // detection stays float32): faster on AVX2 kernels and on some AVX-512
+  // CPUs, a little less accurate (docs/benchmarks.md, "int8 and lite, per
+  // crop" and the sections after it). The activation ranges are `int8_ranges` (a JSON
   // of `wristcompass-landmark-bench --calibrate`), or when empty the shipped
   // ones (models/hand_landmark_full_int8.json).
   bool int8_landmarks = false;

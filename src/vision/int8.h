@@ -3,9 +3,8 @@
 // stored as JSON (Int8Calibration), and the quantisation parameters derived
 // from them. Internal to the library. The hand tracker runs the landmark
 // model so on request (HandTrackerOptions::int8_landmarks): faster than
-// float32 on AVX2 kernels (x1.3-1.8 per crop), by the CPU on AVX-512 ones
-// (x1.15 on an AMD EPYC, x1.00 on an Intel Xeon) (docs/benchmarks.md, "int8
-// with a float32 prefix, per crop" and "int8 and lite, per crop").
+// float32 on AVX2 kernels, on AVX-512 ones by the CPU (docs/benchmarks.md,
+// "int8 with a float32 prefix, per crop" and "int8 and lite, per crop").
 //
 // Scheme (TFLite's): activations per tensor, asymmetric int8,
 //   real = scale * (q - zero_point), the range widened to contain 0;

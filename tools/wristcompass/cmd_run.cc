@@ -110,18 +110,18 @@ int RunOne(const Opts& o, const Model& model, const RunOptions& options, const s
 std::function<int()> Setup(CLI::App* app) {
   auto o = std::make_shared<Opts>();
   app->description(
-      "Video -> camera rotations: hand keypoints (as extract) and the camera rotation seen in the "
-      "background (as visual), then a model fused with it (as fuse); --hands-only for the model "
-      "alone");
+      "Video -> the camera's rotation on every frame: the hands (as extract) and the rotation "
+      "seen in the background (as visual), fused with the hand model (as fuse). The first "
+      "group is all most videos need; the others tune one stage each");
+  app->add_option("-o,--output", o->output, "output rotations")->required();
+  app->add_option("--format", o->format,
+                  "csv (video,frame,time,qw,qx,qy,qz) or tum (timestamp tx ty tz qx qy qz qw)")
+      ->capture_default_str();
   AddVideoOptions(app, false, &o->video_options);
   app->add_option("--model", o->model,
                   "model file from `wristcompass train` (default: the shipped " +
                       DefaultModelPath() +
                       ", trained on 98 real HOT3D Aria clips; see models/README.md)");
-  app->add_option("-o,--output", o->output, "output rotations")->required();
-  app->add_option("--format", o->format,
-                  "csv (video,frame,time,qw,qx,qy,qz) or tum (timestamp tx ty tz qx qy qz qw)")
-      ->capture_default_str();
   app->add_option("--tracks", o->tracks, "also write the hand keypoints (WristCompass CSV)");
   app->add_flag("--causal", o->causal,
                 "online: centre frame t with the mean of frames 0..t only (no look-ahead)");

@@ -53,6 +53,7 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
     added.push_back(app->add_flag(
         "--no-hand-mask", o->no_hand_mask,
         "do not track and mask the hands (faster; the hands are then RANSAC outliers)"));
+  for (CLI::Option* option : added) option->group("Vision (the background's rotation)");
   return added;
 }
 
@@ -79,7 +80,7 @@ bool ToVisualOptions(const VisualCliOptions& o, const ExtractOptions& video, Vis
 }
 
 std::vector<CLI::Option*> AddFusionOptions(CLI::App* app, FusionOptions* o) {
-  return {
+  std::vector<CLI::Option*> added = {
       app->add_option("--hand-sigma", o->hand_sigma_deg,
                       "fusion: the hand model's orientation noise per frame, degrees "
                       "(default: 20, with --causal 40)"),
@@ -94,13 +95,15 @@ std::vector<CLI::Option*> AddFusionOptions(CLI::App* app, FusionOptions* o) {
                       "fusion: hand measurements this many sigmas off the prediction are dropped")
           ->capture_default_str(),
   };
+  for (CLI::Option* option : added) option->group("Fusion of hands and vision");
+  return added;
 }
 
 void AddSfmOptions(CLI::App* app, SfmCliOptions* o) {
   app->add_option("--sfm-step", o->step,
                   "anchor the visual track to structure-from-motion: COLMAP on every N-th frame "
-                  "(hands masked), its registered keyframes fused with the track; slow (about "
-                  "0.18 s of CPU per frame at N = 3: docs/results-real.md); 0: none")
+                  "(hands masked), its registered keyframes fused with the track; slow "
+                  "(docs/results-real.md); 0: none")
       ->capture_default_str();
   o->needs_step = {
       app->add_option("--sfm-sigma", o->sfm.anchor.sigma_deg,
@@ -115,6 +118,7 @@ void AddSfmOptions(CLI::App* app, SfmCliOptions* o) {
       app->add_option("--sfm-workdir", o->sfm.workdir,
                       "with --sfm-step: keep COLMAP's work (frames, masks, database, models, log) "
                       "in DIR/<video>")};
+  for (CLI::Option* option : o->needs_step) option->group("Anchoring (with --sfm-step)");
 }
 
 bool ToSfmAnchorOptions(const SfmCliOptions& o, std::optional<SfmAnchorOptions>* out,

@@ -25,7 +25,8 @@ void AddVideoOptions(CLI::App* app, bool many, VideoOptions* o) {
       ->required()
       ->expected(1, many ? 1 << 30 : 1);
   o->one_camera.push_back(
-      app->add_option("--intrinsics", o->intrinsics, "camera intrinsics fx,fy,cx,cy in pixels"));
+      app->add_option("--intrinsics", o->intrinsics, "camera intrinsics fx,fy,cx,cy in pixels")
+          ->group("Camera"));
   o->one_camera.push_back(
       app->add_option("--camera", o->camera,
                       "calibrated camera: an EPIC Fields JSON or a COLMAP cameras.txt (rescaled to "
@@ -34,43 +35,55 @@ void AddVideoOptions(CLI::App* app, bool many, VideoOptions* o) {
                   "a pinhole camera per video, instead of --intrinsics, --camera and --fov: a "
                   "CSV video,fx,fy,cx,cy,width,height (pixels) with a row per input, named by "
                   "its file's stem (clips/P01-7.mp4: P01-7); an input without a row, or whose "
-                  "frames are not its row's size, is refused before any work");
+                  "frames are not its row's size, is refused before any work")
+      ->group("Camera");
   app->add_option("--distortion", o->distortion,
                   "lens distortion of the frames: opencv:k1,k2,p1,p2[,k3] or fisheye:k1,k2,k3,k4 "
-                  "(the landmarks are undistorted before lifting)");
+                  "(the landmarks are undistorted before lifting)")
+      ->group("Camera");
   o->one_camera.push_back(
       app->add_option("--fov", o->fov,
                       "horizontal field of view in degrees, used when --intrinsics is not given")
           ->capture_default_str());
   app->add_option("--hand-model", o->hand_model,
                   "MediaPipe hand models: int8 (the full landmark model in int8 but for its "
-                  "first and last ops: x1.5-1.6 per hand on AVX2 kernels, about x1.05 on AVX-512 "
-                  "ones), full (float32, the reference) or lite")
-      ->capture_default_str();
+                  "first and last ops; faster than full, most on CPUs without AVX-512: "
+                  "docs/benchmarks.md), full (float32, the reference) or lite")
+      ->capture_default_str()
+      ->group("Hand tracking");
   app->add_option("--int8-ranges", o->int8_ranges,
                   "with --hand-model int8: activation ranges from wristcompass-landmark-bench "
-                  "--calibrate (default: the shipped ones)");
+                  "--calibrate (default: the shipped ones)")
+      ->group("Hand tracking");
   app->add_option("--int8-float-ops", o->int8_float_ops,
                   "with --hand-model int8: the landmark model's first K convolutions, depthwise "
                   "convolutions and additions stay float32 (default " +
-                      std::to_string(kInt8FloatOps) + "; 0: all in int8)");
+                      std::to_string(kInt8FloatOps) + "; 0: all in int8)")
+      ->group("Hand tracking");
   app->add_option("--int8-float-tail", o->int8_float_tail,
                   "with --hand-model int8: the landmark model's last K convolutions, depthwise "
                   "convolutions and additions stay float32 too (default " +
-                      std::to_string(kInt8FloatTail) + "; 0: none)");
+                      std::to_string(kInt8FloatTail) + "; 0: none)")
+      ->group("Hand tracking");
   app->add_option("--threads", o->threads,
                   "inference threads; with 2+, two tracked hands run at once (decoding runs "
                   "on its own thread besides)")
-      ->capture_default_str();
-  app->add_option("--fps", o->fps, "frame rate of an image folder")->capture_default_str();
-  app->add_option("--models", o->models_dir, "folder of the .tflite models (default: the cache)");
+      ->capture_default_str()
+      ->group("Hand tracking");
+  app->add_option("--fps", o->fps, "frame rate of an image folder")->capture_default_str()
+      ->group("Camera");
+  app->add_option("--models", o->models_dir, "folder of the .tflite models (default: the cache)")
+      ->group("Hand tracking");
   app->add_flag("--no-tracking", o->no_tracking,
-                "detect palms on every frame (unrelated images) instead of tracking");
+                "detect palms on every frame (unrelated images) instead of tracking")
+      ->group("Hand tracking");
   app->add_option("--palm-every", o->palm_every,
                   "with one of two hands tracked, detect palms on one frame in K (1: every "
                   "frame, MediaPipe's rule; a lost hand is looked for at once)")
-      ->capture_default_str();
-  app->add_flag("--mirrored", o->mirrored, "the frames are mirrored (a selfie preview)");
+      ->capture_default_str()
+      ->group("Hand tracking");
+  app->add_flag("--mirrored", o->mirrored, "the frames are mirrored (a selfie preview)")
+      ->group("Hand tracking");
   app->add_flag("-q,--quiet", o->quiet, "no progress output");
 }
 

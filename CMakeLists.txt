@@ -179,6 +179,11 @@ if(NOT WC_SANITIZE AND NOT WC_FUZZ)
   add_test(NAME install_consumer
     COMMAND bash ${PROJECT_SOURCE_DIR}/examples/consumer/test_install.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(install_consumer PROPERTIES TIMEOUT 300 LABELS external)
+  # The README's demo on its real clip: the error must be a small share of a
+  # constant rotation's (eval's table: "median over frames  MODEL  CONSTANT").
+  add_test(NAME demo COMMAND bash -c "bash '${PROJECT_SOURCE_DIR}/scripts/demo' && /usr/bin/python3 -c 'import json, sys; e = json.load(open(sys.argv[1])); print(e[\"median_deg\"], e[\"constant_median_deg\"]); sys.exit(e[\"median_deg\"] >= 0.3 * e[\"constant_median_deg\"])' '${CMAKE_BINARY_DIR}/demo/eval.json'")
+  set_tests_properties(demo PROPERTIES TIMEOUT 300 LABELS real-data
+    ENVIRONMENT "WC_BUILD_DIR=${CMAKE_BINARY_DIR};WC_DEMO_DIR=${CMAKE_BINARY_DIR}/demo;WC_DEMO_NO_BUILD=1")
   # docs/cli.md against every subcommand's --help, and the docs' links.
   add_test(NAME check_docs COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_docs)
   set_tests_properties(check_docs PROPERTIES ENVIRONMENT WC_BUILD_DIR=${CMAKE_BINARY_DIR} TIMEOUT 120)

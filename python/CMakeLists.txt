@@ -27,12 +27,13 @@ if(TARGET wristcompass_cli)
 endif()
 
 # The example of examples/python/README.md: a real Aria clip to a plot (needs python3-matplotlib). On
-# clip-001907 the camera turns about 176 degrees (COLMAP): the yaw must span 150-209.
+# clip-001907 the camera turns about 176 degrees (COLMAP): the yaw must span 150-209, and the example
+# must exit 0.
 add_test(NAME python_example_video_to_plot
-  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/video_to_plot.py
+  COMMAND bash -c "out=$(\"$0\" \"$@\" 2>&1); rc=$?; echo \"$out\"; [ $rc = 0 ] && echo \"$out\" | grep -Eq '150 frames; yaw, pitch, roll span (1[5-9][0-9]|20[0-9])[.]'"
+          ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/video_to_plot.py
           ${PROJECT_SOURCE_DIR}/../shared/data/hot3d_clips/clip-001907.mp4
           ${CMAKE_BINARY_DIR}/python/clip-001907_rotation.png --fov 100)
 set_tests_properties(python_example_video_to_plot PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
-  PASS_REGULAR_EXPRESSION "150 frames; yaw, pitch, roll span (1[5-9][0-9]|20[0-9])[.]"
   TIMEOUT 300 LABELS "external;real-data")

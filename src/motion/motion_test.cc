@@ -722,9 +722,11 @@ TEST(Anchor, HoldsADriftingTrackToItsAnchorsAndBridgesTheBlindStretch) {
   for (size_t t = 1; t < anchored.steps.size(); ++t) {
     const bool blind = !s.visual.steps[t].valid;
     EXPECT_TRUE(anchored.steps[t].valid) << t;
-    if (blind)
-      EXPECT_LE(anchored.steps[t].confidence, 1.0 / 3) << t;
-    else
+    if (blind) {  // the turn the anchors give it, and a no-inlier frame's confidence of it
+      const double turn = GeodesicDistanceDeg(anchored.steps[t].prev_R_cam, Mat3::Identity());
+      EXPECT_GT(turn, 0.05) << t;
+      EXPECT_NEAR(anchored.steps[t].confidence, VisualConfidence(turn, 0), 1e-12) << t;
+    } else
       EXPECT_EQ(anchored.steps[t].confidence, 0.5) << t;
   }
   // No anchor: the track as it was.

@@ -16,7 +16,10 @@ function(wc_cli_test name)
   add_dependencies(${name} wristcompass_cli)
 endfunction()
 wc_cli_test(cli_test SLOW_CASES "^Cli[.]SimulateTrainPredictEval$")
-wc_cli_test(cli_footage_test LABELS real-data slow)
+# Every case of cli_footage_test decodes real clips with the hand models (over
+# 30 s under the sanitizers) but the EPIC frame folder's.
+wc_cli_test(cli_footage_test LABELS real-data
+  SLOW_CASES "^(Cli[.](ExtractAndRun|VisualTrack)|CamerasCli|VisualCli)[.]?")
 wc_cli_test(cli_colmap_test LABELS external real-data slow PROPERTIES TIMEOUT 600)
 wc_cli_test(batch_test LABELS real-data slow PROPERTIES RUN_SERIAL TRUE TIMEOUT 1200)
 wc_cli_test(batch_slurm_test LABELS external real-data slow PROPERTIES RUN_SERIAL TRUE TIMEOUT 1200)

@@ -111,19 +111,24 @@ TEST(VisualCli, SfmAnchorsHoldAKitchenClipToItsLabels) {
   };
   CliRun plain = Exec("visual " + clip + " --quiet -o " + d + "/plain.csv");
   ASSERT_EQ(plain.code, 0) << plain.err;
-  // One COLMAP run: run anchors the visual track (--visual-out) and fuses the
-  // hands with it; visual --sfm-step takes the same path (AnchorBySfm).
+  // run anchors the visual track (--visual-out) and fuses the hands with it;
+  // visual --sfm-step anchors the track alone (COLMAP run again).
   CliRun r = Exec("run " + clip + " --sfm-step 3 --visual-out " + d + "/anchored.csv -o " + d +
                   "/run.csv");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("run: " + id + "; anchored to "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("keyframes (COLMAP registered"), std::string::npos) << r.err;
-  for (const char* track : {"plain", "anchored"})
+  CliRun v = Exec("visual " + clip + " --sfm-step 3 -o " + d + "/visual_anchored.csv");
+  ASSERT_EQ(v.code, 0) << v.err;
+  EXPECT_NE(v.err.find(id + ".mp4: 90 frames"), std::string::npos) << v.err;
+  EXPECT_NE(v.err.find("; anchored to "), std::string::npos) << v.err;
+  for (const char* track : {"plain", "anchored", "visual_anchored"})
     ASSERT_EQ(Exec("fuse " + d + "/" + track + ".csv -o " + d + "/" + track + "_rot.csv").code, 0);
   const double before = median(d + "/plain_rot.csv"), after = median(d + "/anchored_rot.csv");
   // COLMAP at step 3 agrees with these labels to about 0.6 deg.
   EXPECT_LT(after, 1.0) << "plain " << before;
   EXPECT_LT(after, 0.5 * before);
+  EXPECT_LT(median(d + "/visual_anchored_rot.csv"), 0.5 * before);
   EXPECT_LT(median(d + "/run.csv"), 1.0);
 }
 

@@ -162,25 +162,10 @@ TEST(Cli, KilledMidwayLeavesThePreviousOutputIntact) {
   fs::create_directories(d);
   ASSERT_EQ(Exec("simulate --preset taco --seed 2 --subjects 4 -o " + d + "/sim.csv").code, 0);
   const std::string before = "the previous output\n";
-  for (const char* out : {"m.wcm", "tracks.csv", "images.txt"})
+  for (const char* out : {"m.wcm", "images.txt"})
     std::ofstream(d + "/" + out) << before;
   EXPECT_TRUE(KillMidway("train " + d + "/sim.csv -o " + d + "/m.wcm --epochs 200", 2500));
   EXPECT_EQ(Slurp(d + "/m.wcm"), before);
-  // Six real clips (900 frames, several seconds on one thread), so that the
-  // kill lands midway however fast the hand model is.
-  std::string clips;
-  bool have_clips = true;
-  for (const char* id : {"001852", "001856", "001859", "001867", "001868", "001907"}) {
-    const std::string clip = std::string(WC_SHARED_DIR) + "/data/hot3d_clips/clip-" + id + ".mp4";
-    have_clips = have_clips && fs::exists(clip);
-    clips += clip + " ";
-  }
-  if (have_clips && fs::exists(wc::vision::ModelFilePath("hand_landmark_full"))) {
-    EXPECT_TRUE(KillMidway("extract " + clips + "-o " + d + "/tracks.csv --threads 1", 2500));
-    EXPECT_EQ(Slurp(d + "/tracks.csv"), before);
-  } else if (std::getenv("WC_REQUIRE_DATA")) {
-    ADD_FAILURE() << "the HOT3D clips or the hand models missing";
-  }
   // convert of a big file (12 copies of the videos under other ids): killed
   // while it reads or writes.
   {
@@ -197,6 +182,25 @@ TEST(Cli, KilledMidwayLeavesThePreviousOutputIntact) {
   EXPECT_TRUE(KillMidway(
       "convert --from wristcompass --to colmap " + d + "/big.csv -o " + d + "/images.txt", 400));
   EXPECT_EQ(Slurp(d + "/images.txt"), before);
+}
+
+TEST(Cli, KilledExtractLeavesThePreviousOutputIntact) {
+  // Six real clips (900 frames, several seconds on one thread), so that the
+  // kill lands midway however fast the hand model is.
+  std::string clips;
+  for (const char* id : {"001852", "001856", "001859", "001867", "001868", "001907"}) {
+    const std::string clip = std::string(WC_SHARED_DIR) + "/data/hot3d_clips/clip-" + id + ".mp4";
+    if (!fs::exists(clip)) GTEST_SKIP() << clip << " missing (../shared/data)";
+    clips += clip + " ";
+  }
+  if (!fs::exists(wc::vision::ModelFilePath("hand_landmark_full")))
+    GTEST_SKIP() << "hand models missing: run scripts/fetch_models";
+  const std::string d = Dir() + "/killed_extract";
+  fs::create_directories(d);
+  const std::string before = "the previous output\n";
+  std::ofstream(d + "/tracks.csv") << before;
+  EXPECT_TRUE(KillMidway("extract " + clips + "-o " + d + "/tracks.csv --threads 1", 2500));
+  EXPECT_EQ(Slurp(d + "/tracks.csv"), before);
 }
 
 // A full disk is one line naming the output, and nothing is left on it.

@@ -273,7 +273,7 @@ class ModelApiTest(unittest.TestCase):
             wc.train(self.train_data, epochs=0)
         with self.assertRaisesRegex(ValueError, "arch: expected gru"):
             wc.train(self.train_data, arch="transformer")
-        with self.assertRaisesRegex(ValueError, "--subjects must be positive"):
+        with self.assertRaisesRegex(ValueError, "`subjects` must be positive"):
             wc.simulate(subjects=0)
         with self.assertRaisesRegex(ValueError, "preset: unknown"):
             wc.simulate("nosuch")
@@ -383,9 +383,9 @@ class VisionTest(unittest.TestCase):
             wc.HandTracker().process(np.zeros((10, 10), np.uint8))
         with self.assertRaisesRegex(ValueError, "fisheye takes 4 values"):
             wc.HandTracker().process(np.zeros((10, 10, 3), np.uint8), distortion="fisheye:1")
-        with self.assertRaisesRegex(ValueError, "--palm-every needs tracking"):
+        with self.assertRaisesRegex(ValueError, "`palm_every` needs tracking"):
             wc.HandTracker(tracking=False, palm_every=3)
-        with self.assertRaisesRegex(ValueError, r"--palm-every must be in \[1, 1000\]"):
+        with self.assertRaisesRegex(ValueError, r"`palm_every` must be in \[1, 1000\]"):
             wc.extract(PHOTO, palm_every=0)
 
 

@@ -103,7 +103,7 @@ bool Fail(std::string* error, const std::string& message) {
 
 bool BatchPlanOptions::IsValid(std::string* error) const {
   if (command != "extract" && command != "run")
-    return Fail(error, "--command must be extract or run, not '" + command + "'");
+    return Fail(error, "`command` must be extract or run, not '" + command + "'");
   if (shards < 1) return Fail(error, "--shards must be at least 1");
   if (threads_per_task < 1) return Fail(error, "--per-task-threads must be at least 1");
   if (executable.empty() || executable[0] != '/')

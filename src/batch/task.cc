@@ -153,7 +153,7 @@ bool RunBatchTask(const BatchPlan& plan, int shard, const BatchProgress& progres
 bool RunBatchLocally(const BatchPlan& plan, int jobs, const BatchProgress& progress,
                      BatchTaskSummary* summary, std::string* error) {
   if (jobs < 1) {
-    *error = "--jobs must be at least 1";
+    *error = "`jobs` must be at least 1";
     return false;
   }
   const auto start = std::chrono::steady_clock::now();

@@ -129,16 +129,16 @@ Dataset WithPredictions(const Dataset& ref, const std::vector<const Job*>& jobs,
 
 bool AblationParams::IsValid(std::string* error) const {
   const auto fail = [&](const std::string& m) { return (*error = m, false); };
-  if (seeds < 1) return fail("--seeds must be at least 1, got " + std::to_string(seeds));
+  if (seeds < 1) return fail("`seeds` must be at least 1, got " + std::to_string(seeds));
   if (folds == 1 || folds < 0)
-    return fail("--folds must be 0 (none) or at least 2, got " + std::to_string(folds));
-  if (windows.empty()) return fail("--windows: give at least one window");
+    return fail("`folds` must be 0 (none) or at least 2, got " + std::to_string(folds));
+  if (windows.empty()) return fail("`windows`: give at least one window");
   for (int w : windows)
-    if (w < 1 || w > 512) return fail("--windows: " + std::to_string(w) + " is not in 1..512");
-  if (jobs < 0) return fail("--jobs must be >= 0 (0: cores)");
+    if (w < 1 || w > 512) return fail("`windows`: " + std::to_string(w) + " is not in 1..512");
+  if (jobs < 0) return fail("`jobs` must be >= 0 (0: cores)");
   if (!train.IsValid(error)) return false;
   for (const OutputOptions& o : outputs)
-    if (!o.IsValid(error)) return fail("--outputs: " + *error);
+    if (!o.IsValid(error)) return fail("`outputs`: " + *error);
   return true;
 }
 

@@ -184,11 +184,11 @@ TEST(AblationParams, IsValidNamesTheFlagAndRunAblationRefusesIt) {
   wc::AblationParams p = wc::DefaultAblationParams();
   p.folds = 1;
   EXPECT_FALSE(p.IsValid(&error));
-  EXPECT_EQ(error, "--folds must be 0 (none) or at least 2, got 1");
+  EXPECT_EQ(error, "`folds` must be 0 (none) or at least 2, got 1");
   p = wc::DefaultAblationParams();
   p.windows = {12, 0};
   EXPECT_FALSE(p.IsValid(&error));
-  EXPECT_EQ(error, "--windows: 0 is not in 1..512");
+  EXPECT_EQ(error, "`windows`: 0 is not in 1..512");
   p = wc::DefaultAblationParams();
   p.train.max_epochs = 0;
   wc::Dataset data;

@@ -168,7 +168,7 @@ std::vector<TransferRecipe> DefaultTransferRecipes() {
 }
 
 bool TransferParams::IsValid(std::string* error) const {
-  if (jobs < 0) return (*error = "--jobs must not be negative", false);
+  if (jobs < 0) return (*error = "`jobs` must not be negative", false);
   if (train_stride < 1) return (*error = "transfer: train_stride must be at least 1", false);
   if (test_stride < 1) return (*error = "transfer: test_stride must be at least 1", false);
   if (recipes.empty()) return (*error = "transfer: no recipe to train on the random preset", false);

@@ -51,7 +51,7 @@ TEST(Transfer, OneRowPerFactorOnNewSubjects) {
             std::string::npos);
   p.jobs = -1;
   EXPECT_FALSE(wc::RunTransfer(p, &report, &error));
-  EXPECT_EQ(error, "--jobs must not be negative");
+  EXPECT_EQ(error, "`jobs` must not be negative");
   p.jobs = 0;
   p.train_stride = 0;
   EXPECT_FALSE(wc::RunTransfer(p, &report, &error));

@@ -289,13 +289,13 @@ bool ParseSfmFeatures(const std::string& name, SfmFeatures* features, std::strin
 }
 
 bool LabelOptions::IsValid(std::string* error) const {
-  if (step < 1) return Fail("step must be at least 1", error);
-  if (mask_top < 0 || mask_bottom < 0) return Fail("mask_top and mask_bottom must be >= 0", error);
-  if (max_gap < 0) return Fail("max_gap must be >= 0", error);
+  if (step < 1) return Fail("`step` must be at least 1", error);
+  if (mask_top < 0 || mask_bottom < 0) return Fail("`mask_top` and `mask_bottom` must be >= 0", error);
+  if (max_gap < 0) return Fail("`max_gap` must be >= 0", error);
   if (!(min_registered > 0 && min_registered <= 1))
-    return Fail("min_registered must be in (0, 1]", error);
-  if (max_image_size < 64) return Fail("max_image_size must be at least 64", error);
-  if (threads < 1) return Fail("threads must be at least 1", error);
+    return Fail("`min_registered` must be in (0, 1]", error);
+  if (max_image_size < 64) return Fail("`max_image_size` must be at least 64", error);
+  if (threads < 1) return Fail("`threads` must be at least 1", error);
   if (max_runs < 1) return Fail("max_runs (COLMAP's runs) must be at least 1", error);
   return true;
 }

@@ -17,11 +17,11 @@ TEST(LabelOptions, IsValidNamesTheOption) {
   EXPECT_TRUE(o.IsValid(&error));
   o.step = 0;
   EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_NE(error.find("step must be"), std::string::npos);
+  EXPECT_NE(error.find("`step` must be"), std::string::npos);
   o = LabelOptions();
   o.min_registered = 1.5;
   EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_NE(error.find("min_registered"), std::string::npos);
+  EXPECT_NE(error.find("`min_registered`"), std::string::npos);
   o = LabelOptions();
   o.max_runs = 0;
   EXPECT_FALSE(o.IsValid(&error));

@@ -61,9 +61,9 @@ bool TrainParams::IsValid(std::string* error) const {
   char lr[64];
   std::snprintf(lr, sizeof lr, "%g", learning_rate);
   if (!(learning_rate > 0 && std::isfinite(learning_rate)))
-    return fail(std::string("--lr must be positive, got ") + lr);
+    return fail(std::string("`lr` must be positive, got ") + lr);
   if (!(val_fraction > 0 && val_fraction < 1)) return fail("val_fraction must be in (0, 1)");
-  if (threads < 0) return fail("--threads must be >= 0 (0: all cores)");
+  if (threads < 0) return fail("`threads` must be >= 0 (0: all cores)");
   return true;
 }
 

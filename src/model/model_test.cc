@@ -231,7 +231,7 @@ TEST(TrainParams, IsValidNamesTheFlag) {
   p = wc::TrainParams();
   p.learning_rate = -1e-3;
   EXPECT_FALSE(p.IsValid(&error));
-  EXPECT_EQ(error, "--lr must be positive, got -0.001");
+  EXPECT_EQ(error, "`lr` must be positive, got -0.001");
   p = wc::TrainParams();
   p.val_fraction = 1;
   EXPECT_FALSE(p.IsValid(&error));

@@ -506,11 +506,11 @@ TEST(SimParams, IsValidNamesTheBadOptionAndSimulateRefusesIt) {
   wc::SimParams short_max = p;
   short_max.max_seconds = 1;
   EXPECT_FALSE(short_max.IsValid(&error));
-  EXPECT_EQ(error, "--max-seconds 1 is below --min-seconds 2.5");  // taco: 2.5-3.5 s
+  EXPECT_EQ(error, "`max_seconds` 1 is below `min_seconds` 2.5");  // taco: 2.5-3.5 s
   wc::SimParams no_subjects = p;
   no_subjects.subjects = 0;
   EXPECT_FALSE(no_subjects.IsValid(&error));
-  EXPECT_EQ(error, "--subjects must be positive, got 0");
+  EXPECT_EQ(error, "`subjects` must be positive, got 0");
   wc::SimParams odd = p;
   odd.activities = {"juggling"};
   wc::Dataset d;

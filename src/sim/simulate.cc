@@ -64,8 +64,8 @@ bool SimParams::IsValid(std::string* error) const {
     if (error) *error = m;
     return false;
   };
-  if (p.subjects < 1) return fail("--subjects must be positive, got " + std::to_string(p.subjects));
-  if (p.videos < 0) return fail("--videos must not be negative");
+  if (p.subjects < 1) return fail("`subjects` must be positive, got " + std::to_string(p.subjects));
+  if (p.videos < 0) return fail("`videos` must not be negative");
   for (const std::string& a : p.activities) {
     if (!sim::FindActivity(a)) {
       std::string known;
@@ -75,11 +75,11 @@ bool SimParams::IsValid(std::string* error) const {
   }
   if (!(p.fps > 0 && p.fps <= 1000)) return fail("fps must be in (0, 1000]");
   char why[160];
-  std::snprintf(why, sizeof why, "--max-seconds %g is below --min-seconds %g", p.max_seconds,
+  std::snprintf(why, sizeof why, "`max_seconds` %g is below `min_seconds` %g", p.max_seconds,
                 p.min_seconds);
-  if (!(p.min_seconds > 0)) return fail("--min-seconds must be positive");
+  if (!(p.min_seconds > 0)) return fail("`min_seconds` must be positive");
   if (!(p.max_seconds >= p.min_seconds)) return fail(why);
-  if (!(p.max_seconds <= 3600)) return fail("--max-seconds must be at most 3600");
+  if (!(p.max_seconds <= 3600)) return fail("`max_seconds` must be at most 3600");
   if (!InUnit(p.detect_prob)) return fail("detect_prob must be in [0, 1]");
   if (!(p.dropout_burst_frames >= 1)) return fail("dropout_burst_frames must be >= 1");
   if (!(p.pixel_sigma >= 0) || !(p.depth_sigma_rel >= 0)) {

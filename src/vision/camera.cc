@@ -343,18 +343,18 @@ bool ParseIntrinsics(const std::string& text, Intrinsics* out, std::string* erro
   std::vector<double> v;
   std::string bad;
   if (!ParseNumbers(text, &v, &bad)) {
-    *error = "--intrinsics: '" + bad + "' is not a positive number (expected fx,fy,cx,cy)";
+    *error = "`intrinsics`: '" + bad + "' is not a positive number (expected fx,fy,cx,cy)";
     return false;
   }
   for (double x : v)
     if (x <= 0) {
       std::ostringstream s;
-      s << "--intrinsics: " << x << " is not a positive number (expected fx,fy,cx,cy)";
+      s << "`intrinsics`: " << x << " is not a positive number (expected fx,fy,cx,cy)";
       *error = s.str();
       return false;
     }
   if (v.size() != 4) {
-    *error = "--intrinsics: expected 4 values fx,fy,cx,cy, got " + std::to_string(v.size());
+    *error = "`intrinsics`: expected 4 values fx,fy,cx,cy, got " + std::to_string(v.size());
     return false;
   }
   out->fx = v[0];
@@ -370,17 +370,17 @@ bool ParseDistortion(const std::string& text, Intrinsics* out, std::string* erro
   const bool fisheye = model == "fisheye";
   if (colon == std::string::npos || (!fisheye && model != "opencv")) {
     *error =
-        "--distortion: expected opencv:k1,k2,p1,p2[,k3] or fisheye:k1,k2,k3,k4, got '" + text + "'";
+        "`distortion`: expected opencv:k1,k2,p1,p2[,k3] or fisheye:k1,k2,k3,k4, got '" + text + "'";
     return false;
   }
   std::vector<double> v;
   std::string bad;
   if (!ParseNumbers(text.substr(colon + 1), &v, &bad)) {
-    *error = "--distortion: '" + bad + "' is not a number";
+    *error = "`distortion`: '" + bad + "' is not a number";
     return false;
   }
   if (fisheye ? v.size() != 4 : (v.size() != 4 && v.size() != 5)) {
-    *error = std::string("--distortion: ") +
+    *error = std::string("`distortion`: ") +
              (fisheye ? "fisheye takes 4 values k1,k2,k3,k4"
                       : "opencv takes 4 or 5 values k1,k2,p1,p2[,k3]") +
              ", got " + std::to_string(v.size());

@@ -55,12 +55,12 @@ bool ExtractOptions::IsValid(std::string* error) const {
   char got[64];
   std::snprintf(got, sizeof got, ", got %g", fov_deg);
   if (!(fov_deg > 1 && fov_deg < 179))
-    return fail(std::string("--fov must be in (1, 179) degrees") + got);
-  if (!(image_fps > 0 && std::isfinite(image_fps))) return fail("--fps must be positive");
+    return fail(std::string("`fov_deg` must be in (1, 179) degrees") + got);
+  if (!(image_fps > 0 && std::isfinite(image_fps))) return fail("`image_fps` must be positive");
   const Intrinsics& k = intrinsics;
   if (has_intrinsics && !(std::isfinite(k.fx) && std::isfinite(k.fy) && k.fx > 0 && k.fy > 0 &&
                           std::isfinite(k.cx) && std::isfinite(k.cy)))
-    return fail("--intrinsics: expected finite fx, fy > 0 and a finite cx, cy");
+    return fail("`intrinsics`: expected finite fx, fy > 0 and a finite cx, cy");
   if (intrinsics_width < 0 || intrinsics_height < 0)
     return fail("the calibration's image size must not be negative");
   return true;

@@ -114,13 +114,13 @@ TEST(ExtractOptions, IsValidNamesTheBadOption) {
   ExtractOptions o;
   EXPECT_TRUE(o.IsValid(&error)) << error;
   const std::pair<std::function<void(ExtractOptions*)>, std::string> cases[] = {
-      {[](ExtractOptions* e) { e->fov_deg = 500; }, "--fov must be in (1, 179) degrees, got 500"},
-      {[](ExtractOptions* e) { e->fov_deg = std::nan(""); }, "--fov must be in (1, 179)"},
-      {[](ExtractOptions* e) { e->tracker.threads = 0; }, "--threads must be at least 1, got 0"},
+      {[](ExtractOptions* e) { e->fov_deg = 500; }, "`fov_deg` must be in (1, 179) degrees, got 500"},
+      {[](ExtractOptions* e) { e->fov_deg = std::nan(""); }, "`fov_deg` must be in (1, 179)"},
+      {[](ExtractOptions* e) { e->tracker.threads = 0; }, "`threads` must be at least 1, got 0"},
       {[](ExtractOptions* e) { e->tracker.max_hands = 3; }, "max_hands must be 1 or 2"},
       {[](ExtractOptions* e) { e->tracker.min_tracking_confidence = 2; }, "in [0, 1]"},
-      {[](ExtractOptions* e) { e->image_fps = 0; }, "--fps must be positive"},
-      {[](ExtractOptions* e) { e->has_intrinsics = true; }, "--intrinsics: expected finite"},
+      {[](ExtractOptions* e) { e->image_fps = 0; }, "`image_fps` must be positive"},
+      {[](ExtractOptions* e) { e->has_intrinsics = true; }, "`intrinsics`: expected finite"},
   };
   for (const auto& [spoil, expect] : cases) {
     ExtractOptions bad;
@@ -135,7 +135,7 @@ TEST(ExtractOptions, IsValidNamesTheBadOption) {
   Sequence seq;
   ExtractStats stats;
   EXPECT_FALSE(ExtractSequence("/nonexistent.mp4", threads, nullptr, &seq, &stats, &error));
-  EXPECT_NE(error.find("--threads must be at least 1"), std::string::npos) << error;
+  EXPECT_NE(error.find("`threads` must be at least 1"), std::string::npos) << error;
 }
 
 }  // namespace wc

@@ -279,34 +279,34 @@ bool HandTrackerImpl::Process(const ImageView& image, const Intrinsics& intrinsi
 
 bool HandTrackerOptions::IsValid(std::string* error) const {
   const auto fail = [&](const std::string& m) { return (*error = m, false); };
-  if (threads < 1) return fail("--threads must be at least 1, got " + std::to_string(threads));
+  if (threads < 1) return fail("`threads` must be at least 1, got " + std::to_string(threads));
   if (max_hands < 1 || max_hands > 2)
     return fail("max_hands must be 1 or 2, got " + std::to_string(max_hands));
   if (!(min_detection_confidence >= 0 && min_detection_confidence <= 1) ||
       !(min_tracking_confidence >= 0 && min_tracking_confidence <= 1))
     return fail("min_detection_confidence and min_tracking_confidence must be in [0, 1]");
   if (palm_every < 1 || palm_every > 1000)
-    return fail("--palm-every must be in [1, 1000], got " + std::to_string(palm_every));
+    return fail("`palm_every` must be in [1, 1000], got " + std::to_string(palm_every));
   if (!tracking && palm_every != 1)
-    return fail("--palm-every needs tracking: --no-tracking detects palms on every frame");
+    return fail("`palm_every` needs tracking (without it palms are detected on every frame)");
   if (int8_landmarks && lite)
     return fail("the int8 landmark model is the full one: not with the lite models");
   if (!int8_ranges.empty() && !int8_landmarks)
-    return fail("--int8-ranges needs the int8 landmark model (--hand-model int8)");
+    return fail("`int8_ranges` needs the int8 landmark model (`hand_model` int8)");
   if (int8_float_ops != 0 && !int8_landmarks)
-    return fail("--int8-float-ops needs the int8 landmark model (--hand-model int8)");
+    return fail("`int8_float_ops` needs the int8 landmark model (`hand_model` int8)");
   if (int8_float_ops < 0)
-    return fail("--int8-float-ops must be at least 0, got " + std::to_string(int8_float_ops));
+    return fail("`int8_float_ops` must be at least 0, got " + std::to_string(int8_float_ops));
   if (int8_float_tail != 0 && !int8_landmarks)
-    return fail("--int8-float-tail needs the int8 landmark model (--hand-model int8)");
+    return fail("`int8_float_tail` needs the int8 landmark model (`hand_model` int8)");
   if (int8_float_tail < 0)
-    return fail("--int8-float-tail must be at least 0, got " + std::to_string(int8_float_tail));
+    return fail("`int8_float_tail` must be at least 0, got " + std::to_string(int8_float_tail));
   return true;
 }
 
 bool SetHandModel(const std::string& name, HandTrackerOptions* options, std::string* error) {
   if (name != "full" && name != "lite" && name != "int8")
-    return (*error = "--hand-model: expected full, lite or int8, got '" + name + "'", false);
+    return (*error = "`hand_model`: expected full, lite or int8, got '" + name + "'", false);
   options->lite = name == "lite";
   options->int8_landmarks = name == "int8";
   options->int8_float_ops = options->int8_landmarks ? kInt8FloatOps : 0;

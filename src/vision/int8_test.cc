@@ -152,7 +152,7 @@ void ExpectRefusedOutsideTheCount(int XnnOptions::*xnn_field,
   HandTrackerOptions o;
   o.*tracker_field = 2;
   EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_EQ(error, flag + " needs the int8 landmark model (--hand-model int8)");
+  EXPECT_EQ(error, flag + " needs the int8 landmark model (`hand_model` int8)");
   o.int8_landmarks = true;
   EXPECT_TRUE(o.IsValid(&error)) << error;
   o.*tracker_field = -1;
@@ -165,7 +165,7 @@ void ExpectRefusedOutsideTheCount(int XnnOptions::*xnn_field,
 
 TEST(Int8, FloatOpsOutsideTheModelsCountAreRefused) {
   ExpectRefusedOutsideTheCount(&XnnOptions::int8_float_ops, &HandTrackerOptions::int8_float_ops,
-                               "--int8-float-ops");
+                               "`int8_float_ops`");
 }
 
 // The number of distinct values among n floats: at most 256 for a tensor
@@ -225,7 +225,7 @@ TEST(Int8, FloatTailKeepsTheLastOpsInFloat32) {
 
 TEST(Int8, FloatTailOutsideTheModelsCountIsRefused) {
   ExpectRefusedOutsideTheCount(&XnnOptions::int8_float_tail, &HandTrackerOptions::int8_float_tail,
-                               "--int8-float-tail");
+                               "`int8_float_tail`");
 }
 
 }  // namespace

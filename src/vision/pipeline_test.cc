@@ -588,11 +588,11 @@ TEST(HandTracker, PalmEveryDetectsOnOneFrameInKAndAtOnceAfterALoss) {
   // What cannot apply is refused.
   options.palm_every = 0;
   EXPECT_FALSE(HandTracker::Create(options, &error));
-  EXPECT_NE(error.find("--palm-every must be in [1, 1000], got 0"), std::string::npos) << error;
+  EXPECT_NE(error.find("`palm_every` must be in [1, 1000], got 0"), std::string::npos) << error;
   options.palm_every = 4;
   options.tracking = false;
   EXPECT_FALSE(HandTracker::Create(options, &error));
-  EXPECT_NE(error.find("--palm-every needs tracking"), std::string::npos) << error;
+  EXPECT_NE(error.find("`palm_every` needs tracking"), std::string::npos) << error;
 }
 
 // With two threads the two tracked hands run at once on their own
@@ -707,14 +707,14 @@ TEST(HandTracker, HandModelNamesAndTheirRefusals) {
   EXPECT_EQ(o.int8_float_tail, 0);
   EXPECT_TRUE(o.IsValid(&error)) << error;
   EXPECT_FALSE(SetHandModel("huge", &o, &error));
-  EXPECT_EQ(error, "--hand-model: expected full, lite or int8, got 'huge'");
+  EXPECT_EQ(error, "`hand_model`: expected full, lite or int8, got 'huge'");
   o.int8_landmarks = true;  // and lite
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_EQ(error, "the int8 landmark model is the full one: not with the lite models");
   o = HandTrackerOptions();
   o.int8_ranges = "r.json";
   EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_EQ(error, "--int8-ranges needs the int8 landmark model (--hand-model int8)");
+  EXPECT_EQ(error, "`int8_ranges` needs the int8 landmark model (`hand_model` int8)");
 }
 
 TEST(HandTracker, Int8RangesOfAnotherModelOrFileAreNamed) {

@@ -98,11 +98,11 @@ bool CheckCount(const Model& model, const char* flag, int count, std::string* er
 }  // namespace
 
 bool CheckInt8FloatOps(const Model& model, int float_ops, std::string* error) {
-  return CheckCount(model, "--int8-float-ops", float_ops, error);
+  return CheckCount(model, "`int8_float_ops`", float_ops, error);
 }
 
 bool CheckInt8FloatTail(const Model& model, int float_tail, std::string* error) {
-  return CheckCount(model, "--int8-float-tail", float_tail, error);
+  return CheckCount(model, "`int8_float_tail`", float_tail, error);
 }
 
 namespace {

@@ -39,7 +39,7 @@ std::function<int()> Setup(CLI::App* app) {
     std::string err;
     if (!p.IsValid(&err)) {
       const bool both = app->count("--min-seconds") > 0 && app->count("--max-seconds") > 0;
-      if (err.rfind("--max-seconds", 0) == 0 && !both) err += " (one is the preset's)";
+      if (err.rfind("`max_seconds`", 0) == 0 && !both) err += " (one is the preset's)";
       return Fail("simulate", err);
     }
     if (!Simulate(p, o->seed, &d, &err)) return Fail("simulate", err);

@@ -30,7 +30,11 @@ struct Registrar {
 };
 std::vector<Command>& Commands();
 
-// Prints "wristcompass <cmd>: error: <message>" on stderr, returns 1.
+// The library names an options field in backticks (`palm_every`); the
+// command line names the flag that sets it (--palm-every).
+std::string InFlagTerms(const std::string& message);
+// Prints "wristcompass <cmd>: error: <message>" on stderr, the library's
+// fields as flags (InFlagTerms), returns 1.
 int Fail(const std::string& cmd, const std::string& message);
 
 }  // namespace wc::cli

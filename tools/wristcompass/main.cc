@@ -1,6 +1,7 @@
 // wristcompass: command-line front end. Every subcommand lives in its own
 // cmd_<name>.cc and calls into libwristcompass.
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -22,8 +23,34 @@ std::vector<std::string>& PassThroughArgs() {
 
 Registrar::Registrar(Command c) { Commands().push_back(std::move(c)); }
 
+std::string InFlagTerms(const std::string& message) {
+  // The fields whose flag is not their name in kebab case.
+  static const std::map<std::string, std::string> renamed = {{"fov_deg", "fov"},
+                                                             {"image_fps", "fps"}};
+  std::string out;
+  size_t from = 0;
+  for (size_t a, b; (a = message.find('`', from)) != std::string::npos &&
+                    (b = message.find('`', a + 1)) != std::string::npos;
+       from = b + 1) {
+    std::string field = message.substr(a + 1, b - a - 1);
+    const bool is_field = !field.empty() && std::all_of(field.begin(), field.end(), [](char c) {
+      return std::islower(static_cast<unsigned char>(c)) ||
+             std::isdigit(static_cast<unsigned char>(c)) || c == '_';
+    });
+    if (!is_field) {
+      out += message.substr(from, b + 1 - from);
+      continue;
+    }
+    const auto it = renamed.find(field);
+    std::string flag = it == renamed.end() ? field : it->second;
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    out += message.substr(from, a - from) + "--" + flag;
+  }
+  return out + message.substr(from);
+}
+
 int Fail(const std::string& cmd, const std::string& message) {
-  std::fprintf(stderr, "wristcompass %s: error: %s\n", cmd.c_str(), message.c_str());
+  std::fprintf(stderr, "wristcompass %s: error: %s\n", cmd.c_str(), InFlagTerms(message).c_str());
   return 1;
 }
 

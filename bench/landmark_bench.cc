@@ -25,10 +25,10 @@
 #include <vector>
 
 #include "bench_cpu.h"
-#include "data/atomic_file.h"
+#include "wristcompass/internal/atomic_file.h"
 #include "vision/int8.h"
 #include "vision/landmark_agreement.h"
-#include "vision/model_files.h"
+#include "wristcompass/internal/model_files.h"
 #include "wristcompass/eval.h"
 
 namespace {

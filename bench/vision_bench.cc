@@ -38,7 +38,7 @@
 #include "vision/executor.h"
 #include "vision/hand_landmarker.h"
 #include "vision/int8.h"
-#include "vision/model_files.h"
+#include "wristcompass/internal/model_files.h"
 #include "vision/palm_detector.h"
 #include "wristcompass/eval.h"
 #include "wristcompass/model.h"

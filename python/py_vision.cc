@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "vision/model_files.h"
+#include "wristcompass/internal/model_files.h"
 
 namespace wc::python {
 namespace {

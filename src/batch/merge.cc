@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "batch/records.h"
-#include "data/atomic_file.h"
+#include "wristcompass/internal/atomic_file.h"
 #include "wristcompass/batch.h"
 
 namespace wc {

@@ -11,7 +11,7 @@
 #include <set>
 
 #include "batch/batch_files.h"
-#include "data/atomic_file.h"
+#include "wristcompass/internal/atomic_file.h"
 #include "wristcompass/batch.h"
 #include "wristcompass/version.h"
 #include "wristcompass/vision.h"

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "data/atomic_file.h"
+#include "wristcompass/internal/atomic_file.h"
 #include "data/sha256.h"
 #include "wristcompass/version.h"
 

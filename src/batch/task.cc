@@ -14,7 +14,7 @@
 
 #include "batch/batch_files.h"
 #include "data/child_process.h"
-#include "data/job_pool.h"
+#include "wristcompass/internal/job_pool.h"
 #include "batch/records.h"
 #include "data/sha256.h"
 

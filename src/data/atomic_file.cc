@@ -1,7 +1,7 @@
 // Atomic output files (see atomic_file.h): a temporary beside the target,
 // written through a file descriptor (so that the reason of a failed write is
 // kept), synced and renamed over the target on Commit(), removed otherwise.
-#include "data/atomic_file.h"
+#include "wristcompass/internal/atomic_file.h"
 
 #include <fcntl.h>
 #include <unistd.h>

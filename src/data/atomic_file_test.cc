@@ -1,6 +1,6 @@
 // Tests of atomic output files: the target only ever holds complete content,
 // and no temporary is left behind on success, failure or abandonment.
-#include "data/atomic_file.h"
+#include "wristcompass/internal/atomic_file.h"
 
 #include <dirent.h>
 #include <gtest/gtest.h>

@@ -15,7 +15,7 @@
 #include <string_view>
 #include <unordered_map>
 
-#include "data/atomic_file.h"
+#include "wristcompass/internal/atomic_file.h"
 #include "data/csv_field.h"
 #include "data/file_names.h"
 #include "wristcompass/sequence.h"

@@ -1,4 +1,4 @@
-#include "data/job_pool.h"
+#include "wristcompass/internal/job_pool.h"
 
 #include <algorithm>
 #include <atomic>

@@ -1,6 +1,6 @@
 // RunJobs: every job once, outcomes in job order, one on_done at a time, and
 // no new job after a failure when asked.
-#include "data/job_pool.h"
+#include "wristcompass/internal/job_pool.h"
 
 #include <gtest/gtest.h>
 

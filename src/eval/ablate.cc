@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "data/job_pool.h"
+#include "wristcompass/internal/job_pool.h"
 #include "model/trainer.h"
 #include "wristcompass/eval.h"
 

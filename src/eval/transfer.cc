@@ -9,7 +9,7 @@
 #include <functional>
 #include <sstream>
 
-#include "data/job_pool.h"
+#include "wristcompass/internal/job_pool.h"
 #include "model/model_impl.h"
 #include "model/trainer.h"
 #include "wristcompass/ablate.h"

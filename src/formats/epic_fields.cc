@@ -5,7 +5,7 @@
 #include <map>
 #include <cstdio>
 
-#include "data/atomic_file.h"
+#include "wristcompass/internal/atomic_file.h"
 #include "formats/io_util.h"
 #include "formats/keypoints.h"
 #include "wristcompass/formats.h"

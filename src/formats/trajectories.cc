@@ -6,7 +6,7 @@
 #include <map>
 #include <sstream>
 
-#include "data/atomic_file.h"
+#include "wristcompass/internal/atomic_file.h"
 #include "data/csv_field.h"
 #include "formats/io_util.h"
 #include "wristcompass/formats.h"

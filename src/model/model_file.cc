@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "data/atomic_file.h"
+#include "wristcompass/internal/atomic_file.h"
 #include "model/model_impl.h"
 #include "wristcompass/version.h"
 

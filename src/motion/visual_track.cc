@@ -7,7 +7,7 @@
 #include <map>
 #include <sstream>
 
-#include "data/atomic_file.h"
+#include "wristcompass/internal/atomic_file.h"
 #include "wristcompass/motion.h"
 
 namespace wc {

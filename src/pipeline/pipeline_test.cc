@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "vision/model_files.h"
+#include "wristcompass/internal/model_files.h"
 #include "wristcompass/eval.h"
 #include "wristcompass/formats.h"
 #include "wristcompass/pipeline.h"

@@ -4,7 +4,7 @@
 // each figure as its own SVG.
 #include <filesystem>
 
-#include "data/atomic_file.h"
+#include "wristcompass/internal/atomic_file.h"
 #include "report/report_data.h"
 #include "report/report_sections.h"
 #include "wristcompass/report.h"

@@ -10,7 +10,7 @@
 
 #include "vision/aten_executor.h"
 #include "vision/executor.h"
-#include "vision/model_files.h"
+#include "wristcompass/internal/model_files.h"
 
 namespace wc::vision {
 namespace {

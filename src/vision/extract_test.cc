@@ -11,7 +11,7 @@
 #include <fstream>
 
 #include "testing/scratch_dir.h"
-#include "vision/model_files.h"
+#include "wristcompass/internal/model_files.h"
 #include "wristcompass/vision.h"
 
 namespace wc {

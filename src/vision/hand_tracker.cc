@@ -12,7 +12,7 @@
 #include "vision/hand_landmarker.h"
 #include "vision/hand_sides.h"
 #include "vision/int8.h"
-#include "vision/model_files.h"
+#include "wristcompass/internal/model_files.h"
 #include "vision/palm_detector.h"
 #include "wristcompass/vision.h"
 

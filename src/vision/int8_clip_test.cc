@@ -6,7 +6,7 @@
 
 #include "vision/int8.h"
 #include "vision/landmark_agreement.h"
-#include "vision/model_files.h"
+#include "wristcompass/internal/model_files.h"
 
 namespace wc::vision {
 namespace {

@@ -1,5 +1,5 @@
 // Cache folder resolution, the same rule as scripts/fetch_models.
-#include "vision/model_files.h"
+#include "wristcompass/internal/model_files.h"
 
 #include <cstdlib>
 #include <map>

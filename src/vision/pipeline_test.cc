@@ -18,7 +18,7 @@
 
 #include "vision/hand_landmarker.h"
 #include "vision/hand_sides.h"
-#include "vision/model_files.h"
+#include "wristcompass/internal/model_files.h"
 #include "vision/palm_detector.h"
 #include "testing/scratch_dir.h"
 #include "wristcompass/vision.h"

@@ -8,7 +8,7 @@
 #include <iterator>
 
 #include "vision/executor.h"
-#include "vision/model_files.h"
+#include "wristcompass/internal/model_files.h"
 #include "vision/tflite_model.h"
 
 namespace wc::vision {

@@ -21,7 +21,7 @@
 
 #include "batch_exec.h"
 #include "cli_exec.h"
-#include "vision/model_files.h"
+#include "wristcompass/internal/model_files.h"
 
 extern char** environ;
 

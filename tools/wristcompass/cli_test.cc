@@ -19,7 +19,7 @@
 #include <string>
 
 #include "cli_exec.h"
-#include "vision/model_files.h"
+#include "wristcompass/internal/model_files.h"
 #include "wristcompass/motion.h"
 
 namespace {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "command.h"
-#include "data/job_pool.h"
+#include "wristcompass/internal/job_pool.h"
 #include "motion_options.h"
 #include "video_options.h"
 #include "wristcompass/vision.h"

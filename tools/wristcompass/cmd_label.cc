@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
-#include "data/atomic_file.h"
-#include "data/job_pool.h"
+#include "wristcompass/internal/atomic_file.h"
+#include "wristcompass/internal/job_pool.h"
 #include "video_options.h"
 #include "wristcompass/label.h"
 

@@ -2,7 +2,7 @@
 #include <cstdio>
 
 #include "command.h"
-#include "data/atomic_file.h"
+#include "wristcompass/internal/atomic_file.h"
 #include "wristcompass/model.h"
 
 namespace wc::cli {

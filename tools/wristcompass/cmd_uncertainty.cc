@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
-#include "data/atomic_file.h"
+#include "wristcompass/internal/atomic_file.h"
 #include "wristcompass/report.h"
 
 namespace wc::cli {

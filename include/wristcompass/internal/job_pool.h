@@ -1,3 +1,6 @@
+// Internal to the project: shared by the library and its own front ends (the
+// CLI, the Python module, the benchmarks, the tests); not part of the public
+// API of wristcompass.h, and it may change without notice.
 // A pool of worker threads for independent jobs: n jobs, a few at once (the
 // caller's thread among them), each job's error kept, outcomes in job order.
 //

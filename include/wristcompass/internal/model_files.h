@@ -1,3 +1,6 @@
+// Internal to the project: shared by the library and its own front ends (the
+// CLI, the Python module, the benchmarks, the tests); not part of the public
+// API of wristcompass.h, and it may change without notice.
 // Where the cached MediaPipe models and test photographs live: the folder
 // that scripts/fetch_models and scripts/fetch_test_images fill.
 #pragma once

@@ -1,3 +1,6 @@
+// Internal to the project: shared by the library and its own front ends (the
+// CLI, the Python module, the benchmarks, the tests); not part of the public
+// API of wristcompass.h, and it may change without notice.
 // Atomic output files: write to a temporary file beside the target, then
 // rename over it, so a crash or an error never leaves a half-written output.
 #pragma once

@@ -269,7 +269,7 @@ class ModelApiTest(unittest.TestCase):
         self.assertEqual(default.config["features"], "4d")
         _, spread = default.predict(self.test_data)
         self.assertEqual(spread is None, default.ensemble_size == 1)
-        with self.assertRaisesRegex(ValueError, "--epochs must be at least 1, got 0"):
+        with self.assertRaisesRegex(ValueError, "`max_epochs` must be at least 1, got 0"):
             wc.train(self.train_data, epochs=0)
         with self.assertRaisesRegex(ValueError, "arch: expected gru"):
             wc.train(self.train_data, arch="transformer")

@@ -104,8 +104,8 @@ bool Fail(std::string* error, const std::string& message) {
 bool BatchPlanOptions::IsValid(std::string* error) const {
   if (command != "extract" && command != "run")
     return Fail(error, "`command` must be extract or run, not '" + command + "'");
-  if (shards < 1) return Fail(error, "--shards must be at least 1");
-  if (threads_per_task < 1) return Fail(error, "--per-task-threads must be at least 1");
+  if (shards < 1) return Fail(error, "`shards` must be at least 1");
+  if (threads_per_task < 1) return Fail(error, "`threads_per_task` must be at least 1");
   if (executable.empty() || executable[0] != '/')
     return Fail(error,
                 "the wristcompass executable must be an absolute path: '" + executable + "'");

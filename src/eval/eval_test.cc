@@ -194,7 +194,7 @@ TEST(AblationParams, IsValidNamesTheFlagAndRunAblationRefusesIt) {
   wc::Dataset data;
   wc::AblationReport report;
   EXPECT_FALSE(wc::RunAblation(data, nullptr, p, &report, &error));
-  EXPECT_EQ(error, "--epochs must be at least 1, got 0");
+  EXPECT_EQ(error, "`max_epochs` must be at least 1, got 0");
 }
 
 // The transfer protocol end to end on short trainings: one row per factor, each

@@ -51,10 +51,10 @@ TrainParams DefaultTrainParams() { return TrainParams(); }
 
 bool TrainParams::IsValid(std::string* error) const {
   const auto fail = [&](const std::string& m) { return (*error = m, false); };
-  const std::pair<const char*, int> counts[] = {{"--epochs", max_epochs},
-                                                {"--patience", patience},
-                                                {"--batch", batch_size},
-                                                {"--ensemble", ensemble}};
+  const std::pair<const char*, int> counts[] = {{"`max_epochs`", max_epochs},
+                                                {"`patience`", patience},
+                                                {"`batch_size`", batch_size},
+                                                {"`ensemble`", ensemble}};
   for (const auto& [flag, value] : counts)
     if (value < 1)
       return fail(std::string(flag) + " must be at least 1, got " + std::to_string(value));

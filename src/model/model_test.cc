@@ -227,7 +227,7 @@ TEST(TrainParams, IsValidNamesTheFlag) {
   wc::TrainParams p;
   p.patience = 0;
   EXPECT_FALSE(p.IsValid(&error));
-  EXPECT_EQ(error, "--patience must be at least 1, got 0");
+  EXPECT_EQ(error, "`patience` must be at least 1, got 0");
   p = wc::TrainParams();
   p.learning_rate = -1e-3;
   EXPECT_FALSE(p.IsValid(&error));

@@ -25,8 +25,12 @@ Registrar::Registrar(Command c) { Commands().push_back(std::move(c)); }
 
 std::string InFlagTerms(const std::string& message) {
   // The fields whose flag is not their name in kebab case.
-  static const std::map<std::string, std::string> renamed = {{"fov_deg", "fov"},
-                                                             {"image_fps", "fps"}};
+  static const std::map<std::string, std::string> renamed = {
+      {"fov_deg", "fov"},
+      {"image_fps", "fps"},
+      {"max_epochs", "epochs"},
+      {"batch_size", "batch"},
+      {"threads_per_task", "per-task-threads"}};
   std::string out;
   size_t from = 0;
   for (size_t a, b; (a = message.find('`', from)) != std::string::npos &&

@@ -18,6 +18,12 @@ pc="$(dirname "$(find "$work/prefix" -name wristcompass.pc | head -1)")"
 PKG_CONFIG_PATH="$pc" g++ -std=c++17 -O1 "$here/main.cc" -o "$work/consumer_pc" \
   $(PKG_CONFIG_PATH="$pc" pkg-config --cflags --libs wristcompass)
 "$work/consumer_pc"
+# The whole pipeline from the installed library, on a real clip when ../shared is there.
+clip="$here/../../../shared/data/hot3d_clips/clip-001907.mp4"
+if [ -f "$clip" ]; then
+  WRISTCOMPASS_MODEL= "$work/consumer_pc" "$clip" | tee "$work/run.out"
+  grep -q "clip-001907: 150 of 150 frames with a rotation" "$work/run.out"
+fi
 # The installed CLI runs from the prefix too.
 "$work/prefix/bin/wristcompass" --version
 echo "install_consumer: CMake and pkg-config consumers built and ran against $work/prefix"

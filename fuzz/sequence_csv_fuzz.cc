@@ -1,5 +1,6 @@
 // The sequence CSV reader (extract/train/eval/predict inputs).
 #include "fuzz/fuzz_input.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/sequence.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

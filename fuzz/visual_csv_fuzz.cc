@@ -1,5 +1,6 @@
 // The visual rotation track CSV (extract --visual-out, predict --visual).
 #include "fuzz/fuzz_input.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/motion.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

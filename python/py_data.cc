@@ -5,6 +5,7 @@
 #include <array>
 #include <map>
 
+#include "wristcompass/csv.h"
 #include "wristcompass/features.h"
 #include "wristcompass/formats.h"
 #include "wristcompass/simulate.h"

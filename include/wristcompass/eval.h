@@ -82,5 +82,11 @@ std::string EvalReportText(const EvalReport& report);
 double Median(std::vector<double> values);  // NaN for an empty vector
 double MeanOf(const std::vector<double>& v);
 double StdOf(const std::vector<double>& v);  // sample std (n-1); 0 if n<2
+// Pairs with a non-finite member are dropped; NaN for fewer than 2 pairs,
+// different lengths or a constant input.
+double SpearmanRho(const std::vector<double>& a, const std::vector<double>& b);
+// Linear interpolation between order statistics (R type 7); NaNs are
+// ignored; NaN for no finite value.
+double Quantile(std::vector<double> values, double q);
 
 }  // namespace wc

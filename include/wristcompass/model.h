@@ -22,6 +22,7 @@
 #include "wristcompass/features.h"
 #include "wristcompass/geometry.h"
 #include "wristcompass/sequence.h"
+#include "wristcompass/splits.h"
 
 namespace wc {
 

@@ -162,14 +162,6 @@ class VisualRotation {
 // a rotation; a Sequence (frames without hands) so that eval reads it.
 Sequence ChainVisualTrack(const VisualTrack& track);
 
-// Visual track CSV, one row per frame:
-//   video,frame,time,valid,qw,qx,qy,qz,keyframe,tracked,inliers,residual_deg,spread,confidence
-// with q = prev_R_cam (scalar first). Written atomically.
-bool WriteVisualCsv(const std::string& path, const std::vector<VisualTrack>& tracks,
-                    std::string* error);
-// Errors read "<path>:<line>: <what>"; on failure `out` is untouched.
-bool ReadVisualCsv(const std::string& path, std::vector<VisualTrack>* out, std::string* error);
-
 // ---- Fusion ----------------------------------------------------------------
 
 struct FusionOptions {

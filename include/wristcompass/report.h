@@ -86,12 +86,6 @@ struct SpreadErrorStats {
 // or different lengths.
 bool MeasureSpreadError(const std::vector<double>& spread_deg, const std::vector<double>& error_deg,
                         SpreadErrorStats* stats, std::string* error);
-// Pairs with a non-finite member are dropped; NaN for fewer than 2 pairs,
-// different lengths or a constant input.
-double SpearmanRho(const std::vector<double>& a, const std::vector<double>& b);
-// Linear interpolation between order statistics (R type 7); NaNs are
-// ignored; NaN for no finite value.
-double Quantile(std::vector<double> values, double q);
 
 // The `spread_deg` column of a prediction file (one of
 // Dataset::extra_columns), one value per frame in dataset order, NaN where

@@ -7,6 +7,7 @@
 
 #include "wristcompass/ablate.h"
 #include "wristcompass/batch.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/eval.h"
 #include "wristcompass/features.h"
 #include "wristcompass/formats.h"
@@ -16,7 +17,9 @@
 #include "wristcompass/motion.h"
 #include "wristcompass/pipeline.h"
 #include "wristcompass/report.h"
+#include "wristcompass/resample.h"
 #include "wristcompass/sequence.h"
 #include "wristcompass/simulate.h"
+#include "wristcompass/splits.h"
 #include "wristcompass/version.h"
 #include "wristcompass/vision.h"

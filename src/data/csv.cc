@@ -18,6 +18,7 @@
 #include "wristcompass/internal/atomic_file.h"
 #include "data/csv_field.h"
 #include "data/file_names.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/sequence.h"
 
 namespace wc {

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "testing/scratch_dir.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/sequence.h"
 
 namespace wc {

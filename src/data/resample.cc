@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "wristcompass/resample.h"
 #include "wristcompass/sequence.h"
 
 namespace wc {

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "wristcompass/resample.h"
 #include "wristcompass/sequence.h"
 
 namespace wc {

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "wristcompass/sequence.h"
+#include "wristcompass/splits.h"
 
 namespace wc {
 namespace {

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "wristcompass/sequence.h"
+#include "wristcompass/splits.h"
 
 namespace wc {
 namespace {

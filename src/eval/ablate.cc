@@ -10,6 +10,8 @@
 #include "wristcompass/internal/job_pool.h"
 #include "model/trainer.h"
 #include "wristcompass/eval.h"
+#include "wristcompass/resample.h"
+#include "wristcompass/splits.h"
 
 namespace wc {
 

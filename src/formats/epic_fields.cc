@@ -8,6 +8,7 @@
 #include "wristcompass/internal/atomic_file.h"
 #include "formats/io_util.h"
 #include "formats/keypoints.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/formats.h"
 
 namespace wc {

@@ -6,6 +6,7 @@
 
 #include "formats/io_util.h"
 #include "formats/test_util.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/formats.h"
 
 namespace wc {

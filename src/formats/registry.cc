@@ -2,6 +2,7 @@
 #include <cstring>
 
 #include "formats/io_util.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/formats.h"
 
 namespace wc {

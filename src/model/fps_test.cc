@@ -14,6 +14,7 @@
 #include "model/rotating_camera_data.h"
 #include "testing/scratch_dir.h"
 #include "wristcompass/model.h"
+#include "wristcompass/splits.h"
 
 namespace wc {
 namespace {

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "model/model_impl.h"
+#include "wristcompass/resample.h"
 
 namespace wc {
 

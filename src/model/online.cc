@@ -9,6 +9,7 @@
 
 #include "model/model_impl.h"
 #include "wristcompass/model.h"
+#include "wristcompass/resample.h"
 
 namespace wc {
 

@@ -7,6 +7,8 @@
 
 #include "model/model_impl.h"
 #include "model/trainer.h"
+#include "wristcompass/resample.h"
+#include "wristcompass/splits.h"
 
 namespace wc {
 namespace {

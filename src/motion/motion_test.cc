@@ -14,6 +14,7 @@
 
 #include "motion/rotation_solver.h"
 #include "testing/scratch_dir.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/motion.h"
 
 namespace wc {

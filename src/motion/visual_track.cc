@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "wristcompass/csv.h"
 #include "wristcompass/internal/atomic_file.h"
 #include "wristcompass/motion.h"
 

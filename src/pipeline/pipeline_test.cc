@@ -5,9 +5,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "wristcompass/internal/model_files.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/eval.h"
 #include "wristcompass/formats.h"
+#include "wristcompass/internal/model_files.h"
 #include "wristcompass/pipeline.h"
 
 namespace wc {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "wristcompass/eval.h"
 #include "wristcompass/report.h"
 
 namespace wc {

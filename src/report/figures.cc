@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include "wristcompass/eval.h"
 
 namespace wc {
 namespace {

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "testing/scratch_dir.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/sequence.h"
 
 namespace {

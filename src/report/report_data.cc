@@ -11,6 +11,8 @@
 
 #include "data/sha256.h"
 #include "report/inputs.h"
+#include "wristcompass/csv.h"
+#include "wristcompass/eval.h"
 
 namespace wc {
 namespace {

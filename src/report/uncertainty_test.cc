@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "wristcompass/eval.h"
 #include "wristcompass/report.h"
 
 namespace wc {

@@ -19,8 +19,10 @@
 #include <string>
 
 #include "cli_exec.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/internal/model_files.h"
 #include "wristcompass/motion.h"
+#include "wristcompass/resample.h"
 
 namespace {
 

@@ -2,8 +2,9 @@
 #include <cstdio>
 
 #include "command.h"
-#include "wristcompass/internal/atomic_file.h"
 #include "wristcompass/ablate.h"
+#include "wristcompass/csv.h"
+#include "wristcompass/internal/atomic_file.h"
 
 namespace wc::cli {
 namespace {

@@ -9,6 +9,7 @@
 #include "wristcompass/internal/job_pool.h"
 #include "motion_options.h"
 #include "video_options.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/vision.h"
 
 namespace wc::cli {

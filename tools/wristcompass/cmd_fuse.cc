@@ -4,6 +4,7 @@
 
 #include "command.h"
 #include "motion_options.h"
+#include "wristcompass/csv.h"
 
 namespace wc::cli {
 namespace {

@@ -3,7 +3,9 @@
 #include <cstdio>
 
 #include "command.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/label.h"
+#include "wristcompass/splits.h"
 
 namespace wc::cli {
 namespace {

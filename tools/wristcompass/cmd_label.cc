@@ -11,6 +11,7 @@
 #include "wristcompass/internal/atomic_file.h"
 #include "wristcompass/internal/job_pool.h"
 #include "video_options.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/label.h"
 
 namespace wc::cli {

@@ -5,8 +5,10 @@
 
 #include "command.h"
 #include "motion_options.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/formats.h"
 #include "wristcompass/model.h"
+#include "wristcompass/resample.h"
 
 namespace wc::cli {
 namespace {

@@ -10,6 +10,7 @@
 #include "command.h"
 #include "motion_options.h"
 #include "video_options.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/formats.h"
 #include "wristcompass/pipeline.h"
 

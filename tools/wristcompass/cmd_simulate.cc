@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "command.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/simulate.h"
 
 namespace wc::cli {

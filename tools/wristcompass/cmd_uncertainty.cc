@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/internal/atomic_file.h"
 #include "wristcompass/report.h"
 

@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include "command.h"
+#include "wristcompass/csv.h"
 #include "wristcompass/internal/job_pool.h"
 #include "motion_options.h"
 #include "video_options.h"

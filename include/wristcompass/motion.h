@@ -38,7 +38,15 @@ enum class RotationSolver {
   kSelect,        // per frame, whichever of the two explains the corners better (GRIC)
 };
 
+// How frames are tracked. kTwoView: each frame's rotation from the corners
+// of its keyframe alone (a chain of two-view fits). kOdometry: a keyframe
+// visual odometry with a local map: landmarks as inverse depths on their host
+// keyframes, each frame's pose fitted to them, a bundle adjustment over the
+// last keyframes (VisualOptions::odometry_*).
+enum class VisualTracker { kTwoView, kOdometry };
+
 struct VisualOptions {
+  VisualTracker tracker = VisualTracker::kTwoView;
   // Frames are turned grey and shrunk to at most this width before tracking.
   int process_width = 640;
   int max_features = 300;           // corners detected at each keyframe
@@ -88,6 +96,26 @@ struct VisualOptions {
   // width are dropped (a fitted lens's limit; see UseLensLimit). 0: none.
   double valid_radius_fraction = 0;
   uint64_t seed = 1;  // RANSAC's random stream (results repeat exactly)
+  // kOdometry: keyframes in the local bundle adjustment; the median
+  // rotation-compensated parallax since the last keyframe that makes a new
+  // one (degrees; keyframe_min_fraction, keyframe_max_angle_deg and
+  // keyframe_max_frames apply too); a landmark's reprojection bound
+  // (processing pixels); KLT's forward-backward bound (processing pixels);
+  // the corners' grid (cells across; max_features spread over the cells);
+  // the bundle adjustment's iterations.
+  int odometry_window = 6;
+  double odometry_parallax_deg = 1;
+  double odometry_inlier_px = 2;
+  double odometry_fb_px = 1;
+  int odometry_grid = 12;
+  int odometry_iterations = 20;
+  // The pull of a frame's camera centre towards a constant velocity, as a
+  // share of the landmarks' median depth per frame.
+  double odometry_centre_sigma = 0.1;
+  // A frame (and a keyframe) with less parallax than this from its keyframe
+  // (degrees) is a turn on the spot: its centre is held, its rotation alone
+  // fitted.
+  double odometry_still_deg = 0.3;
   // A stress test of vision: on frames hide_from..hide_to (inclusive) the
   // view outside the tracked hands' landmark hulls is blanked (as when the
   // hands and what they hold fill it) or blurred (Gaussian, sigma 1/50 of the
@@ -100,6 +128,10 @@ struct VisualOptions {
   bool IsValid(std::string* error) const;
 };
 
+// "two-view" or "odometry" into *out, and back; false naming the choices.
+bool ParseVisualTracker(const std::string& name, VisualTracker* out, std::string* error);
+std::string VisualTrackerName(VisualTracker tracker);
+
 // "rotation", "essential" or "select" into *out; false naming the choices.
 bool ParseRotationSolver(const std::string& name, RotationSolver* out, std::string* error);
 
@@ -110,6 +142,13 @@ bool ParseHideBackground(const std::string& text, VisualOptions* options, std::s
 // Takes the fitted lens's valid radius from `video` (ExtractOptions::
 // valid_radius_px) into options->valid_radius_fraction.
 void UseLensLimit(const ExtractOptions& video, VisualOptions* options);
+
+// What the keyframe odometry built (zero for the two-view tracker).
+struct OdometryStats {
+  int64_t keyframes = 0, landmarks = 0;
+  int64_t maps = 0;  // a new map on the first frame and after each loss
+  int64_t lost = 0;  // frames on which the map lost track (blind)
+};
 
 // One frame's visual estimate.
 struct VisualStep {
@@ -155,6 +194,11 @@ class VisualRotation {
   // Milliseconds spent in the last Process() call.
   virtual double last_ms() const = 0;
   virtual void Reset() = 0;
+  // Offline use, after the last frame: rewrites the increments of `steps`
+  // (every step Process gave, in order) from what later frames taught (the
+  // odometry's final keyframe poses). The two-view tracker keeps them.
+  virtual void Refine(std::vector<VisualStep>* steps) const { (void)steps; }
+  virtual OdometryStats stats() const { return {}; }
 };
 
 // The visual increments chained from the first frame (world = the first

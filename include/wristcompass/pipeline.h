@@ -79,6 +79,7 @@ struct RunStats {
   int64_t frames = 0;          // decoded
   int64_t with_rotation = 0;   // of them, given a world_R_cam
   FusionStats fusion;          // kFused
+  OdometryStats odometry;      // VisualTracker::kOdometry
   // With anchoring: COLMAP's keyframes and what the track took from them;
   // `unanchored_why` says why the track was left as it was (too few
   // keyframes registered), empty when it was anchored.

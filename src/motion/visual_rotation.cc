@@ -15,8 +15,9 @@
 #include <cmath>
 #include <optional>
 
+#include "motion/keyframe_odometry.h"
 #include "motion/rotation_solver.h"
-#include "vision/hand_mask.h"
+#include "motion/view_prep.h"
 #include "wristcompass/motion.h"
 
 namespace wc {
@@ -32,7 +33,7 @@ bool Fail(const std::string& message, std::string* error) {
 
 class KltVisualRotation : public VisualRotation {
  public:
-  explicit KltVisualRotation(const VisualOptions& o) : o_(o), rng_(o.seed) {}
+  explicit KltVisualRotation(const VisualOptions& o) : o_(o), rng_(o.seed), view_(o) {}
 
   bool Process(const ImageView& image, const Intrinsics& k,
                const std::vector<HandObservation>& hands, int64_t index, double time,
@@ -65,10 +66,7 @@ class KltVisualRotation : public VisualRotation {
     std::vector<int> which;
   };
 
-  bool Prepare(const ImageView& image, const std::vector<HandObservation>& hands, int64_t index,
-               std::string* error);
-  void HideBackground(const std::vector<HandObservation>& hands);
-  Vec3 Bearing(const cv::Point2f& p) const;
+  Vec3 Bearing(const cv::Point2f& p) const { return view_.Bearing(p); }
   void DetectCorners(const Mat3& world_R_key, Anchor* anchor) const;
   Anchor NewKeyframe(const Mat3& world_R_key, double time);
   bool Solve(const Anchor& from, const std::vector<Vec3>& a, const std::vector<Vec3>& b,
@@ -84,10 +82,9 @@ class KltVisualRotation : public VisualRotation {
 
   VisualOptions o_;
   std::mt19937_64 rng_;
-  Intrinsics k_;
+  motion::ViewPrep view_;
   double time_ = 0;  // of the frame being processed
-  double scale_ = 1;
-  cv::Mat grey_, mask_, static_mask_;
+  cv::Mat grey_, mask_;  // view_'s, of this frame
   std::vector<cv::Mat> pyramid_;  // this frame's KLT pyramid, built once
   // live_: tracked into every frame with a rotation (prev: the last such
   // frame). fresh_: a keyframe on the last blind frame, tried when live_,
@@ -96,71 +93,6 @@ class KltVisualRotation : public VisualRotation {
   Mat3 world_R_prev_ = Mat3::Identity();
   double last_ms_ = 0;
 };
-
-// Grey, shrunk frame and its mask (static parts once, hands every frame).
-bool KltVisualRotation::Prepare(const ImageView& image, const std::vector<HandObservation>& hands,
-                                int64_t index, std::string* error) {
-  const cv::Mat bgr(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.data),
-                    image.stride);
-  scale_ = image.width > o_.process_width ? static_cast<double>(o_.process_width) / image.width : 1;
-  const cv::Size size(cvRound(image.width * scale_), cvRound(image.height * scale_));
-  if (!static_mask_.empty() &&
-      (static_mask_.cols != size.width || static_mask_.rows != size.height))
-    return Fail("the frame size changed", error);
-  cv::Mat grey;
-  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
-  grey_ = cv::Mat();  // a fresh buffer: the previous frame's pyramid may share the old one
-  if (scale_ < 1)
-    cv::resize(grey, grey_, size, 0, 0, cv::INTER_AREA);
-  else
-    grey_ = grey;
-  if (o_.hide != VisualOptions::Hide::kNone && index >= o_.hide_from && index <= o_.hide_to)
-    HideBackground(hands);
-  if (static_mask_.empty()) {
-    static_mask_ = cv::Mat(size, CV_8U, cv::Scalar(255));
-    const int top = std::min(size.height, cvCeil(o_.mask_top * scale_));
-    const int bottom = std::min(size.height, cvCeil(o_.mask_bottom * scale_));
-    if (top > 0) static_mask_(cv::Rect(0, 0, size.width, top)) = 0;
-    if (bottom > 0) static_mask_(cv::Rect(0, size.height - bottom, size.width, bottom)) = 0;
-    if (o_.valid_radius_fraction > 0) {
-      cv::Mat circle = cv::Mat::zeros(size, CV_8U);
-      cv::circle(circle, cv::Point(cvRound(k_.cx * scale_), cvRound(k_.cy * scale_)),
-                 cvRound(o_.valid_radius_fraction * size.width), 255, -1);
-      static_mask_.setTo(0, circle == 0);
-    }
-  }
-  mask_ = static_mask_.clone();
-  if (o_.mask_hands)
-    for (const HandObservation& hand : hands) MaskHand(hand, scale_, &mask_);
-  return true;
-}
-
-// Blanks or blurs grey_ outside the hands' landmark hulls (VisualOptions::hide).
-void KltVisualRotation::HideBackground(const std::vector<HandObservation>& hands) {
-  cv::Mat keep = cv::Mat::zeros(grey_.size(), CV_8U);
-  for (const HandObservation& hand : hands) {
-    std::vector<cv::Point> points, hull;
-    for (const Eigen::Vector2d& p : hand.image)
-      points.emplace_back(cvRound(scale_ * p.x()), cvRound(scale_ * p.y()));
-    cv::convexHull(points, hull);
-    cv::fillConvexPoly(keep, hull, cv::Scalar(255));
-  }
-  if (o_.hide == VisualOptions::Hide::kBlank) {
-    grey_.setTo(0, keep == 0);
-    return;
-  }
-  cv::Mat blurred;
-  cv::GaussianBlur(grey_, blurred, cv::Size(), grey_.cols / 50.0);
-  grey_.copyTo(blurred, keep);
-  grey_ = blurred;
-}
-
-// Unit bearing in the camera frame of a corner at processing pixels.
-Vec3 KltVisualRotation::Bearing(const cv::Point2f& p) const {
-  const Eigen::Vector2d full((p.x + 0.5) / scale_ - 0.5, (p.y + 0.5) / scale_ - 0.5);
-  const Eigen::Vector2d u = UndistortPixel(k_, full);
-  return Vec3((u.x() - k_.cx) / k_.fx, (u.y() - k_.cy) / k_.fy, 1).normalized();
-}
 
 // Makes `anchor` a keyframe on this frame: corners found outside the mask.
 void KltVisualRotation::DetectCorners(const Mat3& world_R_key, Anchor* anchor) const {
@@ -283,10 +215,7 @@ KltVisualRotation::Matches KltVisualRotation::Track(const Anchor& from,
   Matches m;
   m.moved = moved;
   for (size_t i = 0; i < moved.size(); ++i) {
-    const cv::Point p(cvRound(moved[i].x), cvRound(moved[i].y));
-    if (!ok[i] || p.x < 0 || p.y < 0 || p.x >= mask_.cols || p.y >= mask_.rows ||
-        !mask_.at<uchar>(p))
-      continue;
+    if (!ok[i] || !view_.Usable(moved[i])) continue;
     m.a.push_back(from.key_bearings[i]);
     m.b.push_back(Bearing(moved[i]));
     m.which.push_back(static_cast<int>(i));
@@ -336,9 +265,10 @@ bool KltVisualRotation::Process(const ImageView& image, const Intrinsics& k,
   *out = VisualStep();
   out->index = index;
   out->time = time;
-  k_ = k;
   time_ = time;
-  if (!Prepare(image, hands, index, error)) return false;
+  if (!view_.Prepare(image, k, hands, index, error)) return false;
+  grey_ = view_.grey();
+  mask_ = view_.mask();
   cv::buildOpticalFlowPyramid(grey_, pyramid_, cv::Size(o_.klt_window, o_.klt_window),
                               o_.klt_levels);
   motion::RotationFit fit;
@@ -403,6 +333,10 @@ bool VisualOptions::IsValid(std::string* error) const {
     return Fail("visual: keyframe fraction must be in [0, 1]", error);
   if (!(keyframe_max_angle_deg > 0) || keyframe_max_frames < 1)
     return Fail("visual: keyframe angle must be > 0 and frames >= 1", error);
+  if (odometry_window < 2 || odometry_grid < 1 || odometry_iterations < 1)
+    return Fail("visual: odometry window >= 2, grid >= 1, iterations >= 1", error);
+  if (!(odometry_parallax_deg > 0) || !(odometry_inlier_px > 0) || !(odometry_fb_px > 0))
+    return Fail("visual: odometry parallax, inlier and forward-backward bounds must be > 0", error);
   if (mask_top < 0 || mask_bottom < 0 || !(valid_radius_fraction >= 0))
     return Fail("visual: masks must be >= 0", error);
   if (hide != Hide::kNone) {
@@ -411,6 +345,18 @@ bool VisualOptions::IsValid(std::string* error) const {
     if (!mask_hands) return Fail("visual: hiding the background needs the tracked hands", error);
   }
   return true;
+}
+
+bool ParseVisualTracker(const std::string& name, VisualTracker* out, std::string* error) {
+  if (name == "two-view" || name == "odometry") {
+    *out = name == "odometry" ? VisualTracker::kOdometry : VisualTracker::kTwoView;
+    return true;
+  }
+  return Fail("expected two-view or odometry, got '" + name + "'", error);
+}
+
+std::string VisualTrackerName(VisualTracker tracker) {
+  return tracker == VisualTracker::kOdometry ? "odometry" : "two-view";
 }
 
 bool ParseRotationSolver(const std::string& name, RotationSolver* out, std::string* error) {
@@ -457,6 +403,7 @@ void UseLensLimit(const ExtractOptions& video, VisualOptions* options) {
 std::unique_ptr<VisualRotation> VisualRotation::Create(const VisualOptions& options,
                                                        std::string* error) {
   if (!options.IsValid(error)) return nullptr;
+  if (options.tracker == VisualTracker::kOdometry) return motion::CreateKeyframeOdometry(options);
   return std::make_unique<KltVisualRotation>(options);
 }
 

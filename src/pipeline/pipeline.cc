@@ -161,9 +161,13 @@ bool RunOffline(const std::string& input, const Model* model, const RunOptions& 
   };
   RunStats& stats = result->stats;
   Sequence* hands = o.mode != RunMode::kVisionOnly || o.keep_hands ? &result->hands : nullptr;
-  if (!Decode(input, o, callbacks.decoding, observer, hands, &stats.extract, error) ||
-      (keyframes && !Anchor(input, *o.anchoring, keyframes.get(), callbacks.sfm, &track, &stats,
-                            error)))
+  if (!Decode(input, o, callbacks.decoding, observer, hands, &stats.extract, error)) return false;
+  if (rotation) {
+    rotation->Refine(&track.steps);
+    stats.odometry = rotation->stats();
+  }
+  if (keyframes &&
+      !Anchor(input, *o.anchoring, keyframes.get(), callbacks.sfm, &track, &stats, error))
     return false;
   keyframes.reset();  // its temporary folder goes
   Sequence rotations;
@@ -231,6 +235,7 @@ class CausalRunner {
   }
 
   FusionStats fusion_stats() const { return fusion_ ? fusion_->stats() : FusionStats(); }
+  OdometryStats odometry_stats() const { return rotation_ ? rotation_->stats() : OdometryStats(); }
 
  private:
   const RunOptions* o_ = nullptr;
@@ -257,6 +262,7 @@ bool RunCausal(const std::string& input, const Model* model, const RunOptions& o
   if (!Decode(input, o, callbacks.decoding, observer, nullptr, &result->stats.extract, error))
     return false;
   result->stats.fusion = runner.fusion_stats();
+  result->stats.odometry = runner.odometry_stats();
   return true;
 }
 

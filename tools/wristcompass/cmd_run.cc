@@ -94,6 +94,12 @@ int RunOne(const Opts& o, const Model& model, const RunOptions& options, const s
   const std::string anchoring = AnchoringSummary(options, r.stats);
   if (!anchoring.empty()) std::fprintf(stderr, "run: %s%s\n", r.video.c_str(), anchoring.c_str());
   if (options.mode == RunMode::kFused) PrintFusionStats(r.stats.fusion);
+  const OdometryStats& odo = r.stats.odometry;
+  if (options.mode != RunMode::kHandsOnly && options.visual.tracker == VisualTracker::kOdometry)
+    std::fprintf(stderr,
+                 "run: odometry: %lld keyframes, %lld landmarks, %lld map(s), %lld frames lost\n",
+                 static_cast<long long>(odo.keyframes), static_cast<long long>(odo.landmarks),
+                 static_cast<long long>(odo.maps), static_cast<long long>(odo.lost));
   CsvWriteOptions csv;
   csv.write_ground_truth = false;
   Dataset tracks;

@@ -9,6 +9,11 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
                                            VisualCliOptions* o) {
   VisualOptions& v = o->visual;
   std::vector<CLI::Option*> added = {
+      app->add_option("--tracker", o->tracker,
+                      "how the background is tracked: two-view (each frame's rotation from its "
+                      "keyframe's corners) or odometry (a keyframe visual odometry: landmarks, "
+                      "each frame's pose fitted to them, a local bundle adjustment)")
+          ->default_str(VisualTrackerName(v.tracker)),
       app->add_option("--solver", o->solver,
                       "visual two-view model: select (the default: per frame, the essential "
                       "matrix where fewer than half the corners fit the rotation alone, the turn "
@@ -49,6 +54,23 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
                       "object fill it) or blurred before the visual rotation; the hands are "
                       "tracked on the frames as they are"),
   };
+  o->odometry_only = {
+      app->add_option("--odometry-window", v.odometry_window,
+                      "with --tracker odometry: keyframes in the local bundle adjustment")
+          ->capture_default_str(),
+      app->add_option("--odometry-parallax", v.odometry_parallax_deg,
+                      "with --tracker odometry: a new keyframe when the median parallax since "
+                      "the last one, its rotation taken out, passes this many degrees")
+          ->capture_default_str(),
+      app->add_option("--odometry-inlier-px", v.odometry_inlier_px,
+                      "with --tracker odometry: a landmark's reprojection bound, processing "
+                      "pixels")
+          ->capture_default_str(),
+  };
+  added.insert(added.end(), o->odometry_only.begin(), o->odometry_only.end());
+  for (const char* name :
+       {"--solver", "--select-max-turn", "--retry-inlier-deg", "--no-shift-recovery"})
+    o->two_view_only.push_back(app->get_option(name));
   if (with_hand_mask_flag)
     added.push_back(app->add_flag(
         "--no-hand-mask", o->no_hand_mask,
@@ -60,6 +82,17 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
 bool ToVisualOptions(const VisualCliOptions& o, const ExtractOptions& video, VisualOptions* out,
                      std::string* error) {
   *out = o.visual;
+  if (!o.tracker.empty() && !ParseVisualTracker(o.tracker, &out->tracker, error)) {
+    *error = "--tracker: " + *error;
+    return false;
+  }
+  const bool odometry = out->tracker == VisualTracker::kOdometry;
+  for (const CLI::Option* option : odometry ? o.two_view_only : o.odometry_only)
+    if (option->count() > 0) {
+      *error = option->get_name() + " applies with --tracker " +
+               (odometry ? "two-view" : "odometry") + " only";
+      return false;
+    }
   if (!o.solver.empty() && !ParseRotationSolver(o.solver, &out->solver, error)) {
     *error = "--solver: " + *error;
     return false;

@@ -15,11 +15,13 @@ namespace wc::cli {
 
 struct VisualCliOptions {
   VisualOptions visual;
+  std::string tracker;          // empty: VisualOptions' own
   std::string solver;           // empty: VisualOptions' own (select)
   std::string hide_background;  // blank|blur:FROM-TO, empty: none
   bool no_hand_mask = false;
   bool no_shift_recovery = false;
   CLI::Option* select_max_turn = nullptr;  // given only with --solver select
+  std::vector<CLI::Option*> two_view_only, odometry_only;  // refused with the other tracker
 };
 // `with_hand_mask_flag`: whether the command offers --no-hand-mask (a command
 // that tracks the hands anyway always masks them).

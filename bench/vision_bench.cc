@@ -3,7 +3,8 @@
 // rotation) on one and two threads, and the end-to-end frames per second with
 // tracking (and with the visual rotation in the same pass, as `run` does),
 // on a 1080p video; then side by side: hand-tracking modes and models, palm
-// detection policies, and the visual rotation's solvers (rotation, select).
+// detection policies, and the visual trackers (two-view with each solver, the
+// keyframe odometry).
 // The first line names the CPU and its vector extensions.
 //
 // Usage: wristcompass-vision-bench [VIDEO] [--model full|lite|int8] [--repeats N]
@@ -168,29 +169,33 @@ bool PalmPolicy(const std::string& video, const wc::HandTrackerOptions& hand_mod
   return true;
 }
 
-// See main(): the visual rotation's solvers side by side on the same frames
-// and hand masks (one tracker at 1 thread feeds both; which solver runs first
-// alternates by frame); thread CPU ms per frame of each.
+// See main(): the visual trackers side by side on the same frames and hand
+// masks (one hand tracker at 1 thread feeds them; which runs first rotates by
+// frame): the two-view chain with each solver, and the keyframe odometry;
+// thread CPU ms per frame of each.
 bool VisualSolvers(const std::string& video, const wc::HandTrackerOptions& hand_model,
                    std::string* error) {
-  const char* names[2] = {"rotation", "select"};
-  std::unique_ptr<wc::VisualRotation> solvers[2];
-  for (int m = 0; m < 2; ++m) {
+  constexpr int kTrackers = 3;
+  const char* names[kTrackers] = {"two-view, --solver rotation", "two-view, --solver select",
+                                  "odometry"};
+  std::unique_ptr<wc::VisualRotation> trackers[kTrackers];
+  for (int m = 0; m < kTrackers; ++m) {
     wc::VisualOptions options;
-    if (!wc::ParseRotationSolver(names[m], &options.solver, error)) return false;
-    if (!(solvers[m] = wc::VisualRotation::Create(options, error))) return false;
+    if (m == 0) options.solver = wc::RotationSolver::kRotationOnly;
+    if (m == 2) options.tracker = wc::VisualTracker::kOdometry;
+    if (!(trackers[m] = wc::VisualRotation::Create(options, error))) return false;
   }
-  std::vector<double> ms[2];
-  int fits[2] = {0, 0};
+  std::vector<double> ms[kTrackers];
+  int fits[kTrackers] = {};
   const wc::FrameObserver observe = [&](const wc::ImageView& image, const wc::Intrinsics& k,
                                         const wc::Frame& f,
                                         const std::vector<wc::HandObservation>& hands,
                                         std::string* err) {
-    for (int i = 0; i < 2; ++i) {
-      const int m = (f.index + i) % 2;
+    for (int i = 0; i < kTrackers; ++i) {
+      const int m = static_cast<int>((f.index + i) % kTrackers);
       wc::VisualStep step;
       const double cpu0 = CpuMs(CLOCK_THREAD_CPUTIME_ID);
-      if (!solvers[m]->Process(image, k, hands, f.index, f.time, &step, err)) return false;
+      if (!trackers[m]->Process(image, k, hands, f.index, f.time, &step, err)) return false;
       ms[m].push_back(CpuMs(CLOCK_THREAD_CPUTIME_ID) - cpu0);
       fits[m] += step.valid;
     }
@@ -203,18 +208,18 @@ bool VisualSolvers(const std::string& video, const wc::HandTrackerOptions& hand_
   wc::ExtractStats stats;
   if (!wc::ExtractSequence(video, options, nullptr, observe, &seq, &stats, error)) return false;
   if (ms[0].empty()) return (*error = video + ": no frames", false);
-  std::printf("\nvisual rotation solvers, side by side on %zu frames (thread CPU ms per frame):\n",
+  std::printf("\nvisual trackers, side by side on %zu frames (thread CPU ms per frame):\n",
               ms[0].size());
-  double mean[2];
-  for (int m = 0; m < 2; ++m) {
+  double mean[kTrackers];
+  for (int m = 0; m < kTrackers; ++m) {
     mean[m] = 0;
     for (double x : ms[m]) mean[m] += x / ms[m].size();
     std::vector<double> sorted = ms[m];
     std::sort(sorted.begin(), sorted.end());
-    std::printf("--solver %-9s median %6.2f  mean %6.2f  p90 %6.2f  max %7.2f  x%.2f mean  "
+    std::printf("%-28s median %6.2f  mean %6.2f  p90 %6.2f  max %7.2f  x%.2f mean  "
                 "(%d frames with a rotation)\n",
                 names[m], wc::Median(ms[m]), mean[m], sorted[sorted.size() * 9 / 10],
-                sorted.back(), mean[m] / mean[0], fits[m]);
+                sorted.back(), mean[m] / mean[1], fits[m]);
   }
   return true;
 }

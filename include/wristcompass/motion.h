@@ -112,10 +112,6 @@ struct VisualOptions {
   // The pull of a frame's camera centre towards a constant velocity, as a
   // share of the landmarks' median depth per frame.
   double odometry_centre_sigma = 0.1;
-  // A frame (and a keyframe) with less parallax than this from its keyframe
-  // (degrees) is a turn on the spot: its centre is held, its rotation alone
-  // fitted.
-  double odometry_still_deg = 0.3;
   // A stress test of vision: on frames hide_from..hide_to (inclusive) the
   // view outside the tracked hands' landmark hulls is blanked (as when the
   // hands and what they hold fill it) or blurred (Gaussian, sigma 1/50 of the

@@ -6,14 +6,19 @@
 //   keyframe. A landmark with rho near 0 is a bearing at infinity: it still
 //   fixes the rotation, so a head turn without a step needs no special case.
 //   Frames: the pose (world_R_cam, the centre up to scale) by a motion-only
-//   fit to the landmarks (Ceres, Huber), started from the frame-to-frame
-//   rotation of the tracked corners (2-point RANSAC) and a constant velocity.
+//   fit (Ceres, Huber) to the landmarks a bundle adjustment has seen, started
+//   from the frame-to-frame rotation of the tracked corners (2-point RANSAC)
+//   and a constant velocity; without enough such landmarks the centre is held.
+//   A track is an inlier when it fits its landmark at its depth or anywhere
+//   along its epipolar line (a young landmark's depth is a guess).
 //   Keyframes: when the rotation-compensated parallax since the last keyframe,
 //   the share of its tracks still held, its age or the turn since it passes a
 //   bound; then new corners in empty cells and a bundle adjustment of the last
-//   `odometry_window` keyframes (the oldest held, landmarks of older hosts held,
-//   a weak prior on each inverse depth: the scale's gauge).
-//   Lost: too few inliers start a new map at the held pose.
+//   `odometry_window` keyframes and the landmarks they see (the oldest
+//   keyframe and older hosts held, a weak prior on each inverse depth: the
+//   scale's gauge).
+//   Lost: too few inliers start a new map at the held pose; the map before it
+//   is tried first for bridge_seconds and goes on when it matches again.
 // Offline, Refine rewrites each frame's increment from the final poses of the
 // keyframes it was tracked against.
 #include "motion/keyframe_odometry.h"
@@ -95,17 +100,6 @@ struct Prior {
   double inv_sigma;
 };
 
-// A still keyframe's centre held at the one before it: (a - b) / sigma.
-struct Still {
-  explicit Still(double inv_sigma) : inv_sigma(inv_sigma) {}
-  template <typename T>
-  bool operator()(const T* a, const T* b, T* r) const {
-    for (int i = 0; i < 3; ++i) r[i] = (a[i] - b[i]) * T(inv_sigma);
-    return true;
-  }
-  double inv_sigma;
-};
-
 double AngleDeg(const Vec3& a, const Vec3& b) {
   return RadToDeg(std::atan2(a.cross(b).norm(), a.dot(b)));
 }
@@ -135,7 +129,7 @@ class Odometry : public VisualRotation {
   struct Keyframe {
     int map = 0;
     Pose pose;
-    bool still = false;  // no parallax from the keyframe before: its centre is held there
+    std::vector<int> sees;  // the landmarks it observes, besides those it hosts
   };
   struct Landmark {
     int host = -1;  // keyframe
@@ -345,12 +339,7 @@ bool Odometry::FitPose(const MapState& m, const std::vector<Track>& tracks,
   problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Prior<3>, 3, 3>(
                                new Prior<3>(p.c, 1 / (o_.odometry_centre_sigma * depth))),
                            nullptr, p.c.data());
-  // A frame of a turn on the spot (a still keyframe, and no parallax from
-  // it) keeps the last frame's centre: its rotation alone is fitted.
-  const bool still =
-      keyframes_[m.key].still && Parallax(m, tracks, p.q) < o_.odometry_still_deg;
-  if (still) p.c = m.pose.c;
-  if (!only_mature || still) problem.SetParameterBlockConstant(p.c.data());
+  if (!only_mature) problem.SetParameterBlockConstant(p.c.data());
   problem.SetManifold(p.q.coeffs().data(), new ceres::EigenQuaternionManifold);
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
@@ -391,12 +380,12 @@ bool Odometry::WantsKeyframe(const std::vector<Track>& tracks, const Pose& pose)
 
 void Odometry::AddKeyframe(const Pose& pose) {
   MapState& m = live_;
-  const bool still = Parallax(m, m.tracks, pose.q) < o_.odometry_still_deg;
-  keyframes_.push_back({m.map, pose, still});
+  keyframes_.push_back({m.map, pose});
   ++stats_.keyframes;
   const int k = m.key = static_cast<int>(keyframes_.size()) - 1;
   for (Track& t : m.tracks) {
     landmarks_[t.landmark].seen.emplace_back(k, t.bearing);
+    keyframes_[k].sees.push_back(t.landmark);
     t.key_bearing = t.bearing;
   }
   LocalAdjust();
@@ -417,7 +406,14 @@ void Odometry::LocalAdjust() {
   ceres::Problem problem;
   const double inv_sigma = InvSigma();
   std::vector<Landmark*> used;
-  for (Landmark& l : landmarks_) {
+  // The landmarks the window's keyframes see (no other has a residual here).
+  std::vector<int> ids;
+  for (int k = first; k <= last; ++k)
+    ids.insert(ids.end(), keyframes_[k].sees.begin(), keyframes_[k].sees.end());
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  for (int id : ids) {
+    Landmark& l = landmarks_[id];
     if (keyframes_[l.host].map != map) continue;
     bool any = false;
     for (const auto& [k, bearing] : l.seen) {
@@ -437,17 +433,6 @@ void Odometry::LocalAdjust() {
                                  Eigen::Matrix<double, 1, 1>(l.rho0), 1 / (2 * l.rho0 + 1e-6))),
                              nullptr, &l.rho);
     problem.SetParameterLowerBound(&l.rho, 0, 0);
-  }
-  const double depth = 1 / MapInverseDepth();
-  for (int k = first + 1; k <= last; ++k) {
-    Pose& p = keyframes_[k].pose;
-    Pose& before = keyframes_[k - 1].pose;
-    if (!keyframes_[k].still || keyframes_[k - 1].map != map ||
-        !problem.HasParameterBlock(p.c.data()) || !problem.HasParameterBlock(before.c.data()))
-      continue;
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Still, 3, 3, 3>(
-                                 new Still(1 / (1e-3 * depth))),
-                             nullptr, p.c.data(), before.c.data());
   }
   for (int k = 0; k <= last; ++k) {
     Pose& p = keyframes_[k].pose;

@@ -193,14 +193,13 @@ TEST(KeyframeOdometry, FollowsAWalkAndATurnOnTheSpotInARenderedRoom) {
   EXPECT_EQ(stats.lost, 0);
   EXPECT_GE(stats.keyframes, 5);
   EXPECT_GT(stats.landmarks, 100);
-  // The walk and the turn on the spot (0.52 deg measured); the sideways
-  // step against the turn back (the translation read as rotation: the
-  // bas-relief ambiguity of a 70 degree view) costs more (2.5 deg).
+  // The walk and the turn on the spot; the sideways step against the turn
+  // back costs more (part of the translation read as rotation: the
+  // bas-relief ambiguity of a 70 degree view).
   EXPECT_LT(MaxChainErrorDeg(odometry, path, 80), 0.8);
   const double odometry_deg = MaxChainErrorDeg(odometry, path);
   EXPECT_LT(odometry_deg, 3.5);
-  // The chain of two-view fits reads the walk's parallax as rotation: 2.5
-  // deg by frame 40, 12.4 by the end.
+  // The chain of two-view fits reads the walk's parallax as rotation.
   const VisualTrack two_view = Track(path, VisualTracker::kTwoView, {}, false);
   EXPECT_GT(MaxChainErrorDeg(two_view, path, 80), 2 * MaxChainErrorDeg(odometry, path, 80));
   EXPECT_LT(odometry_deg, 0.4 * MaxChainErrorDeg(two_view, path));
@@ -222,7 +221,7 @@ TEST(KeyframeOdometry, ABlankedStretchIsBridgedByTheMapBeforeIt) {
   EXPECT_TRUE(track.steps[63].valid);
   EXPECT_EQ(stats.lost, 3);
   // Frame 63 is tracked against the map at frame 59: its increment carries
-  // the whole turn of the gap (3.6 deg), and the chain goes on without a jump.
+  // the whole turn of the gap, and the chain goes on without a jump.
   EXPECT_LT(MaxChainErrorDeg(track, path, 80), 0.8);
   EXPECT_LT(MaxChainErrorDeg(track, path), 3.5);
 }

@@ -432,7 +432,8 @@ TEST(CamerasCli, RefusedBeforeAnythingIsWritten) {
 
 // ---- The visual rotation on a kitchen clip that walks: P01-...-670 (90 frames
 // at 15 frames/s, near counters, the wearer moving) has parallax the rotation
-// alone reads as turn; COLMAP agrees with its labels to 0.6 deg.
+// alone reads as turn; COLMAP agrees with its labels to 0.6 deg. The keyframe
+// odometry (--tracker odometry) on the same clip.
 
 TEST(VisualCli, ModelSelectionRecoversAKitchenClipTheRotationAloneLoses) {
   const std::string id = "P01-20240203-135502-670";
@@ -449,7 +450,8 @@ TEST(VisualCli, ModelSelectionRecoversAKitchenClipTheRotationAloneLoses) {
   const std::map<std::string, std::string> solvers = {
       {"default", ""},
       {"rotation", " --solver rotation"},
-      {"select-any-turn", " --solver select --select-max-turn 0"}};
+      {"select-any-turn", " --solver select --select-max-turn 0"},
+      {"odometry", " --tracker odometry"}};
   for (const auto& [solver, flags] : solvers) {
     const std::string track = d + "/" + solver + ".csv", rot = d + "/" + solver + "_rot.csv";
     CliRun v = Exec("visual " + Clip(id.c_str()) + " --cameras " + table +
@@ -469,6 +471,10 @@ TEST(VisualCli, ModelSelectionRecoversAKitchenClipTheRotationAloneLoses) {
   // The turn limit gives back part of it on this clip's fast turns (4.5).
   EXPECT_LT(median["default"], 0.6 * constant["default"]);
   EXPECT_LT(median["default"], 0.4 * median["rotation"]);
+  // The keyframe odometry models the walk's translation itself: a third of
+  // the two-view chain's error (1.17 against 4.51, constant 9.87).
+  EXPECT_LT(median["odometry"], 0.4 * median["default"]);
+  EXPECT_LT(median["odometry"], 0.15 * constant["odometry"]);
 }
 
 // Anchoring that cannot run COLMAP fails in one line naming the video and the

@@ -210,10 +210,10 @@ bool VisualSolvers(const std::string& video, const wc::HandTrackerOptions& hand_
   if (ms[0].empty()) return (*error = video + ": no frames", false);
   std::printf("\nvisual trackers, side by side on %zu frames (thread CPU ms per frame):\n",
               ms[0].size());
-  double mean[kTrackers];
-  for (int m = 0; m < kTrackers; ++m) {
-    mean[m] = 0;
+  double mean[kTrackers] = {};
+  for (int m = 0; m < kTrackers; ++m)
     for (double x : ms[m]) mean[m] += x / ms[m].size();
+  for (int m = 0; m < kTrackers; ++m) {
     std::vector<double> sorted = ms[m];
     std::sort(sorted.begin(), sorted.end());
     std::printf("%-28s median %6.2f  mean %6.2f  p90 %6.2f  max %7.2f  x%.2f mean  "

@@ -10,4 +10,5 @@ wc_component(motion
 
 wc_test(motion_test SOURCES motion_test.cc DEPS wc_motion PROPERTIES TIMEOUT 300)
 wc_test(odometry_test SOURCES odometry_test.cc DEPS wc_motion
-  SLOW_CASES "^KeyframeOdometry[.](OfflineRefinement|ABlankedStretch)" PROPERTIES TIMEOUT 300)
+  SLOW_CASES "^KeyframeOdometry[.](FollowsAWalk|OfflineRefinement|ABlankedStretch)"
+  PROPERTIES TIMEOUT 300)

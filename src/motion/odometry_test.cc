@@ -132,21 +132,22 @@ Path WalkAndTurn() {
 }
 
 // The rendered frames of WalkAndTurn, made once.
-const std::vector<cv::Mat>& Frames(const Path& path) {
-  static const std::vector<cv::Mat> frames = [&] {
-    const Room room;
-    const Intrinsics k = IntrinsicsFromFov(70, kWidth, kHeight);
-    std::vector<cv::Mat> out;
-    for (size_t t = 0; t < path.centre.size(); ++t)
-      out.push_back(room.Render(k, kWidth, kHeight, path.world_R_cam[t], path.centre[t]));
-    return out;
-  }();
-  return frames;
+// Frame t of WalkAndTurn, each rendered once.
+const cv::Mat& RenderedFrame(const Path& path, size_t t) {
+  static std::vector<cv::Mat> frames;
+  static const Room room;
+  const Intrinsics k = IntrinsicsFromFov(70, kWidth, kHeight);
+  while (frames.size() <= t) {
+    const size_t i = frames.size();
+    frames.push_back(room.Render(k, kWidth, kHeight, path.world_R_cam[i], path.centre[i]));
+  }
+  return frames[t];
 }
 
-// The track of `tracker` over the rendered path, frames in `blank` a grey view.
+// The track of `tracker` over the first `frames` of the rendered path,
+// frames in `blank` a grey view.
 VisualTrack Track(const Path& path, VisualTracker tracker, const std::vector<int>& blank,
-                  bool refine, OdometryStats* stats = nullptr) {
+                  bool refine, OdometryStats* stats = nullptr, size_t frames = SIZE_MAX) {
   const Intrinsics k = IntrinsicsFromFov(70, kWidth, kHeight);
   VisualOptions options;
   options.mask_hands = false;
@@ -156,9 +157,9 @@ VisualTrack Track(const Path& path, VisualTracker tracker, const std::vector<int
   EXPECT_TRUE(visual) << error;
   VisualTrack track;
   const cv::Mat grey(kHeight, kWidth, CV_8UC3, cv::Scalar(128, 128, 128));
-  for (size_t t = 0; t < path.centre.size() && visual; ++t) {
+  for (size_t t = 0; t < std::min(frames, path.centre.size()) && visual; ++t) {
     const bool hidden = std::find(blank.begin(), blank.end(), static_cast<int>(t)) != blank.end();
-    const cv::Mat& frame = hidden ? grey : Frames(path)[t];
+    const cv::Mat& frame = hidden ? grey : RenderedFrame(path, t);
     track.steps.emplace_back();
     EXPECT_TRUE(visual->Process(View(frame), k, {}, static_cast<int64_t>(t), t / 30.0,
                                 &track.steps.back(), &error))
@@ -203,6 +204,18 @@ TEST(KeyframeOdometry, FollowsAWalkAndATurnOnTheSpotInARenderedRoom) {
   const VisualTrack two_view = Track(path, VisualTracker::kTwoView, {}, false);
   EXPECT_GT(MaxChainErrorDeg(two_view, path, 80), 2 * MaxChainErrorDeg(odometry, path, 80));
   EXPECT_LT(odometry_deg, 0.4 * MaxChainErrorDeg(two_view, path));
+}
+
+// The first second of the walk, short enough for the sanitizers.
+TEST(KeyframeOdometry, FollowsTheFirstSecondOfTheWalk) {
+  const Path path = WalkAndTurn();
+  OdometryStats stats;
+  const VisualTrack track = Track(path, VisualTracker::kOdometry, {}, true, &stats, 30);
+  ASSERT_EQ(track.steps.size(), 30u);
+  for (size_t t = 1; t < track.steps.size(); ++t) EXPECT_TRUE(track.steps[t].valid) << t;
+  EXPECT_EQ(stats.maps, 1);
+  EXPECT_GE(stats.keyframes, 2);
+  EXPECT_LT(MaxChainErrorDeg(track, path), 0.6);
 }
 
 TEST(KeyframeOdometry, OfflineRefinementDoesNoHarm) {

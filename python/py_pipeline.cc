@@ -20,9 +20,13 @@ void SetCamera(const Camera& c, RunOptions* o) {
   o->extract.fov_deg = c.fov;
 }
 
-void SetVisual(int mask_top, int mask_bottom, const std::optional<std::string>& solver,
-               RunOptions* o) {
+void SetVisual(int mask_top, int mask_bottom, const std::optional<std::string>& tracker,
+               const std::optional<std::string>& solver, RunOptions* o) {
   std::string error;
+  if (tracker && !ParseVisualTracker(*tracker, &o->visual.tracker, &error))
+    Raise("tracker: " + error);
+  if (solver && o->visual.tracker != VisualTracker::kTwoView)
+    Raise("solver applies with tracker \"two-view\" only");
   if (solver && !ParseRotationSolver(*solver, &o->visual.solver, &error))
     Raise("solver: " + error);
   o->visual.mask_top = mask_top;
@@ -83,6 +87,12 @@ py::dict VisualDict(const VisualTrack& track, const RunOptions& o, const RunStat
   d["prev_R_cam"] = rotation;
   d["inliers"] = inliers;
   d["confidence"] = confidence;
+  if (o.visual.tracker == VisualTracker::kOdometry) {
+    d["keyframes"] = stats.odometry.keyframes;
+    d["landmarks"] = stats.odometry.landmarks;
+    d["maps"] = stats.odometry.maps;
+    d["lost"] = stats.odometry.lost;
+  }
   if (o.anchoring) {
     d["anchors"] = stats.anchor.used;
     d["sfm_keyframes"] = stats.sfm.keyframes;
@@ -95,7 +105,8 @@ py::dict VisualDict(const VisualTrack& track, const RunOptions& o, const RunStat
 py::dict VisualPy(const std::string& input, const std::optional<std::vector<double>>& intrinsics,
                   double fov, const std::optional<std::string>& distortion,
                   const std::optional<std::string>& camera, int mask_top, int mask_bottom,
-                  bool mask_hands, const std::optional<std::string>& solver, int threads,
+                  bool mask_hands, const std::optional<std::string>& tracker,
+                  const std::optional<std::string>& solver, int threads,
                   const std::optional<std::string>& hide_background, int sfm_step, double sfm_sigma,
                   const std::optional<std::string>& sfm_features) {
   RunOptions o;
@@ -103,7 +114,7 @@ py::dict VisualPy(const std::string& input, const std::optional<std::vector<doub
   o.keep_hands = false;
   o.extract.tracker = TrackerOptions(kDefaultHandModel, threads, false, true);
   SetCamera({intrinsics, fov, distortion, camera}, &o);
-  SetVisual(mask_top, mask_bottom, solver, &o);
+  SetVisual(mask_top, mask_bottom, tracker, solver, &o);
   o.visual.mask_hands = mask_hands;
   std::string error;
   if (hide_background && !ParseHideBackground(*hide_background, &o.visual, &error)) Raise(error);
@@ -123,7 +134,8 @@ py::dict RunPy(const std::string& input, const std::optional<std::string>& model
                const std::optional<std::vector<double>>& intrinsics, double fov,
                const std::optional<std::string>& distortion,
                const std::optional<std::string>& camera, const std::string& hand_model,
-               int threads, int mask_top, int mask_bottom, const std::optional<std::string>& solver,
+               int threads, int mask_top, int mask_bottom, const std::optional<std::string>& tracker,
+               const std::optional<std::string>& solver,
                int sfm_step, double sfm_sigma, const std::optional<std::string>& sfm_features,
                double fps) {
   RunOptions o;
@@ -133,7 +145,7 @@ py::dict RunPy(const std::string& input, const std::optional<std::string>& model
   o.extract.tracker = TrackerOptions(hand_model, threads, false, true);
   o.extract.image_fps = fps;
   SetCamera({intrinsics, fov, distortion, camera}, &o);
-  SetVisual(mask_top, mask_bottom, solver, &o);
+  SetVisual(mask_top, mask_bottom, tracker, solver, &o);
   SetAnchoring(sfm_step, sfm_sigma, sfm_features, &o);
   if (o.mode == RunMode::kVisionOnly && model_path) Raise("model does not apply to vision-only");
   Model model;
@@ -178,7 +190,7 @@ void BindPipeline(py::module_& m) {
         py::arg("fov") = kDefaultHorizontalFovDeg, py::arg("distortion") = py::none(),
         py::arg("camera") = py::none(), py::arg("hand_model") = std::string(kDefaultHandModel),
         py::arg("threads") = 2, py::arg("mask_top") = 0, py::arg("mask_bottom") = 0,
-        py::arg("solver") = py::none(), py::arg("sfm_step") = 0,
+        py::arg("tracker") = py::none(), py::arg("solver") = py::none(), py::arg("sfm_step") = 0,
         py::arg("sfm_sigma") = AnchorOptions().sigma_deg, py::arg("sfm_features") = py::none(),
         py::arg("fps") = 30.0,
         R"(A video (or image folder) to the camera's rotation on every frame, as
@@ -198,7 +210,7 @@ causal : bool
     Online: frame t from frames 0..t only.
 intrinsics, fov, distortion, camera, hand_model, threads, fps
     As in `extract`.
-mask_top, mask_bottom, solver
+mask_top, mask_bottom, tracker, solver
     As in `visual`.
 sfm_step, sfm_sigma, sfm_features
     As in `visual`: the visual track anchored to COLMAP's keyframes (slow).
@@ -215,12 +227,16 @@ dict
   m.def("visual", &VisualPy, py::arg("input"), py::arg("intrinsics") = py::none(),
         py::arg("fov") = kDefaultHorizontalFovDeg, py::arg("distortion") = py::none(),
         py::arg("camera") = py::none(), py::arg("mask_top") = 0, py::arg("mask_bottom") = 0,
-        py::arg("mask_hands") = true, py::arg("solver") = py::none(), py::arg("threads") = 2,
+        py::arg("mask_hands") = true, py::arg("tracker") = py::none(),
+        py::arg("solver") = py::none(), py::arg("threads") = 2,
         py::arg("hide_background") = py::none(), py::arg("sfm_step") = 0,
         py::arg("sfm_sigma") = AnchorOptions().sigma_deg, py::arg("sfm_features") = py::none(),
         R"(The camera's rotation from the static background, frame to frame (as
 `wristcompass visual`): KLT corners from keyframes, the tracked hands masked
-out (mask_hands; needs the hand models); solver "select" (None, the default:
+out (mask_hands; needs the hand models). tracker "two-view" (None, the
+default) or "odometry" (a keyframe visual odometry with a local map: the
+dict then holds its keyframes, landmarks, maps and lost frames); with
+two-view, solver "select" (None, the default:
 the five-point essential matrix where the rotation alone fits fewer than half
 the corners, the turn is below VisualOptions' limit and its GRIC is lower),
 "rotation" (RANSAC rotation only) or "essential" (the essential matrix on

@@ -468,3 +468,17 @@ class MotionTest(unittest.TestCase):
             wc.run(CLIP, mode="vision-only", model="x.wcm")
         with self.assertRaisesRegex(ValueError, "sfm_features needs sfm_step"):
             wc.run(CLIP, sfm_features="opencv")
+        # The keyframe odometry in place of the two-view chain, vision alone.
+        odometry = wc.run(CLIP, mode="vision-only", camera=ARIA_CALIBRATION, mask_top=16,
+                          mask_bottom=10, tracker="odometry")
+        self.assertGreaterEqual(odometry["visual"]["keyframes"], 2)
+        self.assertGreaterEqual(odometry["visual"]["maps"], 1)
+        self.assertGreater(odometry["visual"]["landmarks"], 100)
+        pred = dict(out["hands"])
+        pred["world_R_cam"] = odometry["world_R_cam"]
+        seen = wc.evaluate(truth, pred)
+        self.assertLess(seen["median_deg"], 0.3 * seen["constant_median_deg"])
+        with self.assertRaisesRegex(ValueError, "solver applies with tracker"):
+            wc.run(CLIP, tracker="odometry", solver="rotation")
+        with self.assertRaisesRegex(ValueError, "tracker: expected two-view or odometry"):
+            wc.run(CLIP, tracker="orb")

@@ -43,9 +43,19 @@ using Quat = Eigen::Quaterniond;
 
 const cv::TermCriteria kKltStop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
 
-// The bearing error of a landmark seen from a target camera: the unit
+// The bearing error of a landmark seen from a target camera (world_R_cam
+// `target_q`) whose world direction to it, times rho, is `w`: the unit
 // direction predicted there minus the one seen, over the bearing noise.
-// world point (times rho) = host_R * host_bearing + rho * (host_c - target_c).
+template <typename T>
+void BearingError(const Eigen::Matrix<T, 3, 1>& w, const Eigen::Quaternion<T>& target_q,
+                  const Vec3& seen, double inv_sigma, T* r) {
+  const Eigen::Matrix<T, 3, 1> u = target_q.conjugate() * w;
+  const Eigen::Matrix<T, 3, 1> e = (u / (u.norm() + T(1e-12)) - seen.cast<T>()) * T(inv_sigma);
+  r[0] = e[0], r[1] = e[1], r[2] = e[2];
+}
+
+// The bundle adjustment's: world point (times rho) = host_R * host_bearing +
+// rho * (host_c - target_c).
 struct SeenFromTarget {
   SeenFromTarget(const Vec3& host_bearing, const Vec3& seen, double inv_sigma)
       : host_bearing(host_bearing), seen(seen), inv_sigma(inv_sigma) {}
@@ -55,10 +65,8 @@ struct SeenFromTarget {
     using V = Eigen::Matrix<T, 3, 1>;
     const Eigen::Map<const Eigen::Quaternion<T>> hq(host_q), tq(target_q);
     const Eigen::Map<const V> hc(host_c), tc(target_c);
-    const V w = hq * host_bearing.cast<T>() + rho[0] * (hc - tc);
-    const V u = tq.conjugate() * w;
-    const V e = (u / (u.norm() + T(1e-12)) - seen.cast<T>()) * T(inv_sigma);
-    r[0] = e[0], r[1] = e[1], r[2] = e[2];
+    BearingError<T>(hq * host_bearing.cast<T>() + rho[0] * (hc - tc), Eigen::Quaternion<T>(tq),
+                    seen, inv_sigma, r);
     return true;
   }
   Vec3 host_bearing, seen;
@@ -75,10 +83,8 @@ struct SeenFromFrame {
     using V = Eigen::Matrix<T, 3, 1>;
     const Eigen::Map<const Eigen::Quaternion<T>> tq(q);
     const Eigen::Map<const V> tc(c);
-    const V w = world_dir.cast<T>() + rho_host_c.cast<T>() - T(rho) * tc;
-    const V u = tq.conjugate() * w;
-    const V e = (u / (u.norm() + T(1e-12)) - seen.cast<T>()) * T(inv_sigma);
-    r[0] = e[0], r[1] = e[1], r[2] = e[2];
+    BearingError<T>(world_dir.cast<T>() + rho_host_c.cast<T>() - T(rho) * tc,
+                    Eigen::Quaternion<T>(tq), seen, inv_sigma, r);
     return true;
   }
   Vec3 world_dir, rho_host_c;

@@ -76,14 +76,6 @@ Vec3 ViewPrep::Bearing(const cv::Point2f& p) const {
   return Vec3((u.x() - k_.cx) / k_.fx, (u.y() - k_.cy) / k_.fy, 1).normalized();
 }
 
-cv::Point2f ViewPrep::Pixel(const Vec3& bearing) const {
-  const Eigen::Vector2d ideal(k_.fx * bearing.x() / bearing.z() + k_.cx,
-                              k_.fy * bearing.y() / bearing.z() + k_.cy);
-  const Eigen::Vector2d d = DistortPixel(k_, ideal);
-  return cv::Point2f(static_cast<float>((d.x() + 0.5) * scale_ - 0.5),
-                     static_cast<float>((d.y() + 0.5) * scale_ - 0.5));
-}
-
 bool ViewPrep::Usable(const cv::Point2f& p) const {
   const cv::Point q(cvRound(p.x), cvRound(p.y));
   return q.x >= 0 && q.y >= 0 && q.x < mask_.cols && q.y < mask_.rows && mask_.at<uchar>(q);

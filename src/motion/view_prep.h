@@ -22,15 +22,12 @@ class ViewPrep {
                const std::vector<HandObservation>& hands, int64_t index, std::string* error);
   // Unit bearing in the camera frame of a point at processing pixels.
   Vec3 Bearing(const cv::Point2f& p) const;
-  // Processing pixels of a camera-frame direction (in front of the camera).
-  cv::Point2f Pixel(const Vec3& bearing) const;
   // Whether a processing pixel lies inside the frame and outside the mask.
   bool Usable(const cv::Point2f& p) const;
   const cv::Mat& grey() const { return grey_; }
   const cv::Mat& mask() const { return mask_; }
   double scale() const { return scale_; }
   const Intrinsics& intrinsics() const { return k_; }
-  void Reset() { static_mask_ = cv::Mat(); }
 
  private:
   void HideBackground(const std::vector<HandObservation>& hands);

@@ -38,15 +38,17 @@ enum class RotationSolver {
   kSelect,        // per frame, whichever of the two explains the corners better (GRIC)
 };
 
-// How frames are tracked. kTwoView: each frame's rotation from the corners
-// of its keyframe alone (a chain of two-view fits). kOdometry: a keyframe
-// visual odometry with a local map: landmarks as inverse depths on their host
+// How frames are tracked. kOdometry (the default): a keyframe visual
+// odometry with a local map: landmarks as inverse depths on their host
 // keyframes, each frame's pose fitted to them, a bundle adjustment over the
-// last keyframes (VisualOptions::odometry_*).
+// last keyframes (VisualOptions::odometry_*). kTwoView: each frame's rotation
+// from the corners of its keyframe alone (a chain of two-view fits; solver,
+// select_max_turn_deg_s, retry_threshold_deg and recover_by_shift apply to it
+// alone).
 enum class VisualTracker { kTwoView, kOdometry };
 
 struct VisualOptions {
-  VisualTracker tracker = VisualTracker::kTwoView;
+  VisualTracker tracker = VisualTracker::kOdometry;
   // Frames are turned grey and shrunk to at most this width before tracking.
   int process_width = 640;
   int max_features = 300;           // corners detected at each keyframe
@@ -111,7 +113,7 @@ struct VisualOptions {
   int odometry_iterations = 20;
   // The pull of a frame's camera centre towards a constant velocity, as a
   // share of the landmarks' median depth per frame.
-  double odometry_centre_sigma = 0.1;
+  double odometry_centre_sigma = 0.02;
   // A stress test of vision: on frames hide_from..hide_to (inclusive) the
   // view outside the tracked hands' landmark hulls is blanked (as when the
   // hands and what they hold fill it) or blurred (Gaussian, sigma 1/50 of the

@@ -340,7 +340,7 @@ bool Odometry::FitPose(const MapState& m, const std::vector<Track>& tracks,
   }
   // Without landmarks of known depth the centre is held (the rotation alone
   // is fitted); with them, a soft pull towards the constant velocity, a
-  // tenth of the landmarks' median depth per frame.
+  // odometry_centre_sigma of the landmarks' median depth per frame.
   const double depth = 1 / MapInverseDepth();
   problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Prior<3>, 3, 3>(
                                new Prior<3>(p.c, 1 / (o_.odometry_centre_sigma * depth))),

@@ -235,6 +235,7 @@ TEST(VisualRotation, FollowsARenderedRotationAndSaysWhenItIsBlind) {
   const Panorama pano;
   std::string error;
   VisualOptions options;
+  options.tracker = VisualTracker::kTwoView;  // the odometry's own: odometry_test.cc
   options.mask_hands = false;
   auto visual = VisualRotation::Create(options, &error);
   ASSERT_TRUE(visual) << error;
@@ -320,6 +321,7 @@ std::vector<double> FastTurnErrors(const VisualOptions& options) {
 
 TEST(VisualRotation, RecoversATurnTooFastForKltFromTheViewsShift) {
   VisualOptions options;
+  options.tracker = VisualTracker::kTwoView;  // recover_by_shift is the two-view chain's
   options.mask_hands = false;
   const std::vector<double> errors = FastTurnErrors(options);
   ASSERT_EQ(errors.size(), 30u);
@@ -348,6 +350,7 @@ HandObservation DiscHand(const Eigen::Vector2d& centre, double radius) {
 // background hidden on frames 20-39 by `hide`.
 std::vector<double> HiddenBackgroundErrors(VisualOptions::Hide hide) {
   VisualOptions options;
+  options.tracker = VisualTracker::kTwoView;
   options.hide = hide;
   options.hide_from = 20;
   options.hide_to = 39;

@@ -109,13 +109,19 @@ bool HandModelsPresent() {
          std::ifstream(vision::ModelFilePath("hand_landmark_full")).good();
 }
 
-TEST(RunVideo, VisionOnlyWithoutHandsAgreesWithColmapLabels) {
+// Vision alone, the hands unmasked (RANSAC and the odometry's inlier test
+// must vote them out): the odometry 2.49 degrees, the two-view chain 1.78,
+// constant 32.7.
+class VisionOnlyWithoutHands : public testing::TestWithParam<std::pair<VisualTracker, double>> {};
+
+TEST_P(VisionOnlyWithoutHands, AgreesWithColmapLabels) {
   Clip clip;
   if (!LoadClip(&clip)) GTEST_SKIP() << "clip-001907 or its calibration missing (../shared/data)";
   RunOptions o;
   o.mode = RunMode::kVisionOnly;
   o.extract = clip.extract;
   o.visual = clip.visual;
+  o.visual.tracker = GetParam().first;
   o.visual.mask_hands = false;  // no hand tracker: the frames alone
   RunResult r;
   std::string error;
@@ -131,9 +137,13 @@ TEST(RunVideo, VisionOnlyWithoutHandsAgreesWithColmapLabels) {
   for (const Frame& f : r.hands.frames) EXPECT_FALSE(f.right.present || f.left.present);
   double median = 0, constant = 0;
   Errors(clip.truth, r.rotations, &median, &constant);
-  EXPECT_LT(median, 2.0);
-  EXPECT_LT(median, 0.3 * constant) << "constant-R " << constant;
+  EXPECT_LT(median, GetParam().second);
+  EXPECT_LT(median, 0.1 * constant) << "constant-R " << constant;
 }
+
+INSTANTIATE_TEST_SUITE_P(RunVideo, VisionOnlyWithoutHands,
+                         testing::Values(std::make_pair(VisualTracker::kOdometry, 3.0),
+                                         std::make_pair(VisualTracker::kTwoView, 2.0)));
 
 TEST(RunVideo, FusedOfflineCausalAndHandsOnlyOnARealClip) {
   Clip clip;

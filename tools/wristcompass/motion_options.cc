@@ -10,12 +10,12 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
   VisualOptions& v = o->visual;
   std::vector<CLI::Option*> added = {
       app->add_option("--tracker", o->tracker,
-                      "how the background is tracked: two-view (each frame's rotation from its "
-                      "keyframe's corners) or odometry (a keyframe visual odometry: landmarks, "
-                      "each frame's pose fitted to them, a local bundle adjustment)")
+                      "how the background is tracked: odometry (a keyframe visual odometry: "
+                      "landmarks, each frame's pose fitted to them, a local bundle adjustment) "
+                      "or two-view (each frame's rotation from its keyframe's corners alone)")
           ->default_str(VisualTrackerName(v.tracker)),
       app->add_option("--solver", o->solver,
-                      "visual two-view model: select (the default: per frame, the essential "
+                      "with --tracker two-view: the two-view model: select (the default: per frame, the essential "
                       "matrix where fewer than half the corners fit the rotation alone, the turn "
                       "is slower than --select-max-turn and its GRIC is lower: a wearer who walks "
                       "or leans over near counters), rotation (2-point RANSAC on bearings), or "
@@ -23,7 +23,7 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
       o->select_max_turn =
           app->add_option(
                  "--select-max-turn", v.select_max_turn_deg_s,
-                 "with --solver select: no essential matrix on a frame that turns faster "
+                 "with --tracker two-view --solver select: no essential matrix on a frame that turns faster "
                  "than this, degrees per second (fast turns blur the corners; 0: no limit)")
               ->capture_default_str(),
       app->add_option("--visual-width", v.process_width,
@@ -36,15 +36,16 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
       app->add_option("--min-inliers", v.min_inliers, "fewer visual inliers: the frame is blind")
           ->capture_default_str(),
       app->add_option("--retry-inlier-deg", v.retry_threshold_deg,
-                      "a visual fit that fails at --inlier-deg is tried once at this angle "
-                      "(fast turns; 0: never)")
+                      "with --tracker two-view: a visual fit that fails at --inlier-deg is tried "
+                      "once at this angle (fast turns; 0: never)")
           ->capture_default_str(),
       app->add_option("--bridge-s", v.bridge_seconds,
                       "a blind frame keeps the last frame with a rotation, and frames up to this "
                       "many seconds after it are matched against it (0: start again at once)")
           ->capture_default_str(),
       app->add_flag("--no-shift-recovery", o->no_shift_recovery,
-                    "a failed visual frame is not tracked again from the whole view's shift"),
+                    "with --tracker two-view: a failed visual frame is not tracked again from "
+                    "the whole view's shift"),
       app->add_option("--visual-mask-top", v.mask_top,
                       "pixel rows at the top kept out of the corners"),
       app->add_option("--visual-mask-bottom", v.mask_bottom, "pixel rows at the bottom kept out"),

@@ -12,6 +12,13 @@
 // the alignment is refit over all frames.
 // Per axis: the error rotation cam_gt_R_cam_pred decomposed into yaw, pitch,
 // roll about the camera's axes (geometry.h), absolute values.
+// One-second windows (alignment-free, what a real-time user sees): from each
+// evaluated frame to the first evaluated frame EvalOptions::window_s or more
+// later (at most 1.5 times that), the geodesic error of the predicted turn
+// cam_i_R_cam_j against the labelled one; its baseline is the labelled turn
+// itself (holding still); pooled by the labelled turn's speed (TurnStratum).
+// Walking: given the labels' camera centres, each video's median speed over
+// the same windows, and its frames pooled by WalkStratum.
 #pragma once
 
 #include <map>
@@ -41,6 +48,14 @@ struct GroupEval {
   double median_deg = 0, constant_median_deg = 0;
 };
 
+struct EvalOptions {
+  double window_s = 1;  // the windows' length, seconds (> 0)
+  // The labels' camera centres (video, frame, time and extra columns x,y,z in
+  // metres, as ReadSequenceCsv reads HD-EPIC's positions.csv): videos pooled
+  // by how fast the wearer walks. nullptr: not pooled.
+  const Dataset* positions = nullptr;
+};
+
 struct EvalReport {
   int frames = 0, videos = 0, gt_frames = 0;
   double median_deg = 0;           // pooled over frames
@@ -60,7 +75,23 @@ struct EvalReport {
   // baseline. The paper's limit: on a near-static head the method cannot beat
   // constant; where the head moves it must.
   std::map<std::string, GroupEval> per_motion;
+  // The windows (see above): pooled, and by the labelled turn's speed; a
+  // group's `frames` counts windows, its constant the labelled turns.
+  int windows = 0;
+  double window_median_deg = 0, window_constant_median_deg = 0;
+  std::map<std::string, GroupEval> per_turn;
+  // With EvalOptions::positions: the frames of each video pooled by its
+  // median walking speed; `walk_speed` (m/s) per video, NaN without centres.
+  std::map<std::string, GroupEval> per_walk;
+  std::map<std::string, double> walk_speed;
 };
+
+// A window's stratum by the labelled turn's speed: "still (< 10 deg/s)",
+// "slow (10-30 deg/s)", "fast (30-90 deg/s)" or "very fast (> 90 deg/s)".
+const char* TurnStratum(double deg_per_s);
+// A video's stratum by its median walking speed: "standing (< 5 cm/s)",
+// "stepping (5-20 cm/s)" or "walking (> 20 cm/s)".
+const char* WalkStratum(double m_per_s);
 
 // "rich (constant > 10 deg)", "moderate (constant 5-10 deg)" or
 // "near-static (constant < 5 deg)": a video's stratum by its constant baseline.
@@ -69,7 +100,12 @@ const char* MotionStratum(double constant_median_deg);
 // `truth` holds ground truth, `pred` predictions (world_R_cam per frame);
 // frames are matched by (video, frame index). Fails when no video of `pred`
 // matches or no frame has both.
-bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report, std::string* error);
+bool Evaluate(const Dataset& truth, const Dataset& pred, const EvalOptions& options,
+              EvalReport* report, std::string* error);
+inline bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report,
+                     std::string* error) {
+  return Evaluate(truth, pred, EvalOptions(), report, error);
+}
 
 // The JSON document written by `wristcompass eval --json` (stable keys:
 // median_deg, video_median_deg, constant_median_deg, frames, per_video,

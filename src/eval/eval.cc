@@ -52,10 +52,103 @@ std::vector<double> AlignedErrors(const std::vector<Mat3>& pred, const std::vect
   return e;
 }
 
+// A video's windows (see eval.h): each one's error, labelled turn and the
+// evaluated frames it spans.
+struct Windows {
+  std::vector<double> error, turn, speed;
+  std::vector<std::pair<size_t, size_t>> span;
+};
+
+Windows WindowsOf(const std::vector<Mat3>& P, const std::vector<Mat3>& T,
+                  const std::vector<double>& time, double window_s) {
+  Windows w;
+  size_t j = 0;
+  for (size_t i = 0; i < P.size(); ++i) {
+    j = std::max(j, i + 1);
+    while (j < P.size() && time[j] < time[i] + window_s - 1e-6) ++j;
+    if (j >= P.size()) break;
+    if (time[j] > time[i] + 1.5 * window_s) continue;
+    const Mat3 turn = T[i].transpose() * T[j];
+    w.error.push_back(GeodesicDistanceDeg(turn, P[i].transpose() * P[j]));
+    w.turn.push_back(GeodesicDistanceDeg(turn, Mat3::Identity()));
+    w.speed.push_back(w.turn.back() / (time[j] - time[i]));
+    w.span.emplace_back(i, j);
+  }
+  return w;
+}
+
+// The median speed (m/s) of a video's labelled camera centre over its
+// windows, from `positions` (extra columns x, y, z); NaN without them.
+double WalkSpeed(const Dataset& positions, const std::string& video,
+                 const std::vector<int>& frame_index, const std::vector<double>& time,
+                 const Windows& w) {
+  const int p = positions.Find(video);
+  std::vector<int> column;
+  for (const char* name : {"x", "y", "z"}) {
+    const auto& names = positions.extra_columns;
+    const auto it = std::find(names.begin(), names.end(), name);
+    column.push_back(it == names.end() ? -1 : static_cast<int>(it - names.begin()));
+  }
+  if (p < 0) return NAN;
+  std::map<int64_t, Vec3> centre;
+  for (const Frame& f : positions.sequences[p].frames) {
+    Vec3 c;
+    bool ok = true;
+    for (int k = 0; k < 3 && ok; ++k) {
+      const std::string& text = f.extras.at(column[k]);
+      char* end = nullptr;
+      c[k] = std::strtod(text.c_str(), &end);
+      ok = !text.empty() && end && *end == '\0';
+    }
+    if (ok) centre[f.index] = c;
+  }
+  std::vector<double> speed;
+  for (const auto& [i, j] : w.span) {
+    const auto a = centre.find(frame_index[i]), b = centre.find(frame_index[j]);
+    if (a != centre.end() && b != centre.end())
+      speed.push_back((b->second - a->second).norm() / (time[j] - time[i]));
+  }
+  return Median(speed);
+}
+
+void Pool(const std::vector<double>& err, const std::vector<double>& constant, Pooled* g) {
+  g->err.insert(g->err.end(), err.begin(), err.end());
+  g->constant.insert(g->constant.end(), constant.begin(), constant.end());
+  ++g->videos;
+}
+
 }  // namespace
 
-bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report, std::string* error) {
+const char* TurnStratum(double deg_per_s) {
+  if (deg_per_s < 10) return "still (< 10 deg/s)";
+  if (deg_per_s < 30) return "slow (10-30 deg/s)";
+  if (deg_per_s < 90) return "fast (30-90 deg/s)";
+  return "very fast (> 90 deg/s)";
+}
+
+const char* WalkStratum(double m_per_s) {
+  if (m_per_s < 0.05) return "standing (< 5 cm/s)";
+  if (m_per_s < 0.2) return "stepping (5-20 cm/s)";
+  return "walking (> 20 cm/s)";
+}
+
+bool Evaluate(const Dataset& truth, const Dataset& pred, const EvalOptions& options,
+              EvalReport* report, std::string* error) {
   *report = EvalReport();
+  if (!(options.window_s > 0)) {
+    *error = "window_s must be > 0";
+    return false;
+  }
+  if (options.positions) {
+    const auto& names = options.positions->extra_columns;
+    for (const char* name : {"x", "y", "z"})
+      if (std::find(names.begin(), names.end(), name) == names.end()) {
+        *error = std::string("positions: no column '") + name + "' (video,frame,time,x,y,z)";
+        return false;
+      }
+  }
+  Pooled windows;
+  std::map<std::string, Pooled> by_turn, by_walk;
   Pooled all;
   std::vector<double> blended_all, yaw_all, pitch_all, roll_all;
   std::map<std::string, Pooled> by_activity, by_subject;
@@ -77,6 +170,7 @@ bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report, std
     v.subject = ts.subject;
     v.activity = ts.activity;
     std::vector<Mat3> P, T, T_all;
+    std::vector<double> times;
     std::vector<const Mat3*> P_all;            // nullptr where no prediction
     std::vector<const std::string*> activity;  // each evaluated frame's own label
     for (const Frame& f : ts.frames) {
@@ -87,6 +181,7 @@ bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report, std
       if (it == pred_by_index.end()) continue;
       P.push_back(*it->second->world_R_cam);
       T.push_back(*f.world_R_cam);
+      times.push_back(f.time);
       activity.push_back(&ts.ActivityOf(f));
       v.frame_index.push_back(static_cast<int>(f.index));
     }
@@ -129,6 +224,21 @@ bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report, std
         g.err.push_back(v.error_deg[i]);
         g.constant.push_back(v.constant_error_deg[i]);
         if (video_activities.insert(*activity[i]).second) ++g.videos;
+      }
+      const Windows w = WindowsOf(P, T, times, options.window_s);
+      Pool(w.error, w.turn, &windows);
+      std::map<std::string, Windows> strata;
+      for (size_t i = 0; i < w.error.size(); ++i) {
+        Windows& g = strata[TurnStratum(w.speed[i])];
+        g.error.push_back(w.error[i]);
+        g.turn.push_back(w.turn[i]);
+      }
+      for (const auto& [name, g] : strata) Pool(g.error, g.turn, &by_turn[name]);
+      if (options.positions) {
+        const double speed = WalkSpeed(*options.positions, ts.video, v.frame_index, times, w);
+        report->walk_speed[ts.video] = speed;
+        if (std::isfinite(speed))
+          Pool(v.error_deg, v.constant_error_deg, &by_walk[WalkStratum(speed)]);
       }
       yaw_all.insert(yaw_all.end(), v.yaw_deg.begin(), v.yaw_deg.end());
       pitch_all.insert(pitch_all.end(), v.pitch_deg.begin(), v.pitch_deg.end());
@@ -185,6 +295,11 @@ bool Evaluate(const Dataset& truth, const Dataset& pred, EvalReport* report, std
     ++g.videos;
   }
   fill_groups(by_motion, &report->per_motion);
+  fill_groups(by_turn, &report->per_turn);
+  fill_groups(by_walk, &report->per_walk);
+  report->windows = static_cast<int>(windows.err.size());
+  report->window_median_deg = Median(windows.err);
+  report->window_constant_median_deg = Median(windows.constant);
   return true;
 }
 
@@ -239,6 +354,16 @@ std::string EvalReportJson(const EvalReport& r, bool per_frame) {
   j["per_activity"] = Groups(r.per_activity);
   j["per_subject"] = Groups(r.per_subject);
   j["per_motion"] = Groups(r.per_motion);
+  j["windows"] = {{"windows", r.windows},
+                  {"median_deg", Num(r.window_median_deg)},
+                  {"constant_median_deg", Num(r.window_constant_median_deg)}};
+  j["per_turn"] = Groups(r.per_turn);
+  if (!r.walk_speed.empty()) {
+    j["per_walk"] = Groups(r.per_walk);
+    nlohmann::json speeds = nlohmann::json::object();
+    for (const auto& [video, speed] : r.walk_speed) speeds[video] = Num(speed);
+    j["walk_speed_m_s"] = speeds;
+  }
   nlohmann::json vids = nlohmann::json::array();
   for (const VideoEval& v : r.per_video) {
     nlohmann::json o = {{"video", v.video},
@@ -288,7 +413,8 @@ std::string EvalReportText(const EvalReport& r) {
   std::snprintf(buf, sizeof buf, "  per axis (median |error|): yaw %.2f  pitch %.2f  roll %.2f\n",
                 r.yaw_median_deg, r.pitch_median_deg, r.roll_median_deg);
   o << buf;
-  auto groups = [&](const char* title, const std::map<std::string, GroupEval>& g) {
+  auto groups = [&](const char* title, const std::map<std::string, GroupEval>& g,
+                    const char* unit = "frames") {
     if (g.size() <= 1) return;
     int beats = 0;
     for (const auto& kv : g) beats += kv.second.median_deg < kv.second.constant_median_deg;
@@ -296,8 +422,8 @@ std::string EvalReportText(const EvalReport& r) {
                   g.size());
     o << buf;
     for (const auto& [name, e] : g) {
-      std::snprintf(buf, sizeof buf, "    %-24s %6d frames %9.2f %12.2f\n",
-                    name.empty() ? "(none)" : name.c_str(), e.frames, e.median_deg,
+      std::snprintf(buf, sizeof buf, "    %-24s %6d %s %9.2f %12.2f\n",
+                    name.empty() ? "(none)" : name.c_str(), e.frames, unit, e.median_deg,
                     e.constant_median_deg);
       o << buf;
     }
@@ -305,6 +431,14 @@ std::string EvalReportText(const EvalReport& r) {
   groups("activity", r.per_activity);
   groups("subject", r.per_subject);
   groups("head motion", r.per_motion);
+  if (r.windows > 0) {
+    std::snprintf(buf, sizeof buf, "  %d windows: the turn's error, the labelled turn beside it\n",
+                  r.windows);
+    o << buf;
+    line("median over windows", r.window_median_deg, r.window_constant_median_deg);
+  }
+  groups("window's turn speed", r.per_turn, "windows");
+  groups("walking speed", r.per_walk);
   if (!r.missing_videos.empty()) {
     o << "  " << r.missing_videos.size()
       << " video(s) of the ground truth have no prediction (counted as uncovered):";

@@ -176,6 +176,71 @@ TEST(Evaluate, NoMatchingVideoIsAnError) {
 }
 
 }  // namespace
+// A yaw turning at 20 deg/s for 2 s, then 60 deg/s for 2 s, at 30 frames/s;
+// the prediction turns 10% short. Its 1-second windows are off by a tenth of
+// the labelled turn, pooled as slow and fast turns, and a global rotation of
+// the prediction changes none of it.
+TEST(Evaluate, OneSecondWindowsByTurnSpeedAndVideosByWalkingSpeed) {
+  Dataset gt, pred, positions;
+  positions.extra_columns = {"x", "y", "z"};
+  for (const char* name : {"walks", "stands"}) {
+    Sequence s;
+    s.video = name;
+    Sequence c = s;
+    double yaw = 0;
+    for (int i = 0; i < 120; ++i) {
+      Frame f;
+      f.index = i;
+      f.time = i / 30.0;
+      yaw += (i <= 60 ? 20.0 : 60.0) / 30;
+      f.world_R_cam = Rot(yaw, 0, 0);
+      s.frames.push_back(f);
+      const double x = (std::string(name) == "walks" ? 0.5 : 0.01) * f.time;  // m/s
+      f.extras = {std::to_string(x), "0", ""};
+      if (i % 7) f.extras[2] = "0";  // a frame without a centre is skipped
+      c.frames.push_back(f);
+    }
+    gt.sequences.push_back(s);
+    positions.sequences.push_back(c);
+    for (Frame& f : s.frames)
+      f.world_R_cam =
+          Rot(15, 10, 0) * Rot(0.9 * (f.time < 2 ? 20 * f.time : 40 + 60 * (f.time - 2)), 0, 0);
+    pred.sequences.push_back(s);
+  }
+  EvalOptions options;
+  options.positions = &positions;
+  EvalReport r;
+  std::string err;
+  ASSERT_TRUE(Evaluate(gt, pred, options, &r, &err)) << err;
+  EXPECT_EQ(r.windows, 2 * 90);  // frames 0..89 have a frame 1 s later
+  ASSERT_EQ(r.per_turn.size(), 2u);
+  const GroupEval& slow = r.per_turn.at("slow (10-30 deg/s)");
+  const GroupEval& fast = r.per_turn.at("fast (30-90 deg/s)");
+  EXPECT_EQ(slow.frames + fast.frames, r.windows);
+  EXPECT_EQ(slow.videos, 2);
+  EXPECT_NEAR(slow.constant_median_deg, 20.0, 1e-6);  // the first second's windows
+  EXPECT_NEAR(slow.median_deg, 2.0, 1e-6);
+  EXPECT_NEAR(fast.median_deg, 0.1 * fast.constant_median_deg, 1e-6);
+  EXPECT_GT(fast.constant_median_deg, 40);
+  EXPECT_NEAR(r.window_median_deg, 0.1 * r.window_constant_median_deg, 1e-6);
+  EXPECT_NEAR(r.walk_speed.at("walks"), 0.5, 1e-3);
+  EXPECT_NEAR(r.walk_speed.at("stands"), 0.01, 1e-3);
+  EXPECT_EQ(r.per_walk.at("walking (> 20 cm/s)").videos, 1);
+  EXPECT_EQ(r.per_walk.at("standing (< 5 cm/s)").frames, 120);
+  const auto json = nlohmann::json::parse(EvalReportJson(r, false));
+  EXPECT_EQ(json.at("windows").at("windows"), 180);
+  EXPECT_NEAR(json.at("walk_speed_m_s").at("walks").get<double>(), 0.5, 1e-3);
+  EXPECT_NE(EvalReportText(r).find("walking speed"), std::string::npos);
+  // Centres without a z column, or windows of no length, are refused.
+  positions.extra_columns = {"x", "y", "depth"};
+  EXPECT_FALSE(Evaluate(gt, pred, options, &r, &err));
+  EXPECT_NE(err.find("positions: no column 'z'"), std::string::npos) << err;
+  options = EvalOptions();
+  options.window_s = 0;
+  EXPECT_FALSE(Evaluate(gt, pred, options, &r, &err));
+  EXPECT_NE(err.find("window_s"), std::string::npos) << err;
+}
+
 }  // namespace wc
 
 TEST(AblationParams, IsValidNamesTheFlagAndRunAblationRefusesIt) {

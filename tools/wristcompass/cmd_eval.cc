@@ -10,8 +10,9 @@ namespace wc::cli {
 namespace {
 
 struct Opts {
-  std::string data, pred, json;
+  std::string data, pred, json, positions;
   bool no_frames = false;
+  EvalOptions eval;
 };
 
 std::function<int()> Setup(CLI::App* app) {
@@ -21,13 +22,26 @@ std::function<int()> Setup(CLI::App* app) {
   app->add_option("pred", o->pred, "sequence CSV with predicted qw,qx,qy,qz")->required();
   app->add_option("--json", o->json, "write the full report as JSON");
   app->add_flag("--no-frames", o->no_frames, "leave per-frame errors out of the JSON");
+  app->add_option("--window-s", o->eval.window_s,
+                  "the windows' length, seconds: each frame's turn to the frame this much later "
+                  "against the labelled turn, pooled by the labelled turn's speed")
+      ->capture_default_str();
+  app->add_option("--positions", o->positions,
+                  "the labels' camera centres (video,frame,time,x,y,z in metres, as HD-EPIC's "
+                  "positions.csv): videos also pooled by how fast the wearer walks");
   return [o]() {
     std::string err;
     Dataset truth, pred;
     if (!ReadSequenceCsv(o->data, &truth, &err)) return Fail("eval", err);
     if (!ReadSequenceCsv(o->pred, &pred, &err)) return Fail("eval", err);
+    Dataset positions;
+    if (!o->positions.empty()) {
+      if (!ReadSequenceCsv(o->positions, &positions, &err)) return Fail("eval", err);
+      o->eval.positions = &positions;
+    }
     EvalReport r;
-    if (!Evaluate(truth, pred, &r, &err)) return Fail("eval", o->pred + ": " + err);
+    if (!Evaluate(truth, pred, o->eval, &r, &err))
+      return Fail("eval", (err.rfind("positions", 0) == 0 ? o->positions : o->pred) + ": " + err);
     std::fputs(EvalReportText(r).c_str(), stdout);
     if (!o->json.empty() && !WriteFileAtomic(o->json, EvalReportJson(r, !o->no_frames), &err))
       return Fail("eval", err);

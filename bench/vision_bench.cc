@@ -177,12 +177,12 @@ bool VisualSolvers(const std::string& video, const wc::HandTrackerOptions& hand_
                    std::string* error) {
   constexpr int kTrackers = 3;
   const char* names[kTrackers] = {"two-view, --solver rotation", "two-view, --solver select",
-                                  "odometry (the default)"};
+                                  "odometry"};
   std::unique_ptr<wc::VisualRotation> trackers[kTrackers];
   for (int m = 0; m < kTrackers; ++m) {
     wc::VisualOptions options;
-    if (m < 2) options.tracker = wc::VisualTracker::kTwoView;
     if (m == 0) options.solver = wc::RotationSolver::kRotationOnly;
+    if (m == 2) options.tracker = wc::VisualTracker::kOdometry;
     if (!(trackers[m] = wc::VisualRotation::Create(options, error))) return false;
   }
   std::vector<double> ms[kTrackers];

@@ -233,10 +233,10 @@ dict
         py::arg("sfm_sigma") = AnchorOptions().sigma_deg, py::arg("sfm_features") = py::none(),
         R"(The camera's rotation from the static background, frame to frame (as
 `wristcompass visual`): KLT corners from keyframes, the tracked hands masked
-out (mask_hands; needs the hand models). tracker "odometry" (None, the
-default: a keyframe visual odometry with a local map; the dict then holds
-its keyframes, landmarks, maps and lost frames) or "two-view" (each frame's
-rotation from its keyframe's corners alone); with two-view, solver "select" (None, the default:
+out (mask_hands; needs the hand models). tracker "two-view" (None, the
+default) or "odometry" (a keyframe visual odometry with a local map: the
+dict then holds its keyframes, landmarks, maps and lost frames); with
+two-view, solver "select" (None, the default:
 the five-point essential matrix where the rotation alone fits fewer than half
 the corners, the turn is below VisualOptions' limit and its GRIC is lower),
 "rotation" (RANSAC rotation only) or "essential" (the essential matrix on

@@ -38,17 +38,15 @@ enum class RotationSolver {
   kSelect,        // per frame, whichever of the two explains the corners better (GRIC)
 };
 
-// How frames are tracked. kOdometry (the default): a keyframe visual
-// odometry with a local map: landmarks as inverse depths on their host
+// How frames are tracked. kTwoView: each frame's rotation from the corners
+// of its keyframe alone (a chain of two-view fits). kOdometry: a keyframe
+// visual odometry with a local map: landmarks as inverse depths on their host
 // keyframes, each frame's pose fitted to them, a bundle adjustment over the
-// last keyframes (VisualOptions::odometry_*). kTwoView: each frame's rotation
-// from the corners of its keyframe alone (a chain of two-view fits; solver,
-// select_max_turn_deg_s, retry_threshold_deg and recover_by_shift apply to it
-// alone).
+// last keyframes (VisualOptions::odometry_*).
 enum class VisualTracker { kTwoView, kOdometry };
 
 struct VisualOptions {
-  VisualTracker tracker = VisualTracker::kOdometry;
+  VisualTracker tracker = VisualTracker::kTwoView;
   // Frames are turned grey and shrunk to at most this width before tracking.
   int process_width = 640;
   int max_features = 300;           // corners detected at each keyframe

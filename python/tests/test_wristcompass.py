@@ -411,13 +411,11 @@ class MotionTest(unittest.TestCase):
         pred["world_R_cam"] = wc.fuse(track)                     # vision alone
         alone = wc.evaluate(truth, pred)
         self.assertEqual(alone["coverage"], 1.0)
-        # The hands unmasked are outliers to vote out: 2.49 degrees, constant 32.7.
-        self.assertLess(alone["median_deg"], 3.0)
-        self.assertLess(alone["median_deg"], 0.1 * alone["constant_median_deg"])
-        # The labels themselves as the hands' measurement pull it closer still
-        # (at 2 degrees the gate drops them where the track has drifted 6 away).
+        self.assertLess(alone["median_deg"], 2.0)
+        self.assertLess(alone["median_deg"], 0.3 * alone["constant_median_deg"])
+        # The labels themselves as the hands' measurement pull it closer still.
         hands = dict(truth)
-        fused = wc.fuse(track, hands, hand_sigma=5.0)
+        fused = wc.fuse(track, hands, hand_sigma=2.0)
         pred["world_R_cam"] = fused
         self.assertLess(wc.evaluate(truth, pred)["median_deg"], alone["median_deg"])
         causal = wc.fuse(track, hands, causal=True)
@@ -427,7 +425,7 @@ class MotionTest(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, "confidence of frame 0 is not in"):
             wc.fuse(bad)
         with self.assertRaisesRegex(ValueError, "solver: expected"):
-            wc.visual(CLIP, tracker="two-view", solver="magic")
+            wc.visual(CLIP, solver="magic")
         with self.assertRaisesRegex(ValueError, "hidden background 'fog:1-2'"):
             wc.visual(CLIP, hide_background="fog:1-2")
         with self.assertRaisesRegex(ValueError, "needs the tracked hands"):
@@ -470,19 +468,17 @@ class MotionTest(unittest.TestCase):
             wc.run(CLIP, mode="vision-only", model="x.wcm")
         with self.assertRaisesRegex(ValueError, "sfm_features needs sfm_step"):
             wc.run(CLIP, sfm_features="opencv")
-        # Vision alone is the keyframe odometry unless the two-view chain is asked for.
-        self.assertGreaterEqual(vision["visual"]["keyframes"], 2)
-        self.assertGreaterEqual(vision["visual"]["maps"], 1)
-        self.assertGreater(vision["visual"]["landmarks"], 100)
-        two_view = wc.run(CLIP, mode="vision-only", camera=ARIA_CALIBRATION, mask_top=16,
-                          mask_bottom=10, tracker="two-view", solver="rotation")
-        self.assertNotIn("keyframes", two_view["visual"])
-        for track in (vision, two_view):
-            pred = dict(out["hands"])
-            pred["world_R_cam"] = track["world_R_cam"]
-            seen = wc.evaluate(truth, pred)
-            self.assertLess(seen["median_deg"], 0.3 * seen["constant_median_deg"])
+        # The keyframe odometry in place of the two-view chain, vision alone.
+        odometry = wc.run(CLIP, mode="vision-only", camera=ARIA_CALIBRATION, mask_top=16,
+                          mask_bottom=10, tracker="odometry")
+        self.assertGreaterEqual(odometry["visual"]["keyframes"], 2)
+        self.assertGreaterEqual(odometry["visual"]["maps"], 1)
+        self.assertGreater(odometry["visual"]["landmarks"], 100)
+        pred = dict(out["hands"])
+        pred["world_R_cam"] = odometry["world_R_cam"]
+        seen = wc.evaluate(truth, pred)
+        self.assertLess(seen["median_deg"], 0.3 * seen["constant_median_deg"])
         with self.assertRaisesRegex(ValueError, "solver applies with tracker"):
-            wc.run(CLIP, solver="rotation")
+            wc.run(CLIP, tracker="odometry", solver="rotation")
         with self.assertRaisesRegex(ValueError, "tracker: expected two-view or odometry"):
             wc.run(CLIP, tracker="orb")

@@ -110,7 +110,7 @@ bool HandModelsPresent() {
 }
 
 // Vision alone, the hands unmasked (RANSAC and the odometry's inlier test
-// must vote them out): the odometry 2.49 degrees, the two-view chain 1.78,
+// must vote them out): the two-view chain 1.78 degrees, the odometry 2.49,
 // constant 32.7.
 class VisionOnlyWithoutHands : public testing::TestWithParam<std::pair<VisualTracker, double>> {};
 
@@ -142,8 +142,8 @@ TEST_P(VisionOnlyWithoutHands, AgreesWithColmapLabels) {
 }
 
 INSTANTIATE_TEST_SUITE_P(RunVideo, VisionOnlyWithoutHands,
-                         testing::Values(std::make_pair(VisualTracker::kOdometry, 3.0),
-                                         std::make_pair(VisualTracker::kTwoView, 2.0)));
+                         testing::Values(std::make_pair(VisualTracker::kTwoView, 2.0),
+                                         std::make_pair(VisualTracker::kOdometry, 3.0)));
 
 TEST(RunVideo, FusedOfflineCausalAndHandsOnlyOnARealClip) {
   Clip clip;

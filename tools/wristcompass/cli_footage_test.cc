@@ -280,7 +280,7 @@ TEST(Cli, VisualTrackAndFusionOnARealAriaClip) {
       << no.err;
   no = Exec("predict " + d + "/data.csv --hand-sigma 3 -o " + d + "/never.csv");
   EXPECT_NE(no.err.find("--hand-sigma needs --visual"), std::string::npos) << no.err;
-  no = Exec("visual " + clip + " --tracker two-view --solver magic -o " + d + "/never.csv");
+  no = Exec("visual " + clip + " --solver magic -o " + d + "/never.csv");
   EXPECT_NE(no.err.find("--solver: expected rotation, essential or select"), std::string::npos)
       << no.err;
   no = Exec("visual " + clip + " --hide-background fog:1-2 -o " + d + "/never.csv");
@@ -432,8 +432,8 @@ TEST(CamerasCli, RefusedBeforeAnythingIsWritten) {
 
 // ---- The visual rotation on a kitchen clip that walks: P01-...-670 (90 frames
 // at 15 frames/s, near counters, the wearer moving) has parallax the rotation
-// alone reads as turn; COLMAP agrees with its labels to 0.6 deg. The default
-// (the keyframe odometry) against the two-view chain's models.
+// alone reads as turn; COLMAP agrees with its labels to 0.6 deg. The keyframe
+// odometry (--tracker odometry) on the same clip.
 
 TEST(VisualCli, ModelSelectionRecoversAKitchenClipTheRotationAloneLoses) {
   const std::string id = "P01-20240203-135502-670";
@@ -445,14 +445,13 @@ TEST(VisualCli, ModelSelectionRecoversAKitchenClipTheRotationAloneLoses) {
   const std::string table = SmallTable(d + "/cameras.csv", {id});
   SmallLabels(d + "/truth.csv", {id});
   std::map<std::string, double> median, constant;
-  // The default (the odometry); the two-view chain with select (the
-  // essential matrix kept off turns above 60 degrees/s), rotation alone, and
-  // select on every turn.
+  // The default (select, the essential matrix kept off turns above 60
+  // degrees/s), rotation alone, and select on every turn.
   const std::map<std::string, std::string> solvers = {
       {"default", ""},
-      {"select", " --tracker two-view"},
-      {"rotation", " --tracker two-view --solver rotation"},
-      {"select-any-turn", " --tracker two-view --solver select --select-max-turn 0"}};
+      {"rotation", " --solver rotation"},
+      {"select-any-turn", " --solver select --select-max-turn 0"},
+      {"odometry", " --tracker odometry"}};
   for (const auto& [solver, flags] : solvers) {
     const std::string track = d + "/" + solver + ".csv", rot = d + "/" + solver + "_rot.csv";
     CliRun v = Exec("visual " + Clip(id.c_str()) + " --cameras " + table +
@@ -470,12 +469,12 @@ TEST(VisualCli, ModelSelectionRecoversAKitchenClipTheRotationAloneLoses) {
   EXPECT_LT(median["select-any-turn"], 3.0);
   EXPECT_LT(median["select-any-turn"], 0.3 * constant["select-any-turn"]);
   // The turn limit gives back part of it on this clip's fast turns (4.5).
-  EXPECT_LT(median["select"], 0.6 * constant["select"]);
-  EXPECT_LT(median["select"], 0.4 * median["rotation"]);
+  EXPECT_LT(median["default"], 0.6 * constant["default"]);
+  EXPECT_LT(median["default"], 0.4 * median["rotation"]);
   // The keyframe odometry models the walk's translation itself: a third of
   // the two-view chain's error (1.17 against 4.51, constant 9.87).
-  EXPECT_LT(median["default"], 0.4 * median["select"]);
-  EXPECT_LT(median["default"], 0.15 * constant["default"]);
+  EXPECT_LT(median["odometry"], 0.4 * median["default"]);
+  EXPECT_LT(median["odometry"], 0.15 * constant["odometry"]);
 }
 
 // Anchoring that cannot run COLMAP fails in one line naming the video and the

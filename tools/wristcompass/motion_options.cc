@@ -10,9 +10,9 @@ std::vector<CLI::Option*> AddVisualOptions(CLI::App* app, bool with_hand_mask_fl
   VisualOptions& v = o->visual;
   std::vector<CLI::Option*> added = {
       app->add_option("--tracker", o->tracker,
-                      "how the background is tracked: odometry (a keyframe visual odometry: "
-                      "landmarks, each frame's pose fitted to them, a local bundle adjustment) "
-                      "or two-view (each frame's rotation from its keyframe's corners alone)")
+                      "how the background is tracked: two-view (each frame's rotation from its "
+                      "keyframe's corners alone) or odometry (a keyframe visual odometry: "
+                      "landmarks, each frame's pose fitted to them, a local bundle adjustment)")
           ->default_str(VisualTrackerName(v.tracker)),
       app->add_option("--solver", o->solver,
                       "with --tracker two-view: the two-view model: select (the default: per frame, the essential "

@@ -143,7 +143,11 @@ TEST_P(VisionOnlyWithoutHands, AgreesWithColmapLabels) {
 
 INSTANTIATE_TEST_SUITE_P(RunVideo, VisionOnlyWithoutHands,
                          testing::Values(std::make_pair(VisualTracker::kTwoView, 2.0),
-                                         std::make_pair(VisualTracker::kOdometry, 3.0)));
+                                         std::make_pair(VisualTracker::kOdometry, 3.0)),
+                         [](const auto& info) {
+                           return info.param.first == VisualTracker::kTwoView ? "TwoView"
+                                                                              : "Odometry";
+                         });
 
 TEST(RunVideo, FusedOfflineCausalAndHandsOnlyOnARealClip) {
   Clip clip;

@@ -50,10 +50,9 @@ struct GroupEval {
 
 struct EvalOptions {
   double window_s = 1;  // the windows' length, seconds (> 0)
-  // The labels' camera centres (video, frame, time and extra columns x,y,z in
-  // metres, as ReadSequenceCsv reads HD-EPIC's positions.csv): videos pooled
-  // by how fast the wearer walks. nullptr: not pooled.
-  const Dataset* positions = nullptr;
+  // The labels' camera centres (ReadCentresCsv): videos pooled by how fast
+  // the wearer walks. nullptr: not pooled.
+  const CentreTable* positions = nullptr;
 };
 
 struct EvalReport {

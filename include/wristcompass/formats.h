@@ -154,6 +154,10 @@ bool ReadTum(const std::string& path, const FormatOptions& options, Dataset* out
              std::string* error);
 bool ReadColmapImages(const std::string& path, const FormatOptions& options, Dataset* out,
                       std::string* error);
+// Camera centres per frame: a CSV with the columns video, frame, x, y, z
+// (metres; others ignored), as HD-EPIC's positions.csv. Errors read
+// "<path>:<line>: column '<name>': <what>"; on failure `out` is untouched.
+bool ReadCentresCsv(const std::string& path, CentreTable* out, std::string* error);
 
 // ---- Writers (atomic; frames without world_R_cam are skipped) -------------
 bool WriteTum(const std::string& path, const Sequence& sequence, std::string* error);

@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -90,5 +91,9 @@ int64_t JoinGroundTruth(const Dataset& truth, Dataset* tracks, int* unmatched_vi
 
 // The sub-dataset with the given sequence indices (copies).
 Dataset Subset(const Dataset& data, const std::vector<int>& sequences);
+
+// Camera centres in a world, metres: video -> frame index -> centre (e.g.
+// HD-EPIC's positions.csv, read by ReadCentresCsv in formats.h).
+using CentreTable = std::map<std::string, std::map<int64_t, Vec3>>;
 
 }  // namespace wc

@@ -78,30 +78,13 @@ Windows WindowsOf(const std::vector<Mat3>& P, const std::vector<Mat3>& T,
 }
 
 // The median speed (m/s) of a video's labelled camera centre over its
-// windows, from `positions` (extra columns x, y, z); NaN without them.
-double WalkSpeed(const Dataset& positions, const std::string& video,
+// windows; NaN without centres there.
+double WalkSpeed(const CentreTable& positions, const std::string& video,
                  const std::vector<int>& frame_index, const std::vector<double>& time,
                  const Windows& w) {
-  const int p = positions.Find(video);
-  std::vector<int> column;
-  for (const char* name : {"x", "y", "z"}) {
-    const auto& names = positions.extra_columns;
-    const auto it = std::find(names.begin(), names.end(), name);
-    column.push_back(it == names.end() ? -1 : static_cast<int>(it - names.begin()));
-  }
-  if (p < 0) return NAN;
-  std::map<int64_t, Vec3> centre;
-  for (const Frame& f : positions.sequences[p].frames) {
-    Vec3 c;
-    bool ok = true;
-    for (int k = 0; k < 3 && ok; ++k) {
-      const std::string& text = f.extras.at(column[k]);
-      char* end = nullptr;
-      c[k] = std::strtod(text.c_str(), &end);
-      ok = !text.empty() && end && *end == '\0';
-    }
-    if (ok) centre[f.index] = c;
-  }
+  const auto found = positions.find(video);
+  if (found == positions.end()) return NAN;
+  const std::map<int64_t, Vec3>& centre = found->second;
   std::vector<double> speed;
   for (const auto& [i, j] : w.span) {
     const auto a = centre.find(frame_index[i]), b = centre.find(frame_index[j]);
@@ -138,14 +121,6 @@ bool Evaluate(const Dataset& truth, const Dataset& pred, const EvalOptions& opti
   if (!(options.window_s > 0)) {
     *error = "window_s must be > 0";
     return false;
-  }
-  if (options.positions) {
-    const auto& names = options.positions->extra_columns;
-    for (const char* name : {"x", "y", "z"})
-      if (std::find(names.begin(), names.end(), name) == names.end()) {
-        *error = std::string("positions: no column '") + name + "' (video,frame,time,x,y,z)";
-        return false;
-      }
   }
   Pooled windows;
   std::map<std::string, Pooled> by_turn, by_walk;

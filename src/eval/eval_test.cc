@@ -181,12 +181,11 @@ TEST(Evaluate, NoMatchingVideoIsAnError) {
 // the labelled turn, pooled as slow and fast turns, and a global rotation of
 // the prediction changes none of it.
 TEST(Evaluate, OneSecondWindowsByTurnSpeedAndVideosByWalkingSpeed) {
-  Dataset gt, pred, positions;
-  positions.extra_columns = {"x", "y", "z"};
+  Dataset gt, pred;
+  CentreTable positions;
   for (const char* name : {"walks", "stands"}) {
     Sequence s;
     s.video = name;
-    Sequence c = s;
     double yaw = 0;
     for (int i = 0; i < 120; ++i) {
       Frame f;
@@ -196,12 +195,9 @@ TEST(Evaluate, OneSecondWindowsByTurnSpeedAndVideosByWalkingSpeed) {
       f.world_R_cam = Rot(yaw, 0, 0);
       s.frames.push_back(f);
       const double x = (std::string(name) == "walks" ? 0.5 : 0.01) * f.time;  // m/s
-      f.extras = {std::to_string(x), "0", ""};
-      if (i % 7) f.extras[2] = "0";  // a frame without a centre is skipped
-      c.frames.push_back(f);
+      if (i % 7) positions[name][i] = Vec3(x, 0, 0);  // a frame without a centre is skipped
     }
     gt.sequences.push_back(s);
-    positions.sequences.push_back(c);
     for (Frame& f : s.frames)
       f.world_R_cam =
           Rot(15, 10, 0) * Rot(0.9 * (f.time < 2 ? 20 * f.time : 40 + 60 * (f.time - 2)), 0, 0);
@@ -231,10 +227,7 @@ TEST(Evaluate, OneSecondWindowsByTurnSpeedAndVideosByWalkingSpeed) {
   EXPECT_EQ(json.at("windows").at("windows"), 180);
   EXPECT_NEAR(json.at("walk_speed_m_s").at("walks").get<double>(), 0.5, 1e-3);
   EXPECT_NE(EvalReportText(r).find("walking speed"), std::string::npos);
-  // Centres without a z column, or windows of no length, are refused.
-  positions.extra_columns = {"x", "y", "depth"};
-  EXPECT_FALSE(Evaluate(gt, pred, options, &r, &err));
-  EXPECT_NE(err.find("positions: no column 'z'"), std::string::npos) << err;
+  // Windows of no length are refused.
   options = EvalOptions();
   options.window_s = 0;
   EXPECT_FALSE(Evaluate(gt, pred, options, &r, &err));

@@ -108,6 +108,32 @@ TEST(Tum, MalformedLinesAreRejected) {
   EXPECT_NE(error.find("u.txt:1: expected 8 fields"), std::string::npos) << error;
 }
 
+TEST(CentresCsv, ReadsCentresByVideoAndFrameAndNamesABadLine) {
+  ScratchDir d;
+  CentreTable centres;
+  std::string error;
+  const std::string p = d.Write("positions.csv",
+                                "video,frame,time,x,y,z\n"
+                                "a,0,0.0,0.5,-1,2\n"
+                                "b,3,0.2,0,0,0.25\n"
+                                "a,1,0.1,0.5,-1,2.5\n");
+  ASSERT_TRUE(ReadCentresCsv(p, &centres, &error)) << error;
+  ASSERT_EQ(centres.size(), 2u);
+  EXPECT_EQ(centres.at("a").size(), 2u);
+  EXPECT_DOUBLE_EQ(centres.at("a").at(1).z(), 2.5);
+  EXPECT_DOUBLE_EQ(centres.at("b").at(3).z(), 0.25);
+  const std::string bad = d.Write("bad.csv", "video,frame,x,y,z\na,0,1,2,z\n");
+  EXPECT_FALSE(ReadCentresCsv(bad, &centres, &error));
+  EXPECT_NE(error.find("bad.csv:2"), std::string::npos) << error;
+  EXPECT_EQ(centres.size(), 2u);  // untouched
+  const std::string twice = d.Write("twice.csv", "video,frame,x,y,z\na,0,1,2,3\na,0,1,2,3\n");
+  EXPECT_FALSE(ReadCentresCsv(twice, &centres, &error));
+  EXPECT_NE(error.find("twice.csv:3"), std::string::npos) << error;
+  const std::string no_z = d.Write("noz.csv", "video,frame,x,y\na,0,1,2\n");
+  EXPECT_FALSE(ReadCentresCsv(no_z, &centres, &error));
+  EXPECT_NE(error.find("z"), std::string::npos) << error;
+}
+
 TEST(Colmap, WorldToCameraScalarFirstAndRoundTrip) {
   ScratchDir d;
   Dataset data = MakeData("P01_01");

@@ -244,4 +244,25 @@ bool ReadColmapImages(const std::string& path, const FormatOptions& options, Dat
   return true;
 }
 
+bool ReadCentresCsv(const std::string& path, CentreTable* out, std::string* error) {
+  formats::CsvTable t;
+  if (!t.Load(path, ',', error) || !t.Require({"video", "frame", "x", "y", "z"}, error))
+    return false;
+  CentreTable centres;
+  const int video = t.Column("video");
+  for (size_t r = 0; r < t.rows(); ++r) {
+    int64_t frame = 0;
+    Vec3 c;
+    if (!t.Integer(r, "frame", &frame, error) || !t.Number(r, "x", &c.x(), error) ||
+        !t.Number(r, "y", &c.y(), error) || !t.Number(r, "z", &c.z(), error))
+      return false;
+    if (!c.allFinite() || !centres[t.Cell(r, video)].emplace(frame, c).second) {
+      *error = t.Where(r, "frame") + (c.allFinite() ? ": frame given twice" : ": not finite");
+      return false;
+    }
+  }
+  *out = std::move(centres);
+  return true;
+}
+
 }  // namespace wc

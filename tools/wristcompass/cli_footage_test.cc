@@ -475,6 +475,25 @@ TEST(VisualCli, ModelSelectionRecoversAKitchenClipTheRotationAloneLoses) {
   // the two-view chain's error (1.17 against 4.51, constant 9.87).
   EXPECT_LT(median["odometry"], 0.4 * median["default"]);
   EXPECT_LT(median["odometry"], 0.15 * constant["odometry"]);
+  // The odometry's one-second windows beat holding still, and the labels'
+  // centres say how fast the wearer moves (ViPE's, metres).
+  CliRun e = Exec("eval " + d + "/truth.csv " + d + "/odometry_rot.csv --positions " + HdEpic() +
+                  "/positions.csv --json " + d + "/walk.json");
+  ASSERT_EQ(e.code, 0) << e.err;
+  std::ifstream in(d + "/walk.json");
+  const auto report = nlohmann::json::parse(in);
+  EXPECT_GT(report.at("windows").at("windows").get<int>(), 60);
+  EXPECT_LT(report.at("windows").at("median_deg").get<double>(),
+            0.5 * report.at("windows").at("constant_median_deg").get<double>());
+  const double speed = report.at("walk_speed_m_s").at(id).get<double>();
+  EXPECT_GT(speed, 0.01);  // the clip walks
+  EXPECT_LT(speed, 2.0);
+  EXPECT_EQ(report.at("per_walk").size(), 1u);
+  std::ofstream(d + "/bad_positions.csv") << "video,frame,x,y,z\n" << id << ",0,1,2,north\n";
+  e = Exec("eval " + d + "/truth.csv " + d + "/odometry_rot.csv --positions " + d +
+           "/bad_positions.csv");
+  EXPECT_NE(e.code, 0);
+  EXPECT_NE(e.err.find("bad_positions.csv:2"), std::string::npos) << e.err;
 }
 
 // Anchoring that cannot run COLMAP fails in one line naming the video and the

@@ -4,6 +4,7 @@
 #include "command.h"
 #include "wristcompass/csv.h"
 #include "wristcompass/eval.h"
+#include "wristcompass/formats.h"
 #include "wristcompass/internal/atomic_file.h"
 
 namespace wc::cli {
@@ -34,14 +35,13 @@ std::function<int()> Setup(CLI::App* app) {
     Dataset truth, pred;
     if (!ReadSequenceCsv(o->data, &truth, &err)) return Fail("eval", err);
     if (!ReadSequenceCsv(o->pred, &pred, &err)) return Fail("eval", err);
-    Dataset positions;
+    CentreTable positions;
     if (!o->positions.empty()) {
-      if (!ReadSequenceCsv(o->positions, &positions, &err)) return Fail("eval", err);
+      if (!ReadCentresCsv(o->positions, &positions, &err)) return Fail("eval", err);
       o->eval.positions = &positions;
     }
     EvalReport r;
-    if (!Evaluate(truth, pred, o->eval, &r, &err))
-      return Fail("eval", (err.rfind("positions", 0) == 0 ? o->positions : o->pred) + ": " + err);
+    if (!Evaluate(truth, pred, o->eval, &r, &err)) return Fail("eval", o->pred + ": " + err);
     std::fputs(EvalReportText(r).c_str(), stdout);
     if (!o->json.empty() && !WriteFileAtomic(o->json, EvalReportJson(r, !o->no_frames), &err))
       return Fail("eval", err);

@@ -186,12 +186,7 @@ bool Evaluate(const Dataset& truth, const Dataset& pred, const EvalOptions& opti
       const std::vector<double> be = AlignedErrors(B, T_all, &Gb);
       v.blended_median_deg = Median(be);
       blended_all.insert(blended_all.end(), be.begin(), be.end());
-      for (Pooled* g : {&all, &by_subject[ts.subject]}) {
-        g->err.insert(g->err.end(), v.error_deg.begin(), v.error_deg.end());
-        g->constant.insert(g->constant.end(), v.constant_error_deg.begin(),
-                           v.constant_error_deg.end());
-        ++g->videos;
-      }
+      for (Pooled* g : {&all, &by_subject[ts.subject]}) Pool(v.error_deg, v.constant_error_deg, g);
       // Activities count frames by their own label (a video may hold several).
       std::set<std::string> video_activities;
       for (size_t i = 0; i < P.size(); ++i) {
@@ -264,10 +259,7 @@ bool Evaluate(const Dataset& truth, const Dataset& pred, const EvalOptions& opti
   std::map<std::string, Pooled> by_motion;
   for (const VideoEval& v : report->per_video) {
     if (v.frames == 0) continue;
-    Pooled& g = by_motion[MotionStratum(v.constant_median_deg)];
-    g.err.insert(g.err.end(), v.error_deg.begin(), v.error_deg.end());
-    g.constant.insert(g.constant.end(), v.constant_error_deg.begin(), v.constant_error_deg.end());
-    ++g.videos;
+    Pool(v.error_deg, v.constant_error_deg, &by_motion[MotionStratum(v.constant_median_deg)]);
   }
   fill_groups(by_motion, &report->per_motion);
   fill_groups(by_turn, &report->per_turn);

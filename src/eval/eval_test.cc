@@ -176,6 +176,7 @@ TEST(Evaluate, NoMatchingVideoIsAnError) {
 }
 
 }  // namespace
+
 // A yaw turning at 20 deg/s for 2 s, then 60 deg/s for 2 s, at 30 frames/s;
 // the prediction turns 10% short. Its 1-second windows are off by a tenth of
 // the labelled turn, pooled as slow and fast turns, and a global rotation of
